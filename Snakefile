@@ -1,0 +1,25 @@
+# powderbed: blade spreaders for powder bed fusion by DEM on LAMMPS (Haeri 2017).
+# `snakemake --cores 2` builds every figure and table of the default config.
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/templates.smk"
+include: "workflow/rules/bed.smk"
+include: "workflow/rules/spreading.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    input:
+        "results/tables/spreading.parquet",
+        "results/figures/fig06_blade_sweep.png",

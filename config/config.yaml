@@ -1,0 +1,59 @@
+# powderbed default scene: sized for a 2-core workstation (see config/README.md
+# for every key and its unit; config/paper.yaml holds the paper's scale).
+
+material:
+  sphere_diameter: 1.0e-4   # m, D_sph: lengths marked [D] below are in units of it
+  density: 1300.0           # kg/m3, PEEK
+  gravity: 9.81             # m/s2
+
+contact:
+  k_n: 1500.0               # N/m
+  restitution: 0.5
+  kt_over_kn: 0.2857142857142857   # 2/7
+  gammat_over_gamman: 0.5
+  friction: 0.5             # mu_c
+  rolling_friction: 0.005   # mu_r, bottom wall only
+  timestep_fraction: 0.05   # dt / t_c
+
+rods:
+  overlap: 0.5              # [D]
+  aspect_ratios: [1.5, 2.0, 2.5]
+  fractions: [0.5, 0.3, 0.2]   # number fractions, same order
+
+domain:
+  width: 6.0                # [D], L_x, periodic
+  bed_length: 24.0          # [D], length of the poured bed along y
+
+bed:
+  thickness: 10.0           # [D], delta_init: sets the number of bodies poured
+  packing_guess: 0.5        # solid fraction assumed to turn the thickness into a body count
+  pour_velocity: 0.1        # m/s, downward speed of the bodies as they start to fall
+  ke_per_body: 1.0e-15      # J, settled once the mean kinetic energy per body is below it
+  check_interval: 2.0e-4    # s, how often the settling criterion is checked
+  max_settle_time: 0.1      # s, the rule fails if the bed has not settled by then
+  seed: 4242
+
+blade:
+  gap: 5.0                  # [D], delta: lowest point above the bottom wall
+  face_height: 10.0         # [D], straight faces above the head
+  sphere_diameter: 1.0      # [D], the spheres that make up the blade
+  sphere_spacing: 0.5       # [D], their spacing along the profile and across x
+  start_clearance: 0.0      # [D], front edge's distance behind the bed's start
+  travel_beyond_bed: 2.0    # [D], back edge's final distance past the bed's end
+
+sweep:                      # every combination is one spreading run
+  n_s: [0.5, 1.0, 2.0, 5.0]
+  a_s: [10.0]               # [D]
+  b_s: [10.0]               # [D]
+  velocity: [0.1]           # m/s, V
+
+analysis:
+  box:                      # [D], bodies wholly inside count towards phi_s
+    y: [5.0, 20.0]
+    z: [0.0, 3.5]
+  height_samples: 5000      # surface heights for epsilon (Eq. 11)
+
+run:
+  ranks_bed: 2              # MPI ranks for the rainfall (the bed is one job)
+  ranks_spreading: 1        # MPI ranks per spreading run (runs go in parallel)
+  thermo_interval: 1.0e-3   # s of simulated time between thermo lines

@@ -1,0 +1,1 @@
+"""Bed quality: Voronoi solid fraction and surface roughness (Section 2.2, Eq. 11)."""

@@ -1,0 +1,68 @@
+"""Radical (Laguerre) Voronoi cells of spheres, from LAMMPS's voro++, and the
+solid fraction of Section 2.2.
+
+A rigid body's cell is the union of its spheres' cells; the bed's solid
+fraction over a set of bodies is the sum of their true volumes over the sum of
+their cells.
+"""
+
+import numpy as np
+import pandas as pd
+
+
+def laguerre_volumes(
+    positions: np.ndarray,
+    radii: np.ndarray,
+    box: np.ndarray,
+    periodic: tuple[bool, bool, bool],
+    ghost_cutoff: float,
+) -> np.ndarray:
+    """Volume of each sphere's radical Voronoi cell inside `box` (3 x 2).
+
+    `ghost_cutoff` must span a few sphere diameters: voro++ in LAMMPS sees only
+    the ghost atoms within it, and cells next to free space are cut there.
+    """
+    from lammps import lammps
+
+    n = len(radii)
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    try:
+        lo, hi = box[:, 0], box[:, 1]
+        bflags = " ".join("p" if p else "f" for p in periodic)
+        lmp.commands_list(
+            [
+                "units si",
+                "atom_style sphere",
+                "atom_modify map array",
+                f"boundary {bflags}",
+                "region box block " + " ".join(f"{v:.17g}" for v in box.ravel()),
+                "create_box 1 box",
+                f"comm_modify cutoff {ghost_cutoff:.17g}",
+            ]
+        )
+        created = lmp.create_atoms(
+            n, list(range(1, n + 1)), [1] * n, np.ascontiguousarray(positions, float).ravel().tolist()
+        )
+        if created != n:
+            raise ValueError(f"{n - created} of {n} spheres lie outside the box {box.tolist()}")
+        lmp.numpy.extract_atom("radius")[:n] = radii
+        lmp.commands_list(
+            [
+                "variable r atom radius",
+                "compute cells all voronoi/atom radius v_r",
+                "run 0",
+            ]
+        )
+        volumes = np.array(lmp.numpy.extract_compute("cells", 1, 2)[:n, 0], dtype=float)
+        ids = np.array(lmp.numpy.extract_atom("id")[:n])
+        out = np.empty(n)
+        out[ids - 1] = volumes
+        return out
+    finally:
+        lmp.close()
+
+
+def solid_fraction(cell_volumes: pd.Series, body_volumes: pd.Series) -> float:
+    """phi_s = sum of the bodies' true volumes / sum of their Voronoi cells;
+    both series are indexed by body."""
+    return float(body_volumes.sum() / cell_volumes.loc[body_volumes.index].sum())

@@ -1,0 +1,1 @@
+"""The DEM side: contact model, LAMMPS scenes and running LAMMPS."""

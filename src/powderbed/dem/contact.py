@@ -1,0 +1,73 @@
+"""The spring-dashpot contact model of Section 2.1 (Eq. 1-5) and the timestep.
+
+LAMMPS's `granular` pair style with `damping coeff_restitution` computes the
+normal damping of every contact from its own effective mass exactly as Eq. 5
+does, so the coefficient of restitution, not gamma_n, is the model's input.
+"""
+
+import math
+from dataclasses import dataclass
+
+# Ten steps per collision is the least that resolves a linear spring-dashpot
+# contact; the configured fraction must stay at or below this.
+MAX_TIMESTEP_FRACTION = 0.1
+
+
+@dataclass(frozen=True)
+class ContactModel:
+    k_n: float  # N/m, normal spring constant
+    restitution: float  # E, normal coefficient of restitution
+    kt_over_kn: float  # k_t / k_n (2/7 in the paper)
+    gammat_over_gamman: float  # gamma_t / gamma_n (1/2 in the paper)
+    friction: float  # mu_c, Coulomb friction
+    rolling_friction: float  # mu_r, bottom wall only (Eq. 3)
+
+    @property
+    def k_t(self) -> float:
+        return self.kt_over_kn * self.k_n
+
+    def gamma_n(self, m_eff: float) -> float:
+        """Eq. 5: normal damping constant (1/s) for effective mass m_eff."""
+        ln_e = math.log(self.restitution)
+        return math.sqrt(4.0 * self.k_n * ln_e**2 / (m_eff * (math.pi**2 + ln_e**2)))
+
+    def collision_time(self, m_eff: float) -> float:
+        """Duration of a binary collision, pi / sqrt(k_n/m* - gamma_n^2/4)."""
+        return math.pi / math.sqrt(self.k_n / m_eff - self.gamma_n(m_eff) ** 2 / 4.0)
+
+    def timestep(self, lightest_body_mass: float, fraction: float) -> float:
+        """`fraction` of the shortest collision time, that of two of the lightest
+        bodies (m* = m / 2); refuses fractions that do not resolve a collision."""
+        if not 0.0 < fraction <= MAX_TIMESTEP_FRACTION:
+            raise ValueError(
+                f"contact.timestep_fraction = {fraction}: the timestep must be a "
+                f"fraction in (0, {MAX_TIMESTEP_FRACTION}] of the collision time "
+                "or collisions are not resolved"
+            )
+        return fraction * self.collision_time(lightest_body_mass / 2.0)
+
+    def _model_args(self, rolling: bool) -> str:
+        # Hookean normal force with Eq. 5 damping per contact; linear tangential
+        # spring with history, damping gamma_t = x gamma_n, Coulomb limit mu_c.
+        args = (
+            f"hooke {self.k_n:.10g} {self.restitution:.10g} "
+            f"tangential linear_history {self.k_t:.10g} {self.gammat_over_gamman:.10g} "
+            f"{self.friction:.10g} damping coeff_restitution"
+        )
+        if rolling:
+            # Spring-dashpot-slider rolling resistance: once the rolling spring
+            # saturates the torque is mu_r R |F_n| against the relative rolling,
+            # Eq. 3; the spring only removes Eq. 3's chatter at standstill.
+            args += f" rolling sds {self.k_t:.10g} 0.0 {self.rolling_friction:.10g}"
+        return args
+
+    def pair_commands(self) -> list[str]:
+        """Particle-particle contacts (no rolling resistance between particles)."""
+        return ["pair_style granular", f"pair_coeff * * {self._model_args(rolling=False)}"]
+
+    def bottom_wall_command(self, fix_id: str, group: str) -> str:
+        """The rigid bottom wall at z = 0, with rolling resistance (Eq. 3)."""
+        return (
+            f"fix {fix_id} {group} wall/gran granular {self._model_args(rolling=True)} "
+            "zplane 0.0 NULL"
+        )

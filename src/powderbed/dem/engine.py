@@ -1,0 +1,94 @@
+"""Finding LAMMPS's libraries and running LAMMPS input decks.
+
+The PyPI `lammps[mpi]` wheel links liblammps against MPICH's libmpi.so.12,
+which the `mpich` wheel puts in the environment's lib/, off the loader path.
+Preloading it (for the Python module) and setting the loader path of the
+child process (for the `lmp` binary) means no user ever sets a variable.
+"""
+
+import ctypes
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+_MPI_SONAME = "libmpi.so.12"
+
+
+class LammpsError(RuntimeError):
+    """A LAMMPS run failed; the message is LAMMPS's own."""
+
+
+def mpi_library_dir() -> Path:
+    """The directory holding MPICH's libmpi.so.12 in this environment."""
+    from importlib import metadata
+
+    try:
+        files = metadata.files("mpich") or []
+    except metadata.PackageNotFoundError:
+        files = []
+    for f in files:
+        if f.name == _MPI_SONAME:
+            return Path(f.locate()).resolve().parent
+    candidate = Path(sys.prefix) / "lib"
+    if (candidate / _MPI_SONAME).exists():
+        return candidate
+    raise ImportError(
+        f"{_MPI_SONAME} not found: install the project's environment "
+        "(`make setup`), which brings LAMMPS with MPICH"
+    )
+
+
+def preload_mpi() -> None:
+    """Load libmpi globally so that `import lammps` finds it."""
+    ctypes.CDLL(str(mpi_library_dir() / _MPI_SONAME), mode=ctypes.RTLD_GLOBAL)
+
+
+def lammps_binary() -> Path:
+    import importlib.util
+
+    spec = importlib.util.find_spec("lammps")
+    if spec is None or spec.origin is None:
+        raise ImportError("the lammps package is not installed")
+    return Path(spec.origin).parent / "lmp"
+
+
+def _child_env() -> dict[str, str]:
+    env = dict(os.environ)
+    lib = str(mpi_library_dir())
+    env["LD_LIBRARY_PATH"] = lib + (":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH") else "")
+    env.setdefault("OMP_NUM_THREADS", "1")
+    return env
+
+
+def lammps_command(deck: Path, log: Path, ranks: int = 1) -> list[str]:
+    cmd = [str(lammps_binary()), "-in", str(deck), "-log", str(log), "-screen", "none", "-nocite"]
+    if ranks > 1:
+        mpiexec = Path(sys.prefix) / "bin" / "mpiexec"
+        cmd = [str(mpiexec), "-n", str(ranks), *cmd]
+    return cmd
+
+
+def run_lammps(deck: Path | str, log: Path | str, ranks: int = 1, cwd: Path | str | None = None) -> None:
+    """Run a LAMMPS input deck; on failure raise LammpsError with the ERROR
+    lines LAMMPS wrote to its log (which stays in place for the rule's log)."""
+    deck, log = Path(deck).resolve(), Path(log).resolve()
+    proc = subprocess.run(
+        lammps_command(deck, log, ranks),
+        cwd=cwd or deck.parent,
+        env=_child_env(),
+        capture_output=True,
+        text=True,
+    )
+    if proc.returncode != 0:
+        raise LammpsError(_failure_message(log, proc, deck))
+
+
+def _failure_message(log: Path, proc: subprocess.CompletedProcess, deck: Path) -> str:
+    text = log.read_text(errors="replace") if log.exists() else ""
+    text += "\n" + proc.stdout + "\n" + proc.stderr
+    errors = [ln.strip() for ln in text.splitlines() if re.match(r"\s*ERROR", ln)]
+    last_input = [ln.strip() for ln in text.splitlines() if ln.startswith("Last input line")]
+    detail = "\n".join(dict.fromkeys(errors + last_input[-1:])) or proc.stderr.strip()[-2000:]
+    return f"LAMMPS failed on {deck} (exit {proc.returncode}); log {log}:\n{detail}"

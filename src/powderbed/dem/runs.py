@@ -1,0 +1,232 @@
+"""The LAMMPS runs of the pipeline: rainfall bed and spreading, each a deck
+written beside its outputs and run by `engine.run_lammps`."""
+
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+from powderbed.config import bodies_for_thickness, contact_model
+from powderbed.dem.engine import run_lammps
+from powderbed.dem.packing import random_cloud, write_cloud
+from powderbed.dem.scenes import BladeMotion, continue_bed_deck, rainfall_deck, write_sphere_data
+from powderbed.grains.molecule import Template, read_molecule
+from powderbed.spreaders.blade import BladeProfile, blade_spheres
+
+# the rainfall cloud starts this loose (solid fraction), a few bed-heights tall
+CLOUD_FRACTION = 0.2
+# a blade sphere is this much denser than a particle, so the effective mass of
+# a blade contact is the particle's own
+BLADE_DENSITY_FACTOR = 1.0e6
+
+
+def bounding_radius(t: Template) -> float:
+    return float(np.max(np.linalg.norm(t.centres - t.props.com, axis=1) + t.diameters / 2))
+
+
+def ghost_cutoff(templates: list[Template], skin: float) -> float:
+    """Ghost atoms must reach across a whole body plus a contact."""
+    longest = max(2 * bounding_radius(t) for t in templates)
+    largest = max(t.diameters.max() for t in templates)
+    return longest + largest + skin
+
+
+def timestep(templates: list[Template], contact: dict) -> float:
+    lightest = min(t.props.mass for t in templates)
+    return contact_model(contact).timestep(lightest, contact["timestep_fraction"])
+
+
+def rainfall_bed(
+    template_files: list[Path],
+    fractions: list[float],
+    material: dict,
+    contact: dict,
+    domain: dict,
+    bed: dict,
+    ranks: int,
+    restart: Path,
+    summary: Path,
+    log: Path,
+) -> dict:
+    """Rain a random cloud of the mix onto the wall and let it settle; writes
+    `restart` (+ `.rigid`), a JSON summary and the LAMMPS log."""
+    restart, summary, log = Path(restart), Path(summary), Path(log)
+    workdir = restart.parent
+    d = material["sphere_diameter"]
+    templates = [read_molecule(f, material["density"]) for f in template_files]
+    width, length = domain["width"] * d, domain["bed_length"] * d
+    mean_volume = float(np.dot(fractions, [t.props.volume for t in templates]))
+    n_bodies = bodies_for_thickness(
+        bed["thickness"] * d, width, length, bed["packing_guess"], mean_volume
+    )
+    cloud = random_cloud(
+        templates, fractions, n_bodies, width, length, 0.0, CLOUD_FRACTION, bed["seed"]
+    )
+    reach = max(bounding_radius(t) for t in templates)
+    top = cloud.com[:, 2].max() + reach
+    box = np.array([[0.0, width], [-reach, length + reach], [0.0, top + reach]])
+    n_atoms = write_cloud(
+        cloud, templates, width, box, np.array([0.0, 0.0, -bed["pour_velocity"]]),
+        material["density"], workdir / "cloud.data", workdir / "cloud.rigid",
+    )
+    dt = timestep(templates, contact)
+    skin = 0.2 * d
+    deck = rainfall_deck(
+        cloud_data="cloud.data",
+        cloud_rigid="cloud.rigid",
+        n_bodies=n_bodies,
+        contact=contact_model(contact),
+        timestep=dt,
+        gravity=material["gravity"],
+        ke_per_body=bed["ke_per_body"],
+        check_every=max(1, int(round(bed["check_interval"] / dt))),
+        max_steps=int(math.ceil(bed["max_settle_time"] / dt)),
+        restart_name=restart.name,
+        comm_cutoff=ghost_cutoff(templates, skin),
+        skin=skin,
+    )
+    deck_path = workdir / "in.rainfall"
+    deck_path.write_text(deck)
+    run_lammps(deck_path, log, ranks=ranks, cwd=workdir)
+    info = {
+        "n_bodies": n_bodies,
+        "n_atoms": n_atoms,
+        "n_types": len(templates),
+        "timestep": dt,
+        "collision_time": dt / contact["timestep_fraction"],
+        "mean_body_volume": mean_volume,
+        "cloud_top": float(top),
+        "settled_ke_per_body": last_thermo_value(log, "v_ke_per_body"),
+        "settle_time": loop_stats(log)["steps"] * dt,
+        **loop_stats(log),
+    }
+    summary.write_text(json.dumps(info, indent=2))
+    return info
+
+
+def spread_with_blade(
+    restart: Path,
+    bed_summary: Path,
+    material: dict,
+    contact: dict,
+    domain: dict,
+    blade: dict,
+    run: dict,
+    n_s: float,
+    a_s: float,
+    b_s: float,
+    velocity: float,
+    dump: Path,
+    log: Path,
+    summary: Path,
+    bare: bool = False,
+) -> dict:
+    """Spread a settled bed with a super-ellipse blade (a_s, b_s in sphere
+    diameters), or with `bare`, run the same bed as long with no blade and no
+    output (the throughput baseline)."""
+    restart, dump, log, summary = Path(restart), Path(dump), Path(log), Path(summary)
+    d = material["sphere_diameter"]
+    bed = json.loads(Path(bed_summary).read_text())
+    workdir = dump.parent
+    profile = BladeProfile(
+        a_s=a_s * d, b_s=b_s * d, n_s=n_s, gap=blade["gap"] * d, height=blade["face_height"] * d
+    )
+    spheres = blade_spheres(
+        profile, domain["width"] * d, blade["sphere_diameter"] * d, blade["sphere_spacing"] * d
+    )
+    # the front edge starts `start_clearance` behind the bed's start; the back
+    # edge ends `travel_beyond_bed` past its end
+    y_start = -(profile.a_s + blade["start_clearance"] * d)
+    travel = domain["bed_length"] * d + blade["travel_beyond_bed"] * d - (y_start - profile.a_s)
+    duration = travel / velocity
+    positions = spheres.positions + [0.0, y_start, 0.0]
+    blade_file = workdir / "blade.data"
+    motion = None
+    if not bare:
+        write_sphere_data(
+            blade_file,
+            positions,
+            spheres.diameter,
+            material["density"] * BLADE_DENSITY_FACTOR,
+            atom_type=bed["n_types"] + 1,
+            n_types=bed["n_types"] + 1,
+        )
+        motion = BladeMotion(
+            data_file=blade_file.name,
+            velocity=velocity,
+            duration=duration,
+            y_min=float(positions[:, 1].min() - spheres.diameter),
+            z_max=float(positions[:, 2].max() + spheres.diameter),
+            sphere_density=material["density"] * BLADE_DENSITY_FACTOR,
+        )
+    dt = bed["timestep"]
+    d_max = max(d, spheres.diameter)
+    skin = 0.2 * d
+    deck = continue_bed_deck(
+        restart=str(Path(restart).resolve()),
+        n_types=bed["n_types"],
+        contact=contact_model(contact),
+        timestep=dt,
+        gravity=material["gravity"],
+        comm_cutoff=3.0 * d + d_max + skin,
+        skin=skin,
+        duration=duration,
+        blade=motion,
+        dump_name=None if bare else dump.name,
+        thermo_every=max(1, int(round(run["thermo_interval"] / dt))),
+    )
+    deck_path = workdir / ("in.bare" if bare else "in.spread")
+    deck_path.write_text(deck)
+    run_lammps(deck_path, log, ranks=run["ranks_spreading"], cwd=workdir)
+    info = {
+        "n_s": n_s,
+        "a_s": a_s,
+        "b_s": b_s,
+        "velocity": velocity,
+        "gap": blade["gap"],
+        "duration": duration,
+        "timestep": dt,
+        "n_blade_spheres": 0 if bare else len(positions),
+        "n_bodies": bed["n_bodies"],
+        **loop_stats(log),
+    }
+    summary.write_text(json.dumps(info, indent=2))
+    return info
+
+
+def loop_stats(log: Path) -> dict:
+    """Steps, atoms, ranks and wall time of the last run in a LAMMPS log."""
+    text = Path(log).read_text()
+    loops = re.findall(
+        r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text
+    )
+    if not loops:
+        raise ValueError(f"{log}: no completed LAMMPS run")
+    seconds, procs, steps, atoms = loops[-1]
+    seconds, steps, atoms = float(seconds), int(steps), int(atoms)
+    return {
+        "wall_seconds": seconds,
+        "ranks": int(procs),
+        "steps": steps,
+        "atoms": atoms,
+        "atom_steps_per_second": atoms * steps / seconds if seconds > 0 else float("nan"),
+    }
+
+
+def last_thermo_value(log: Path, column: str) -> float:
+    """The last value of a thermo column in a LAMMPS log."""
+    header, value = None, None
+    for line in Path(log).read_text().splitlines():
+        words = line.split()
+        if column in words:
+            header = words
+        elif header and len(words) == len(header):
+            try:
+                value = float(words[header.index(column)])
+            except ValueError:
+                header = None
+    if value is None:
+        raise ValueError(f"{log}: no thermo column {column}")
+    return value

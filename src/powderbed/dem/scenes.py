@@ -1,0 +1,191 @@
+"""LAMMPS input decks for the scenes of the pipeline, built from small blocks.
+
+A scene includes only what it needs: the rainfall has no spreader, the bare
+benchmark scene no blade and no output. Every length is in metres; the decks
+are written next to their outputs so a user can rerun or read them.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from powderbed.dem.contact import ContactModel
+
+# Bodies are rigid/small fixes over molecules; the fix ID and the group of
+# particle atoms are shared by every scene that continues a bed.
+RIGID_FIX = "bodies"
+
+
+def _fmt(v: float) -> str:
+    return f"{v:.10g}"
+
+
+def _common(contact: ContactModel, timestep: float, comm_cutoff: float, skin: float) -> list[str]:
+    return [
+        *contact.pair_commands(),
+        f"neighbor {_fmt(skin)} bin",
+        "neigh_modify delay 0 every 1 check yes",
+        f"timestep {_fmt(timestep)}",
+        f"comm_modify vel yes cutoff {_fmt(comm_cutoff)}",
+    ]
+
+
+def _gravity(g: float) -> list[str]:
+    # The spheres overlap, so gravity acts on each body's true mass at its
+    # centre of mass through the rigid fix; the gravity fix itself acts on no atom.
+    return ["group nothing empty", f"fix gravity nothing gravity {_fmt(g)} vector 0 0 -1"]
+
+
+def _body_energy(n_bodies: int) -> list[str]:
+    return [
+        f"compute ke_trans all ke/rigid {RIGID_FIX}",
+        f"compute ke_rot all erotate/rigid {RIGID_FIX}",
+        f"variable ke_per_body equal (c_ke_trans+c_ke_rot)/{n_bodies}",
+    ]
+
+
+def rainfall_deck(
+    cloud_data: str,
+    cloud_rigid: str,
+    n_bodies: int,
+    contact: ContactModel,
+    timestep: float,
+    gravity: float,
+    ke_per_body: float,
+    check_every: int,
+    max_steps: int,
+    restart_name: str,
+    comm_cutoff: float,
+    skin: float,
+) -> str:
+    """Let a cloud of bodies (a data file and its rigid-body file) fall onto
+    the bottom wall and settle until the kinetic energy per body is below
+    `ke_per_body` (J); write the bed as a restart file (LAMMPS writes the
+    bodies' `.rigid` file beside it)."""
+    return "\n".join(
+        [
+            f"# powderbed rainfall bed: {n_bodies} rigid bodies fall onto the bottom wall",
+            "units si",
+            "atom_style sphere",
+            "atom_modify map array",
+            # periodic in x; neutral in y and at the top: the box follows the bodies
+            "boundary p m m",
+            "newton off",
+            "fix mol all property/atom mol ghost yes",
+            f"read_data {cloud_data} fix mol NULL Molecules",
+            *_common(contact, timestep, comm_cutoff, skin),
+            "neigh_modify exclude molecule/intra all",
+            *_gravity(gravity),
+            f"fix {RIGID_FIX} all rigid/small molecule infile {cloud_rigid} gravity gravity",
+            contact.bottom_wall_command("floor", "all"),
+            *_body_energy(n_bodies),
+            "thermo_style custom step atoms v_ke_per_body cpu",
+            "thermo_modify lost error flush yes",
+            f"thermo {check_every}",
+            "",
+            "# fall and settle: stop once the kinetic energy per body is below the threshold",
+            f"fix settled all halt {check_every} v_ke_per_body < {_fmt(ke_per_body)} error continue",
+            f"run {max_steps}",
+            f'if "${{ke_per_body}} > {_fmt(ke_per_body)}" then &',
+            f"  \"print 'ERROR: the bed did not settle within {max_steps} steps: kinetic energy "
+            f"per body ${{ke_per_body}} J > {_fmt(ke_per_body)} J'\" \"quit 3\"",
+            f"write_restart {restart_name}",
+        ]
+    ) + "\n"
+
+
+@dataclass(frozen=True)
+class BladeMotion:
+    """A blade of spheres (positions at the start, in metres) translating at
+    `velocity` along +y for `duration` seconds."""
+
+    data_file: str  # LAMMPS data file with the blade's spheres
+    velocity: float  # m/s
+    duration: float  # s
+    y_min: float  # m, the box must reach this far back to hold the blade
+    z_max: float  # m, and this high
+    sphere_density: float  # kg/m3: heavy, so a contact's effective mass is the particle's
+
+
+def continue_bed_deck(
+    restart: str,
+    n_types: int,
+    contact: ContactModel,
+    timestep: float,
+    gravity: float,
+    comm_cutoff: float,
+    skin: float,
+    duration: float,
+    blade: BladeMotion | None,
+    dump_name: str | None,
+    thermo_every: int,
+) -> str:
+    """Continue a settled bed for `duration`: with a blade spreading it and a
+    final dump when given, or bare (the throughput baseline) when not."""
+    particle_types = f"1*{n_types}"
+    lines = [
+        "# powderbed spreading run" if blade else "# powderbed bare bed run (throughput baseline)",
+        f"read_restart {restart}",
+        "fix mol all property/atom mol ghost yes",
+        *_common(contact, timestep, comm_cutoff, skin),
+        f"group particles type {particle_types}",
+    ]
+    if blade:
+        blade_type = n_types + 1
+        lines += [
+            "",
+            "# the blade: a lattice of heavy spheres moved rigidly, never integrated",
+            f"change_box all y final {_fmt(blade.y_min)} $(yhi) "
+            f"z final $(zlo) $(max(zhi,{_fmt(blade.z_max)})) units box",
+            f"read_data {blade.data_file} add append group blade",
+            f"set group blade density {_fmt(blade.sphere_density)}",
+            f"neigh_modify exclude molecule/intra particles exclude type {blade_type} {blade_type}",
+            f"velocity blade set 0 {_fmt(blade.velocity)} 0 units box",
+            f"fix push blade move linear 0 {_fmt(blade.velocity)} 0",
+        ]
+    else:
+        lines.append("neigh_modify exclude molecule/intra particles")
+    lines += [
+        "",
+        *_gravity(gravity),
+        f"fix {RIGID_FIX} particles rigid/small molecule infile {restart}.rigid gravity gravity",
+        contact.bottom_wall_command("floor", "particles"),
+        "thermo_style custom step atoms ke cpu",
+        "thermo_modify lost error flush yes",
+        f"thermo {thermo_every}",
+        f"run {int(np.ceil(duration / timestep))}",
+    ]
+    if dump_name:
+        lines.append(
+            f"write_dump particles custom {dump_name} id mol type x y z radius "
+            'modify format float "%.10g"'
+        )
+    return "\n".join(lines) + "\n"
+
+
+def write_sphere_data(
+    path: Path | str, positions: np.ndarray, diameter: float, density: float, atom_type: int,
+    n_types: int,
+) -> None:
+    """A LAMMPS data file (atom style sphere) of equal spheres, no molecule."""
+    lo, hi = positions.min(axis=0) - diameter, positions.max(axis=0) + diameter
+    lines = [
+        "# powderbed spreader spheres",
+        "",
+        f"{len(positions)} atoms",
+        f"{n_types} atom types",
+        "",
+        f"{lo[0]:.10g} {hi[0]:.10g} xlo xhi",
+        f"{lo[1]:.10g} {hi[1]:.10g} ylo yhi",
+        f"{lo[2]:.10g} {hi[2]:.10g} zlo zhi",
+        "",
+        "Atoms # sphere",
+        "",
+        *(
+            f"{k + 1} {atom_type} {diameter:.10g} {density:.10g} {x:.10g} {y:.10g} {z:.10g}"
+            for k, (x, y, z) in enumerate(positions)
+        ),
+        "",
+    ]
+    Path(path).write_text("\n".join(lines))

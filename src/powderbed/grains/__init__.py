@@ -1,0 +1,1 @@
+"""Particle shapes: rod templates (and, later, grains from SEM images)."""

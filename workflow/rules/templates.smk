@@ -1,0 +1,12 @@
+rule rod_template:
+    """Molecule file of one rod: overlapping spheres with the union's true mass
+    properties in the header."""
+    output:
+        "results/templates/rod_Ar{ar}.mol",
+    log:
+        "results/logs/rod_template/Ar{ar}.log",
+    params:
+        material=config["material"],
+        overlap=config["rods"]["overlap"],
+    script:
+        "../scripts/rod_template.py"

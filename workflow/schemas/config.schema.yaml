@@ -1,0 +1,125 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: powderbed configuration (units in config/README.md)
+type: object
+additionalProperties: false
+required: [material, contact, rods, domain, bed, blade, sweep, analysis, run]
+
+definitions:
+  positive: {type: number, exclusiveMinimum: 0}
+  positive_list:
+    type: array
+    minItems: 1
+    items: {type: number, exclusiveMinimum: 0}
+  range:
+    type: array
+    minItems: 2
+    maxItems: 2
+    items: {type: number}
+
+properties:
+  material:
+    type: object
+    additionalProperties: false
+    required: [sphere_diameter, density, gravity]
+    properties:
+      sphere_diameter: {$ref: "#/definitions/positive"}
+      density: {$ref: "#/definitions/positive"}
+      gravity: {type: number, minimum: 0}
+
+  contact:
+    type: object
+    additionalProperties: false
+    required: [k_n, restitution, kt_over_kn, gammat_over_gamman, friction, rolling_friction,
+               timestep_fraction]
+    properties:
+      k_n: {$ref: "#/definitions/positive"}
+      restitution: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      kt_over_kn: {type: number, minimum: 0}
+      gammat_over_gamman: {type: number, minimum: 0}
+      friction: {type: number, minimum: 0}
+      rolling_friction: {type: number, minimum: 0}
+      timestep_fraction:
+        description: dt / t_c; above 0.1 a collision is not resolved
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+
+  rods:
+    type: object
+    additionalProperties: false
+    required: [overlap, aspect_ratios, fractions]
+    properties:
+      overlap: {type: number, minimum: 0, exclusiveMaximum: 1}
+      aspect_ratios: {type: array, minItems: 1, items: {type: number, minimum: 1}}
+      fractions: {type: array, minItems: 1, items: {type: number, minimum: 0}}
+
+  domain:
+    type: object
+    additionalProperties: false
+    required: [width, bed_length]
+    properties:
+      width: {type: number, minimum: 4}
+      bed_length: {$ref: "#/definitions/positive"}
+
+  bed:
+    type: object
+    additionalProperties: false
+    required: [thickness, packing_guess, pour_velocity, ke_per_body, check_interval,
+               max_settle_time, seed]
+    properties:
+      thickness: {$ref: "#/definitions/positive"}
+      packing_guess: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.75}
+      pour_velocity: {type: number, minimum: 0}
+      ke_per_body: {$ref: "#/definitions/positive"}
+      check_interval: {$ref: "#/definitions/positive"}
+      max_settle_time: {$ref: "#/definitions/positive"}
+      seed: {type: integer, minimum: 1}
+
+  blade:
+    type: object
+    additionalProperties: false
+    required: [gap, face_height, sphere_diameter, sphere_spacing, start_clearance,
+               travel_beyond_bed]
+    properties:
+      gap:
+        description: lowest point above the wall [D]; below one diameter no layer forms
+        type: number
+        minimum: 1
+      face_height: {$ref: "#/definitions/positive"}
+      sphere_diameter: {$ref: "#/definitions/positive"}
+      sphere_spacing: {$ref: "#/definitions/positive"}
+      start_clearance: {type: number, minimum: 0}
+      travel_beyond_bed: {type: number, minimum: 0}
+
+  sweep:
+    type: object
+    additionalProperties: false
+    required: [n_s, a_s, b_s, velocity]
+    properties:
+      n_s: {$ref: "#/definitions/positive_list"}
+      a_s: {$ref: "#/definitions/positive_list"}
+      b_s: {$ref: "#/definitions/positive_list"}
+      velocity: {$ref: "#/definitions/positive_list"}
+
+  analysis:
+    type: object
+    additionalProperties: false
+    required: [box, height_samples]
+    properties:
+      box:
+        type: object
+        additionalProperties: false
+        required: [y, z]
+        properties:
+          y: {$ref: "#/definitions/range"}
+          z: {$ref: "#/definitions/range"}
+      height_samples: {type: integer, minimum: 100}
+
+  run:
+    type: object
+    additionalProperties: false
+    required: [ranks_bed, ranks_spreading, thermo_interval]
+    properties:
+      ranks_bed: {type: integer, minimum: 1}
+      ranks_spreading: {type: integer, minimum: 1}
+      thermo_interval: {$ref: "#/definitions/positive"}

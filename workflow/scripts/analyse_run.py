@@ -1,0 +1,21 @@
+"""Rule analyse_run: phi_s and epsilon of one spread bed."""
+
+import json
+import sys
+
+import numpy as np
+
+from powderbed.analysis.bed import analyse_bed
+from powderbed.analysis.dump import read_dump
+
+sm = snakemake  # noqa: F821 (snakemake is injected)
+sys.stderr = open(sm.log[0], "w")
+d = sm.params.diameter
+bed = read_dump(sm.input.dump)
+box = sm.params.analysis["box"]
+measure = np.array([bed.box[0], np.array(box["y"]) * d, np.array(box["z"]) * d])
+metrics = analyse_bed(bed, measure, n_samples=sm.params.analysis["height_samples"])
+run = json.loads(open(sm.input.summary).read())
+with open(sm.output[0], "w") as f:
+    json.dump({**run, **metrics}, f, indent=2)
+print(json.dumps(metrics, indent=2), file=sys.stderr)

@@ -1,0 +1,11 @@
+"""Rule fig06_blade_sweep: phi_s and epsilon against n_s."""
+
+import sys
+
+import pandas as pd
+
+from powderbed.figures.blade_sweep import plot_blade_sweep
+
+sm = snakemake  # noqa: F821 (snakemake is injected)
+sys.stderr = open(sm.log[0], "w")
+plot_blade_sweep(pd.read_parquet(sm.input[0]), sm.output[0])

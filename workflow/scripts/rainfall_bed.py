@@ -1,0 +1,22 @@
+"""Rule rainfall_bed: pour and settle the bed on LAMMPS."""
+
+import json
+import sys
+
+from powderbed.dem.runs import rainfall_bed
+
+sm = snakemake  # noqa: F821 (snakemake is injected)
+sys.stderr = open(sm.log.rule, "w")
+info = rainfall_bed(
+    template_files=list(sm.input.templates),
+    fractions=sm.params.fractions,
+    material=sm.params.material,
+    contact=sm.params.contact,
+    domain=sm.params.domain,
+    bed=sm.params.bed,
+    ranks=sm.threads,
+    restart=sm.output.restart,
+    summary=sm.output.summary,
+    log=sm.log.lammps,
+)
+print(json.dumps(info, indent=2), file=sys.stderr)
