@@ -107,8 +107,11 @@ def blade_spheres(profile: BladeProfile, width: float, diameter: float, spacing:
 
     nearest, _ = cKDTree(dense).query(centres)
     centres = centres[(nearest > r * (1.0 - 1e-3)) & profile.contains(centres)]
-    centres, _ = _resample(centres, spacing)
-    centres = _fill_tip(centres, profile.gap + r, spacing)
+    # resample each side of the lowest centre, so that it stays a sphere
+    k = int(np.argmin(centres[:, 1]))
+    back, _ = _resample(centres[: k + 1], spacing)
+    front, _ = _resample(centres[k:], spacing)
+    centres = _fill_tip(np.vstack([back, front[1:]]), profile.gap + r, spacing)
     n_x = max(1, int(np.ceil(width / spacing)))
     dx = width / n_x
     rows = []

@@ -1,0 +1,129 @@
+"""Voronoi solid fraction and roughness (Section 2.2, Eq. 11) on known beds."""
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from powderbed.analysis.bed import analyse_bed
+from powderbed.analysis.bodies import union_volume
+from powderbed.analysis.dump import read_dump
+from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
+from powderbed.analysis.voronoi import laguerre_volumes
+from powderbed.cli import main
+from tests.conftest import D
+
+
+def write_dump(path, xyz, radius, mol=None, box=None, bounds="pp ff ff"):
+    n = len(xyz)
+    box = box if box is not None else np.column_stack([xyz.min(0) - D, xyz.max(0) + D])
+    cols = "id mol x y z radius" if mol is not None else "id x y z radius"
+    lines = ["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ATOMS", str(n), f"ITEM: BOX BOUNDS {bounds}"]
+    lines += [f"{lo:.12g} {hi:.12g}" for lo, hi in box]
+    lines.append(f"ITEM: ATOMS {cols}")
+    for i in range(n):
+        m = f"{mol[i]} " if mol is not None else ""
+        lines.append(f"{i + 1} {m}{xyz[i, 0]:.12g} {xyz[i, 1]:.12g} {xyz[i, 2]:.12g} {radius[i]:.12g}")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def cubic_lattice(nx, ny, nz, a):
+    g = np.stack(
+        np.meshgrid(*[(np.arange(n) + 0.5) * a for n in (nx, ny, nz)], indexing="ij"), -1
+    )
+    return g.reshape(-1, 3), np.array([[0, nx * a], [0, ny * a], [0, nz * a]])
+
+
+def test_simple_cubic_lattice_has_pi_over_6(tmp_path):
+    xyz, box = cubic_lattice(6, 10, 8, D)
+    write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
+    bed = read_dump(tmp_path / "sc.dump")
+    inner = np.array([box[0], [2 * D, 8 * D], [0, 6 * D]])
+    result = analyse_bed(bed, inner, n_samples=500)
+    assert result["phi_s"] == pytest.approx(math.pi / 6, rel=5e-3)
+    assert result["n_bodies"] == 6 * 6 * 6
+
+
+def test_rod_lattice_counts_each_body_once(tmp_path):
+    # dimers of two spheres half a diameter apart, one per 1.5 x 1 x 1 cell
+    cells, box = cubic_lattice(4, 8, 6, D)
+    cells[:, 0] *= 1.5
+    box[0] *= 1.5
+    offset = np.array([D / 4, 0, 0])
+    xyz = np.vstack([cells - offset, cells + offset])
+    mol = np.concatenate([np.arange(len(cells)), np.arange(len(cells))]) + 1
+    write_dump(tmp_path / "rods.dump", xyz, np.full(len(xyz), D / 2), mol=mol, box=box)
+    result = analyse_bed(read_dump(tmp_path / "rods.dump"), np.array([box[0], [2 * D, 6 * D], [0, 4 * D]]))
+    v_rod = union_volume(np.array([-offset, offset]), np.full(2, D / 2))
+    assert result["phi_s"] == pytest.approx(v_rod / (1.5 * D**3), rel=5e-3)
+
+
+@pytest.mark.parametrize("periodic", [(True, True, True), (True, False, False)])
+def test_voronoi_cells_fill_the_box(periodic):
+    rng = np.random.default_rng(3)
+    box = np.array([[0, 8 * D], [0, 10 * D], [0, 6 * D]])
+    xyz = rng.uniform(box[:, 0], box[:, 1], size=(300, 3))
+    r = rng.uniform(0.2, 0.5, 300) * D
+    cells = laguerre_volumes(xyz, r, box, periodic, ghost_cutoff=4 * D)
+    assert cells.sum() == pytest.approx(np.prod(box[:, 1] - box[:, 0]), rel=1e-9)
+    assert (cells > 0).all()
+
+
+def test_flat_surface_has_zero_roughness():
+    assert roughness(np.full(5000, 3.2 * D), D**3) == 0.0
+
+
+def test_roughness_of_a_known_height_field():
+    h = np.where(np.arange(5000) % 2 == 0, 0.0, 2 * D)  # std = D
+    assert roughness(h, 8 * D**3) == pytest.approx(0.5)
+
+
+def test_heights_of_a_square_monolayer_match_the_analytic_mean():
+    # touching spheres on the floor: mean height (5/12) pi r over a cell
+    xyz, box = cubic_lattice(10, 10, 1, D)
+    points = sample_grid((0, 10 * D), (0, 10 * D), 20000)
+    h = surface_heights(xyz, np.full(len(xyz), D / 2), points, period_x=10 * D)
+    assert h.max() == pytest.approx(D, rel=1e-3)
+    assert h.mean() == pytest.approx(5 / 12 * math.pi * D / 2, rel=5e-3)
+
+
+def test_union_volume_exact_and_grid_agree():
+    # three mutually overlapping spheres force the grid count
+    c = np.array([[0, 0, 0], [0.6, 0, 0], [0.3, 0.5, 0]]) * D
+    r = np.full(3, 0.5 * D)
+    grid = union_volume(c, r, cells_per_radius=40)
+    rng = np.random.default_rng(0)
+    p = rng.uniform(c.min(0) - r[0], c.max(0) + r[0], size=(400_000, 3))
+    inside = (((p[:, None, :] - c[None]) ** 2).sum(-1) <= r[0] ** 2).any(1)
+    mc = inside.mean() * np.prod(c.max(0) - c.min(0) + 2 * r[0])
+    assert grid == pytest.approx(mc, rel=5e-3)
+    # two spheres: exact lens formula
+    two = union_volume(c[:2], r[:2])
+    assert two < 2 * 4 / 3 * math.pi * r[0] ** 3
+
+
+def test_analyse_bed_command_prints_json(tmp_path, capsys):
+    xyz, box = cubic_lattice(6, 10, 8, D)
+    write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
+    lo_hi = [str(v) for v in (0, 6 * D, 2 * D, 8 * D, 0, 6 * D)]
+    assert main(["analyse-bed", str(tmp_path / "sc.dump"), "--box", *lo_hi]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert {"phi_s", "roughness", "n_bodies"} <= out.keys()
+    # and as an installed command
+    proc = subprocess.run(
+        [sys.executable, "-m", "powderbed.cli", "analyse-bed", str(tmp_path / "sc.dump")],
+        capture_output=True, text=True, check=True,
+    )
+    assert json.loads(proc.stdout)["n_bodies"] > 0
+
+
+def test_analyse_bed_refuses_a_dump_without_radius(tmp_path):
+    (tmp_path / "bad.dump").write_text(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff ff\n"
+        "0 1\n0 1\n0 1\nITEM: ATOMS id x y z\n1 0.5 0.5 0.5\n"
+    )
+    with pytest.raises(ValueError, match="radius"):
+        read_dump(tmp_path / "bad.dump")

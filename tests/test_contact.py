@@ -1,0 +1,105 @@
+"""The contact model of Eq. 1-5 on real LAMMPS: restitution, friction, timestep."""
+
+import math
+
+import numpy as np
+import pytest
+
+from powderbed.dem.contact import MAX_TIMESTEP_FRACTION
+from tests.conftest import D, RHO
+
+SPHERE_MASS = RHO * math.pi / 6 * D**3
+
+
+def _scene(lmp, contact, gravity, box_z=20 * D):
+    dt = contact.timestep(SPHERE_MASS, 0.02)
+    lmp.commands_list(
+        [
+            "units si",
+            "atom_style sphere",
+            "atom_modify map array",
+            "boundary p p f",
+            f"region box block 0 {20 * D} 0 {20 * D} 0 {box_z} units box",
+            "create_box 1 box",
+            "comm_modify vel yes",
+            *contact.pair_commands(),
+            f"neighbor {0.2 * D} bin",
+            f"timestep {dt}",
+            "fix integrate all nve/sphere",
+            contact.bottom_wall_command("floor", "all"),
+        ]
+    )
+    if gravity:
+        lmp.command(f"fix g all gravity {gravity} vector 0 0 -1")
+    return dt
+
+
+def _add_sphere(lmp, xyz, v, atom_id):
+    lmp.command(f"create_atoms 1 single {xyz[0]} {xyz[1]} {xyz[2]} units box")
+    lmp.command(f"set atom {atom_id} diameter {D} density {RHO}")
+    lmp.command(f"velocity all set {v[0]} {v[1]} {v[2]} units box")
+
+
+def test_eq5_damping_gives_the_restitution(paper_contact):
+    # the damped oscillator decays by exp(-gamma t_c / 2) over one collision
+    m = 1e-9
+    e = math.exp(-paper_contact.gamma_n(m) * paper_contact.collision_time(m) / 2)
+    assert e == pytest.approx(0.5, rel=1e-12)
+
+
+def test_sphere_dropped_on_wall_rebounds_with_restitution(lmp, paper_contact):
+    dt = _scene(lmp, paper_contact, gravity=0.0)
+    v_in = 0.2
+    _add_sphere(lmp, (10 * D, 10 * D, 0.501 * D), (0.0, 0.0, -v_in), 1)
+    lmp.command(f"run {int(5 * paper_contact.collision_time(SPHERE_MASS) / dt)}")
+    vz = lmp.numpy.extract_atom("v")[0, 2]
+    assert vz / v_in == pytest.approx(0.5, abs=0.02)
+
+
+def test_two_spheres_collide_with_restitution(lmp, paper_contact):
+    dt = _scene(lmp, paper_contact, gravity=0.0)
+    lmp.commands_list(
+        [
+            f"create_atoms 1 single {8 * D} {10 * D} {10 * D} units box",
+            f"create_atoms 1 single {9.001 * D} {10 * D} {10 * D} units box",
+            f"set type 1 diameter {D} density {RHO}",
+            "group a id 1",
+            "group b id 2",
+            "velocity a set 0.1 0 0 units box",
+            "velocity b set -0.1 0 0 units box",
+            f"run {int(5 * paper_contact.collision_time(SPHERE_MASS / 2) / dt) + 100}",
+        ]
+    )
+    v = lmp.numpy.extract_atom("v")[:2, 0]
+    ids = lmp.numpy.extract_atom("id")[:2]
+    v = v[np.argsort(ids)]
+    assert (v[1] - v[0]) / 0.2 == pytest.approx(0.5, abs=0.02)
+
+
+def test_sphere_sliding_on_wall_decelerates_at_mu_g(lmp, paper_contact):
+    g = 9.81
+    dt = _scene(lmp, paper_contact, gravity=g)
+    _add_sphere(lmp, (10 * D, 2 * D, D / 2), (0.0, 0.05, 0.0), 1)
+    lmp.command("run 2000")  # settle the normal contact under gravity
+    times, speeds = [], []
+    for k in range(10):
+        lmp.command("run 500")
+        times.append(k * 500 * dt)
+        speeds.append(lmp.numpy.extract_atom("v")[0, 1])
+    slope = np.polyfit(times, speeds, 1)[0]
+    # still slipping (a rolling sphere keeps 5/7 of its speed)
+    assert speeds[-1] > 0.05 * 5 / 7 + 1e-4
+    assert -slope == pytest.approx(paper_contact.friction * g, rel=0.02)
+
+
+@pytest.mark.parametrize("fraction", [0.0, MAX_TIMESTEP_FRACTION * 1.01, 0.5])
+def test_timestep_outside_a_safe_fraction_of_tc_is_refused(paper_contact, fraction):
+    with pytest.raises(ValueError, match="timestep_fraction"):
+        paper_contact.timestep(SPHERE_MASS, fraction)
+
+
+def test_timestep_is_a_fraction_of_the_lightest_pair_collision(paper_contact):
+    dt = paper_contact.timestep(SPHERE_MASS, 0.05)
+    assert dt == pytest.approx(0.05 * paper_contact.collision_time(SPHERE_MASS / 2))
+    # PEEK rods of D = 1e-4 m collide in about 2e-6 s (design notes)
+    assert 1e-6 < paper_contact.collision_time(2 * SPHERE_MASS / 2) < 3e-6
