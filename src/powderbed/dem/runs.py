@@ -97,7 +97,7 @@ def rainfall_bed(
         "timestep": dt,
         "collision_time": dt / contact["timestep_fraction"],
         "mean_body_volume": mean_volume,
-        "cloud_top": float(top),
+        "box_top": float(box[2, 1]),
         "settled_ke_per_body": last_thermo_value(log, "v_ke_per_body"),
         "settle_time": loop_stats(log)["steps"] * dt,
         **loop_stats(log),
@@ -145,6 +145,8 @@ def spread_with_blade(
     blade_file = workdir / "blade.data"
     motion = None
     if not bare:
+        y_min = float(positions[:, 1].min() - spheres.diameter)
+        z_max = max(bed["box_top"], float(positions[:, 2].max() + spheres.diameter))
         write_sphere_data(
             blade_file,
             positions,
@@ -152,13 +154,14 @@ def spread_with_blade(
             material["density"] * BLADE_DENSITY_FACTOR,
             atom_type=bed["n_types"] + 1,
             n_types=bed["n_types"] + 1,
+            box=np.array([[0.0, domain["width"] * d], [y_min, 0.0], [0.0, z_max]]),
         )
         motion = BladeMotion(
             data_file=blade_file.name,
             velocity=velocity,
             duration=duration,
-            y_min=float(positions[:, 1].min() - spheres.diameter),
-            z_max=float(positions[:, 2].max() + spheres.diameter),
+            y_min=y_min,
+            z_max=z_max,
             sphere_density=material["density"] * BLADE_DENSITY_FACTOR,
         )
     dt = bed["timestep"]

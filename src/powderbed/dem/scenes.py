@@ -104,7 +104,7 @@ class BladeMotion:
     velocity: float  # m/s
     duration: float  # s
     y_min: float  # m, the box must reach this far back to hold the blade
-    z_max: float  # m, and this high
+    z_max: float  # m, and this high (at least as high as the bed's box)
     sphere_density: float  # kg/m3: heavy, so a contact's effective mass is the particle's
 
 
@@ -123,21 +123,25 @@ def continue_bed_deck(
 ) -> str:
     """Continue a settled bed for `duration`: with a blade spreading it and a
     final dump when given, or bare (the throughput baseline) when not."""
-    particle_types = f"1*{n_types}"
+    particle_types = f"1:{n_types}"
     lines = [
         "# powderbed spreading run" if blade else "# powderbed bare bed run (throughput baseline)",
         f"read_restart {restart}",
         "fix mol all property/atom mol ghost yes",
         *_common(contact, timestep, comm_cutoff, skin),
         f"group particles type {particle_types}",
+        # the wall's per-atom contact history is restored from the restart
+        contact.bottom_wall_command("floor", "particles"),
     ]
     if blade:
         blade_type = n_types + 1
         lines += [
             "",
-            "# the blade: a lattice of heavy spheres moved rigidly, never integrated",
+            "# the blade: a lattice of heavy spheres moved rigidly, never integrated;",
+            "# `run 0` claims the contact histories of the restart (change_box needs that)",
+            "run 0 post no",
             f"change_box all y final {_fmt(blade.y_min)} $(yhi) "
-            f"z final $(zlo) $(max(zhi,{_fmt(blade.z_max)})) units box",
+            f"z final $(zlo) {_fmt(blade.z_max)} units box",
             f"read_data {blade.data_file} add append group blade",
             f"set group blade density {_fmt(blade.sphere_density)}",
             f"neigh_modify exclude molecule/intra particles exclude type {blade_type} {blade_type}",
@@ -150,7 +154,6 @@ def continue_bed_deck(
         "",
         *_gravity(gravity),
         f"fix {RIGID_FIX} particles rigid/small molecule infile {restart}.rigid gravity gravity",
-        contact.bottom_wall_command("floor", "particles"),
         "thermo_style custom step atoms ke cpu",
         "thermo_modify lost error flush yes",
         f"thermo {thermo_every}",
@@ -166,10 +169,12 @@ def continue_bed_deck(
 
 def write_sphere_data(
     path: Path | str, positions: np.ndarray, diameter: float, density: float, atom_type: int,
-    n_types: int,
+    n_types: int, box: np.ndarray,
 ) -> None:
-    """A LAMMPS data file (atom style sphere) of equal spheres, no molecule."""
-    lo, hi = positions.min(axis=0) - diameter, positions.max(axis=0) + diameter
+    """A LAMMPS data file (atom style sphere) of equal spheres, no molecule.
+    `read_data ... add` grows the simulation box to the file's `box` (3 x 2),
+    so it must lie within the box the spheres are added to."""
+    lo, hi = box[:, 0], box[:, 1]
     lines = [
         "# powderbed spreader spheres",
         "",

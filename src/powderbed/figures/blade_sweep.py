@@ -21,8 +21,8 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
                 stats.index, stats[(col, "mean")], yerr=stats[(col, "std")],
                 marker="o", capsize=3, label=label,
             )
-    ax_phi.set(xlabel="$n_s$", ylabel=r"$\\phi_s$", title="(a) solid fraction")
-    ax_eps.set(xlabel="$n_s$", ylabel=r"$\\epsilon$", title="(b) surface roughness (Eq. 11)")
+    ax_phi.set(xlabel="$n_s$", ylabel=r"$\phi_s$", title="(a) solid fraction")
+    ax_eps.set(xlabel="$n_s$", ylabel=r"$\epsilon$", title="(b) surface roughness (Eq. 11)")
     ax_phi.legend(fontsize=7)
     fig.savefig(path, dpi=150)
     plt.close(fig)

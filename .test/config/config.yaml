@@ -1,0 +1,64 @@
+# tiny scene for the end-to-end test (minutes on 2 cores)
+material:
+  sphere_diameter: 0.0001
+  density: 1300.0
+  gravity: 9.81
+contact:
+  k_n: 1500.0
+  restitution: 0.5
+  kt_over_kn: 0.2857142857142857
+  gammat_over_gamman: 0.5
+  friction: 0.5
+  rolling_friction: 0.005
+  timestep_fraction: 0.05
+rods:
+  overlap: 0.5
+  aspect_ratios:
+  - 1.5
+  - 2.0
+  - 2.5
+  fractions:
+  - 0.5
+  - 0.3
+  - 0.2
+domain:
+  width: 5.0
+  bed_length: 10.0
+bed:
+  thickness: 6.0
+  packing_guess: 0.5
+  pour_velocity: 0.1
+  ke_per_body: 1.0e-13
+  check_interval: 0.0002
+  max_settle_time: 0.05
+  seed: 4242
+blade:
+  gap: 3.0
+  face_height: 4.0
+  sphere_diameter: 1.0
+  sphere_spacing: 0.5
+  start_clearance: 0.0
+  travel_beyond_bed: 1.0
+sweep:
+  n_s:
+  - 2.0
+  - 5.0
+  a_s:
+  - 4.0
+  b_s:
+  - 4.0
+  velocity:
+  - 0.5
+analysis:
+  box:
+    y:
+    - 2.0
+    - 8.0
+    z:
+    - 0.0
+    - 2.0
+  height_samples: 1000
+run:
+  ranks_bed: 1
+  ranks_spreading: 1
+  thermo_interval: 0.001
