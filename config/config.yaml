@@ -38,7 +38,7 @@ blade:
   face_height: 10.0         # [D], straight faces above the head
   sphere_diameter: 1.0      # [D], the spheres that make up the blade
   sphere_spacing: 0.5       # [D], their spacing along the profile and across x
-  start_clearance: 0.0      # [D], front edge's distance behind the bed's start
+  start_clearance: 1.0      # [D], front edge behind the rearmost sphere above the gap
   travel_beyond_bed: 2.0    # [D], back edge's final distance past the bed's end
 
 sweep:                      # every combination is one spreading run

@@ -37,7 +37,7 @@ blade:
   face_height: 4.0
   sphere_diameter: 1.0
   sphere_spacing: 0.5
-  start_clearance: 0.0
+  start_clearance: 1.0
   travel_beyond_bed: 1.0
 sweep:
   n_s:

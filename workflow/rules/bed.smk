@@ -6,6 +6,7 @@ rule rainfall_bed:
     output:
         restart="results/beds/{mix}/bed.restart",
         rigid="results/beds/{mix}/bed.restart.rigid",
+        dump="results/beds/{mix}/bed.dump",
         summary="results/beds/{mix}/bed.json",
     log:
         lammps="results/beds/{mix}/log.lammps",

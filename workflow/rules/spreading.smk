@@ -3,6 +3,7 @@ rule spread_blade:
     input:
         restart="results/beds/rods/bed.restart",
         rigid="results/beds/rods/bed.restart.rigid",
+        bed_dump="results/beds/rods/bed.dump",
         bed="results/beds/rods/bed.json",
     output:
         dump=f"results/spreading/rods/blade/{BLADE_RUNS.wildcard_pattern}/final.dump",

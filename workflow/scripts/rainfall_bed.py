@@ -16,6 +16,7 @@ info = rainfall_bed(
     bed=sm.params.bed,
     ranks=sm.threads,
     restart=sm.output.restart,
+    dump=sm.output.dump,
     summary=sm.output.summary,
     log=sm.log.lammps,
 )

@@ -10,6 +10,7 @@ sys.stderr = open(sm.log.rule, "w")
 p = sm.params.run_params
 info = spread_with_blade(
     restart=sm.input.restart,
+    bed_dump=sm.input.bed_dump,
     bed_summary=sm.input.bed,
     material=sm.params.material,
     contact=sm.params.contact,

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from powderbed.analysis.dump import read_dump
 from powderbed.config import bodies_for_thickness, contact_model
 from powderbed.dem.engine import run_lammps
 from powderbed.dem.packing import random_cloud, write_cloud
@@ -27,10 +28,14 @@ def bounding_radius(t: Template) -> float:
 
 
 def ghost_cutoff(templates: list[Template], skin: float) -> float:
-    """Ghost atoms must reach across a whole body plus a contact."""
-    longest = max(2 * bounding_radius(t) for t in templates)
+    """Ghost atoms must reach from a body's owning atom (rigid/small picks the
+    one nearest the centre of mass) to its farthest atom, plus one contact."""
+    extent = 0.0
+    for t in templates:
+        owner = t.centres[np.argmin(np.linalg.norm(t.centres - t.props.com, axis=1))]
+        extent = max(extent, float(np.max(np.linalg.norm(t.centres - owner, axis=1))))
     largest = max(t.diameters.max() for t in templates)
-    return longest + largest + skin
+    return extent + largest + skin
 
 
 def timestep(templates: list[Template], contact: dict) -> float:
@@ -47,12 +52,14 @@ def rainfall_bed(
     bed: dict,
     ranks: int,
     restart: Path,
+    dump: Path,
     summary: Path,
     log: Path,
 ) -> dict:
     """Rain a random cloud of the mix onto the wall and let it settle; writes
-    `restart` (+ `.rigid`), a JSON summary and the LAMMPS log."""
-    restart, summary, log = Path(restart), Path(summary), Path(log)
+    `restart` (+ `.rigid`), a text dump of the bed, a JSON summary and the
+    LAMMPS log."""
+    restart, dump, summary, log = Path(restart), Path(dump), Path(summary), Path(log)
     workdir = restart.parent
     d = material["sphere_diameter"]
     templates = [read_molecule(f, material["density"]) for f in template_files]
@@ -84,6 +91,7 @@ def rainfall_bed(
         check_every=max(1, int(round(bed["check_interval"] / dt))),
         max_steps=int(math.ceil(bed["max_settle_time"] / dt)),
         restart_name=restart.name,
+        dump_name=dump.name,
         comm_cutoff=ghost_cutoff(templates, skin),
         skin=skin,
     )
@@ -98,6 +106,7 @@ def rainfall_bed(
         "collision_time": dt / contact["timestep_fraction"],
         "mean_body_volume": mean_volume,
         "box_top": float(box[2, 1]),
+        "ghost_cutoff": ghost_cutoff(templates, skin),
         "settled_ke_per_body": last_thermo_value(log, "v_ke_per_body"),
         "settle_time": loop_stats(log)["steps"] * dt,
         **loop_stats(log),
@@ -108,6 +117,7 @@ def rainfall_bed(
 
 def spread_with_blade(
     restart: Path,
+    bed_dump: Path,
     bed_summary: Path,
     material: dict,
     contact: dict,
@@ -136,9 +146,13 @@ def spread_with_blade(
     spheres = blade_spheres(
         profile, domain["width"] * d, blade["sphere_diameter"] * d, blade["sphere_spacing"] * d
     )
-    # the front edge starts `start_clearance` behind the bed's start; the back
-    # edge ends `travel_beyond_bed` past its end
-    y_start = -(profile.a_s + blade["start_clearance"] * d)
+    # the front edge starts `start_clearance` behind the rearmost sphere that
+    # reaches above the gap (the poured bed's ends slope); the back edge ends
+    # `travel_beyond_bed` past the bed's nominal end
+    spheres_bed = read_dump(bed_dump).spheres
+    tall = spheres_bed[spheres_bed["z"] + spheres_bed["radius"] > profile.gap]
+    y_rear = float((tall["y"] - tall["radius"]).min()) if len(tall) else 0.0
+    y_start = y_rear - blade["start_clearance"] * d - profile.a_s
     travel = domain["bed_length"] * d + blade["travel_beyond_bed"] * d - (y_start - profile.a_s)
     duration = travel / velocity
     positions = spheres.positions + [0.0, y_start, 0.0]
@@ -173,7 +187,7 @@ def spread_with_blade(
         contact=contact_model(contact),
         timestep=dt,
         gravity=material["gravity"],
-        comm_cutoff=3.0 * d + d_max + skin,
+        comm_cutoff=max(bed["ghost_cutoff"], (d_max + spheres.diameter) / 2 + skin),
         skin=skin,
         duration=duration,
         blade=motion,

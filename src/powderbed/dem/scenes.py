@@ -45,6 +45,14 @@ def _body_energy(n_bodies: int) -> list[str]:
     ]
 
 
+def _dump_command(group: str, name: str) -> str:
+    """A text dump of spheres that `powderbed analyse-bed` and OVITO read."""
+    return (
+        f"write_dump {group} custom {name} id mol type x y z radius "
+        'modify format float "%.10g"'
+    )
+
+
 def rainfall_deck(
     cloud_data: str,
     cloud_rigid: str,
@@ -56,6 +64,7 @@ def rainfall_deck(
     check_every: int,
     max_steps: int,
     restart_name: str,
+    dump_name: str,
     comm_cutoff: float,
     skin: float,
 ) -> str:
@@ -91,6 +100,7 @@ def rainfall_deck(
             f"  \"print 'ERROR: the bed did not settle within {max_steps} steps: kinetic energy "
             f"per body ${{ke_per_body}} J > {_fmt(ke_per_body)} J'\" \"quit 3\"",
             f"write_restart {restart_name}",
+            _dump_command("all", dump_name),
         ]
     ) + "\n"
 
@@ -160,10 +170,7 @@ def continue_bed_deck(
         f"run {int(np.ceil(duration / timestep))}",
     ]
     if dump_name:
-        lines.append(
-            f"write_dump particles custom {dump_name} id mol type x y z radius "
-            'modify format float "%.10g"'
-        )
+        lines.append(_dump_command("particles", dump_name))
     return "\n".join(lines) + "\n"
 
 

@@ -1,0 +1,58 @@
+"""LAMMPS failures surface with LAMMPS's own message, and leave nothing that
+looks complete."""
+
+import copy
+
+import numpy as np
+import pytest
+
+from powderbed.analysis.dump import read_dump
+from powderbed.dem.engine import LammpsError, run_lammps
+from tests.conftest import D
+from tests.test_workflow import TEST_CONFIG, snakemake
+
+
+def test_lost_atoms_raise_with_lammps_message(tmp_path):
+    deck = tmp_path / "in.lost"
+    deck.write_text(
+        "\n".join(
+            [
+                "units si",
+                "atom_style sphere",
+                "boundary f f f",
+                f"region b block 0 {10 * D} 0 {10 * D} 0 {10 * D}",
+                "create_box 1 b",
+                f"create_atoms 1 single {5 * D} {5 * D} {9.9 * D}",
+                f"set atom 1 diameter {D} density 1300",
+                "velocity all set 0 0 100.0",
+                "fix 1 all nve/sphere",
+                "timestep 1e-6",
+                "thermo 10",
+                "run 100",
+            ]
+        )
+    )
+    with pytest.raises(LammpsError, match="Lost atoms"):
+        run_lammps(deck, tmp_path / "log.lammps")
+    assert "ERROR" in (tmp_path / "log.lammps").read_text()
+
+
+def test_dump_with_non_numeric_coordinates_is_refused(tmp_path):
+    (tmp_path / "nan.dump").write_text(
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff ff\n"
+        "0 1\n0 1\n0 1\nITEM: ATOMS id x y z radius\n1 nan 0.5 0.5 0.1\n"
+    )
+    with pytest.raises(ValueError, match="non-numeric"):
+        read_dump(tmp_path / "nan.dump")
+
+
+def test_bed_that_does_not_settle_fails_its_rule_and_writes_no_bed(tmp_path):
+    config = copy.deepcopy(TEST_CONFIG)
+    config["bed"]["max_settle_time"] = 2.0e-4
+    proc = snakemake(tmp_path, config, "--cores", "1", "results/beds/rods/bed.json")
+    assert proc.returncode != 0
+    log = (tmp_path / "results/logs/rainfall_bed/rods.log").read_text()
+    assert "did not settle" in log and "ERROR" in log
+    assert not (tmp_path / "results/beds/rods/bed.restart").exists()
+    assert not (tmp_path / "results/beds/rods/bed.json").exists()
+    assert not np.any([p.name == "bed.dump" for p in (tmp_path / "results").rglob("*")])
