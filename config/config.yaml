@@ -28,7 +28,7 @@ bed:
   thickness: 10.0           # [D], delta_init: sets the number of bodies poured
   packing_guess: 0.5        # solid fraction assumed to turn the thickness into a body count
   pour_velocity: 0.1        # m/s, downward speed of the bodies as they start to fall
-  ke_per_body: 1.0e-15      # J, settled once the mean kinetic energy per body is below it
+  ke_per_body: 1.0e-14      # J, settled once the mean kinetic energy per body is below it
   check_interval: 2.0e-4    # s, how often the settling criterion is checked
   max_settle_time: 0.1      # s, the rule fails if the bed has not settled by then
   seed: 4242

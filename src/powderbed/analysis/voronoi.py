@@ -25,6 +25,7 @@ def laguerre_volumes(
     from lammps import lammps
 
     n = len(radii)
+    positions, box = _inside(np.asarray(positions, float), np.asarray(box, float), periodic)
     lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
     try:
         lo, hi = box[:, 0], box[:, 1]
@@ -60,6 +61,20 @@ def laguerre_volumes(
         return out
     finally:
         lmp.close()
+
+
+def _inside(positions: np.ndarray, box: np.ndarray, periodic) -> tuple[np.ndarray, np.ndarray]:
+    """Wrap periodic coordinates into the box and widen non-periodic bounds to
+    hold every centre (a text dump rounds both)."""
+    positions, box = positions.copy(), box.copy()
+    for k in range(3):
+        lo, hi = box[k]
+        if periodic[k]:
+            positions[:, k] = lo + np.mod(positions[:, k] - lo, hi - lo)
+        else:
+            pad = 1e-9 * (hi - lo)
+            box[k] = [min(lo, positions[:, k].min() - pad), max(hi, positions[:, k].max() + pad)]
+    return positions, box
 
 
 def solid_fraction(cell_volumes: pd.Series, body_volumes: pd.Series) -> float:

@@ -67,7 +67,8 @@ class ContactModel:
 
     def bottom_wall_command(self, fix_id: str, group: str) -> str:
         """The rigid bottom wall at z = 0, with rolling resistance (Eq. 3)."""
-        return (
-            f"fix {fix_id} {group} wall/gran granular {self._model_args(rolling=True)} "
-            "zplane 0.0 NULL"
-        )
+        return self.wall_command(fix_id, group, "zplane 0.0 NULL", rolling=True)
+
+    def wall_command(self, fix_id: str, group: str, planes: str, rolling: bool = False) -> str:
+        """Flat walls (`planes` as fix wall/gran takes them) with this contact model."""
+        return f"fix {fix_id} {group} wall/gran granular {self._model_args(rolling)} {planes}"

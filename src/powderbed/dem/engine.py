@@ -58,7 +58,9 @@ def _child_env() -> dict[str, str]:
     env = dict(os.environ)
     lib = str(mpi_library_dir())
     env["LD_LIBRARY_PATH"] = lib + (":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH") else "")
-    env.setdefault("OMP_NUM_THREADS", "1")
+    # parallelism is MPI ranks only; Snakemake sets OMP_NUM_THREADS to the rule's
+    # threads, which on top of as many ranks would oversubscribe the cores
+    env["OMP_NUM_THREADS"] = "1"
     return env
 
 

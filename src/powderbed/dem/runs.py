@@ -17,7 +17,7 @@ from powderbed.grains.molecule import Template, read_molecule
 from powderbed.spreaders.blade import BladeProfile, blade_spheres
 
 # the rainfall cloud starts this loose (solid fraction), a few bed-heights tall
-CLOUD_FRACTION = 0.2
+CLOUD_FRACTION = 0.3
 # a blade sphere is this much denser than a particle, so the effective mass of
 # a blade contact is the particle's own
 BLADE_DENSITY_FACTOR = 1.0e6
@@ -73,7 +73,7 @@ def rainfall_bed(
     )
     reach = max(bounding_radius(t) for t in templates)
     top = cloud.com[:, 2].max() + reach
-    box = np.array([[0.0, width], [-reach, length + reach], [0.0, top + reach]])
+    box = np.array([[0.0, width], [0.0, length], [0.0, top + reach]])
     n_atoms = write_cloud(
         cloud, templates, width, box, np.array([0.0, 0.0, -bed["pour_velocity"]]),
         material["density"], workdir / "cloud.data", workdir / "cloud.rigid",
@@ -90,6 +90,7 @@ def rainfall_bed(
         ke_per_body=bed["ke_per_body"],
         check_every=max(1, int(round(bed["check_interval"] / dt))),
         max_steps=int(math.ceil(bed["max_settle_time"] / dt)),
+        length=length,
         restart_name=restart.name,
         dump_name=dump.name,
         comm_cutoff=ghost_cutoff(templates, skin),

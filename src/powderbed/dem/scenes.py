@@ -63,13 +63,14 @@ def rainfall_deck(
     ke_per_body: float,
     check_every: int,
     max_steps: int,
+    length: float,
     restart_name: str,
     dump_name: str,
     comm_cutoff: float,
     skin: float,
 ) -> str:
     """Let a cloud of bodies (a data file and its rigid-body file) fall onto
-    the bottom wall and settle until the kinetic energy per body is below
+    the bottom wall, between end walls at y = 0 and `length`, and settle until the kinetic energy per body is below
     `ke_per_body` (J); write the bed as a restart file (LAMMPS writes the
     bodies' `.rigid` file beside it)."""
     return "\n".join(
@@ -88,6 +89,10 @@ def rainfall_deck(
             *_gravity(gravity),
             f"fix {RIGID_FIX} all rigid/small molecule infile {cloud_rigid} gravity gravity",
             contact.bottom_wall_command("floor", "all"),
+            # the rain falls between end walls, which the spreading run does not
+            # have: without them bodies roll off the bed's ends on the floor,
+            # where only mu_r slows them, and the bed takes ages to settle
+            contact.wall_command("ends", "all", f"yplane 0.0 {_fmt(length)}"),
             *_body_energy(n_bodies),
             "thermo_style custom step atoms v_ke_per_body cpu",
             "thermo_modify lost error flush yes",
