@@ -27,9 +27,13 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawTextHelpFormatter
+    )
     parser.add_argument("--workdir", type=Path, default=None)
-    parser.add_argument("--reuse", action="store_true", help="keep finished results, time only what is left")
+    parser.add_argument(
+        "--reuse", action="store_true", help="keep finished results, time only what is left"
+    )
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-bench-"))
     workdir.mkdir(parents=True, exist_ok=True)
@@ -37,12 +41,28 @@ def main() -> None:
 
     start = time.perf_counter()
     subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", "--snakefile", str(ROOT / "Snakefile"),
-         "--directory", str(workdir), "--configfile", str(ROOT / "config/config.yaml"), "--quiet"],
-        check=True, cwd=ROOT,
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "--cores",
+            "2",
+            "--snakefile",
+            str(ROOT / "Snakefile"),
+            "--directory",
+            str(workdir),
+            "--configfile",
+            str(ROOT / "config/config.yaml"),
+            "--quiet",
+        ],
+        check=True,
+        cwd=ROOT,
     )
     main_job = time.perf_counter() - start
-    print(f"main job (default config, --cores 2): {main_job:.0f} s wall" + (" (reused results)" if args.reuse else ""))
+    print(
+        f"main job (default config, --cores 2): {main_job:.0f} s wall"
+        + (" (reused results)" if args.reuse else "")
+    )
 
     runs = sorted((workdir / "results/spreading/rods/blade").rglob("run.json"))
     blade_run = json.loads(runs[-1].read_text())
@@ -50,24 +70,41 @@ def main() -> None:
     bare_dir.mkdir(exist_ok=True)
     bed = workdir / "results/beds/rods"
     bare = spread_with_blade(
-        restart=bed / "bed.restart", bed_dump=bed / "bed.dump", bed_summary=bed / "bed.json",
-        material=config["material"], contact=config["contact"], domain=config["domain"],
-        blade=config["blade"], run=config["run"], n_s=blade_run["n_s"], a_s=blade_run["a_s"],
-        b_s=blade_run["b_s"], velocity=blade_run["velocity"], dump=bare_dir / "final.dump",
-        log=bare_dir / "log.lammps", summary=bare_dir / "run.json", bare=True,
+        restart=bed / "bed.restart",
+        bed_dump=bed / "bed.dump",
+        bed_summary=bed / "bed.json",
+        material=config["material"],
+        contact=config["contact"],
+        domain=config["domain"],
+        blade=config["blade"],
+        run=config["run"],
+        n_s=blade_run["n_s"],
+        a_s=blade_run["a_s"],
+        b_s=blade_run["b_s"],
+        velocity=blade_run["velocity"],
+        dump=bare_dir / "final.dump",
+        log=bare_dir / "log.lammps",
+        summary=bare_dir / "run.json",
+        bare=True,
     )
     n_particle_atoms = bare["atoms"]
     blade_particles = n_particle_atoms * blade_run["steps"] / blade_run["wall_seconds"]
     bare_particles = n_particle_atoms * bare["steps"] / bare["wall_seconds"]
     print(f"spreading run {runs[-1].parent.relative_to(workdir)}:")
-    print(f"  {blade_run['atoms']} atoms ({n_particle_atoms} in particles, "
-          f"{blade_run['n_blade_spheres']} blade spheres), {blade_run['steps']} steps, "
-          f"{blade_run['wall_seconds']:.1f} s on {blade_run['ranks']} rank(s)")
-    print(f"  particle atom-steps/s: spreading {blade_particles:.3e}, bare {bare_particles:.3e}, "
-          f"ratio {blade_particles / bare_particles:.2f}")
-    print(f"  all atom-steps/s:      spreading {blade_run['atom_steps_per_second']:.3e}, "
-          f"bare {bare['atom_steps_per_second']:.3e}, "
-          f"ratio {blade_run['atom_steps_per_second'] / bare['atom_steps_per_second']:.2f}")
+    print(
+        f"  {blade_run['atoms']} atoms ({n_particle_atoms} in particles, "
+        f"{blade_run['n_blade_spheres']} blade spheres), {blade_run['steps']} steps, "
+        f"{blade_run['wall_seconds']:.1f} s on {blade_run['ranks']} rank(s)"
+    )
+    print(
+        f"  particle atom-steps/s: spreading {blade_particles:.3e}, bare {bare_particles:.3e}, "
+        f"ratio {blade_particles / bare_particles:.2f}"
+    )
+    print(
+        f"  all atom-steps/s:      spreading {blade_run['atom_steps_per_second']:.3e}, "
+        f"bare {bare['atom_steps_per_second']:.3e}, "
+        f"ratio {blade_run['atom_steps_per_second'] / bare['atom_steps_per_second']:.2f}"
+    )
 
 
 if __name__ == "__main__":

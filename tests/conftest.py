@@ -23,8 +23,12 @@ def paper_contact():
     from powderbed.dem.contact import ContactModel
 
     return ContactModel(
-        k_n=1500.0, restitution=0.5, kt_over_kn=2 / 7, gammat_over_gamman=0.5,
-        friction=0.5, rolling_friction=0.005,
+        k_n=1500.0,
+        restitution=0.5,
+        kt_over_kn=2 / 7,
+        gammat_over_gamman=0.5,
+        friction=0.5,
+        rolling_friction=0.005,
     )
 
 

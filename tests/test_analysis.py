@@ -26,14 +26,14 @@ def write_dump(path, xyz, radius, mol=None, box=None, bounds="pp ff ff"):
     lines.append(f"ITEM: ATOMS {cols}")
     for i in range(n):
         m = f"{mol[i]} " if mol is not None else ""
-        lines.append(f"{i + 1} {m}{xyz[i, 0]:.12g} {xyz[i, 1]:.12g} {xyz[i, 2]:.12g} {radius[i]:.12g}")
+        lines.append(
+            f"{i + 1} {m}{xyz[i, 0]:.12g} {xyz[i, 1]:.12g} {xyz[i, 2]:.12g} {radius[i]:.12g}"
+        )
     path.write_text("\n".join(lines) + "\n")
 
 
 def cubic_lattice(nx, ny, nz, a):
-    g = np.stack(
-        np.meshgrid(*[(np.arange(n) + 0.5) * a for n in (nx, ny, nz)], indexing="ij"), -1
-    )
+    g = np.stack(np.meshgrid(*[(np.arange(n) + 0.5) * a for n in (nx, ny, nz)], indexing="ij"), -1)
     return g.reshape(-1, 3), np.array([[0, nx * a], [0, ny * a], [0, nz * a]])
 
 
@@ -56,7 +56,9 @@ def test_rod_lattice_counts_each_body_once(tmp_path):
     xyz = np.vstack([cells - offset, cells + offset])
     mol = np.concatenate([np.arange(len(cells)), np.arange(len(cells))]) + 1
     write_dump(tmp_path / "rods.dump", xyz, np.full(len(xyz), D / 2), mol=mol, box=box)
-    result = analyse_bed(read_dump(tmp_path / "rods.dump"), np.array([box[0], [2 * D, 6 * D], [0, 4 * D]]))
+    result = analyse_bed(
+        read_dump(tmp_path / "rods.dump"), np.array([box[0], [2 * D, 6 * D], [0, 4 * D]])
+    )
     v_rod = union_volume(np.array([-offset, offset]), np.full(2, D / 2))
     assert result["phi_s"] == pytest.approx(v_rod / (1.5 * D**3), rel=5e-3)
 
@@ -115,7 +117,9 @@ def test_analyse_bed_command_prints_json(tmp_path, capsys):
     # and as an installed command
     proc = subprocess.run(
         [sys.executable, "-m", "powderbed.cli", "analyse-bed", str(tmp_path / "sc.dump")],
-        capture_output=True, text=True, check=True,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     assert json.loads(proc.stdout)["n_bodies"] > 0
 

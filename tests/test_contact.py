@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from powderbed.dem.contact import MAX_TIMESTEP_FRACTION
-from tests.conftest import D, RHO
+from tests.conftest import RHO, D
 
 SPHERE_MASS = RHO * math.pi / 6 * D**3
 

@@ -10,7 +10,7 @@ from powderbed.grains.rods import (
     rod_template,
     spheres_for_aspect_ratio,
 )
-from tests.conftest import D, RHO
+from tests.conftest import RHO, D
 
 
 @pytest.mark.parametrize("ar, n", [(1.5, 2), (2.0, 3), (2.5, 4)])
@@ -71,7 +71,12 @@ def test_molecule_file_round_trip_and_lammps_reads_it(tmp_path, lmp):
     assert np.allclose(back.props.inertia, t.props.inertia, rtol=1e-9)
     assert back.props.volume == pytest.approx(t.props.volume, rel=1e-9)
     lmp.commands_list(
-        ["units si", "atom_style sphere", "region b block 0 1 0 1 0 1", "create_box 1 b",
-         f"molecule rod {path}"]
+        [
+            "units si",
+            "atom_style sphere",
+            "region b block 0 1 0 1 0 1",
+            "create_box 1 b",
+            f"molecule rod {path}",
+        ]
     )
     assert lmp.has_id("molecule", "rod")

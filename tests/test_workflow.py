@@ -22,7 +22,9 @@ def snakemake(workdir: Path, config: dict, *args: str) -> subprocess.CompletedPr
     path.write_text(yaml.safe_dump(config))
     return subprocess.run(
         [*SNAKEMAKE, "--directory", str(workdir), "--configfile", str(path), *args],
-        capture_output=True, text=True, cwd=ROOT,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
     )
 
 
@@ -66,7 +68,11 @@ def test_new_n_s_adds_one_run_and_keeps_the_bed(finished):
     config = copy.deepcopy(TEST_CONFIG)
     config["sweep"]["n_s"].append(3.0)
     assert planned_jobs(finished, config) == {
-        "all": 1, "spread_blade": 1, "analyse_run": 1, "spreading_table": 1, "fig06_blade_sweep": 1,
+        "all": 1,
+        "spread_blade": 1,
+        "analyse_run": 1,
+        "spreading_table": 1,
+        "fig06_blade_sweep": 1,
     }
 
 

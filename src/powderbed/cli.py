@@ -20,7 +20,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     ab.add_argument("dump")
     ab.add_argument(
-        "--box", nargs=6, type=float, metavar=("XLO", "XHI", "YLO", "YHI", "ZLO", "ZHI"),
+        "--box",
+        nargs=6,
+        type=float,
+        metavar=("XLO", "XHI", "YLO", "YHI", "ZLO", "ZHI"),
         help="measurement box in the dump's units (default: full width, the middle 70%% "
         "of the bed's length, bottom to four sphere radii below the mean surface)",
     )

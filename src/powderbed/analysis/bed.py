@@ -41,10 +41,7 @@ def analyse_bed(bed: Bed, box: np.ndarray | None = None, n_samples: int = 5000) 
         raise ValueError(f"no body lies wholly inside the measurement box {box.tolist()}")
     groups = s.groupby("body")
     volumes = pd.Series(
-        {
-            b: union_volume(g[["x", "y", "z"]].to_numpy(), g["radius"].to_numpy())
-            for b, g in groups
-        }
+        {b: union_volume(g[["x", "y", "z"]].to_numpy(), g["radius"].to_numpy()) for b, g in groups}
     )
     phi = solid_fraction(by_body["cell"].sum(), volumes.loc[chosen])
     xy = sample_grid(tuple(box[0]), tuple(box[1]), n_samples)

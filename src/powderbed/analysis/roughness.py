@@ -45,4 +45,6 @@ def surface_heights(
 def roughness(heights: np.ndarray, mean_body_volume: float) -> float:
     """Eq. 11: epsilon = sqrt(<(h - <h>)^2>) / V_p^(1/3)."""
     heights = np.asarray(heights, float)
-    return float(np.sqrt(np.mean((heights - heights.mean()) ** 2)) / mean_body_volume ** (1.0 / 3.0))
+    return float(
+        np.sqrt(np.mean((heights - heights.mean()) ** 2)) / mean_body_volume ** (1.0 / 3.0)
+    )

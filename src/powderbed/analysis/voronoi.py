@@ -28,7 +28,6 @@ def laguerre_volumes(
     positions, box = _inside(np.asarray(positions, float), np.asarray(box, float), periodic)
     lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
     try:
-        lo, hi = box[:, 0], box[:, 1]
         bflags = " ".join("p" if p else "f" for p in periodic)
         lmp.commands_list(
             [
@@ -42,7 +41,10 @@ def laguerre_volumes(
             ]
         )
         created = lmp.create_atoms(
-            n, list(range(1, n + 1)), [1] * n, np.ascontiguousarray(positions, float).ravel().tolist()
+            n,
+            list(range(1, n + 1)),
+            [1] * n,
+            np.ascontiguousarray(positions, float).ravel().tolist(),
         )
         if created != n:
             raise ValueError(f"{n - created} of {n} spheres lie outside the box {box.tolist()}")

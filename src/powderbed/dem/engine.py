@@ -57,7 +57,9 @@ def lammps_binary() -> Path:
 def _child_env() -> dict[str, str]:
     env = dict(os.environ)
     lib = str(mpi_library_dir())
-    env["LD_LIBRARY_PATH"] = lib + (":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH") else "")
+    env["LD_LIBRARY_PATH"] = lib + (
+        ":" + env["LD_LIBRARY_PATH"] if env.get("LD_LIBRARY_PATH") else ""
+    )
     # parallelism is MPI ranks only; Snakemake sets OMP_NUM_THREADS to the rule's
     # threads, which on top of as many ranks would oversubscribe the cores
     env["OMP_NUM_THREADS"] = "1"
@@ -72,7 +74,9 @@ def lammps_command(deck: Path, log: Path, ranks: int = 1) -> list[str]:
     return cmd
 
 
-def run_lammps(deck: Path | str, log: Path | str, ranks: int = 1, cwd: Path | str | None = None) -> None:
+def run_lammps(
+    deck: Path | str, log: Path | str, ranks: int = 1, cwd: Path | str | None = None
+) -> None:
     """Run a LAMMPS input deck; on failure raise LammpsError with the ERROR
     lines LAMMPS wrote to its log (which stays in place for the rule's log)."""
     deck, log = Path(deck).resolve(), Path(log).resolve()

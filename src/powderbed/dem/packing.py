@@ -54,7 +54,9 @@ def random_cloud(
     for b, k in enumerate(kinds):
         offsets = rots[b].apply(local[k])
         for attempt in range(1, 100_001):
-            c = rng.uniform([0.0, reach, z_floor + reach], [width, length - reach, z_floor + reach + height])
+            c = rng.uniform(
+                [0.0, reach, z_floor + reach], [width, length - reach, z_floor + reach + height]
+            )
             spheres = c + offsets
             if not _overlaps(spheres, radii[k], grid, placed_xyz, placed_r, cell, width, nx):
                 break
@@ -85,7 +87,10 @@ def _overlaps(spheres, radii, grid, placed_xyz, placed_r, cell, width, nx) -> bo
                     for j in grid.get(((ix + dx) % nx, iy + dy, iz + dz), ()):
                         q = placed_xyz[j]
                         ddx = (p[0] - q[0] + width / 2) % width - width / 2
-                        if ddx**2 + (p[1] - q[1]) ** 2 + (p[2] - q[2]) ** 2 < (r + placed_r[j]) ** 2:
+                        if (
+                            ddx**2 + (p[1] - q[1]) ** 2 + (p[2] - q[2]) ** 2
+                            < (r + placed_r[j]) ** 2
+                        ):
                             return True
     return False
 
@@ -138,7 +143,20 @@ def write_cloud(
     Path(data_path).write_text(
         "\n".join(
             header
-            + ["Atoms # sphere", "", *atoms, "", "Velocities", "", *vels, "", "Molecules", "", *mols, ""]
+            + [
+                "Atoms # sphere",
+                "",
+                *atoms,
+                "",
+                "Velocities",
+                "",
+                *vels,
+                "",
+                "Molecules",
+                "",
+                *mols,
+                "",
+            ]
         )
     )
     Path(rigid_path).write_text(

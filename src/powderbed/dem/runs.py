@@ -75,8 +75,14 @@ def rainfall_bed(
     top = cloud.com[:, 2].max() + reach
     box = np.array([[0.0, width], [0.0, length], [0.0, top + reach]])
     n_atoms = write_cloud(
-        cloud, templates, width, box, np.array([0.0, 0.0, -bed["pour_velocity"]]),
-        material["density"], workdir / "cloud.data", workdir / "cloud.rigid",
+        cloud,
+        templates,
+        width,
+        box,
+        np.array([0.0, 0.0, -bed["pour_velocity"]]),
+        material["density"],
+        workdir / "cloud.data",
+        workdir / "cloud.rigid",
     )
     dt = timestep(templates, contact)
     skin = 0.2 * d

@@ -47,10 +47,7 @@ def _body_energy(n_bodies: int) -> list[str]:
 
 def _dump_command(group: str, name: str) -> str:
     """A text dump of spheres that `powderbed analyse-bed` and OVITO read."""
-    return (
-        f"write_dump {group} custom {name} id mol type x y z radius "
-        'modify format float "%.10g"'
-    )
+    return f'write_dump {group} custom {name} id mol type x y z radius modify format float "%.10g"'
 
 
 def rainfall_deck(
@@ -73,41 +70,44 @@ def rainfall_deck(
     the bottom wall, between end walls at y = 0 and `length`, and settle until the kinetic energy per body is below
     `ke_per_body` (J); write the bed as a restart file (LAMMPS writes the
     bodies' `.rigid` file beside it)."""
-    return "\n".join(
-        [
-            f"# powderbed rainfall bed: {n_bodies} rigid bodies fall onto the bottom wall",
-            "units si",
-            "atom_style sphere",
-            "atom_modify map array",
-            # periodic in x; neutral in y and at the top: the box follows the bodies
-            "boundary p m m",
-            "newton off",
-            "fix mol all property/atom mol ghost yes",
-            f"read_data {cloud_data} fix mol NULL Molecules",
-            *_common(contact, timestep, comm_cutoff, skin),
-            "neigh_modify exclude molecule/intra all",
-            *_gravity(gravity),
-            f"fix {RIGID_FIX} all rigid/small molecule infile {cloud_rigid} gravity gravity",
-            contact.bottom_wall_command("floor", "all"),
-            # the rain falls between end walls, which the spreading run does not
-            # have: without them bodies roll off the bed's ends on the floor,
-            # where only mu_r slows them, and the bed takes ages to settle
-            contact.wall_command("ends", "all", f"yplane 0.0 {_fmt(length)}"),
-            *_body_energy(n_bodies),
-            "thermo_style custom step atoms v_ke_per_body cpu",
-            "thermo_modify lost error flush yes",
-            f"thermo {check_every}",
-            "",
-            "# fall and settle: stop once the kinetic energy per body is below the threshold",
-            f"fix settled all halt {check_every} v_ke_per_body < {_fmt(ke_per_body)} error continue",
-            f"run {max_steps}",
-            f'if "${{ke_per_body}} > {_fmt(ke_per_body)}" then &',
-            f"  \"print 'ERROR: the bed did not settle within {max_steps} steps: kinetic energy "
-            f"per body ${{ke_per_body}} J > {_fmt(ke_per_body)} J'\" \"quit 3\"",
-            f"write_restart {restart_name}",
-            _dump_command("all", dump_name),
-        ]
-    ) + "\n"
+    return (
+        "\n".join(
+            [
+                f"# powderbed rainfall bed: {n_bodies} rigid bodies fall onto the bottom wall",
+                "units si",
+                "atom_style sphere",
+                "atom_modify map array",
+                # periodic in x; neutral in y and at the top: the box follows the bodies
+                "boundary p m m",
+                "newton off",
+                "fix mol all property/atom mol ghost yes",
+                f"read_data {cloud_data} fix mol NULL Molecules",
+                *_common(contact, timestep, comm_cutoff, skin),
+                "neigh_modify exclude molecule/intra all",
+                *_gravity(gravity),
+                f"fix {RIGID_FIX} all rigid/small molecule infile {cloud_rigid} gravity gravity",
+                contact.bottom_wall_command("floor", "all"),
+                # the rain falls between end walls, which the spreading run does not
+                # have: without them bodies roll off the bed's ends on the floor,
+                # where only mu_r slows them, and the bed takes ages to settle
+                contact.wall_command("ends", "all", f"yplane 0.0 {_fmt(length)}"),
+                *_body_energy(n_bodies),
+                "thermo_style custom step atoms v_ke_per_body cpu",
+                "thermo_modify lost error flush yes",
+                f"thermo {check_every}",
+                "",
+                "# fall and settle: stop once the kinetic energy per body is below the threshold",
+                f"fix settled all halt {check_every} v_ke_per_body < {_fmt(ke_per_body)} error continue",
+                f"run {max_steps}",
+                f'if "${{ke_per_body}} > {_fmt(ke_per_body)}" then &',
+                f"  \"print 'ERROR: the bed did not settle within {max_steps} steps: kinetic energy "
+                f'per body ${{ke_per_body}} J > {_fmt(ke_per_body)} J\'" "quit 3"',
+                f"write_restart {restart_name}",
+                _dump_command("all", dump_name),
+            ]
+        )
+        + "\n"
+    )
 
 
 @dataclass(frozen=True)
@@ -180,8 +180,13 @@ def continue_bed_deck(
 
 
 def write_sphere_data(
-    path: Path | str, positions: np.ndarray, diameter: float, density: float, atom_type: int,
-    n_types: int, box: np.ndarray,
+    path: Path | str,
+    positions: np.ndarray,
+    diameter: float,
+    density: float,
+    atom_type: int,
+    n_types: int,
+    box: np.ndarray,
 ) -> None:
     """A LAMMPS data file (atom style sphere) of equal spheres, no molecule.
     `read_data ... add` grows the simulation box to the file's `box` (3 x 2),

@@ -18,8 +18,12 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
         label = f"$a_s$={a_s:g}D, $b_s$={b_s:g}D, V={v:g} m/s"
         for ax, col in ((ax_phi, "phi_s"), (ax_eps, "roughness")):
             ax.errorbar(
-                stats.index, stats[(col, "mean")], yerr=stats[(col, "std")],
-                marker="o", capsize=3, label=label,
+                stats.index,
+                stats[(col, "mean")],
+                yerr=stats[(col, "std")],
+                marker="o",
+                capsize=3,
+                label=label,
             )
     ax_phi.set(xlabel="$n_s$", ylabel=r"$\phi_s$", title="(a) solid fraction")
     ax_eps.set(xlabel="$n_s$", ylabel=r"$\epsilon$", title="(b) surface roughness (Eq. 11)")

@@ -89,5 +89,7 @@ def read_molecule(path: Path | str, density: float) -> Template:
         name=path.stem,
         centres=np.array(sections["Coords"]),
         diameters=diameters,
-        props=MassProperties(mass=mass, volume=mass / density, com=np.array(header["com"]), inertia=inertia),
+        props=MassProperties(
+            mass=mass, volume=mass / density, com=np.array(header["com"]), inertia=inertia
+        ),
     )

@@ -61,9 +61,7 @@ def rod_mass_properties(
 
     # integrate piecewise between the kinks of r(x): sphere ends and the
     # midpoints where neighbouring spheres' surfaces cross
-    kinks = np.concatenate(
-        [centres - radius, centres + radius, (centres[1:] + centres[:-1]) / 2.0]
-    )
+    kinks = np.concatenate([centres - radius, centres + radius, (centres[1:] + centres[:-1]) / 2.0])
     kinks = np.unique(kinks)
 
     def integral(f) -> float:

@@ -43,7 +43,9 @@ class BladeProfile:
         """Whether points (y, z) lie inside the blade."""
         y, z = yz[:, 0], yz[:, 1]
         inside = np.abs(y) <= self.a_s
-        head = self.centre_z + superellipse_z(np.clip(y, -self.a_s, self.a_s), self.a_s, self.b_s, self.n_s)
+        head = self.centre_z + superellipse_z(
+            np.clip(y, -self.a_s, self.a_s), self.a_s, self.b_s, self.n_s
+        )
         return inside & (z >= head) & (z <= self.centre_z + self.height)
 
     def outline(self, spacing: float) -> tuple[np.ndarray, np.ndarray]:
@@ -89,7 +91,9 @@ class BladeSpheres:
     diameter: float  # m
 
 
-def blade_spheres(profile: BladeProfile, width: float, diameter: float, spacing: float) -> BladeSpheres:
+def blade_spheres(
+    profile: BladeProfile, width: float, diameter: float, spacing: float
+) -> BladeSpheres:
     """Spheres of `diameter` about `spacing` apart along the profile and across
     the periodic `width`, alternate profile rows staggered by half a spacing."""
     if spacing >= diameter:
@@ -159,14 +163,14 @@ def geometric_error(
     r = spheres.diameter / 2.0
     pts, normals = profile.outline(r / 4.0)
     corner_y = np.array([-profile.a_s, profile.a_s] + ([0.0] if profile.n_s <= 1.0 else []))
-    corner_z = np.array([profile.centre_z, profile.centre_z] + ([profile.gap] if profile.n_s <= 1.0 else []))
+    corner_z = np.array(
+        [profile.centre_z, profile.centre_z] + ([profile.gap] if profile.n_s <= 1.0 else [])
+    )
     dist_to_corner = np.min(
         np.hypot(pts[:, 0, None] - corner_y[None, :], pts[:, 1, None] - corner_z[None, :]), axis=1
     )
     xs = np.linspace(0.0, min(width, 4.0 * spheres.diameter), 9)
-    probe = np.array(
-        [[x, *(p + probe_radius * nrm)] for x in xs for p, nrm in zip(pts, normals)]
-    )
+    probe = np.array([[x, *(p + probe_radius * nrm)] for x in xs for p, nrm in zip(pts, normals)])
     normal3 = np.array([[0.0, *nrm] for _ in xs for nrm in normals])
     smooth = np.tile(dist_to_corner > spheres.diameter, len(xs))
     # periodic in x: images one width either side
@@ -181,6 +185,8 @@ def geometric_error(
         "bumpiness": float(surface[smooth].max() - surface[smooth].min()),
         "normal_error_max_deg": float(angle[smooth].max()),
         "normal_error_rms_deg": float(np.sqrt(np.mean(angle[smooth] ** 2))),
-        "corner_surface_error_max": float(np.max(np.abs(surface[~smooth]))) if (~smooth).any() else 0.0,
+        "corner_surface_error_max": float(np.max(np.abs(surface[~smooth])))
+        if (~smooth).any()
+        else 0.0,
         "corner_normal_error_max_deg": float(angle[~smooth].max()) if (~smooth).any() else 0.0,
     }
