@@ -35,7 +35,7 @@ bed:
 
 blade:
   gap: 5.0                  # [D], delta: lowest point above the bottom wall
-  face_height: 10.0         # [D], straight faces above the head
+  face_height: 6.0          # [D], straight faces above the head (the heap stays below 10 D)
   sphere_diameter: 1.0      # [D], the spheres that make up the blade
   sphere_spacing: 0.5       # [D], their spacing along the profile and across x
   start_clearance: 1.0      # [D], front edge behind the rearmost sphere above the gap
@@ -48,9 +48,9 @@ sweep:                      # every combination is one spreading run
   velocity: [0.1]           # m/s, V
 
 analysis:
-  box:                      # [D], bodies wholly inside count towards phi_s
-    y: [5.0, 20.0]
-    z: [0.0, 3.5]
+  box:                      # bodies wholly inside count towards phi_s
+    y: [5.0, 20.0]          # [D], along the bed, away from its ends
+    depth_below_surface: 1.5   # [D], from the wall up to this far below the mean surface
   height_samples: 5000      # surface heights for epsilon (Eq. 11)
 
 run:

@@ -41,8 +41,8 @@ def test_simple_cubic_lattice_has_pi_over_6(tmp_path):
     xyz, box = cubic_lattice(6, 10, 8, D)
     write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
     bed = read_dump(tmp_path / "sc.dump")
-    inner = np.array([box[0], [2 * D, 8 * D], [0, 6 * D]])
-    result = analyse_bed(bed, inner, n_samples=500)
+    footprint = np.array([box[0], [2 * D, 8 * D]])
+    result = analyse_bed(bed, footprint, (0, 6 * D), n_samples=500)
     assert result["phi_s"] == pytest.approx(math.pi / 6, rel=5e-3)
     assert result["n_bodies"] == 6 * 6 * 6
 
@@ -57,7 +57,7 @@ def test_rod_lattice_counts_each_body_once(tmp_path):
     mol = np.concatenate([np.arange(len(cells)), np.arange(len(cells))]) + 1
     write_dump(tmp_path / "rods.dump", xyz, np.full(len(xyz), D / 2), mol=mol, box=box)
     result = analyse_bed(
-        read_dump(tmp_path / "rods.dump"), np.array([box[0], [2 * D, 6 * D], [0, 4 * D]])
+        read_dump(tmp_path / "rods.dump"), np.array([box[0], [2 * D, 6 * D]]), (0, 4 * D)
     )
     v_rod = union_volume(np.array([-offset, offset]), np.full(2, D / 2))
     assert result["phi_s"] == pytest.approx(v_rod / (1.5 * D**3), rel=5e-3)

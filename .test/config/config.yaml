@@ -54,9 +54,7 @@ analysis:
     y:
     - 2.0
     - 8.0
-    z:
-    - 0.0
-    - 2.0
+    depth_below_surface: 1.0
   height_samples: 1000
 run:
   ranks_bed: 1

@@ -54,20 +54,13 @@ def check_config(config: dict) -> None:
             f"blade.sphere_spacing = {blade['sphere_spacing']} must be below "
             f"blade.sphere_diameter = {blade['sphere_diameter']}, or particles slip between them"
         )
-    for axis in ("y", "z"):
-        lo, hi = config["analysis"]["box"][axis]
-        if not lo < hi:
-            raise ConfigError(f"analysis.box.{axis} = [{lo}, {hi}] is empty")
     y_lo, y_hi = config["analysis"]["box"]["y"]
+    if not y_lo < y_hi:
+        raise ConfigError(f"analysis.box.y = [{y_lo}, {y_hi}] is empty")
     if y_lo < 0 or y_hi > config["domain"]["bed_length"] + blade["travel_beyond_bed"]:
         raise ConfigError(
             f"analysis.box.y = [{y_lo}, {y_hi}] reaches outside the spread layer "
             f"[0, domain.bed_length + blade.travel_beyond_bed]"
-        )
-    if config["analysis"]["box"]["z"][1] > blade["gap"]:
-        raise ConfigError(
-            f"analysis.box.z top {config['analysis']['box']['z'][1]} lies above the layer "
-            f"(blade.gap = {blade['gap']})"
         )
 
 

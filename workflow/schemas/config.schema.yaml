@@ -109,10 +109,10 @@ properties:
       box:
         type: object
         additionalProperties: false
-        required: [y, z]
+        required: [y, depth_below_surface]
         properties:
           y: {$ref: "#/definitions/range"}
-          z: {$ref: "#/definitions/range"}
+          depth_below_surface: {type: number, minimum: 0}
       height_samples: {type: integer, minimum: 100}
 
   run:

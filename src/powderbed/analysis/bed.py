@@ -9,29 +9,41 @@ from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import laguerre_volumes, solid_fraction
 
 
-def default_box(bed: Bed) -> np.ndarray:
-    """Without a given box: the full width, the bed's length less 15 % at each
-    end, and from the bottom to two sphere diameters below the mean surface."""
-    s = bed.spheres
-    y0, y1 = s["y"].min(), s["y"].max()
-    trim = 0.15 * (y1 - y0)
-    xy = sample_grid(tuple(bed.box[0]), (y0 + trim, y1 - trim), 2000)
-    h = surface_heights(s[["x", "y", "z"]].to_numpy(), s["radius"].to_numpy(), xy, _period(bed))
-    top = h.mean() - 4.0 * s["radius"].max()
-    return np.array([bed.box[0], [y0 + trim, y1 - trim], [bed.box[2][0], top]])
-
-
 def _period(bed: Bed) -> float | None:
     return float(bed.box[0][1] - bed.box[0][0]) if bed.periodic[0] else None
 
 
-def analyse_bed(bed: Bed, box: np.ndarray | None = None, n_samples: int = 5000) -> dict:
-    """phi_s of the bodies lying wholly (every sphere centre) inside `box`, and
-    epsilon (Eq. 11) from `n_samples` surface heights over the box's x-y extent."""
+def analyse_bed(
+    bed: Bed,
+    footprint: np.ndarray | None = None,
+    z_range: tuple[float, float | None] = (0.0, None),
+    depth: float | None = None,
+    n_samples: int = 5000,
+) -> dict:
+    """phi_s of the bodies lying wholly (every sphere centre) inside the
+    measurement box, and epsilon (Eq. 11) from `n_samples` surface heights
+    over the box's footprint.
+
+    `footprint` (2 x 2: x and y ranges) defaults to the full width and the
+    bed's length less 15 % at each end. The box spans `z_range`; an open top
+    (None) lies `depth` below the mean surface height over the footprint
+    (default: two sphere diameters), since Voronoi cells next to free space
+    stretch into it and would count it as void.
+    """
     s = bed.spheres
-    box = default_box(bed) if box is None else np.asarray(box, float)
     xyz = s[["x", "y", "z"]].to_numpy()
     r = s["radius"].to_numpy()
+    if footprint is None:
+        y0, y1 = s["y"].min(), s["y"].max()
+        trim = 0.15 * (y1 - y0)
+        footprint = np.array([bed.box[0], [y0 + trim, y1 - trim]])
+    xy = sample_grid(tuple(footprint[0]), tuple(footprint[1]), n_samples)
+    h = surface_heights(xyz, r, xy, _period(bed))
+    z_top = z_range[1]
+    if z_top is None:
+        z_top = h.mean() - (4.0 * r.max() if depth is None else depth)
+    box = np.array([*np.asarray(footprint, float), [z_range[0], z_top]])
+
     cells = laguerre_volumes(xyz, r, bed.box, bed.periodic, ghost_cutoff=6.0 * r.max())
     inside = np.all((xyz >= box[:, 0]) & (xyz <= box[:, 1]), axis=1)
     by_body = pd.DataFrame({"body": s["body"], "cell": cells, "inside": inside}).groupby("body")
@@ -39,15 +51,14 @@ def analyse_bed(bed: Bed, box: np.ndarray | None = None, n_samples: int = 5000) 
     chosen = wholly_inside.index[wholly_inside.to_numpy()]
     if len(chosen) == 0:
         raise ValueError(f"no body lies wholly inside the measurement box {box.tolist()}")
-    groups = s.groupby("body")
     volumes = pd.Series(
-        {b: union_volume(g[["x", "y", "z"]].to_numpy(), g["radius"].to_numpy()) for b, g in groups}
+        {
+            b: union_volume(g[["x", "y", "z"]].to_numpy(), g["radius"].to_numpy())
+            for b, g in s.groupby("body")
+        }
     )
-    phi = solid_fraction(by_body["cell"].sum(), volumes.loc[chosen])
-    xy = sample_grid(tuple(box[0]), tuple(box[1]), n_samples)
-    h = surface_heights(xyz, r, xy, _period(bed))
     return {
-        "phi_s": phi,
+        "phi_s": solid_fraction(by_body["cell"].sum(), volumes.loc[chosen]),
         "roughness": roughness(h, float(volumes.mean())),
         "n_bodies": int(len(chosen)),
         "n_bodies_total": int(len(volumes)),

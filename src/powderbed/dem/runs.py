@@ -191,6 +191,7 @@ def spread_with_blade(
     deck = continue_bed_deck(
         restart=str(Path(restart).resolve()),
         n_types=bed["n_types"],
+        n_bodies=bed["n_bodies"],
         contact=contact_model(contact),
         timestep=dt,
         gravity=material["gravity"],
@@ -209,11 +210,16 @@ def spread_with_blade(
         "a_s": a_s,
         "b_s": b_s,
         "velocity": velocity,
-        "gap": blade["gap"],
+        # every other input of the run, so each table row is self-contained
+        **{f"blade.{k}": v for k, v in blade.items()},
+        **{f"contact.{k}": v for k, v in contact.items()},
+        **{f"material.{k}": v for k, v in material.items()},
+        **{f"domain.{k}": v for k, v in domain.items()},
+        "bed_bodies_poured": bed["n_bodies"],
+        "blade_start_y": y_start,
         "duration": duration,
         "timestep": dt,
         "n_blade_spheres": 0 if bare else len(positions),
-        "n_bodies": bed["n_bodies"],
         **loop_stats(log),
     }
     summary.write_text(json.dumps(info, indent=2))

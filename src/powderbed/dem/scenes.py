@@ -126,6 +126,7 @@ class BladeMotion:
 def continue_bed_deck(
     restart: str,
     n_types: int,
+    n_bodies: int,
     contact: ContactModel,
     timestep: float,
     gravity: float,
@@ -169,7 +170,8 @@ def continue_bed_deck(
         "",
         *_gravity(gravity),
         f"fix {RIGID_FIX} particles rigid/small molecule infile {restart}.rigid gravity gravity",
-        "thermo_style custom step atoms ke cpu",
+        *_body_energy(n_bodies),
+        "thermo_style custom step atoms v_ke_per_body cpu",
         "thermo_modify lost error flush yes",
         f"thermo {thermo_every}",
         f"run {int(np.ceil(duration / timestep))}",
