@@ -48,13 +48,13 @@ sweep:
   b_s:
   - 4.0
   velocity:
-  - 0.5
+  - 0.25
 analysis:
   box:
     y:
     - 2.0
     - 8.0
-    depth_below_surface: 1.0
+    depth_below_surface: 0.0
   height_samples: 1000
 run:
   ranks_bed: 1

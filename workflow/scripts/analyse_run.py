@@ -11,10 +11,14 @@ from powderbed.analysis.dump import read_dump
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
 d = sm.params.diameter
-bed = read_dump(sm.input.dump)
 box = sm.params.analysis["box"]
-measure = np.array([bed.box[0], np.array(box["y"]) * d, np.array(box["z"]) * d])
-metrics = analyse_bed(bed, measure, n_samples=sm.params.analysis["height_samples"])
+bed = read_dump(sm.input.dump)
+metrics = analyse_bed(
+    bed,
+    footprint=np.array([bed.box[0], np.array(box["y"]) * d]),
+    depth=box["depth_below_surface"] * d,
+    n_samples=sm.params.analysis["height_samples"],
+)
 run = json.loads(open(sm.input.summary).read())
 with open(sm.output[0], "w") as f:
     json.dump({**run, **metrics}, f, indent=2)
