@@ -13,6 +13,8 @@ rule rainfall_bed:
         rule="results/logs/rainfall_bed/{mix}.log",
     benchmark:
         "results/benchmarks/rainfall_bed/{mix}.tsv"
+    conda:
+        "../envs/powderbed.yaml"
     threads: config["run"]["ranks_bed"]
     params:
         fractions=config["rods"]["fractions"],

@@ -6,5 +6,7 @@ rule fig06_blade_sweep:
         "results/figures/fig06_blade_sweep.png",
     log:
         "results/logs/fig06_blade_sweep.log",
+    conda:
+        "../envs/powderbed.yaml"
     script:
         "../scripts/fig06_blade_sweep.py"

@@ -13,6 +13,8 @@ rule spread_blade:
         rule=f"results/logs/spread_blade/{BLADE_RUNS.wildcard_pattern}.log",
     benchmark:
         f"results/benchmarks/spread_blade/{BLADE_RUNS.wildcard_pattern}.tsv"
+    conda:
+        "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
     params:
         run_params=BLADE_RUNS.instance,
@@ -34,6 +36,8 @@ rule analyse_run:
         "results/spreading/{path}/metrics.json",
     log:
         "results/logs/analyse_run/{path}.log",
+    conda:
+        "../envs/powderbed.yaml"
     params:
         diameter=config["material"]["sphere_diameter"],
         analysis=config["analysis"],
@@ -53,5 +57,7 @@ rule spreading_table:
         csv="results/tables/spreading.csv",
     log:
         "results/logs/spreading_table.log",
+    conda:
+        "../envs/powderbed.yaml"
     script:
         "../scripts/spreading_table.py"

@@ -5,6 +5,8 @@ rule rod_template:
         "results/templates/rod_Ar{ar}.mol",
     log:
         "results/logs/rod_template/Ar{ar}.log",
+    conda:
+        "../envs/powderbed.yaml"
     params:
         material=config["material"],
         overlap=config["rods"]["overlap"],
