@@ -123,3 +123,10 @@ def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, dotted, value,
     assert proc.returncode != 0
     assert named in proc.stderr + proc.stdout
     assert not (tmp_path / "results").exists()
+
+
+def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
+    config = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
+    jobs = planned_jobs(tmp_path, config)
+    assert jobs["rainfall_bed"] == 1
+    assert jobs["spread_blade"] == 8 * 3 * 3

@@ -1,0 +1,30 @@
+# The paper's scale (Haeri 2017, Table 1 and Section 3.2), for a cluster:
+#   snakemake --configfile config/paper.yaml --cores N   (or a cluster profile)
+# Width L_x = 2.46 mm = 24.6 D as in Table 1; the paper's bed length and the
+# blade speed of its Fig. 6 sweep are not given in its text: 300 D of bed and
+# V = 0.03 m/s (the lowest speed of its Fig. 11) are this config's choices.
+# The sweep is the full product of Fig. 6's values and the extra n_s of Fig. 6f
+# (72 runs, a superset of the paper's 48). Keys and units: config/README.md.
+material: {sphere_diameter: 0.0001, density: 1300.0, gravity: 9.81}
+contact: {k_n: 1500.0, restitution: 0.5, kt_over_kn: 0.2857142857142857, gammat_over_gamman: 0.5,
+  friction: 0.5, rolling_friction: 0.005, timestep_fraction: 0.05}
+rods:
+  overlap: 0.5
+  aspect_ratios: [1.5, 2.0, 2.5]
+  fractions: [0.5, 0.3, 0.2]
+domain: {width: 24.6, bed_length: 300.0}
+bed: {thickness: 10.0, packing_guess: 0.5, pour_velocity: 0.1, ke_per_body: 1.0e-15,
+  check_interval: 0.0002, max_settle_time: 0.5, seed: 4242}
+blade: {gap: 5.0, face_height: 30.0, sphere_diameter: 1.0, sphere_spacing: 0.5, start_clearance: 1.0,
+  travel_beyond_bed: 2.0}
+sweep:
+  n_s: [0.5, 1.0, 1.5, 2.0, 5.0, 7.5, 10.0, 15.0]
+  a_s: [10.0, 25.0, 100.0]
+  b_s: [10.0, 20.0, 50.0]
+  velocity: [0.03]
+analysis:
+  box:
+    y: [50.0, 250.0]
+    depth_below_surface: 1.5
+  height_samples: 5000
+run: {ranks_bed: 8, ranks_spreading: 4, thermo_interval: 0.001}
