@@ -1,0 +1,120 @@
+"""Multi-sphere approximation by greedy covering (Section 4.1, after Li et
+al. 2015, with Haeri's stair-step cells and smoothing factor).
+
+Candidates sit on the internal cells, each with the radius R_ca of its
+distance to the nearest boundary cell, inflated by S_F w_cell / 2. Repeatedly
+the candidate covering the most still-uncovered cells is accepted, until every
+cell is covered. The paper's N x N_int 0/1 matrix is never built: a
+candidate's cells are a ball query on a k-d tree, made when it is evaluated,
+and the selection is lazy: gains only fall as cells get covered, so a
+candidate whose re-evaluated gain still tops the heap is the best one.
+"""
+
+import heapq
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from powderbed.grains.voxels import Cells
+
+
+@dataclass(frozen=True)
+class SphereSet:
+    centres: np.ndarray  # n x 3
+    radii: np.ndarray  # n, the covering radii R_ca + S_F w / 2
+    core_radii: np.ndarray  # n, R_ca
+
+
+def candidates(cells: Cells, smoothing: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Centres, core radii R_ca and covering radii of the candidate spheres."""
+    internal = cells.centres(cells.inside & ~cells.boundary)
+    if len(internal) == 0:
+        raise ValueError("the grain has no internal cell: use more cells")
+    core, _ = cKDTree(cells.centres(cells.boundary)).query(internal)
+    return internal, core, core + smoothing * float(cells.width.max()) / 2.0
+
+
+class _Balls:
+    """Each candidate's ball as a block of the grid (index ranges, found for
+    all candidates at once) and, on demand, the mask of its cells in the block."""
+
+    def __init__(self, cells: Cells, centres: np.ndarray, radii: np.ndarray):
+        n = cells.inside.shape
+        self.axes = [cells.origin[k] + (np.arange(n[k]) + 0.5) * cells.width[k] for k in range(3)]
+        self.centres = centres
+        self.radii = radii + 1e-9 * float(cells.width.max())
+        self.lo = np.column_stack(
+            [np.searchsorted(self.axes[k], centres[:, k] - self.radii) for k in range(3)]
+        )
+        self.hi = np.column_stack(
+            [np.searchsorted(self.axes[k], centres[:, k] + self.radii, side="right") for k in range(3)]
+        )
+
+    def block(self, j: int) -> tuple[slice, ...]:
+        return tuple(slice(a, b) for a, b in zip(self.lo[j], self.hi[j]))
+
+    def mask(self, j: int) -> np.ndarray:
+        d2 = [
+            (self.axes[k][self.lo[j, k] : self.hi[j, k]] - self.centres[j, k]) ** 2 for k in range(3)
+        ]
+        return d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :] <= self.radii[j] ** 2
+
+
+def _block_sums(a: np.ndarray) -> np.ndarray:
+    """Summed-volume table: s[i, j, k] = a[:i, :j, :k].sum()."""
+    s = np.zeros(tuple(d + 1 for d in a.shape), np.int64)
+    s[1:, 1:, 1:] = a.cumsum(0).cumsum(1).cumsum(2)
+    return s
+
+
+def _block_sum(s: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> int:
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    return int(
+        s[x1, y1, z1] - s[x0, y1, z1] - s[x1, y0, z1] - s[x1, y1, z0]
+        + s[x0, y0, z1] + s[x0, y1, z0] + s[x1, y0, z0] - s[x0, y0, z0]
+    )
+
+
+def greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
+    """Lazy greedy set cover of the grain's cells (internal and boundary)."""
+    if smoothing < 1.0:
+        raise ValueError(f"smoothing factor {smoothing} < 1 leaves cells uncovered")
+    centres, core, radii = candidates(cells, smoothing)
+    balls = _Balls(cells, centres, radii)
+    # Initial priorities are upper bounds, not counts: every cell whose centre
+    # lies in a ball of radius R lies wholly in the ball of radius R + half a
+    # cell diagonal, so its volume over the cell volume bounds the gain.
+    half_diagonal = float(np.linalg.norm(cells.width)) / 2.0
+    bound = 4.0 / 3.0 * np.pi * (radii + half_diagonal) ** 3 / cells.cell_volume
+    heap = [(-float(b), j) for j, b in enumerate(bound)]
+    heapq.heapify(heap)
+    uncovered = cells.inside.copy()
+    sums = _block_sums(uncovered)
+    n_left = int(uncovered.sum())
+    chosen = []
+    while n_left > 0:
+        priority, j = heapq.heappop(heap)
+        # the uncovered cells of the ball's bounding block bound its gain in
+        # O(1); only a candidate that survives that bound is counted exactly
+        in_block = _block_sum(sums, balls.lo[j], balls.hi[j])
+        if heap and in_block < -priority and (-in_block, j) > heap[0]:
+            if in_block > 0:
+                heapq.heappush(heap, (-in_block, j))
+            continue
+        block, mask = balls.block(j), balls.mask(j)
+        gain = int(np.count_nonzero(uncovered[block] & mask))
+        # accept only if it beats every other bound, ties going to the lower
+        # index as an argmax over the paper's matrix would
+        if heap and (-gain, j) > heap[0]:
+            if gain > 0:
+                heapq.heappush(heap, (-gain, j))
+            continue
+        if gain == 0:
+            raise RuntimeError("no candidate covers the remaining cells")
+        uncovered[block] &= ~mask
+        sums = _block_sums(uncovered)
+        n_left -= gain
+        chosen.append(j)
+    chosen = np.array(chosen)
+    return SphereSet(centres=centres[chosen], radii=radii[chosen], core_radii=core[chosen])

@@ -1,0 +1,150 @@
+"""Stair-step discretisation (Eq. 8-10), Moller-Trumbore and the greedy MSA."""
+
+import numpy as np
+import pytest
+import trimesh
+
+from powderbed.grains.msa import greedy_cover
+from powderbed.grains.voxels import (
+    discretise,
+    mass_properties,
+    monte_carlo_mass_properties,
+    moller_trumbore,
+    stl_volume,
+)
+
+
+def _sphere():
+    return trimesh.creation.icosphere(subdivisions=5, radius=1.0)
+
+
+def _box():
+    return trimesh.creation.box(extents=(2.0, 1.0, 0.5))
+
+
+def _capsule():
+    return trimesh.creation.capsule(height=1.0, radius=0.5, count=[48, 48])
+
+
+def test_moller_trumbore_on_known_rays():
+    v0, v1, v2 = (np.array([[0.0, 0, 0]]), np.array([[1.0, 0, 0]]), np.array([[0.0, 1, 0]]))
+    up = np.array([0.0, 0.0, 1.0])
+    cases = {
+        (0.2, 0.2): True,  # interior
+        (0.5, 0.5): True,  # on the hypotenuse edge
+        (0.0, 0.0): True,  # through a vertex
+        (0.6, 0.6): False,  # outside
+        (-0.1, 0.5): False,
+    }
+    for (x, y), expected in cases.items():
+        t, hit = moller_trumbore(np.array([[x, y, -2.0]]), up, v0, v1, v2)
+        assert hit[0] == expected, (x, y)
+        if expected:
+            assert t[0] == pytest.approx(2.0)
+    # a ray parallel to the triangle's plane never hits
+    _, hit = moller_trumbore(np.array([[0.2, 0.2, 0.0]]), np.array([1.0, 0, 0]), v0, v1, v2)
+    assert not hit[0]
+
+
+def test_rays_through_edges_and_vertices_keep_parity():
+    # a box whose mesh edges and vertices line up with the cell columns
+    m = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
+    cells = discretise(m.vertices, m.faces, 10)
+    assert cells.inside.all()  # every column crossing correctly counted
+
+
+@pytest.mark.parametrize(
+    "make, exact_volume, exact_izz",
+    [
+        (_box, 1.0, (2.0**2 + 1.0**2) / 12.0),
+        (_sphere, 4.0 / 3.0 * np.pi, 2.0 / 5.0 * 4.0 / 3.0 * np.pi),
+        (_capsule, None, None),
+    ],
+)
+def test_stair_step_volume_and_inertia_converge(make, exact_volume, exact_izz):
+    m = make()
+    volume = exact_volume or m.volume
+    izz = exact_izz or m.moment_inertia[2, 2]
+    errors = []
+    for n in (20, 40, 80):
+        p = mass_properties(discretise(m.vertices, m.faces, n), 1.0)
+        errors.append((abs(p["volume"] - volume) / volume, abs(p["inertia"][2, 2] - izz) / izz))
+    assert errors[-1][0] < 0.01 and errors[-1][1] < 0.02
+    assert errors[-1][0] <= errors[0][0] + 1e-12
+    assert errors[-1][1] <= errors[0][1] + 1e-12
+
+
+def test_eq10_volume_is_exact_for_a_closed_mesh():
+    for m in (_box(), _sphere(), _capsule()):
+        assert stl_volume(m.vertices, m.faces) == pytest.approx(m.volume, rel=1e-9)
+
+
+def test_monte_carlo_agrees_within_its_accuracy():
+    m = _capsule()
+    mc = monte_carlo_mass_properties(m.vertices, m.faces, 1.0, seed=1)
+    assert mc["volume_rel_error"] < 1.1e-3
+    assert mc["volume"] == pytest.approx(m.volume, rel=4 * mc["volume_rel_error"])
+    assert mc["inertia"][2, 2] == pytest.approx(m.moment_inertia[2, 2], rel=1e-2)
+
+
+def test_boundary_cells_are_the_skin():
+    m = _sphere()
+    c = discretise(m.vertices, m.faces, 30)
+    internal = c.inside & ~c.boundary
+    assert c.boundary.sum() > 0 and internal.sum() > c.boundary.sum()
+    # no internal cell touches an outside cell
+    outside = np.pad(~c.inside, 1, constant_values=True)
+    for axis in range(3):
+        for shift in (-1, 1):
+            assert not (internal & np.roll(outside, shift, axis)[1:-1, 1:-1, 1:-1]).any()
+
+
+def test_too_few_cells_are_refused():
+    m = _box()
+    with pytest.raises(ValueError, match="below 10"):
+        discretise(m.vertices, m.faces, 9)
+
+
+@pytest.fixture(scope="module")
+def capsule_cells():
+    m = _capsule()
+    return discretise(m.vertices, m.faces, 30)
+
+
+def test_msa_covers_every_cell(capsule_cells):
+    c = capsule_cells
+    for sf in (1.0, 3.0, 5.0):
+        s = greedy_cover(c, sf)
+        pts = c.centres(c.inside)
+        d = np.linalg.norm(pts[:, None, :] - s.centres[None, :, :], axis=2)
+        assert (d <= s.radii[None, :] + 1e-9).any(axis=1).all()
+
+
+def test_sphere_count_falls_with_smoothing(capsule_cells):
+    counts = [len(greedy_cover(capsule_cells, sf).radii) for sf in (1.0, 3.0, 5.0)]
+    assert counts[0] > counts[1] >= counts[2] >= 1
+
+
+def test_lazy_greedy_matches_the_dense_matrix_greedy(capsule_cells):
+    """The paper's algorithm on its N x N_int matrix, on a small grid."""
+    c = capsule_cells
+    from powderbed.grains.msa import candidates
+
+    for sf in (1.0, 3.0):
+        centres, _, radii = candidates(c, sf)
+        pts = c.centres(c.inside)
+        m = np.linalg.norm(pts[:, None, :] - centres[None, :, :], axis=2) <= radii[None, :] + 1e-9 * c.width.max()
+        left = np.ones(len(pts), bool)
+        dense = []
+        while left.any():
+            j = int(np.argmax(m[left].sum(axis=0)))
+            dense.append(j)
+            left &= ~m[:, j]
+        lazy = greedy_cover(c, sf)
+        assert len(lazy.radii) == len(dense)
+        assert np.allclose(np.sort(lazy.radii), np.sort(radii[dense]))
+
+
+def test_smoothing_below_one_is_refused(capsule_cells):
+    with pytest.raises(ValueError, match="smoothing"):
+        greedy_cover(capsule_cells, 0.5)
