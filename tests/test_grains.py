@@ -133,7 +133,10 @@ def test_lazy_greedy_matches_the_dense_matrix_greedy(capsule_cells):
     for sf in (1.0, 3.0):
         centres, _, radii = candidates(c, sf)
         pts = c.centres(c.inside)
-        m = np.linalg.norm(pts[:, None, :] - centres[None, :, :], axis=2) <= radii[None, :] + 1e-9 * c.width.max()
+        m = (
+            np.linalg.norm(pts[:, None, :] - centres[None, :, :], axis=2)
+            <= radii[None, :] + 1e-9 * c.width.max()
+        )
         left = np.ones(len(pts), bool)
         dense = []
         while left.any():

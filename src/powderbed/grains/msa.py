@@ -48,7 +48,10 @@ class _Balls:
             [np.searchsorted(self.axes[k], centres[:, k] - self.radii) for k in range(3)]
         )
         self.hi = np.column_stack(
-            [np.searchsorted(self.axes[k], centres[:, k] + self.radii, side="right") for k in range(3)]
+            [
+                np.searchsorted(self.axes[k], centres[:, k] + self.radii, side="right")
+                for k in range(3)
+            ]
         )
 
     def block(self, j: int) -> tuple[slice, ...]:
@@ -56,9 +59,12 @@ class _Balls:
 
     def mask(self, j: int) -> np.ndarray:
         d2 = [
-            (self.axes[k][self.lo[j, k] : self.hi[j, k]] - self.centres[j, k]) ** 2 for k in range(3)
+            (self.axes[k][self.lo[j, k] : self.hi[j, k]] - self.centres[j, k]) ** 2
+            for k in range(3)
         ]
-        return d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :] <= self.radii[j] ** 2
+        return (
+            d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :] <= self.radii[j] ** 2
+        )
 
 
 def _block_sums(a: np.ndarray) -> np.ndarray:
@@ -71,16 +77,43 @@ def _block_sums(a: np.ndarray) -> np.ndarray:
 def _block_sum(s: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> int:
     (x0, y0, z0), (x1, y1, z1) = lo, hi
     return int(
-        s[x1, y1, z1] - s[x0, y1, z1] - s[x1, y0, z1] - s[x1, y1, z0]
-        + s[x0, y0, z1] + s[x0, y1, z0] + s[x1, y0, z0] - s[x0, y0, z0]
+        s[x1, y1, z1]
+        - s[x0, y1, z1]
+        - s[x1, y0, z1]
+        - s[x1, y1, z0]
+        + s[x0, y0, z1]
+        + s[x0, y1, z0]
+        + s[x1, y0, z0]
+        - s[x0, y0, z0]
     )
 
 
 def greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
-    """Lazy greedy set cover of the grain's cells (internal and boundary)."""
+    """Lazy greedy set cover of the grain's cells (internal and boundary).
+
+    Where the grain is thinner than a few cells, boundary cells can lie out of
+    reach of every internal candidate; once no candidate covers anything more,
+    those cells become candidates themselves (R_ca = 0), so the cover is
+    always complete."""
     if smoothing < 1.0:
         raise ValueError(f"smoothing factor {smoothing} < 1 leaves cells uncovered")
     centres, core, radii = candidates(cells, smoothing)
+    uncovered = cells.inside.copy()
+    chosen = _lazy_cover(cells, uncovered, centres, radii)
+    parts = [(centres[chosen], radii[chosen], core[chosen])]
+    if uncovered.any():
+        rim = cells.centres(uncovered)
+        rim_radii = np.full(len(rim), smoothing * float(cells.width.max()) / 2.0)
+        chosen = _lazy_cover(cells, uncovered, rim, rim_radii)
+        parts.append((rim[chosen], rim_radii[chosen], np.zeros(len(chosen))))
+    return SphereSet(*(np.concatenate(p) for p in zip(*parts)))
+
+
+def _lazy_cover(
+    cells: Cells, uncovered: np.ndarray, centres: np.ndarray, radii: np.ndarray
+) -> list[int]:
+    """Accept candidates by largest gain until none covers an uncovered cell;
+    `uncovered` is updated in place."""
     balls = _Balls(cells, centres, radii)
     # Initial priorities are upper bounds, not counts: every cell whose centre
     # lies in a ball of radius R lies wholly in the ball of radius R + half a
@@ -89,11 +122,10 @@ def greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
     bound = 4.0 / 3.0 * np.pi * (radii + half_diagonal) ** 3 / cells.cell_volume
     heap = [(-float(b), j) for j, b in enumerate(bound)]
     heapq.heapify(heap)
-    uncovered = cells.inside.copy()
     sums = _block_sums(uncovered)
     n_left = int(uncovered.sum())
     chosen = []
-    while n_left > 0:
+    while n_left > 0 and heap:
         priority, j = heapq.heappop(heap)
         # the uncovered cells of the ball's bounding block bound its gain in
         # O(1); only a candidate that survives that bound is counted exactly
@@ -111,10 +143,9 @@ def greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
                 heapq.heappush(heap, (-gain, j))
             continue
         if gain == 0:
-            raise RuntimeError("no candidate covers the remaining cells")
+            break
         uncovered[block] &= ~mask
         sums = _block_sums(uncovered)
         n_left -= gain
         chosen.append(j)
-    chosen = np.array(chosen)
-    return SphereSet(centres=centres[chosen], radii=radii[chosen], core_radii=core[chosen])
+    return chosen

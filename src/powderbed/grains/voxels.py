@@ -77,7 +77,11 @@ def discretise(vertices: np.ndarray, faces: np.ndarray, n: int) -> Cells:
     cx = ix0[t_idx] + local % np.maximum(nx[t_idx], 1)
     cy = iy0[t_idx] + local // np.maximum(nx[t_idx], 1)
     origins = np.column_stack(
-        [lo[0] + (cx + 0.5) * width[0], lo[1] + (cy + 0.5) * width[1], np.full(len(cx), lo[2] - 1.0)]
+        [
+            lo[0] + (cx + 0.5) * width[0],
+            lo[1] + (cy + 0.5) * width[1],
+            np.full(len(cx), lo[2] - 1.0),
+        ]
     )
     t, hit = moller_trumbore(
         origins, np.array([0.0, 0.0, 1.0]), tri[t_idx, 0], tri[t_idx, 1], tri[t_idx, 2]
@@ -117,8 +121,12 @@ def mass_properties(cells: Cells, density: float) -> dict:
 
 
 def monte_carlo_mass_properties(
-    vertices: np.ndarray, faces: np.ndarray, density: float, seed: int = 0,
-    rel_accuracy: float = 1e-3, max_samples: int = 1_000_000,
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    density: float,
+    seed: int = 0,
+    rel_accuracy: float = 1e-3,
+    max_samples: int = 1_000_000,
 ) -> dict:
     """Monte Carlo volume, centre of mass and inertia over the bounding box,
     samples doubled from 10^4 up to `max_samples` until the volume's standard
@@ -144,8 +152,13 @@ def monte_carlo_mass_properties(
     com = p.mean(axis=0)
     r = p - com
     inertia = density * volume / len(p) * (np.eye(3) * np.einsum("ij,ij", r, r) - r.T @ r)
-    return {"volume": volume, "com": com, "inertia": inertia, "samples": len(points),
-            "volume_rel_error": float(error)}
+    return {
+        "volume": volume,
+        "com": com,
+        "inertia": inertia,
+        "samples": len(points),
+        "volume_rel_error": float(error),
+    }
 
 
 def points_inside(vertices: np.ndarray, faces: np.ndarray, points: np.ndarray) -> np.ndarray:
