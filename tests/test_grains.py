@@ -8,8 +8,8 @@ from powderbed.grains.msa import greedy_cover
 from powderbed.grains.voxels import (
     discretise,
     mass_properties,
-    monte_carlo_mass_properties,
     moller_trumbore,
+    monte_carlo_mass_properties,
     stl_volume,
 )
 

@@ -1,4 +1,5 @@
-"""Command line: `powderbed analyse-bed DUMP [--box ...] [--depth ...]`."""
+"""Command line: `powderbed analyse-bed DUMP`, `powderbed voxelize STL`,
+`powderbed msa STL` (each with --help)."""
 
 import argparse
 import json
@@ -35,7 +36,21 @@ def main(argv: list[str] | None = None) -> int:
         "the mean surface height (default: two sphere diameters)",
     )
     ab.add_argument("--samples", type=int, default=5000, help="surface height samples")
+    vx = sub.add_parser(
+        "voxelize", help="stair-step discretisation of a closed STL: volume (Eq. 8, 10), inertia (Eq. 9)"
+    )
+    vx.add_argument("stl")
+    vx.add_argument("--cells", type=int, default=50, help="cells per direction (default 50)")
+    vx.add_argument("--density", type=float, default=1300.0, help="kg/m3 (default 1300)")
+    ms = sub.add_parser("msa", help="multi-sphere approximation of a closed STL")
+    ms.add_argument("stl")
+    ms.add_argument("--cells", type=int, default=50, help="cells per direction (default 50)")
+    ms.add_argument("--sf", type=float, default=5.0, help="smoothing factor S_F (default 5)")
+    ms.add_argument("--density", type=float, default=1300.0, help="kg/m3 (default 1300)")
+    ms.add_argument("-o", "--output", help="molecule file to write")
     args = parser.parse_args(argv)
+    if args.command in ("voxelize", "msa"):
+        return _grain_command(args)
     try:
         bed = read_dump(args.dump)
         if args.box is None:
@@ -50,6 +65,30 @@ def main(argv: list[str] | None = None) -> int:
             )
     except (OSError, ValueError) as err:
         print(f"powderbed analyse-bed: {err}", file=sys.stderr)
+        return 2
+    print(json.dumps(result, indent=2))
+    return 0
+
+
+def _grain_command(args) -> int:
+    from pathlib import Path
+
+    from powderbed.grains.grain import load_mesh, msa_report, voxel_report
+    from powderbed.grains.molecule import write_molecule
+
+    try:
+        if args.cells < 10:
+            raise ValueError(f"--cells {args.cells}: at least 10 cells per direction are needed")
+        mesh = load_mesh(args.stl)
+        if args.command == "voxelize":
+            _, result = voxel_report(mesh, args.cells, args.density)
+        else:
+            template, result = msa_report(mesh, args.cells, args.sf, args.density, Path(args.stl).stem)
+            if args.output:
+                write_molecule(args.output, template)
+                result["molecule_file"] = args.output
+    except ValueError as err:
+        print(f"powderbed {args.command}: {err}", file=sys.stderr)
         return 2
     print(json.dumps(result, indent=2))
     return 0

@@ -1,0 +1,107 @@
+"""One grain from mesh to rigid-body template: the stair-step report of
+Table 2 and the multi-sphere template whose mass properties come from the
+stair-step integration (Eq. 8-9), not from its spheres."""
+
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from powderbed.grains.molecule import Template
+from powderbed.grains.msa import SphereSet, greedy_cover
+from powderbed.grains.rods import MassProperties
+from powderbed.grains.voxels import (
+    Cells,
+    discretise,
+    mass_properties,
+    monte_carlo_mass_properties,
+    stl_volume,
+)
+
+
+class MeshError(ValueError):
+    """A mesh that does not bound a solid; names the file."""
+
+
+def load_mesh(path: Path | str) -> trimesh.Trimesh:
+    """Read an STL and refuse one that is not a closed, consistently oriented
+    surface around a positive volume."""
+    path = Path(path)
+    try:
+        mesh = trimesh.load_mesh(path, process=True)
+    except (OSError, ValueError) as err:
+        raise MeshError(f"{path}: cannot read as a mesh ({err})") from err
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise MeshError(f"{path}: holds no triangle mesh")
+    if not mesh.is_watertight:
+        raise MeshError(f"{path}: the mesh is not watertight (it has open edges)")
+    if not mesh.is_winding_consistent:
+        raise MeshError(f"{path}: the mesh is not consistently oriented")
+    if not stl_volume(mesh.vertices, mesh.faces) > 0:
+        raise MeshError(f"{path}: the mesh encloses no volume (inside out?)")
+    return mesh
+
+
+def voxel_report(mesh: trimesh.Trimesh, n: int, density: float) -> tuple[Cells, dict]:
+    """Cells and their mass properties (Eq. 8-9) beside the Eq. 10 volume."""
+    cells = discretise(mesh.vertices, mesh.faces, n)
+    p = mass_properties(cells, density)
+    return cells, {
+        "volume": p["volume"],
+        "volume_stl": stl_volume(mesh.vertices, mesh.faces),
+        "mass": p["mass"],
+        "com": p["com"].tolist(),
+        "inertia": p["inertia"].tolist(),
+        "n_internal": int((cells.inside & ~cells.boundary).sum()),
+        "n_boundary": int(cells.boundary.sum()),
+        "n_cells": n,
+        "cell_width": cells.width.tolist(),
+    }
+
+
+def table2_row(mesh: trimesh.Trimesh, n: int, density: float, seed: int) -> dict:
+    """The paper's Table 2 columns for one grain: volume error against Eq. 10
+    (x 1e4) and inertia errors against Monte Carlo in the 2- and inf-norms (x 1e3)."""
+    _, report = voxel_report(mesh, n, density)
+    mc = monte_carlo_mass_properties(mesh.vertices, mesh.faces, density, seed=seed)
+    inertia = np.array(report["inertia"])
+    return {
+        **report,
+        "mc_samples": mc["samples"],
+        "mc_volume_rel_error": mc["volume_rel_error"],
+        "volume_error_x1e4": abs(report["volume_stl"] - report["volume"]) / report["volume_stl"] * 1e4,
+        "inertia_error_2norm_x1e3": np.linalg.norm(inertia - mc["inertia"], 2)
+        / np.linalg.norm(mc["inertia"], 2) * 1e3,
+        "inertia_error_infnorm_x1e3": np.linalg.norm(inertia - mc["inertia"], np.inf)
+        / np.linalg.norm(mc["inertia"], np.inf) * 1e3,
+    }
+
+
+def msa_template(cells: Cells, spheres: SphereSet, density: float, name: str) -> Template:
+    """The rigid-body template: the MSA's spheres (covering radii), mass,
+    centre of mass and inertia from the stair-step cells."""
+    p = mass_properties(cells, density)
+    return Template(
+        name=name,
+        centres=spheres.centres - p["com"],
+        diameters=2.0 * spheres.radii,
+        props=MassProperties(
+            mass=p["mass"], volume=p["volume"], com=np.zeros(3), inertia=p["inertia"]
+        ),
+    )
+
+
+def msa_report(mesh: trimesh.Trimesh, n: int, smoothing: float, density: float, name: str):
+    """Template and summary of one grain's MSA at smoothing factor `smoothing`."""
+    cells = discretise(mesh.vertices, mesh.faces, n)
+    spheres = greedy_cover(cells, smoothing)
+    template = msa_template(cells, spheres, density, name)
+    return template, {
+        "n_spheres": len(spheres.radii),
+        "smoothing": smoothing,
+        "volume": template.props.volume,
+        "mass": template.props.mass,
+        "inertia": template.props.inertia.tolist(),
+        "r_min": float(spheres.radii.min()),
+        "r_max": float(spheres.radii.max()),
+    }
