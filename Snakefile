@@ -14,6 +14,7 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/templates.smk"
+include: "workflow/rules/grains.smk"
 include: "workflow/rules/bed.smk"
 include: "workflow/rules/spreading.smk"
 include: "workflow/rules/figures.smk"
@@ -23,3 +24,9 @@ rule all:
     input:
         "results/tables/spreading.parquet",
         "results/figures/fig06_blade_sweep.png",
+        "results/tables/table2_discretisation.parquet",
+        "results/tables/msa_sphere_counts.parquet",
+        "results/figures/fig08_discretisation.png",
+        "results/figures/fig09_smoothing.png",
+        "results/figures/fig10_grains.png",
+        expand("results/templates/grain_{grain}.mol", grain=GRAINS),

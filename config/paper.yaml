@@ -28,3 +28,16 @@ analysis:
     depth_below_surface: 1.5
   height_samples: 5000
 run: {ranks_bed: 8, ranks_spreading: 4, thermo_interval: 0.001}
+
+grains:                     # realistic grains from SEM images (Section 4.1)
+  sizes:                    # m, largest extent; image resources/sem/{name}.png (or .tif)
+    grain1: 8.0e-5
+    grain2: 7.0e-5
+    grain3: 9.0e-5
+    grain4: 8.0e-5
+    grain5: 7.5e-5
+    grain6: 8.5e-5
+  cells: 50                 # stair-step cells per direction of each bounding box
+  smoothing: 5.0            # S_F of the molecule files
+  smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported
+  mc_seed: 7                # seed of the Monte Carlo check of Table 2

@@ -60,3 +60,12 @@ run:
   ranks_bed: 1
   ranks_spreading: 1
   thermo_interval: 0.001
+
+grains:                     # realistic grains from SEM images (Section 4.1)
+  sizes:                    # m, largest extent; image resources/sem/{name}.png (or .tif)
+    grain1: 8.0e-5
+    grain2: 7.0e-5
+  cells: 20                 # stair-step cells per direction of each bounding box
+  smoothing: 5.0            # S_F of the molecule files
+  smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported
+  mc_seed: 7                # seed of the Monte Carlo check of Table 2

@@ -1,4 +1,5 @@
 import itertools
+from pathlib import Path
 
 import pandas as pd
 from snakemake.utils import Paramspace
@@ -38,6 +39,7 @@ wildcard_constraints:
     a_s=r"[0-9.eE+-]+",
     b_s=r"[0-9.eE+-]+",
     velocity=r"[0-9.eE+-]+",
+    grain=r"[A-Za-z0-9]+",
 
 
 def rod_template_files(wildcards=None):

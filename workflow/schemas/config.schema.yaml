@@ -2,7 +2,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: powderbed configuration (units in config/README.md)
 type: object
 additionalProperties: false
-required: [material, contact, rods, domain, bed, blade, sweep, analysis, run]
+required: [material, contact, rods, domain, bed, blade, sweep, analysis, run, grains]
 
 definitions:
   positive: {type: number, exclusiveMinimum: 0}
@@ -123,3 +123,24 @@ properties:
       ranks_bed: {type: integer, minimum: 1}
       ranks_spreading: {type: integer, minimum: 1}
       thermo_interval: {$ref: "#/definitions/positive"}
+
+  grains:
+    type: object
+    additionalProperties: false
+    required: [sizes, cells, smoothing, smoothing_report, mc_seed]
+    properties:
+      sizes:
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: "^[A-Za-z0-9]+$"}
+        additionalProperties: {$ref: "#/definitions/positive"}
+      cells:
+        description: stair-step cells per direction; below 10 a grain is not resolved
+        type: integer
+        minimum: 10
+      smoothing: {type: number, minimum: 1}
+      smoothing_report:
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 1}
+      mc_seed: {type: integer, minimum: 0}

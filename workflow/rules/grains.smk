@@ -1,0 +1,121 @@
+GRAINS = list(config["grains"]["sizes"])
+# inputs users bring live beside the Snakefile, whatever --directory says
+RESOURCES = Path(workflow.main_snakefile).parent / "resources"
+
+
+def grain_image(wildcards):
+    for ext in ("png", "tif", "tiff"):
+        path = RESOURCES / "sem" / f"{wildcards.grain}.{ext}"
+        if path.exists():
+            return str(path)
+    raise ValueError(
+        f"grains.sizes lists {wildcards.grain} but resources/sem/ holds no "
+        f"{wildcards.grain}.png, .tif or .tiff (nor resources/stl/ a {wildcards.grain}.stl)"
+    )
+
+
+def grain_stl(wildcards):
+    """A user's STL takes the place of the reconstruction."""
+    user = RESOURCES / "stl" / f"{wildcards.grain}.stl"
+    return str(user) if user.exists() else f"results/grains/{wildcards.grain}/grain.stl"
+
+
+rule grain_stl:
+    """Segment the SEM image, build its depth map, mirror it and mesh the
+    closed grain at its configured size (Fig. 7)."""
+    input:
+        grain_image,
+    output:
+        "results/grains/{grain}/grain.stl",
+    log:
+        "results/logs/grain_stl/{grain}.log",
+    params:
+        size=lambda wildcards: config["grains"]["sizes"][wildcards.grain],
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/grain_stl.py"
+
+
+rule grain_discretisation:
+    """Stair-step cells, Eq. 8-10 and the Monte Carlo check (one row of Table 2)."""
+    input:
+        grain_stl,
+    output:
+        row="results/grains/{grain}/discretisation.json",
+        cells="results/grains/{grain}/cells.parquet",
+    log:
+        "results/logs/grain_discretisation/{grain}.log",
+    benchmark:
+        "results/benchmarks/grain_discretisation/{grain}.tsv"
+    params:
+        cells=config["grains"]["cells"],
+        density=config["material"]["density"],
+        seed=config["grains"]["mc_seed"],
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/grain_discretisation.py"
+
+
+rule grain_msa:
+    """Greedy multi-sphere approximation at every reported S_F, and the
+    molecule file at the configured S_F."""
+    input:
+        grain_stl,
+    output:
+        molecule="results/templates/grain_{grain}.mol",
+        spheres="results/grains/{grain}/msa_spheres.parquet",
+        summary="results/grains/{grain}/msa.json",
+    log:
+        "results/logs/grain_msa/{grain}.log",
+    benchmark:
+        "results/benchmarks/grain_msa/{grain}.tsv"
+    params:
+        cells=config["grains"]["cells"],
+        density=config["material"]["density"],
+        smoothing=config["grains"]["smoothing"],
+        report=config["grains"]["smoothing_report"],
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/grain_msa.py"
+
+
+rule grain_tables:
+    """Table 2 (discretisation errors) and the MSA sphere counts of every grain."""
+    input:
+        rows=expand("results/grains/{grain}/discretisation.json", grain=GRAINS),
+        msa=expand("results/grains/{grain}/msa.json", grain=GRAINS),
+    output:
+        table2="results/tables/table2_discretisation.parquet",
+        table2_csv="results/tables/table2_discretisation.csv",
+        counts="results/tables/msa_sphere_counts.parquet",
+        counts_csv="results/tables/msa_sphere_counts.csv",
+    log:
+        "results/logs/grain_tables.log",
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/grain_tables.py"
+
+
+rule grain_figures:
+    """Fig. 8 (cells of the first grain), Fig. 9 (its MSA at each reported
+    S_F), Fig. 10 (every grain at the configured S_F)."""
+    input:
+        cells=f"results/grains/{GRAINS[0]}/cells.parquet",
+        spheres=expand("results/grains/{grain}/msa_spheres.parquet", grain=GRAINS),
+    output:
+        fig08="results/figures/fig08_discretisation.png",
+        fig09="results/figures/fig09_smoothing.png",
+        fig10="results/figures/fig10_grains.png",
+    log:
+        "results/logs/grain_figures.log",
+    params:
+        grains=GRAINS,
+        smoothing=config["grains"]["smoothing"],
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/grain_figures.py"
