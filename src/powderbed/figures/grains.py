@@ -35,23 +35,29 @@ def plot_cells(cells: pd.DataFrame, path: Path | str) -> None:
     plt.close(fig)
 
 
-def _spheres(ax, spheres: pd.DataFrame, norm) -> None:
+def _spheres(ax, spheres: pd.DataFrame, norm, extent: float) -> None:
+    """Spheres as markers whose size is their diameter on one scale for all
+    panels (`extent` in µm spans a panel)."""
     xyz = spheres[["x", "y", "z"]].to_numpy() * 1e6
     d = spheres["diameter"].to_numpy() * 1e6
-    extent = max(float(np.ptp(xyz, axis=0).max() + d.max()), 1e-9)
-    ax.scatter(*xyz.T, s=(d / extent * 180) ** 2, c=d, cmap="viridis", norm=norm, alpha=0.8)
-    _equal_axes(ax, np.vstack([xyz - d.max() / 2, xyz + d.max() / 2]))
+    ax.scatter(*xyz.T, s=(d / extent * 150) ** 2, c=d, cmap="viridis", norm=norm, alpha=0.8)
+    centre = (xyz.max(axis=0) + xyz.min(axis=0)) / 2
+    _equal_axes(ax, np.vstack([centre - extent / 2, centre + extent / 2]))
 
 
 def _panel_figure(groups, title_of, path, ncols) -> None:
     groups = list(groups)
     all_d = np.concatenate([g["diameter"].to_numpy() for _, g in groups]) * 1e6
     norm = matplotlib.colors.Normalize(all_d.min(), all_d.max())
+    extent = max(
+        float(np.ptp(g[["x", "y", "z"]].to_numpy(), axis=0).max() * 1e6 + g["diameter"].max() * 1e6)
+        for _, g in groups
+    )
     nrows = int(np.ceil(len(groups) / ncols))
     fig = plt.figure(figsize=(3.2 * ncols, 3.2 * nrows + 0.6))
     for k, (key, g) in enumerate(groups):
         ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d")
-        _spheres(ax, g, norm)
+        _spheres(ax, g, norm, extent)
         ax.set_title(title_of(key, g), fontsize=9)
     sm = matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis")
     fig.colorbar(sm, ax=fig.axes, orientation="horizontal", fraction=0.05, label="D (µm)")
