@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from powderbed.grains.msa import greedy_cover
+from powderbed.grains.msa import dense_greedy_cover, greedy_cover
 from powderbed.grains.voxels import (
     discretise,
     mass_properties,
@@ -126,26 +126,12 @@ def test_sphere_count_falls_with_smoothing(capsule_cells):
 
 
 def test_lazy_greedy_matches_the_dense_matrix_greedy(capsule_cells):
-    """The paper's algorithm on its N x N_int matrix, on a small grid."""
-    c = capsule_cells
-    from powderbed.grains.msa import candidates
-
+    """The paper's algorithm on its N x N_int matrix chooses the same spheres."""
     for sf in (1.0, 3.0):
-        centres, _, radii = candidates(c, sf)
-        pts = c.centres(c.inside)
-        m = (
-            np.linalg.norm(pts[:, None, :] - centres[None, :, :], axis=2)
-            <= radii[None, :] + 1e-9 * c.width.max()
-        )
-        left = np.ones(len(pts), bool)
-        dense = []
-        while left.any():
-            j = int(np.argmax(m[left].sum(axis=0)))
-            dense.append(j)
-            left &= ~m[:, j]
-        lazy = greedy_cover(c, sf)
-        assert len(lazy.radii) == len(dense)
-        assert np.allclose(np.sort(lazy.radii), np.sort(radii[dense]))
+        lazy = greedy_cover(capsule_cells, sf)
+        dense = dense_greedy_cover(capsule_cells, sf)
+        assert len(lazy.radii) == len(dense.radii)
+        assert np.allclose(np.sort(lazy.radii), np.sort(dense.radii))
 
 
 def test_smoothing_below_one_is_refused(capsule_cells):

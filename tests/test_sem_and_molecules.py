@@ -1,0 +1,121 @@
+"""SEM image -> closed STL, bad inputs, and grain molecule files on LAMMPS."""
+
+import json
+
+import numpy as np
+import pytest
+import trimesh
+from PIL import Image
+
+from powderbed.cli import main
+from powderbed.grains.grain import MeshError, load_mesh, msa_report
+from powderbed.grains.molecule import write_molecule
+from powderbed.grains.sem import ImageError, reconstruct, synthetic_sem
+from tests.conftest import RHO
+
+
+@pytest.fixture(scope="module")
+def grain_png(tmp_path_factory):
+    path = tmp_path_factory.mktemp("sem") / "grain.png"
+    Image.fromarray(synthetic_sem(seed=3)).save(path)
+    return path
+
+
+def test_reconstruction_is_closed_and_sized(grain_png):
+    mesh = reconstruct(grain_png, 8e-5)
+    assert mesh.is_watertight and mesh.is_winding_consistent
+    assert mesh.volume > 0
+    assert max(mesh.extents) == pytest.approx(8e-5, rel=1e-9)
+    # mirrored about the image plane
+    assert mesh.bounds[0][2] == pytest.approx(-mesh.bounds[1][2], rel=1e-6)
+
+
+def test_generator_is_deterministic():
+    assert np.array_equal(synthetic_sem(seed=5), synthetic_sem(seed=5))
+    assert not np.array_equal(synthetic_sem(seed=5), synthetic_sem(seed=6))
+
+
+@pytest.mark.parametrize(
+    "image, reason",
+    [
+        (np.zeros((64, 64), np.uint8), "uniform"),
+        (np.full((64, 64), 255, np.uint8), "uniform"),
+        (np.pad(np.full((40, 64), 200, np.uint8), ((12, 12), (0, 0))), "border"),
+    ],
+)
+def test_bad_images_are_refused_naming_the_file(tmp_path, image, reason):
+    path = tmp_path / "bad.png"
+    Image.fromarray(image).save(path)
+    with pytest.raises(ImageError, match=reason) as err:
+        reconstruct(path, 8e-5)
+    assert "bad.png" in str(err.value)
+
+
+def test_open_and_misoriented_meshes_are_refused(tmp_path):
+    box = trimesh.creation.box(extents=(1, 1, 1))
+    open_box = trimesh.Trimesh(box.vertices, box.faces[:-1], process=False)
+    open_box.export(tmp_path / "open.stl")
+    with pytest.raises(MeshError, match="open.stl.*watertight"):
+        load_mesh(tmp_path / "open.stl")
+    faces = box.faces.copy()
+    faces[0] = faces[0][::-1]
+    trimesh.Trimesh(box.vertices, faces, process=False).export(tmp_path / "flipped.stl")
+    with pytest.raises(MeshError, match="flipped.stl.*oriented"):
+        load_mesh(tmp_path / "flipped.stl")
+
+
+def test_commands_refuse_bad_input_and_write_nothing(tmp_path, capsys):
+    box = trimesh.creation.box(extents=(1, 1, 1))
+    trimesh.Trimesh(box.vertices, box.faces[:-1], process=False).export(tmp_path / "open.stl")
+    out = tmp_path / "open.mol"
+    assert main(["msa", str(tmp_path / "open.stl"), "-o", str(out)]) == 2
+    assert "watertight" in capsys.readouterr().err
+    assert not out.exists()
+    box.export(tmp_path / "box.stl")
+    assert main(["voxelize", str(tmp_path / "box.stl"), "--cells", "8"]) == 2
+    assert "10" in capsys.readouterr().err
+
+
+def test_voxelize_and_msa_commands(tmp_path, capsys):
+    sphere = trimesh.creation.icosphere(subdivisions=4, radius=1.0)
+    sphere.apply_scale(4e-5)
+    sphere.export(tmp_path / "s.stl")
+    assert main(["voxelize", str(tmp_path / "s.stl"), "--cells", "30"]) == 0
+    vox = json.loads(capsys.readouterr().out)
+    assert vox["volume"] == pytest.approx(vox["volume_stl"], rel=0.02)
+    assert {"com", "inertia", "n_internal", "n_boundary"} <= vox.keys()
+    assert np.array(vox["inertia"]).shape == (3, 3)
+    mol = tmp_path / "s.mol"
+    assert main(["msa", str(tmp_path / "s.stl"), "--cells", "30", "--sf", "5", "-o", str(mol)]) == 0
+    msa = json.loads(capsys.readouterr().out)
+    assert msa["n_spheres"] >= 1 and msa["r_min"] <= msa["r_max"]
+    assert mol.exists()
+
+
+def test_grain_molecule_round_trips_through_lammps(tmp_path, grain_png, lmp):
+    mesh = reconstruct(grain_png, 8e-5)
+    template, summary = msa_report(mesh, 30, 5.0, RHO, "grain")
+    path = tmp_path / "grain.mol"
+    write_molecule(path, template)
+    lmp.commands_list(
+        [
+            "units si",
+            "atom_style sphere",
+            "atom_modify map array",
+            "region b block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3",
+            "create_box 1 b",
+            "fix mol all property/atom mol ghost yes",
+            "comm_modify cutoff 2e-4",
+            f"molecule grain {path}",
+            "create_atoms 0 single 0 0 0 mol grain 1 units box",
+            "fix body all rigid/small molecule mol grain",
+            "compute pm all property/atom mass",
+            "compute m all reduce sum c_pm",
+            "variable mass equal c_m",
+            "thermo_style custom step v_mass",
+            "run 0",
+        ]
+    )
+    assert lmp.get_natoms() == summary["n_spheres"]
+    # LAMMPS reports the header mass (the stair-step one), not the spheres' own
+    assert lmp.extract_variable("mass") == pytest.approx(template.props.mass, rel=1e-9)
