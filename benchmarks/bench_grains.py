@@ -37,7 +37,9 @@ def run_child(fn: str, n: int, sf: float) -> dict:
     image = ROOT / "resources/sem/grain1.png"
     out = subprocess.run(
         [sys.executable, "-c", CHILD.format(fn=fn), str(image), str(n), str(sf)],
-        capture_output=True, text=True, check=True,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     return json.loads(out.stdout)
 
@@ -46,16 +48,20 @@ def main() -> None:
     print("1. MSA of grain1 on a 50^3 grid (fresh process each; RSS includes the interpreter)")
     for sf in (1.0, 3.0, 5.0):
         r = run_child("greedy_cover", 50, sf)
-        print(f"   S_F = {sf:g}: {r['n_spheres']} spheres from {r['n_cells']} cells, "
-              f"{r['seconds']:.2f} s, peak RSS {r['peak_rss_mb']:.0f} MB")
+        print(
+            f"   S_F = {sf:g}: {r['n_spheres']} spheres from {r['n_cells']} cells, "
+            f"{r['seconds']:.2f} s, peak RSS {r['peak_rss_mb']:.0f} MB"
+        )
     print("2. dense-matrix greedy (paper) against lazy greedy, grain1 on a 25^3 grid")
     for sf in (1.0, 3.0, 5.0):
         dense, lazy = run_child("dense_greedy_cover", 25, sf), run_child("greedy_cover", 25, sf)
-        print(f"   S_F = {sf:g}: dense {dense['seconds']:.3f} s ({dense['n_spheres']} spheres, "
-              f"peak {dense['peak_rss_mb']:.0f} MB), lazy {lazy['seconds']:.3f} s "
-              f"({lazy['n_spheres']} spheres, peak {lazy['peak_rss_mb']:.0f} MB), "
-              f"ratio {dense['seconds'] / lazy['seconds']:.1f}x, "
-              f"same count: {dense['n_spheres'] == lazy['n_spheres']}")
+        print(
+            f"   S_F = {sf:g}: dense {dense['seconds']:.3f} s ({dense['n_spheres']} spheres, "
+            f"peak {dense['peak_rss_mb']:.0f} MB), lazy {lazy['seconds']:.3f} s "
+            f"({lazy['n_spheres']} spheres, peak {lazy['peak_rss_mb']:.0f} MB), "
+            f"ratio {dense['seconds'] / lazy['seconds']:.1f}x, "
+            f"same count: {dense['n_spheres'] == lazy['n_spheres']}"
+        )
     import trimesh
 
     from powderbed.grains.voxels import discretise
@@ -65,8 +71,10 @@ def main() -> None:
     start = time.perf_counter()
     cells = discretise(mesh.vertices, mesh.faces, 50)
     seconds = time.perf_counter() - start
-    print(f"3. discretisation, {len(mesh.faces)} triangles, 50^3 cells: {seconds:.3f} s "
-          f"({int(cells.inside.sum())} inside)")
+    print(
+        f"3. discretisation, {len(mesh.faces)} triangles, 50^3 cells: {seconds:.3f} s "
+        f"({int(cells.inside.sum())} inside)"
+    )
 
 
 if __name__ == "__main__":

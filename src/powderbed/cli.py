@@ -37,7 +37,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     ab.add_argument("--samples", type=int, default=5000, help="surface height samples")
     vx = sub.add_parser(
-        "voxelize", help="stair-step discretisation of a closed STL: volume (Eq. 8, 10), inertia (Eq. 9)"
+        "voxelize",
+        help="stair-step discretisation of a closed STL: volume (Eq. 8, 10), inertia (Eq. 9)",
     )
     vx.add_argument("stl")
     vx.add_argument("--cells", type=int, default=50, help="cells per direction (default 50)")
@@ -83,7 +84,9 @@ def _grain_command(args) -> int:
         if args.command == "voxelize":
             _, result = voxel_report(mesh, args.cells, args.density)
         else:
-            template, result = msa_report(mesh, args.cells, args.sf, args.density, Path(args.stl).stem)
+            template, result = msa_report(
+                mesh, args.cells, args.sf, args.density, Path(args.stl).stem
+            )
             if args.output:
                 write_molecule(args.output, template)
                 result["molecule_file"] = args.output

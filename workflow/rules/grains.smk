@@ -29,10 +29,10 @@ rule grain_stl:
         "results/grains/{grain}/grain.stl",
     log:
         "results/logs/grain_stl/{grain}.log",
-    params:
-        size=lambda wildcards: config["grains"]["sizes"][wildcards.grain],
     conda:
         "../envs/powderbed.yaml"
+    params:
+        size=lambda wildcards: config["grains"]["sizes"][wildcards.grain],
     script:
         "../scripts/grain_stl.py"
 
@@ -48,12 +48,12 @@ rule grain_discretisation:
         "results/logs/grain_discretisation/{grain}.log",
     benchmark:
         "results/benchmarks/grain_discretisation/{grain}.tsv"
+    conda:
+        "../envs/powderbed.yaml"
     params:
         cells=config["grains"]["cells"],
         density=config["material"]["density"],
         seed=config["grains"]["mc_seed"],
-    conda:
-        "../envs/powderbed.yaml"
     script:
         "../scripts/grain_discretisation.py"
 
@@ -71,13 +71,13 @@ rule grain_msa:
         "results/logs/grain_msa/{grain}.log",
     benchmark:
         "results/benchmarks/grain_msa/{grain}.tsv"
+    conda:
+        "../envs/powderbed.yaml"
     params:
         cells=config["grains"]["cells"],
         density=config["material"]["density"],
         smoothing=config["grains"]["smoothing"],
         report=config["grains"]["smoothing_report"],
-    conda:
-        "../envs/powderbed.yaml"
     script:
         "../scripts/grain_msa.py"
 
@@ -112,10 +112,10 @@ rule grain_figures:
         fig10="results/figures/fig10_grains.png",
     log:
         "results/logs/grain_figures.log",
+    conda:
+        "../envs/powderbed.yaml"
     params:
         grains=GRAINS,
         smoothing=config["grains"]["smoothing"],
-    conda:
-        "../envs/powderbed.yaml"
     script:
         "../scripts/grain_figures.py"

@@ -19,8 +19,14 @@ for sf in sorted(set(sm.params.report) | {sm.params.smoothing}):
     c = template.centres
     tables.append(
         pd.DataFrame(
-            {"grain": grain, "smoothing": sf, "x": c[:, 0], "y": c[:, 1], "z": c[:, 2],
-             "diameter": template.diameters}
+            {
+                "grain": grain,
+                "smoothing": sf,
+                "x": c[:, 0],
+                "y": c[:, 1],
+                "z": c[:, 2],
+                "diameter": template.diameters,
+            }
         )
     )
     if sf == sm.params.smoothing:

@@ -69,11 +69,15 @@ def table2_row(mesh: trimesh.Trimesh, n: int, density: float, seed: int) -> dict
         **report,
         "mc_samples": mc["samples"],
         "mc_volume_rel_error": mc["volume_rel_error"],
-        "volume_error_x1e4": abs(report["volume_stl"] - report["volume"]) / report["volume_stl"] * 1e4,
+        "volume_error_x1e4": abs(report["volume_stl"] - report["volume"])
+        / report["volume_stl"]
+        * 1e4,
         "inertia_error_2norm_x1e3": np.linalg.norm(inertia - mc["inertia"], 2)
-        / np.linalg.norm(mc["inertia"], 2) * 1e3,
+        / np.linalg.norm(mc["inertia"], 2)
+        * 1e3,
         "inertia_error_infnorm_x1e3": np.linalg.norm(inertia - mc["inertia"], np.inf)
-        / np.linalg.norm(mc["inertia"], np.inf) * 1e3,
+        / np.linalg.norm(mc["inertia"], np.inf)
+        * 1e3,
     }
 
 

@@ -175,7 +175,9 @@ def dense_greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
     if left.any():
         rim = points[left]
         rim_radii = np.full(len(rim), smoothing * float(cells.width.max()) / 2.0)
-        sub = ((rim[:, None, :] - rim[None, :, :]) ** 2).sum(axis=2) <= (rim_radii[None, :] + tol) ** 2
+        sub = ((rim[:, None, :] - rim[None, :, :]) ** 2).sum(axis=2) <= (
+            rim_radii[None, :] + tol
+        ) ** 2
         rest = np.ones(len(rim), bool)
         picked = []
         while rest.any():
