@@ -44,3 +44,25 @@ wildcard_constraints:
 
 def rod_template_files(wildcards=None):
     return expand("results/templates/rod_Ar{ar}.mol", ar=ROD_RATIOS)
+
+
+GRAINS = list(config["grains"]["sizes"])
+# inputs users bring live beside the Snakefile, whatever --directory says
+RESOURCES = Path(workflow.main_snakefile).parent / "resources"
+
+
+def grain_image(wildcards):
+    for ext in ("png", "tif", "tiff"):
+        path = RESOURCES / "sem" / f"{wildcards.grain}.{ext}"
+        if path.exists():
+            return str(path)
+    raise ValueError(
+        f"grains.sizes lists {wildcards.grain} but resources/sem/ holds no "
+        f"{wildcards.grain}.png, .tif or .tiff (nor resources/stl/ a {wildcards.grain}.stl)"
+    )
+
+
+def grain_stl(wildcards):
+    """A user's STL takes the place of the reconstruction."""
+    user = RESOURCES / "stl" / f"{wildcards.grain}.stl"
+    return str(user) if user.exists() else f"results/grains/{wildcards.grain}/grain.stl"

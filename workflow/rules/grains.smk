@@ -1,25 +1,3 @@
-GRAINS = list(config["grains"]["sizes"])
-# inputs users bring live beside the Snakefile, whatever --directory says
-RESOURCES = Path(workflow.main_snakefile).parent / "resources"
-
-
-def grain_image(wildcards):
-    for ext in ("png", "tif", "tiff"):
-        path = RESOURCES / "sem" / f"{wildcards.grain}.{ext}"
-        if path.exists():
-            return str(path)
-    raise ValueError(
-        f"grains.sizes lists {wildcards.grain} but resources/sem/ holds no "
-        f"{wildcards.grain}.png, .tif or .tiff (nor resources/stl/ a {wildcards.grain}.stl)"
-    )
-
-
-def grain_stl(wildcards):
-    """A user's STL takes the place of the reconstruction."""
-    user = RESOURCES / "stl" / f"{wildcards.grain}.stl"
-    return str(user) if user.exists() else f"results/grains/{wildcards.grain}/grain.stl"
-
-
 rule grain_stl:
     """Segment the SEM image, build its depth map, mirror it and mesh the
     closed grain at its configured size (Fig. 7)."""
