@@ -180,10 +180,8 @@ def spread_with_blade(
         motion = BladeMotion(
             data_file=blade_file.name,
             velocity=velocity,
-            duration=duration,
             y_min=y_min,
             z_max=z_max,
-            sphere_density=material["density"] * BLADE_DENSITY_FACTOR,
         )
     dt = bed["timestep"]
     d_max = max(d, spheres.diameter)

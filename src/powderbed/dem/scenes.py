@@ -112,15 +112,13 @@ def rainfall_deck(
 
 @dataclass(frozen=True)
 class BladeMotion:
-    """A blade of spheres (positions at the start, in metres) translating at
-    `velocity` along +y for `duration` seconds."""
+    """A blade of spheres (in a data file, heavy enough that a contact's
+    effective mass is the particle's) translating at `velocity` along +y."""
 
     data_file: str  # LAMMPS data file with the blade's spheres
     velocity: float  # m/s
-    duration: float  # s
     y_min: float  # m, the box must reach this far back to hold the blade
     z_max: float  # m, and this high (at least as high as the bed's box)
-    sphere_density: float  # kg/m3: heavy, so a contact's effective mass is the particle's
 
 
 def continue_bed_deck(
@@ -159,7 +157,6 @@ def continue_bed_deck(
             f"change_box all y final {_fmt(blade.y_min)} $(yhi) "
             f"z final $(zlo) {_fmt(blade.z_max)} units box",
             f"read_data {blade.data_file} add append group blade",
-            f"set group blade density {_fmt(blade.sphere_density)}",
             f"neigh_modify exclude molecule/intra particles exclude type {blade_type} {blade_type}",
             f"velocity blade set 0 {_fmt(blade.velocity)} 0 units box",
             f"fix push blade move linear 0 {_fmt(blade.velocity)} 0",
