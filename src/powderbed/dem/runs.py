@@ -21,6 +21,8 @@ CLOUD_FRACTION = 0.3
 # a blade sphere is this much denser than a particle, so the effective mass of
 # a blade contact is the particle's own
 BLADE_DENSITY_FACTOR = 1.0e6
+# neighbour-list skin in sphere diameters
+SKIN = 0.2
 
 
 def bounding_radius(t: Template) -> float:
@@ -85,7 +87,7 @@ def rainfall_bed(
         workdir / "cloud.rigid",
     )
     dt = timestep(templates, contact)
-    skin = 0.2 * d
+    skin = SKIN * d
     deck = rainfall_deck(
         cloud_data="cloud.data",
         cloud_rigid="cloud.rigid",
@@ -185,7 +187,7 @@ def spread_with_blade(
         )
     dt = bed["timestep"]
     d_max = max(d, spheres.diameter)
-    skin = 0.2 * d
+    skin = SKIN * d
     deck = continue_bed_deck(
         restart=str(Path(restart).resolve()),
         n_types=bed["n_types"],
