@@ -88,6 +88,7 @@ def rainfall_bed(
     )
     dt = timestep(templates, contact)
     skin = SKIN * d
+    cutoff = ghost_cutoff(templates, skin)
     deck = rainfall_deck(
         cloud_data="cloud.data",
         cloud_rigid="cloud.rigid",
@@ -101,12 +102,13 @@ def rainfall_bed(
         length=length,
         restart_name=restart.name,
         dump_name=dump.name,
-        comm_cutoff=ghost_cutoff(templates, skin),
+        comm_cutoff=cutoff,
         skin=skin,
     )
     deck_path = workdir / "in.rainfall"
     deck_path.write_text(deck)
     run_lammps(deck_path, log, ranks=ranks, cwd=workdir)
+    stats = loop_stats(log)
     info = {
         "n_bodies": n_bodies,
         "n_atoms": n_atoms,
@@ -115,10 +117,10 @@ def rainfall_bed(
         "collision_time": dt / contact["timestep_fraction"],
         "mean_body_volume": mean_volume,
         "box_top": float(box[2, 1]),
-        "ghost_cutoff": ghost_cutoff(templates, skin),
+        "ghost_cutoff": cutoff,
         "settled_ke_per_body": last_thermo_value(log, "v_ke_per_body"),
-        "settle_time": loop_stats(log)["steps"] * dt,
-        **loop_stats(log),
+        "settle_time": stats["steps"] * dt,
+        **stats,
     }
     summary.write_text(json.dumps(info, indent=2))
     return info

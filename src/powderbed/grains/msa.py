@@ -154,15 +154,26 @@ def _lazy_cover(
 def dense_greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
     """The paper's description, literally: the N x N_int 0/1 matrix of cells
     in candidates, the column with the most ones accepted and its rows
-    removed until no row is left. Kept as the reference the lazy version is
-    tested and benchmarked against; memory grows as N x N_int."""
+    removed until no row is left (then the same for the rim cells, as in
+    `greedy_cover`). Kept as the reference the lazy version is tested and
+    benchmarked against; memory grows as N x N_int."""
     centres, core, radii = candidates(cells, smoothing)
     points = cells.centres(cells.inside)
     tol = 1e-9 * float(cells.width.max())
-    d2 = ((points[:, None, :] - centres[None, :, :]) ** 2).sum(axis=2)
-    m = d2 <= (radii[None, :] + tol) ** 2
-    del d2
     left = np.ones(len(points), bool)
+    chosen = _dense_cover(points, left, centres, radii + tol)
+    parts = [(centres[chosen], radii[chosen], core[chosen])]
+    if left.any():
+        rim = points[left]
+        rim_radii = np.full(len(rim), smoothing * float(cells.width.max()) / 2.0)
+        picked = _dense_cover(rim, np.ones(len(rim), bool), rim, rim_radii + tol)
+        parts.append((rim[picked], rim_radii[picked], np.zeros(len(picked))))
+    return SphereSet(*(np.concatenate(p) for p in zip(*parts)))
+
+
+def _dense_cover(points, left, centres, radii) -> list[int]:
+    """Greedy over the full membership matrix; `left` is updated in place."""
+    m = ((points[:, None, :] - centres[None, :, :]) ** 2).sum(axis=2) <= radii[None, :] ** 2
     chosen = []
     while left.any():
         gains = m[left].sum(axis=0)
@@ -171,18 +182,4 @@ def dense_greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
             break
         chosen.append(j)
         left &= ~m[:, j]
-    parts = [(centres[chosen], radii[chosen], core[chosen])]
-    if left.any():
-        rim = points[left]
-        rim_radii = np.full(len(rim), smoothing * float(cells.width.max()) / 2.0)
-        sub = ((rim[:, None, :] - rim[None, :, :]) ** 2).sum(axis=2) <= (
-            rim_radii[None, :] + tol
-        ) ** 2
-        rest = np.ones(len(rim), bool)
-        picked = []
-        while rest.any():
-            j = int(np.argmax(sub[rest].sum(axis=0)))
-            picked.append(j)
-            rest &= ~sub[:, j]
-        parts.append((rim[picked], rim_radii[picked], np.zeros(len(picked))))
-    return SphereSet(*(np.concatenate(p) for p in zip(*parts)))
+    return chosen
