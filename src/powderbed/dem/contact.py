@@ -72,3 +72,7 @@ class ContactModel:
     def wall_command(self, fix_id: str, group: str, planes: str, rolling: bool = False) -> str:
         """Flat walls (`planes` as fix wall/gran takes them) with this contact model."""
         return f"fix {fix_id} {group} wall/gran granular {self._model_args(rolling)} {planes}"
+
+    def region_wall_command(self, fix_id: str, group: str, region: str) -> str:
+        """A wall on the surface of a (moving) region, without rolling resistance."""
+        return f"fix {fix_id} {group} wall/gran/region granular {self._model_args(False)} region {region}"

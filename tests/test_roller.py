@@ -1,0 +1,92 @@
+"""The roller on real LAMMPS: a sphere held under it feels the right normal
+force and the roller's true surface velocity, also where it straddles the
+periodic boundary the roller's region spans."""
+
+import math
+
+import numpy as np
+import pytest
+
+from powderbed.spreaders.roller import Roller
+from tests.conftest import RHO, D
+
+SPHERE_MASS = RHO * math.pi / 6 * D**3
+RADIUS = 5 * D
+OVERLAP = 0.01 * D
+WIDTH = 6 * D
+
+
+def _sphere_under_roller(lmp, contact, x, omega, velocity):
+    """One sphere resting on nothing, held still (never integrated), its top
+    `OVERLAP` into the roller whose axis is right above it."""
+    roller = Roller(radius=RADIUS, angular_velocity=omega, gap=D - OVERLAP)
+    dt = contact.timestep(SPHERE_MASS, 0.02)
+    lmp.commands_list(
+        [
+            "units si",
+            "atom_style sphere",
+            "atom_modify map array",
+            "boundary p f f",
+            f"region box block 0 {WIDTH} 0 {20 * D} 0 {20 * D} units box",
+            "create_box 1 box",
+            "comm_modify vel yes",
+            *contact.pair_commands(),
+            f"neighbor {0.2 * D} bin",
+            f"timestep {dt}",
+            f"create_atoms 1 single {x} {10 * D} {D / 2} units box",
+            f"set atom 1 diameter {D} density {RHO}",
+            *roller.lammps_commands(contact, "all", axis_y=10 * D, velocity=velocity),
+            "run 0",
+        ]
+    )
+    return roller, dt
+
+
+def _force(lmp):
+    return lmp.numpy.extract_atom("f")[0].copy()
+
+
+@pytest.mark.parametrize("x", [3 * D, 0.01 * D, WIDTH - 0.01 * D])
+def test_roller_presses_down_with_the_spring_force(lmp, paper_contact, x):
+    _sphere_under_roller(lmp, paper_contact, x, omega=0.0, velocity=0.0)
+    lmp.command("run 5")
+    f = _force(lmp)
+    assert np.all(np.isfinite(f))
+    assert f[2] == pytest.approx(-paper_contact.k_n * OVERLAP, rel=1e-6)
+    assert abs(f[0]) < 1e-9 * abs(f[2]) and abs(f[1]) < 1e-9 * abs(f[2])
+
+
+@pytest.mark.parametrize("x", [3 * D, 0.01 * D])
+def test_roller_drags_at_its_surface_velocity(lmp, paper_contact, x):
+    omega, velocity = 40.0, 0.01  # counter-rotating: bottom moves at V + omega R
+    roller, dt = _sphere_under_roller(lmp, paper_contact, x, omega, velocity)
+    expected = roller.surface_velocity([x, 10 * D, D - OVERLAP], 10 * D, velocity)
+    assert expected[1] == pytest.approx(velocity + omega * RADIUS)
+    # while the contact sticks, the tangential spring stretches at the
+    # relative velocity: the force grows at k_t times the surface velocity
+    lmp.command("run 10")
+    f0 = _force(lmp)
+    lmp.command("run 100")
+    f1 = _force(lmp)
+    rate = (f1 - f0) / (100 * dt * paper_contact.k_t)
+    assert rate[1] == pytest.approx(expected[1], rel=2e-3)
+    assert abs(rate[0]) < 1e-6 * expected[1]
+
+
+@pytest.mark.parametrize("x", [3 * D, 0.01 * D])
+def test_sliding_under_the_roller_feels_coulomb_friction(lmp, paper_contact, x):
+    _sphere_under_roller(lmp, paper_contact, x, omega=40.0, velocity=0.0)
+    lmp.command("run 20000")
+    f = _force(lmp)
+    f_n = paper_contact.k_n * OVERLAP
+    assert f[2] == pytest.approx(-f_n, rel=1e-9)
+    assert f[1] == pytest.approx(paper_contact.friction * f_n, rel=1e-9)
+    assert abs(f[0]) < 1e-9 * f_n
+
+
+@pytest.mark.parametrize(
+    "radius, omega, match", [(2 * D, 10.0, "smaller than the gap"), (10 * D, -5.0, "wheel")]
+)
+def test_roller_refuses_a_radius_below_the_gap_or_forward_rolling(radius, omega, match):
+    with pytest.raises(ValueError, match=match):
+        Roller(radius=radius, angular_velocity=omega, gap=5 * D)
