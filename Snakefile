@@ -24,6 +24,7 @@ rule all:
     input:
         "results/tables/spreading.parquet",
         "results/figures/fig06_blade_sweep.png",
+        "results/figures/fig11_roller_vs_blade.png",
         "results/tables/table2_discretisation.parquet",
         "results/tables/msa_sphere_counts.parquet",
         "results/figures/fig08_discretisation.png",

@@ -64,11 +64,12 @@ def main() -> None:
         + (" (reused results)" if args.reuse else "")
     )
 
-    runs = sorted((workdir / "results/spreading/rods/blade").rglob("run.json"))
+    seed = config["bed"]["seed"]
+    runs = sorted((workdir / f"results/spreading/rods/seed{seed}/blade").rglob("run.json"))
     blade_run = json.loads(runs[-1].read_text())
     bare_dir = workdir / "bench_bare"
     bare_dir.mkdir(exist_ok=True)
-    bed = workdir / "results/beds/rods"
+    bed = workdir / f"results/beds/rods/seed{seed}"
     bare = spread_with_blade(
         restart=bed / "bed.restart",
         bed_dump=bed / "bed.dump",
@@ -76,6 +77,7 @@ def main() -> None:
         material=config["material"],
         contact=config["contact"],
         domain=config["domain"],
+        spreading=config["spreading"],
         blade=config["blade"],
         run=config["run"],
         n_s=blade_run["n_s"],

@@ -32,7 +32,11 @@ def main() -> None:
         for b_s in config["sweep"]["b_s"]:
             for n_s in config["sweep"]["n_s"]:
                 p = BladeProfile(
-                    a_s=a_s * d, b_s=b_s * d, n_s=n_s, gap=b["gap"] * d, height=b["face_height"] * d
+                    a_s=a_s * d,
+                    b_s=b_s * d,
+                    n_s=n_s,
+                    gap=config["spreading"]["gap"] * d,
+                    height=b["face_height"] * d,
                 )
                 s = blade_spheres(p, width, b["sphere_diameter"] * d, b["sphere_spacing"] * d)
                 e = geometric_error(p, s, probe_radius=d / 2, width=width)

@@ -33,13 +33,19 @@ bed:
   max_settle_time: 0.1      # s, the rule fails if the bed has not settled by then
   seed: 4242
 
-blade:
+spreading:                  # both spreaders
   gap: 5.0                  # [D], delta: lowest point above the bottom wall
+  start_clearance: 1.0      # [D], front edge behind the rearmost sphere above the gap
+  travel_beyond_bed: 2.0    # [D], last point touching the layer ends this far past the bed
+
+blade:
   face_height: 6.0          # [D], straight faces above the head (the heap stays below 10 D)
   sphere_diameter: 1.0      # [D], the spheres that make up the blade
   sphere_spacing: 0.5       # [D], their spacing along the profile and across x
-  start_clearance: 1.0      # [D], front edge behind the rearmost sphere above the gap
-  travel_beyond_bed: 2.0    # [D], back edge's final distance past the bed's end
+
+roller:                     # counter-rotating roller (grain study)
+  radius: 8.0               # [D], at least the gap
+  angular_velocity: 125.0   # rad/s, >= 0: front face up, lowest point moving forward (omega R = 0.1 m/s)
 
 sweep:                      # every combination is one spreading run
   n_s: [0.5, 1.0, 2.0, 5.0]
@@ -59,14 +65,28 @@ run:
   thermo_interval: 1.0e-3   # s of simulated time between thermo lines
 
 grains:                     # realistic grains from SEM images (Section 4.1)
-  sizes:                    # m, largest extent; image resources/sem/{name}.png (or .tif)
-    grain1: 8.0e-5
-    grain2: 7.0e-5
-    grain3: 9.0e-5
-    grain4: 8.0e-5
-    grain5: 7.5e-5
-    grain6: 8.5e-5
+  sizes:                    # m, largest extent (as long as the rods); image resources/sem/{name}.png (or .tif)
+    grain1: 2.0e-4
+    grain2: 1.75e-4
+    grain3: 2.25e-4
+    grain4: 2.0e-4
+    grain5: 1.875e-4
+    grain6: 2.125e-4
   cells: 50                 # stair-step cells per direction of each bounding box
   smoothing: 5.0            # S_F of the molecule files
   smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported
   mc_seed: 7                # seed of the Monte Carlo check of Table 2
+
+grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, grains 1-6 in equal numbers
+  domain:
+    width: 4.0              # [D], periodic
+    bed_length: 10.0        # [D]
+  bed_thickness: 8.0        # [D]
+  gap: 4.0                  # [D], both spreaders
+  analysis_y: [2.0, 9.0]    # [D], measurement box along the bed
+  blade:                    # the paper's optimum; a_s, b_s scaled by bed_length / 400 D (here 2.5, 1.25)
+    n_s: 5.0
+    a_s: 100.0              # [D]
+    b_s: 50.0               # [D]
+  velocities: [0.1, 0.2, 0.4]   # m/s, V of both spreaders
+  seeds: [4242, 4243]       # one poured bed per seed: the replicates

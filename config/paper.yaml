@@ -15,8 +15,9 @@ rods:
 domain: {width: 24.6, bed_length: 300.0}
 bed: {thickness: 10.0, packing_guess: 0.5, pour_velocity: 0.1, ke_per_body: 1.0e-15,
   check_interval: 0.0002, max_settle_time: 0.5, seed: 4242}
-blade: {gap: 5.0, face_height: 30.0, sphere_diameter: 1.0, sphere_spacing: 0.5, start_clearance: 1.0,
-  travel_beyond_bed: 2.0}
+spreading: {gap: 5.0, start_clearance: 1.0, travel_beyond_bed: 2.0}
+blade: {face_height: 30.0, sphere_diameter: 1.0, sphere_spacing: 0.5}
+roller: {radius: 100.0, angular_velocity: 10.0}
 sweep:
   n_s: [0.5, 1.0, 1.5, 2.0, 5.0, 7.5, 10.0, 15.0]
   a_s: [10.0, 25.0, 100.0]
@@ -31,13 +32,24 @@ run: {ranks_bed: 8, ranks_spreading: 4, thermo_interval: 0.001}
 
 grains:                     # realistic grains from SEM images (Section 4.1)
   sizes:                    # m, largest extent; image resources/sem/{name}.png (or .tif)
-    grain1: 8.0e-5
-    grain2: 7.0e-5
-    grain3: 9.0e-5
-    grain4: 8.0e-5
-    grain5: 7.5e-5
-    grain6: 8.5e-5
+    grain1: 2.0e-4
+    grain2: 1.75e-4
+    grain3: 2.25e-4
+    grain4: 2.0e-4
+    grain5: 1.875e-4
+    grain6: 2.125e-4
   cells: 50                 # stair-step cells per direction of each bounding box
   smoothing: 5.0            # S_F of the molecule files
   smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported
   mc_seed: 7                # seed of the Monte Carlo check of Table 2
+
+# Fig. 11: the unscaled optimum blade (a_s = 100 D, b_s = 50 D) and the roller
+# at three speeds from the paper's lowest, 0.03 m/s, three seeds each
+grain_study:
+  domain: {width: 24.6, bed_length: 300.0}
+  bed_thickness: 10.0
+  gap: 5.0
+  analysis_y: [50.0, 250.0]
+  blade: {n_s: 5.0, a_s: 100.0, b_s: 50.0}
+  velocities: [0.03, 0.06, 0.09]
+  seeds: [4242, 4243, 4244]

@@ -61,6 +61,17 @@ def test_rod_lattice_counts_each_body_once(tmp_path):
     )
     v_rod = union_volume(np.array([-offset, offset]), np.full(2, D / 2))
     assert result["phi_s"] == pytest.approx(v_rod / (1.5 * D**3), rel=5e-3)
+    # a template's volume (by atom type) takes the place of the spheres' union,
+    # and Eq. 11 divides by the given mean volume
+    bed = read_dump(tmp_path / "rods.dump")
+    footprint = np.array([box[0], [2 * D, 6 * D]])
+    given = analyse_bed(
+        bed, footprint, (0, 4 * D), type_volumes={1: 0.5 * v_rod}, mean_volume=8.0 * v_rod
+    )
+    assert given["phi_s"] == pytest.approx(0.5 * result["phi_s"], rel=1e-12)
+    assert given["roughness"] == pytest.approx(result["roughness"] / 2, rel=1e-12)
+    with pytest.raises(ValueError, match="atom types \\[1\\] have no template volume"):
+        analyse_bed(bed, footprint, (0, 4 * D), type_volumes={2: v_rod})
 
 
 @pytest.mark.parametrize("periodic", [(True, True, True), (True, False, False)])

@@ -1,17 +1,21 @@
 """SEM image -> closed STL, bad inputs, and grain molecule files on LAMMPS."""
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
 import trimesh
+import yaml
 from PIL import Image
 
 from powderbed.cli import main
-from powderbed.grains.grain import MeshError, load_mesh, msa_report
-from powderbed.grains.molecule import write_molecule
+from powderbed.dem.engine import LammpsError, check_molecule_file
+from powderbed.dem.runs import rainfall_bed
+from powderbed.grains.grain import MeshError, check_molecule_against_stl, load_mesh, msa_report
+from powderbed.grains.molecule import read_molecule, write_molecule
 from powderbed.grains.sem import ImageError, reconstruct, synthetic_sem
-from tests.conftest import RHO
+from tests.conftest import RHO, ROOT
 
 
 @pytest.fixture(scope="module")
@@ -119,3 +123,64 @@ def test_grain_molecule_round_trips_through_lammps(tmp_path, grain_png, lmp):
     assert lmp.get_natoms() == summary["n_spheres"]
     # LAMMPS reports the header mass (the stair-step one), not the spheres' own
     assert lmp.extract_variable("mass") == pytest.approx(template.props.mass, rel=1e-9)
+
+
+@pytest.fixture(scope="module")
+def grain_files(tmp_path_factory, grain_png):
+    """A grain's STL and its molecule file, as the pipeline writes them."""
+    folder = tmp_path_factory.mktemp("grain")
+    mesh = reconstruct(grain_png, 2e-4)
+    mesh.export(folder / "grain.stl")
+    template, _ = msa_report(mesh, 30, 5.0, RHO, "grain")
+    write_molecule(folder / "grain.mol", template)
+    return folder / "grain.stl", folder / "grain.mol", template
+
+
+def test_a_grain_molecule_agrees_with_its_stl(grain_files):
+    stl, mol, _ = grain_files
+    check_molecule_file(mol)
+    errors = check_molecule_against_stl(read_molecule(mol, RHO), stl, RHO)
+    assert errors["mass"] < 0.01 and errors["inertia"] < 0.02
+
+
+def test_a_molecule_file_lammps_refuses_is_named_with_lammps_reason(tmp_path, grain_files):
+    _, mol, _ = grain_files
+    broken = tmp_path / "broken.mol"
+    # the header promises one sphere more than the sections hold
+    text = mol.read_text()
+    n = int(text.split(" atoms")[0].split()[-1])
+    broken.write_text(text.replace(f"{n} atoms", f"{n + 1} atoms", 1))
+    with pytest.raises(LammpsError, match="broken.mol.*LAMMPS rejects.*ERROR"):
+        check_molecule_file(broken)
+
+
+def test_mass_properties_that_disagree_with_the_stl_are_refused(tmp_path, grain_files):
+    stl, _, template = grain_files
+    p = template.props
+    heavier = replace(template, props=replace(p, mass=1.1 * p.mass, inertia=1.1 * p.inertia))
+    with pytest.raises(ValueError, match="disagree with .*grain.stl.*mass off by 10 %"):
+        check_molecule_against_stl(heavier, stl, RHO)
+
+
+def test_the_bed_rule_checks_grains_before_pouring(tmp_path, grain_files):
+    stl, _, template = grain_files
+    p = template.props
+    wrong = tmp_path / "wrong.mol"
+    write_molecule(wrong, replace(template, props=replace(p, inertia=2.0 * p.inertia)))
+    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    with pytest.raises(ValueError, match="inertia off"):
+        rainfall_bed(
+            [wrong],
+            [1.0],
+            config["material"],
+            config["contact"],
+            config["domain"],
+            config["bed"],
+            1,
+            tmp_path / "bed.restart",
+            tmp_path / "bed.dump",
+            tmp_path / "bed.json",
+            tmp_path / "log.lammps",
+            reference_stls=[stl],
+        )
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["wrong.mol"]

@@ -7,10 +7,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
+from powderbed.figures.roller_vs_blade import replicate_stats
 from tests.conftest import ROOT
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
@@ -50,7 +52,8 @@ def finished(tmp_path_factory):
 
 def test_tiny_pipeline_runs_end_to_end(finished):
     table = pd.read_parquet(finished / "results/tables/spreading.parquet")
-    assert sorted(table["n_s"]) == sorted(TEST_CONFIG["sweep"]["n_s"])
+    rods = table[table["mix"] == "rods"]
+    assert sorted(rods["n_s"]) == sorted(TEST_CONFIG["sweep"]["n_s"])
     assert table["phi_s"].between(0.05, 0.74).all()
     assert (table["roughness"] > 0).all()
     assert (finished / "results/tables/spreading.csv").exists()
@@ -58,6 +61,24 @@ def test_tiny_pipeline_runs_end_to_end(finished):
     for run_dir in table["run_dir"]:
         assert (finished / run_dir / "final.dump").exists()
         assert "Loop time" in (finished / run_dir / "log.lammps").read_text()
+
+
+def test_grain_study_keeps_every_replicate_of_both_spreaders(finished):
+    table = pd.read_parquet(finished / "results/tables/spreading.parquet")
+    grains = table[table["mix"] == "grains"]
+    study = TEST_CONFIG["grain_study"]
+    points = grains.groupby(["spreader", "velocity"])["seed"].apply(sorted)
+    assert len(points) == 2 * len(study["velocities"])
+    assert all(seeds == sorted(study["seeds"]) for seeds in points)
+    assert (finished / "results/figures/fig11_roller_vs_blade.png").stat().st_size > 10_000
+    # the optimised blade, scaled to the short bed
+    blade = grains[grains["spreader"] == "blade"]
+    scale = study["domain"]["bed_length"] / 400.0
+    assert blade["a_s"].eq(study["blade"]["a_s"] * scale).all()
+    # LAMMPS moved the roller by V t from where it was put
+    roller = grains[grains["spreader"] == "roller"]
+    expected = roller["velocity"] * roller["steps"] * roller["timestep"]
+    assert (roller["spreader_travel"] / expected).between(0.999, 1.001).all()
 
 
 def test_nothing_to_do_after_a_finished_run(finished):
@@ -73,6 +94,7 @@ def test_new_n_s_adds_one_run_and_keeps_the_bed(finished):
         "analyse_run": 1,
         "spreading_table": 1,
         "fig06_blade_sweep": 1,
+        "fig11_roller_vs_blade": 1,
     }
 
 
@@ -88,8 +110,11 @@ def test_new_contact_stiffness_rebuilds_the_bed(finished):
     config = copy.deepcopy(TEST_CONFIG)
     config["contact"]["k_n"] = 1600.0
     jobs = planned_jobs(finished, config)
-    assert jobs.get("rainfall_bed") == 1
-    assert jobs.get("spread_blade") == len(TEST_CONFIG["sweep"]["n_s"])
+    study = TEST_CONFIG["grain_study"]
+    replicates = len(study["seeds"]) * len(study["velocities"])
+    assert jobs.get("rainfall_bed") == 1 + len(study["seeds"])
+    assert jobs.get("spread_blade") == len(TEST_CONFIG["sweep"]["n_s"]) + replicates
+    assert jobs.get("spread_roller") == replicates
 
 
 def _edit(config, dotted, value):
@@ -110,7 +135,11 @@ def _edit(config, dotted, value):
     [
         ("contact.k_nn", 1500.0, "k_nn"),  # misspelt key
         ("contact.timestep_fraction", 0.5, "timestep_fraction"),
-        ("blade.gap", 0.5, "gap"),
+        ("spreading.gap", 0.5, "gap"),
+        ("roller.radius", 1.0, "roller.radius"),
+        ("roller.angular_velocity", -10.0, "roller.angular_velocity"),
+        ("grain_study.analysis_y", [1.0, 50.0], "grain_study.analysis_y"),
+        ("grain_study.seeds", [], "seeds"),
         ("sweep.n_s", [0.0, 2.0], "n_s"),
         ("rods.fractions", [0.0, 0.0, 0.0], "empty"),
         ("rods.aspect_ratios", [], "aspect_ratios"),
@@ -128,5 +157,31 @@ def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, dotted, value,
 def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
     config = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
     jobs = planned_jobs(tmp_path, config)
-    assert jobs["rainfall_bed"] == 1
-    assert jobs["spread_blade"] == 8 * 3 * 3
+    seeds, speeds = 3, 3
+    assert jobs["rainfall_bed"] == 1 + seeds
+    assert jobs["spread_blade"] == 8 * 3 * 3 + seeds * speeds
+    assert jobs["spread_roller"] == seeds * speeds
+
+
+def test_fig11_is_drawn_from_the_table_alone(tmp_path):
+    rng = np.random.default_rng(1)
+    rows = [
+        {"mix": "grains", "spreader": s, "velocity": v, "seed": seed, "phi_s": p, "roughness": e}
+        for s in ("blade", "roller")
+        for v in (0.03, 0.06, 0.09)
+        for seed in (1, 2)
+        for p, e in [(0.55 + 0.01 * rng.standard_normal(), 0.5 + 0.05 * rng.random())]
+    ]
+    rows.append({"mix": "rods", "spreader": "blade", "velocity": 0.1, "seed": 1, "phi_s": 0.5})
+    table = tmp_path / "results/tables/spreading.parquet"
+    table.parent.mkdir(parents=True)
+    pd.DataFrame(rows).to_parquet(table)
+    figure = "results/figures/fig11_roller_vs_blade.png"
+    proc = snakemake(
+        tmp_path, TEST_CONFIG, "--cores", "1", figure, "--allowed-rules", "fig11_roller_vs_blade"
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert (tmp_path / figure).stat().st_size > 10_000
+    assert sorted(p.name for p in (tmp_path / "results").iterdir()) == ["figures", "logs", "tables"]
+    stats = replicate_stats(pd.read_parquet(table))
+    assert len(stats) == 6 and (stats[("phi_s", "count")] == 2).all()

@@ -32,13 +32,17 @@ bed:
   check_interval: 0.0002
   max_settle_time: 0.05
   seed: 4242
-blade:
+spreading:
   gap: 3.0
+  start_clearance: 1.0
+  travel_beyond_bed: 1.0
+blade:
   face_height: 4.0
   sphere_diameter: 1.0
   sphere_spacing: 0.5
-  start_clearance: 1.0
-  travel_beyond_bed: 1.0
+roller:
+  radius: 4.0
+  angular_velocity: 100.0
 sweep:
   n_s:
   - 2.0
@@ -63,9 +67,18 @@ run:
 
 grains:                     # realistic grains from SEM images (Section 4.1)
   sizes:                    # m, largest extent; image resources/sem/{name}.png (or .tif)
-    grain1: 8.0e-5
-    grain2: 7.0e-5
+    grain1: 2.0e-4
+    grain2: 1.75e-4
   cells: 20                 # stair-step cells per direction of each bounding box
   smoothing: 5.0            # S_F of the molecule files
   smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported
   mc_seed: 7                # seed of the Monte Carlo check of Table 2
+
+grain_study:
+  domain: {width: 4.0, bed_length: 6.0}
+  bed_thickness: 6.0
+  gap: 3.0
+  analysis_y: [1.0, 5.0]
+  blade: {n_s: 5.0, a_s: 100.0, b_s: 50.0}
+  velocities: [0.25, 0.5]
+  seeds: [1, 2]

@@ -45,6 +45,13 @@ def rod_mix(rods: dict) -> list[tuple[float, float]]:
     return [(float(a), float(f)) for a, f in zip(ratios, fractions) if f > 0]
 
 
+# L_y of the paper's Table 1 (0.04 m) in D: the length its optimum blade
+# (a_s = 100 D) was found for; a shorter configured bed scales that blade down
+PAPER_BED_LENGTH = 400.0
+
+MIXES = ("rods", "grains")
+
+
 def check_config(config: dict) -> None:
     """Refuse combinations of values that no run could use, before any job."""
     rod_mix(config["rods"])
@@ -54,14 +61,61 @@ def check_config(config: dict) -> None:
             f"blade.sphere_spacing = {blade['sphere_spacing']} must be below "
             f"blade.sphere_diameter = {blade['sphere_diameter']}, or particles slip between them"
         )
-    y_lo, y_hi = config["analysis"]["box"]["y"]
-    if not y_lo < y_hi:
-        raise ConfigError(f"analysis.box.y = [{y_lo}, {y_hi}] is empty")
-    if y_lo < 0 or y_hi > config["domain"]["bed_length"] + blade["travel_beyond_bed"]:
+    for mix, key in (("rods", "analysis.box.y"), ("grains", "grain_study.analysis_y")):
+        s = scene(config, mix)
+        y_lo, y_hi = s["analysis"]["box"]["y"]
+        end = s["domain"]["bed_length"] + s["spreading"]["travel_beyond_bed"]
+        if not y_lo < y_hi:
+            raise ConfigError(f"{key} = [{y_lo}, {y_hi}] is empty")
+        if y_lo < 0 or y_hi > end:
+            raise ConfigError(
+                f"{key} = [{y_lo}, {y_hi}] reaches outside the spread layer [0, {end:g}] "
+                "(bed length + spreading.travel_beyond_bed)"
+            )
+    roller, gap = config["roller"], config["grain_study"]["gap"]
+    if roller["radius"] < gap:
         raise ConfigError(
-            f"analysis.box.y = [{y_lo}, {y_hi}] reaches outside the spread layer "
-            f"[0, domain.bed_length + blade.travel_beyond_bed]"
+            f"roller.radius = {roller['radius']} D is smaller than the gap it spreads at "
+            f"(grain_study.gap = {gap} D)"
         )
+    if roller["angular_velocity"] < 0:
+        raise ConfigError(
+            f"roller.angular_velocity = {roller['angular_velocity']} rad/s: a negative spin "
+            "rolls the roller forward like a wheel; a counter-rotating roller needs >= 0 "
+            "(its front face moves up)"
+        )
+
+
+def scene(config: dict, mix: str, seed: int | None = None) -> dict:
+    """Domain, bed, spreading and analysis settings of one particle mix: the
+    rod sweep uses the top-level keys, the realistic grains `grain_study`'s."""
+    if mix not in MIXES:
+        raise ConfigError(f"unknown particle mix {mix!r}: expected one of {MIXES}")
+    domain, bed = dict(config["domain"]), dict(config["bed"])
+    spreading, analysis = dict(config["spreading"]), dict(config["analysis"])
+    if mix == "grains":
+        study = config["grain_study"]
+        domain = dict(study["domain"])
+        bed["thickness"] = study["bed_thickness"]
+        spreading["gap"] = study["gap"]
+        analysis["box"] = {**analysis["box"], "y": study["analysis_y"]}
+    if seed is not None:
+        bed["seed"] = int(seed)
+    return {"domain": domain, "bed": bed, "spreading": spreading, "analysis": analysis}
+
+
+def grain_study_blade(config: dict) -> dict:
+    """The optimised blade of the grain study, its a_s and b_s scaled by the
+    configured bed length over the paper's where the bed is shorter."""
+    study = config["grain_study"]
+    scale = min(1.0, study["domain"]["bed_length"] / PAPER_BED_LENGTH)
+    b = study["blade"]
+    # rounded, since the values name the runs' directories
+    return {
+        "n_s": float(b["n_s"]),
+        "a_s": round(b["a_s"] * scale, 6),
+        "b_s": round(b["b_s"] * scale, 6),
+    }
 
 
 def bodies_for_thickness(

@@ -1,26 +1,27 @@
 rule rainfall_bed:
-    """Rain the rod mix onto the bottom wall and settle it; one bed serves every
-    spreading run."""
+    """Rain a particle mix (rods, or grains 1-6 in equal numbers) onto the
+    bottom wall and settle it; one bed per mix and seed serves every
+    spreading run on it."""
     input:
-        templates=rod_template_files,
+        unpack(bed_inputs),
     output:
-        restart="results/beds/{mix}/bed.restart",
-        rigid="results/beds/{mix}/bed.restart.rigid",
-        dump="results/beds/{mix}/bed.dump",
-        summary="results/beds/{mix}/bed.json",
+        restart="results/beds/{mix}/seed{seed}/bed.restart",
+        rigid="results/beds/{mix}/seed{seed}/bed.restart.rigid",
+        dump="results/beds/{mix}/seed{seed}/bed.dump",
+        summary="results/beds/{mix}/seed{seed}/bed.json",
     log:
-        lammps="results/beds/{mix}/log.lammps",
-        rule="results/logs/rainfall_bed/{mix}.log",
+        lammps="results/beds/{mix}/seed{seed}/log.lammps",
+        rule="results/logs/rainfall_bed/{mix}_seed{seed}.log",
     benchmark:
-        "results/benchmarks/rainfall_bed/{mix}.tsv"
+        "results/benchmarks/rainfall_bed/{mix}_seed{seed}.tsv"
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_bed"]
     params:
-        fractions=config["rods"]["fractions"],
+        fractions=bed_fractions,
         material=config["material"],
         contact=config["contact"],
-        domain=config["domain"],
-        bed=config["bed"],
+        domain=scene_of("domain"),
+        bed=scene_of("bed"),
     script:
         "../scripts/rainfall_bed.py"

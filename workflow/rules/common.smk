@@ -4,7 +4,7 @@ from pathlib import Path
 import pandas as pd
 from snakemake.utils import Paramspace
 
-from powderbed.config import check_config
+from powderbed.config import check_config, grain_study_blade, scene
 
 check_config(config)
 
@@ -34,7 +34,8 @@ BLADE_RUNS = Paramspace(
 
 wildcard_constraints:
     ar=r"\d+\.\d+",
-    mix=r"[a-z]+",
+    mix=r"rods|grains",
+    seed=r"\d+",
     n_s=r"[0-9.eE+-]+",
     a_s=r"[0-9.eE+-]+",
     b_s=r"[0-9.eE+-]+",
@@ -47,6 +48,53 @@ def rod_template_files(wildcards=None):
 
 
 GRAINS = list(config["grains"]["sizes"])
+ROD_SEED = config["bed"]["seed"]
+GRAIN_SEEDS = config["grain_study"]["seeds"]
+GRAIN_BLADE = grain_study_blade(config)
+GRAIN_VELOCITIES = [as_float(v) for v in config["grain_study"]["velocities"]]
+
+
+def bed_inputs(wildcards):
+    """Molecule files of a mix; grains also bring the STL each was made from,
+    to check the file's mass properties against."""
+    if wildcards.mix == "rods":
+        return {"templates": rod_template_files(), "stls": []}
+    return {
+        "templates": expand("results/templates/grain_{grain}.mol", grain=GRAINS),
+        "stls": [grain_stl_path(g) for g in GRAINS],
+    }
+
+
+def bed_fractions(wildcards):
+    """Number fractions of the mix: the rod mix, or the grains in equal numbers."""
+    if wildcards.mix == "rods":
+        return config["rods"]["fractions"]
+    return [1.0 / len(GRAINS)] * len(GRAINS)
+
+
+def scene_of(key):
+    """A param function: one part of the scene of the run's mix and seed."""
+    return lambda wildcards: scene(
+        config, wildcards.mix, getattr(wildcards, "seed", None)
+    )[key]
+
+
+def spreading_metrics():
+    """Every run of the rod sweep and of the grain study."""
+    rods = expand(
+        f"results/spreading/rods/seed{ROD_SEED}/blade/{{params}}/metrics.json",
+        params=BLADE_RUNS.instance_patterns,
+    )
+    blade = "n_s~{n_s}/a_s~{a_s}/b_s~{b_s}".format(**GRAIN_BLADE)
+    grains = expand(
+        "results/spreading/grains/seed{seed}/{spreader}/velocity~{velocity}/metrics.json",
+        seed=GRAIN_SEEDS,
+        spreader=[f"blade/{blade}", "roller"],
+        velocity=GRAIN_VELOCITIES,
+    )
+    return rods + grains
+
+
 # inputs users bring live beside the Snakefile, whatever --directory says
 RESOURCES = Path(workflow.main_snakefile).parent / "resources"
 
@@ -62,7 +110,11 @@ def grain_image(wildcards):
     )
 
 
-def grain_stl(wildcards):
+def grain_stl_path(grain):
     """A user's STL takes the place of the reconstruction."""
-    user = RESOURCES / "stl" / f"{wildcards.grain}.stl"
-    return str(user) if user.exists() else f"results/grains/{wildcards.grain}/grain.stl"
+    user = RESOURCES / "stl" / f"{grain}.stl"
+    return str(user) if user.exists() else f"results/grains/{grain}/grain.stl"
+
+
+def grain_stl(wildcards):
+    return grain_stl_path(wildcards.grain)

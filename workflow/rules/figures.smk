@@ -10,3 +10,18 @@ rule fig06_blade_sweep:
         "../envs/powderbed.yaml"
     script:
         "../scripts/fig06_blade_sweep.py"
+
+
+rule fig11_roller_vs_blade:
+    """phi_s and epsilon against V, roller and optimised blade, realistic
+    grains; error bars are the spread over the replicate seeds."""
+    input:
+        "results/tables/spreading.parquet",
+    output:
+        "results/figures/fig11_roller_vs_blade.png",
+    log:
+        "results/logs/fig11_roller_vs_blade.log",
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/fig11_roller_vs_blade.py"

@@ -1,57 +1,89 @@
+BED = "results/beds/{mix}/seed{seed}"
+BLADE_RUN = "results/spreading/{mix}/seed{seed}/blade/n_s~{n_s}/a_s~{a_s}/b_s~{b_s}/velocity~{velocity}"
+ROLLER_RUN = "results/spreading/{mix}/seed{seed}/roller/velocity~{velocity}"
+
+
 rule spread_blade:
     """One spreading run: the super-ellipse blade crosses the bed at V."""
     input:
-        restart="results/beds/rods/bed.restart",
-        rigid="results/beds/rods/bed.restart.rigid",
-        bed_dump="results/beds/rods/bed.dump",
-        bed="results/beds/rods/bed.json",
+        restart=f"{BED}/bed.restart",
+        rigid=f"{BED}/bed.restart.rigid",
+        bed_dump=f"{BED}/bed.dump",
+        bed=f"{BED}/bed.json",
     output:
-        dump=f"results/spreading/rods/blade/{BLADE_RUNS.wildcard_pattern}/final.dump",
-        summary=f"results/spreading/rods/blade/{BLADE_RUNS.wildcard_pattern}/run.json",
+        dump=f"{BLADE_RUN}/final.dump",
+        summary=f"{BLADE_RUN}/run.json",
     log:
-        lammps=f"results/spreading/rods/blade/{BLADE_RUNS.wildcard_pattern}/log.lammps",
-        rule=f"results/logs/spread_blade/{BLADE_RUNS.wildcard_pattern}.log",
+        lammps=f"{BLADE_RUN}/log.lammps",
+        rule=f"results/logs/spread_blade/{BLADE_RUN.removeprefix('results/spreading/')}.log",
     benchmark:
-        f"results/benchmarks/spread_blade/{BLADE_RUNS.wildcard_pattern}.tsv"
+        f"results/benchmarks/spread_blade/{BLADE_RUN.removeprefix('results/spreading/')}.tsv"
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
     params:
-        run_params=BLADE_RUNS.instance,
         material=config["material"],
         contact=config["contact"],
-        domain=config["domain"],
+        domain=scene_of("domain"),
+        spreading=scene_of("spreading"),
         blade=config["blade"],
         run=config["run"],
     script:
         "../scripts/spread_blade.py"
 
 
+rule spread_roller:
+    """One spreading run: the counter-rotating roller crosses the bed at V."""
+    input:
+        restart=f"{BED}/bed.restart",
+        rigid=f"{BED}/bed.restart.rigid",
+        bed_dump=f"{BED}/bed.dump",
+        bed=f"{BED}/bed.json",
+    output:
+        dump=f"{ROLLER_RUN}/final.dump",
+        summary=f"{ROLLER_RUN}/run.json",
+    log:
+        lammps=f"{ROLLER_RUN}/log.lammps",
+        rule=f"results/logs/spread_roller/{ROLLER_RUN.removeprefix('results/spreading/')}.log",
+    benchmark:
+        f"results/benchmarks/spread_roller/{ROLLER_RUN.removeprefix('results/spreading/')}.tsv"
+    conda:
+        "../envs/powderbed.yaml"
+    threads: config["run"]["ranks_spreading"]
+    params:
+        material=config["material"],
+        contact=config["contact"],
+        domain=scene_of("domain"),
+        spreading=scene_of("spreading"),
+        roller=config["roller"],
+        run=config["run"],
+    script:
+        "../scripts/spread_roller.py"
+
+
 rule analyse_run:
     """phi_s (radical Voronoi) and epsilon (Eq. 11) of one spread bed."""
     input:
-        dump="results/spreading/{path}/final.dump",
-        summary="results/spreading/{path}/run.json",
+        dump="results/spreading/{mix}/seed{seed}/{run}/final.dump",
+        summary="results/spreading/{mix}/seed{seed}/{run}/run.json",
     output:
-        "results/spreading/{path}/metrics.json",
+        "results/spreading/{mix}/seed{seed}/{run}/metrics.json",
     log:
-        "results/logs/analyse_run/{path}.log",
+        "results/logs/analyse_run/{mix}/seed{seed}/{run}.log",
     conda:
         "../envs/powderbed.yaml"
     params:
         diameter=config["material"]["sphere_diameter"],
-        analysis=config["analysis"],
+        analysis=scene_of("analysis"),
     script:
         "../scripts/analyse_run.py"
 
 
 rule spreading_table:
-    """Every run's parameters and bed quality in one table."""
+    """Every run's parameters and bed quality in one table: the rod sweep and
+    each replicate of the grain study."""
     input:
-        expand(
-            "results/spreading/rods/blade/{params}/metrics.json",
-            params=BLADE_RUNS.instance_patterns,
-        ),
+        spreading_metrics(),
     output:
         parquet="results/tables/spreading.parquet",
         csv="results/tables/spreading.csv",

@@ -2,7 +2,8 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: powderbed configuration (units in config/README.md)
 type: object
 additionalProperties: false
-required: [material, contact, rods, domain, bed, blade, sweep, analysis, run, grains]
+required: [material, contact, rods, domain, bed, spreading, blade, roller, sweep, analysis, run,
+           grains, grain_study]
 
 definitions:
   positive: {type: number, exclusiveMinimum: 0}
@@ -10,6 +11,10 @@ definitions:
     type: array
     minItems: 1
     items: {type: number, exclusiveMinimum: 0}
+  gap:
+    description: lowest point of a spreader above the wall [D]; below one diameter no layer forms
+    type: number
+    minimum: 1
   range:
     type: array
     minItems: 2
@@ -75,21 +80,31 @@ properties:
       max_settle_time: {$ref: "#/definitions/positive"}
       seed: {type: integer, minimum: 1}
 
+  spreading:
+    type: object
+    additionalProperties: false
+    required: [gap, start_clearance, travel_beyond_bed]
+    properties:
+      gap: {$ref: "#/definitions/gap"}
+      start_clearance: {type: number, minimum: 0}
+      travel_beyond_bed: {type: number, minimum: 0}
+
   blade:
     type: object
     additionalProperties: false
-    required: [gap, face_height, sphere_diameter, sphere_spacing, start_clearance,
-               travel_beyond_bed]
+    required: [face_height, sphere_diameter, sphere_spacing]
     properties:
-      gap:
-        description: lowest point above the wall [D]; below one diameter no layer forms
-        type: number
-        minimum: 1
       face_height: {$ref: "#/definitions/positive"}
       sphere_diameter: {$ref: "#/definitions/positive"}
       sphere_spacing: {$ref: "#/definitions/positive"}
-      start_clearance: {type: number, minimum: 0}
-      travel_beyond_bed: {type: number, minimum: 0}
+
+  roller:
+    type: object
+    additionalProperties: false
+    required: [radius, angular_velocity]
+    properties:
+      radius: {$ref: "#/definitions/positive"}
+      angular_velocity: {type: number}
 
   sweep:
     type: object
@@ -144,3 +159,33 @@ properties:
         minItems: 1
         items: {type: number, minimum: 1}
       mc_seed: {type: integer, minimum: 0}
+
+  grain_study:
+    type: object
+    additionalProperties: false
+    required: [domain, bed_thickness, gap, analysis_y, blade, velocities, seeds]
+    properties:
+      domain:
+        type: object
+        additionalProperties: false
+        required: [width, bed_length]
+        properties:
+          width: {type: number, minimum: 4}
+          bed_length: {$ref: "#/definitions/positive"}
+      bed_thickness: {$ref: "#/definitions/positive"}
+      gap: {$ref: "#/definitions/gap"}
+      analysis_y: {$ref: "#/definitions/range"}
+      blade:
+        type: object
+        additionalProperties: false
+        required: [n_s, a_s, b_s]
+        properties:
+          n_s: {$ref: "#/definitions/positive"}
+          a_s: {$ref: "#/definitions/positive"}
+          b_s: {$ref: "#/definitions/positive"}
+      velocities: {$ref: "#/definitions/positive_list"}
+      seeds:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}

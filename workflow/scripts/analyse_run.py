@@ -12,14 +12,19 @@ sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
 d = sm.params.diameter
 box = sm.params.analysis["box"]
+run = json.loads(open(sm.input.summary).read())
 bed = read_dump(sm.input.dump)
 metrics = analyse_bed(
     bed,
     footprint=np.array([bed.box[0], np.array(box["y"]) * d]),
     depth=box["depth_below_surface"] * d,
     n_samples=sm.params.analysis["height_samples"],
+    # bodies have their templates' volumes; Eq. 11's V_p is the mean over the mix
+    type_volumes={int(t): v for t, v in run["type_volumes"].items()},
+    mean_volume=run["mean_body_volume"],
 )
-run = json.loads(open(sm.input.summary).read())
 with open(sm.output[0], "w") as f:
-    json.dump({**run, **metrics}, f, indent=2)
+    json.dump(
+        {**run, "mix": sm.wildcards.mix, "seed": int(sm.wildcards.seed), **metrics}, f, indent=2
+    )
 print(json.dumps(metrics, indent=2), file=sys.stderr)

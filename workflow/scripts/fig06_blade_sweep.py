@@ -8,4 +8,5 @@ from powderbed.figures.blade_sweep import plot_blade_sweep
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
-plot_blade_sweep(pd.read_parquet(sm.input[0]), sm.output[0])
+table = pd.read_parquet(sm.input[0])
+plot_blade_sweep(table[table["mix"] == "rods"], sm.output[0])

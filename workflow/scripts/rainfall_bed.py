@@ -19,5 +19,6 @@ info = rainfall_bed(
     dump=sm.output.dump,
     summary=sm.output.summary,
     log=sm.log.lammps,
+    reference_stls=list(sm.input.stls) or None,
 )
 print(json.dumps(info, indent=2), file=sys.stderr)

@@ -7,7 +7,7 @@ from powderbed.dem.runs import spread_with_blade
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log.rule, "w")
-p = sm.params.run_params
+w = sm.wildcards
 info = spread_with_blade(
     restart=sm.input.restart,
     bed_dump=sm.input.bed_dump,
@@ -15,12 +15,13 @@ info = spread_with_blade(
     material=sm.params.material,
     contact=sm.params.contact,
     domain=sm.params.domain,
+    spreading=sm.params.spreading,
     blade=sm.params.blade,
     run={**sm.params.run, "ranks_spreading": sm.threads},
-    n_s=float(p["n_s"]),
-    a_s=float(p["a_s"]),
-    b_s=float(p["b_s"]),
-    velocity=float(p["velocity"]),
+    n_s=float(w.n_s),
+    a_s=float(w.a_s),
+    b_s=float(w.b_s),
+    velocity=float(w.velocity),
     dump=sm.output.dump,
     log=sm.log.lammps,
     summary=sm.output.summary,

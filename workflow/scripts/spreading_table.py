@@ -10,11 +10,11 @@ sys.stderr = open(sm.log[0], "w")
 rows = []
 for path in sm.input:
     row = json.loads(open(path).read())
-    row["box"] = json.dumps(row["box"])
-    row["spreader"] = "blade"
+    for nested in ("box", "type_volumes"):
+        row[nested] = json.dumps(row[nested])
     row["run_dir"] = str(path).rsplit("/", 1)[0]
     rows.append(row)
-table = pd.DataFrame(rows).sort_values(["a_s", "b_s", "velocity", "n_s"])
+table = pd.DataFrame(rows).sort_values(["mix", "spreader", "a_s", "b_s", "velocity", "n_s", "seed"])
 table.to_parquet(sm.output.parquet, index=False)
 table.to_csv(sm.output.csv, index=False)
-print(table[["n_s", "a_s", "b_s", "velocity", "phi_s", "roughness"]], file=sys.stderr)
+print(table[["mix", "spreader", "seed", "n_s", "velocity", "phi_s", "roughness"]], file=sys.stderr)

@@ -19,6 +19,8 @@ def analyse_bed(
     z_range: tuple[float, float | None] = (0.0, None),
     depth: float | None = None,
     n_samples: int = 5000,
+    type_volumes: dict[int, float] | None = None,
+    mean_volume: float | None = None,
 ) -> dict:
     """phi_s of the bodies lying wholly (every sphere centre) inside the
     measurement box, and epsilon (Eq. 11) from `n_samples` surface heights
@@ -29,6 +31,11 @@ def analyse_bed(
     (None) lies `depth` below the mean surface height over the footprint
     (default: two sphere diameters), since Voronoi cells next to free space
     stretch into it and would count it as void.
+
+    A body's volume is its template's (`type_volumes`, by atom type: the
+    stair-step volume of a grain, the exact union of a rod), else the union of
+    its spheres. Eq. 11 divides by the cube root of `mean_volume` (V_p),
+    by default the mean body volume of the bed.
     """
     s = bed.spheres
     xyz = s[["x", "y", "z"]].to_numpy()
@@ -51,15 +58,23 @@ def analyse_bed(
     chosen = wholly_inside.index[wholly_inside.to_numpy()]
     if len(chosen) == 0:
         raise ValueError(f"no body lies wholly inside the measurement box {box.tolist()}")
-    volumes = pd.Series(
-        {
-            b: union_volume(g[["x", "y", "z"]].to_numpy(), g["radius"].to_numpy())
-            for b, g in s.groupby("body")
-        }
-    )
+    if type_volumes is None:
+        volumes = pd.Series(
+            {
+                b: union_volume(g[["x", "y", "z"]].to_numpy(), g["radius"].to_numpy())
+                for b, g in s.groupby("body")
+            }
+        )
+    else:
+        volumes = s.groupby("body")["type"].first().map(type_volumes)
+        if volumes.isna().any():
+            unknown = sorted(set(s["type"]) - set(type_volumes))
+            raise ValueError(f"atom types {unknown} have no template volume")
+    if mean_volume is None:
+        mean_volume = float(volumes.mean())
     return {
         "phi_s": solid_fraction(by_body["cell"].sum(), volumes.loc[chosen]),
-        "roughness": roughness(h, float(volumes.mean())),
+        "roughness": roughness(h, mean_volume),
         "n_bodies": int(len(chosen)),
         "n_bodies_total": int(len(volumes)),
         "mean_height": float(h.mean()),

@@ -61,6 +61,7 @@ def read_dump(path: Path | str) -> Bed:
             "y": table["y"],
             "z": table["z"],
             "radius": table["radius"],
+            "type": table["type"].astype(np.int64) if "type" in table else 1,
         }
     )
     return Bed(spheres=spheres, box=box, periodic=periodic)

@@ -98,3 +98,25 @@ def _failure_message(log: Path, proc: subprocess.CompletedProcess, deck: Path) -
     last_input = [ln.strip() for ln in text.splitlines() if ln.startswith("Last input line")]
     detail = "\n".join(dict.fromkeys(errors + last_input[-1:])) or proc.stderr.strip()[-2000:]
     return f"LAMMPS failed on {deck} (exit {proc.returncode}); log {log}:\n{detail}"
+
+
+def check_molecule_file(path: Path | str) -> None:
+    """Let LAMMPS itself read a molecule file, in-process; raise LammpsError
+    with LAMMPS's message and the file's name if it refuses it."""
+    from lammps import lammps
+
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    try:
+        lmp.commands_list(
+            [
+                "units si",
+                "atom_style sphere",
+                "region box block -1 1 -1 1 -1 1 units box",
+                "create_box 1 box",
+                f"molecule check {Path(path).resolve()}",
+            ]
+        )
+    except Exception as err:  # the lammps module raises a bare Exception
+        raise LammpsError(f"{path}: LAMMPS rejects the molecule file: {err}") from err
+    finally:
+        lmp.close()

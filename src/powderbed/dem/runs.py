@@ -10,11 +10,19 @@ import numpy as np
 
 from powderbed.analysis.dump import read_dump
 from powderbed.config import bodies_for_thickness, contact_model
-from powderbed.dem.engine import run_lammps
+from powderbed.dem.engine import check_molecule_file, run_lammps
 from powderbed.dem.packing import random_cloud, write_cloud
-from powderbed.dem.scenes import BladeMotion, continue_bed_deck, rainfall_deck, write_sphere_data
+from powderbed.dem.scenes import (
+    BladeMotion,
+    RollerMotion,
+    continue_bed_deck,
+    rainfall_deck,
+    write_sphere_data,
+)
+from powderbed.grains.grain import check_molecule_against_stl
 from powderbed.grains.molecule import Template, read_molecule
 from powderbed.spreaders.blade import BladeProfile, blade_spheres
+from powderbed.spreaders.roller import Roller
 
 # the rainfall cloud starts this loose (solid fraction), a few bed-heights tall
 CLOUD_FRACTION = 0.3
@@ -57,14 +65,23 @@ def rainfall_bed(
     dump: Path,
     summary: Path,
     log: Path,
+    reference_stls: list[Path] | None = None,
 ) -> dict:
     """Rain a random cloud of the mix onto the wall and let it settle; writes
     `restart` (+ `.rigid`), a text dump of the bed, a JSON summary and the
-    LAMMPS log."""
+    LAMMPS log. Every template must be a molecule file LAMMPS reads, and,
+    with `reference_stls` (one per template), agree with its STL's mass
+    properties: both are checked before anything is poured."""
     restart, dump, summary, log = Path(restart), Path(dump), Path(summary), Path(log)
     workdir = restart.parent
     d = material["sphere_diameter"]
     templates = [read_molecule(f, material["density"]) for f in template_files]
+    for path, template, stl in zip(
+        template_files, templates, reference_stls or [None] * len(templates)
+    ):
+        check_molecule_file(path)
+        if stl is not None:
+            check_molecule_against_stl(template, stl, material["density"])
     width, length = domain["width"] * d, domain["bed_length"] * d
     mean_volume = float(np.dot(fractions, [t.props.volume for t in templates]))
     n_bodies = bodies_for_thickness(
@@ -116,6 +133,9 @@ def rainfall_bed(
         "timestep": dt,
         "collision_time": dt / contact["timestep_fraction"],
         "mean_body_volume": mean_volume,
+        # atom type k + 1 holds template k's spheres
+        "type_volumes": {k + 1: t.props.volume for k, t in enumerate(templates)},
+        "templates": [t.name for t in templates],
         "box_top": float(box[2, 1]),
         "ghost_cutoff": cutoff,
         "settled_ke_per_body": last_thermo_value(log, "v_ke_per_body"),
@@ -133,6 +153,7 @@ def spread_with_blade(
     material: dict,
     contact: dict,
     domain: dict,
+    spreading: dict,
     blade: dict,
     run: dict,
     n_s: float,
@@ -147,31 +168,28 @@ def spread_with_blade(
     """Spread a settled bed with a super-ellipse blade (a_s, b_s in sphere
     diameters), or with `bare`, run the same bed as long with no blade and no
     output (the throughput baseline)."""
-    restart, dump, log, summary = Path(restart), Path(dump), Path(log), Path(summary)
     d = material["sphere_diameter"]
     bed = json.loads(Path(bed_summary).read_text())
-    workdir = dump.parent
     profile = BladeProfile(
-        a_s=a_s * d, b_s=b_s * d, n_s=n_s, gap=blade["gap"] * d, height=blade["face_height"] * d
+        a_s=a_s * d,
+        b_s=b_s * d,
+        n_s=n_s,
+        gap=spreading["gap"] * d,
+        height=blade["face_height"] * d,
     )
     spheres = blade_spheres(
         profile, domain["width"] * d, blade["sphere_diameter"] * d, blade["sphere_spacing"] * d
     )
-    # the front edge starts `start_clearance` behind the rearmost sphere that
-    # reaches above the gap (the poured bed's ends slope); the back edge ends
-    # `travel_beyond_bed` past the bed's nominal end
-    spheres_bed = read_dump(bed_dump).spheres
-    tall = spheres_bed[spheres_bed["z"] + spheres_bed["radius"] > profile.gap]
-    y_rear = float((tall["y"] - tall["radius"]).min()) if len(tall) else 0.0
-    y_start = y_rear - blade["start_clearance"] * d - profile.a_s
-    travel = domain["bed_length"] * d + blade["travel_beyond_bed"] * d - (y_start - profile.a_s)
-    duration = travel / velocity
+    # the flat head touches the layer along its whole length: it must clear the bed
+    y_start, duration = _start_and_duration(
+        bed_dump, spreading, domain, d, profile.gap, profile.a_s, profile.a_s, velocity
+    )
     positions = spheres.positions + [0.0, y_start, 0.0]
-    blade_file = workdir / "blade.data"
     motion = None
     if not bare:
         y_min = float(positions[:, 1].min() - spheres.diameter)
         z_max = max(bed["box_top"], float(positions[:, 2].max() + spheres.diameter))
+        blade_file = Path(dump).parent / "blade.data"
         write_sphere_data(
             blade_file,
             positions,
@@ -181,15 +199,112 @@ def spread_with_blade(
             n_types=bed["n_types"] + 1,
             box=np.array([[0.0, domain["width"] * d], [y_min, 0.0], [0.0, z_max]]),
         )
-        motion = BladeMotion(
-            data_file=blade_file.name,
-            velocity=velocity,
-            y_min=y_min,
-            z_max=z_max,
-        )
+        motion = BladeMotion(data_file=blade_file.name, velocity=velocity, y_min=y_min, z_max=z_max)
+    reach = (max(d, spheres.diameter) + spheres.diameter) / 2
+    info = _spread(restart, bed, contact, material, run, motion, reach, duration, dump, log, bare)
+    info = {
+        "spreader": "blade",
+        "n_s": n_s,
+        "a_s": a_s,
+        "b_s": b_s,
+        "velocity": velocity,
+        **{f"blade.{k}": v for k, v in blade.items()},
+        "n_blade_spheres": 0 if bare else len(positions),
+        "spreader_start_y": y_start,
+        **_inputs(contact, material, domain, spreading),
+        **info,
+    }
+    Path(summary).write_text(json.dumps(info, indent=2))
+    return info
+
+
+def spread_with_roller(
+    restart: Path,
+    bed_dump: Path,
+    bed_summary: Path,
+    material: dict,
+    contact: dict,
+    domain: dict,
+    spreading: dict,
+    roller: dict,
+    run: dict,
+    velocity: float,
+    dump: Path,
+    log: Path,
+    summary: Path,
+) -> dict:
+    """Spread a settled bed with the counter-rotating roller (radius in sphere
+    diameters, angular velocity in rad/s)."""
+    d = material["sphere_diameter"]
+    bed = json.loads(Path(bed_summary).read_text())
+    cylinder = Roller(
+        radius=roller["radius"] * d,
+        angular_velocity=roller["angular_velocity"],
+        gap=spreading["gap"] * d,
+    )
+    # behind its lowest point the roller rises off the layer: that point must clear the bed
+    y_start, duration = _start_and_duration(
+        bed_dump, spreading, domain, d, cylinder.gap, cylinder.radius, 0.0, velocity
+    )
+    motion = RollerMotion(roller=cylinder, axis_y=y_start, velocity=velocity)
+    info = _spread(restart, bed, contact, material, run, motion, 0.0, duration, dump, log)
+    info = {
+        "spreader": "roller",
+        "velocity": velocity,
+        **{f"roller.{k}": v for k, v in roller.items()},
+        "spreader_start_y": y_start,
+        # where LAMMPS moved the roller, to check against start + V t
+        "spreader_travel": last_thermo_value(log, "v_roller_dy"),
+        **_inputs(contact, material, domain, spreading),
+        **info,
+    }
+    Path(summary).write_text(json.dumps(info, indent=2))
+    return info
+
+
+def _start_and_duration(
+    bed_dump: Path,
+    spreading: dict,
+    domain: dict,
+    d: float,
+    gap: float,
+    ahead: float,
+    behind: float,
+    velocity: float,
+) -> tuple[float, float]:
+    """Where the spreader's lowest point starts (y) and how long it travels.
+
+    The front edge (`ahead` of the lowest point) starts `start_clearance`
+    behind the rearmost bed sphere reaching above the gap (the poured bed's
+    ends slope); the last point touching the layer (`behind` the lowest)
+    ends `travel_beyond_bed` past the bed's nominal end."""
+    spheres = read_dump(bed_dump).spheres
+    tall = spheres[spheres["z"] + spheres["radius"] > gap]
+    y_rear = float((tall["y"] - tall["radius"]).min()) if len(tall) else 0.0
+    y_start = y_rear - spreading["start_clearance"] * d - ahead
+    y_end = (domain["bed_length"] + spreading["travel_beyond_bed"]) * d + behind
+    return y_start, (y_end - y_start) / velocity
+
+
+def _spread(
+    restart: Path,
+    bed: dict,
+    contact: dict,
+    material: dict,
+    run: dict,
+    motion: "BladeMotion | RollerMotion | None",
+    reach: float,
+    duration: float,
+    dump: Path,
+    log: Path,
+    bare: bool = False,
+) -> dict:
+    """Continue the bed for `duration` with the spreader's motion; `reach`
+    is the ghost cutoff a spreader's own atoms need (0 for a region wall)."""
+    dump, log = Path(dump), Path(log)
+    workdir = dump.parent
     dt = bed["timestep"]
-    d_max = max(d, spheres.diameter)
-    skin = SKIN * d
+    skin = SKIN * material["sphere_diameter"]
     deck = continue_bed_deck(
         restart=str(Path(restart).resolve()),
         n_types=bed["n_types"],
@@ -197,35 +312,38 @@ def spread_with_blade(
         contact=contact_model(contact),
         timestep=dt,
         gravity=material["gravity"],
-        comm_cutoff=max(bed["ghost_cutoff"], (d_max + spheres.diameter) / 2 + skin),
+        comm_cutoff=max(bed["ghost_cutoff"], reach + skin),
         skin=skin,
         duration=duration,
-        blade=motion,
+        spreader=None if bare else motion,
         dump_name=None if bare else dump.name,
         thermo_every=max(1, int(round(run["thermo_interval"] / dt))),
     )
     deck_path = workdir / ("in.bare" if bare else "in.spread")
     deck_path.write_text(deck)
     run_lammps(deck_path, log, ranks=run["ranks_spreading"], cwd=workdir)
-    info = {
-        "n_s": n_s,
-        "a_s": a_s,
-        "b_s": b_s,
-        "velocity": velocity,
-        # every other input of the run, so each table row is self-contained
-        **{f"blade.{k}": v for k, v in blade.items()},
-        **{f"contact.{k}": v for k, v in contact.items()},
-        **{f"material.{k}": v for k, v in material.items()},
-        **{f"domain.{k}": v for k, v in domain.items()},
+    return {
         "bed_bodies_poured": bed["n_bodies"],
-        "blade_start_y": y_start,
+        "mean_body_volume": bed["mean_body_volume"],
+        "type_volumes": bed["type_volumes"],
         "duration": duration,
         "timestep": dt,
-        "n_blade_spheres": 0 if bare else len(positions),
         **loop_stats(log),
     }
-    summary.write_text(json.dumps(info, indent=2))
-    return info
+
+
+def _inputs(contact: dict, material: dict, domain: dict, spreading: dict) -> dict:
+    """Every other input of a run, so each table row is self-contained."""
+    return {
+        f"{section}.{k}": v
+        for section, values in (
+            ("contact", contact),
+            ("material", material),
+            ("domain", domain),
+            ("spreading", spreading),
+        )
+        for k, v in values.items()
+    }
 
 
 def loop_stats(log: Path) -> dict:
@@ -252,7 +370,9 @@ def last_thermo_value(log: Path, column: str) -> float:
     header, value = None, None
     for line in Path(log).read_text().splitlines():
         words = line.split()
-        if column in words:
+        if line.startswith("Loop time"):  # the run's thermo block ends here
+            header = None
+        elif column in words:
             header = words
         elif header and len(words) == len(header):
             try:

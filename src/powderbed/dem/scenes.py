@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.dem.contact import ContactModel
+from powderbed.spreaders.roller import Roller
 
 # Bodies are rigid/small fixes over molecules; the fix ID and the group of
 # particle atoms are shared by every scene that continues a bed.
@@ -121,6 +122,16 @@ class BladeMotion:
     z_max: float  # m, and this high (at least as high as the bed's box)
 
 
+@dataclass(frozen=True)
+class RollerMotion:
+    """The counter-rotating roller, its axis starting at y = `axis_y`,
+    translating at `velocity` along +y; a region wall, no atoms."""
+
+    roller: Roller
+    axis_y: float  # m
+    velocity: float  # m/s
+
+
 def continue_bed_deck(
     restart: str,
     n_types: int,
@@ -131,15 +142,18 @@ def continue_bed_deck(
     comm_cutoff: float,
     skin: float,
     duration: float,
-    blade: BladeMotion | None,
+    spreader: BladeMotion | RollerMotion | None,
     dump_name: str | None,
     thermo_every: int,
 ) -> str:
-    """Continue a settled bed for `duration`: with a blade spreading it and a
-    final dump when given, or bare (the throughput baseline) when not."""
+    """Continue a settled bed for `duration`: with a spreader and a final dump
+    when given, or bare (the throughput baseline) when not."""
     particle_types = f"1:{n_types}"
+    thermo = "step atoms v_ke_per_body cpu"
     lines = [
-        "# powderbed spreading run" if blade else "# powderbed bare bed run (throughput baseline)",
+        "# powderbed spreading run"
+        if spreader
+        else "# powderbed bare bed run (throughput baseline)",
         f"read_restart {restart}",
         "fix mol all property/atom mol ghost yes",
         *_common(contact, timestep, comm_cutoff, skin),
@@ -147,8 +161,8 @@ def continue_bed_deck(
         # the wall's per-atom contact history is restored from the restart
         contact.bottom_wall_command("floor", "particles"),
     ]
-    if blade:
-        blade_type = n_types + 1
+    if isinstance(spreader, BladeMotion):
+        blade, blade_type = spreader, n_types + 1
         lines += [
             "",
             "# the blade: a lattice of heavy spheres moved rigidly, never integrated;",
@@ -163,15 +177,25 @@ def continue_bed_deck(
         ]
     else:
         lines.append("neigh_modify exclude molecule/intra particles")
+    if isinstance(spreader, RollerMotion):
+        lines += [
+            "",
+            "# the roller: a moving, turning cylinder region as a granular wall",
+            *spreader.roller.lammps_commands(
+                contact, "particles", spreader.axis_y, spreader.velocity
+            ),
+        ]
+        thermo += " v_roller_dy"
     lines += [
         "",
         *_gravity(gravity),
         f"fix {RIGID_FIX} particles rigid/small molecule infile {restart}.rigid gravity gravity",
         *_body_energy(n_bodies),
-        "thermo_style custom step atoms v_ke_per_body cpu",
+        f"thermo_style custom {thermo}",
         "thermo_modify lost error flush yes",
         f"thermo {thermo_every}",
-        f"run {int(np.ceil(duration / timestep))}",
+        # time-dependent variables (the roller's) count from this run's first step
+        f"run {int(np.ceil(duration / timestep))} start $(step)",
     ]
     if dump_name:
         lines.append(_dump_command("particles", dump_name))

@@ -109,3 +109,37 @@ def msa_report(mesh: trimesh.Trimesh, n: int, smoothing: float, density: float, 
         "r_min": float(spheres.radii.min()),
         "r_max": float(spheres.radii.max()),
     }
+
+
+# A template's header comes from its stair-step cells, so it differs from the
+# STL's exact mass properties by the discretisation error (Table 2: below
+# 0.2 % in volume and 0.5 % in inertia at 50 cells a side); more than this
+# means the molecule file does not describe that grain.
+MOLECULE_TOLERANCE = 0.05
+
+
+def molecule_vs_stl(template: Template, mesh: trimesh.Trimesh, density: float) -> dict:
+    """Relative differences between a template's mass and inertia (about its
+    centre of mass) and the exact ones of the closed mesh it was made from.
+    The template lies in its own centre-of-mass frame, the mesh in the STL's:
+    both quantities are independent of that shift."""
+    p = template.props
+    mass = density * stl_volume(mesh.vertices, mesh.faces)
+    inertia = density * np.asarray(mesh.moment_inertia)
+    return {
+        "mass": abs(p.mass - mass) / mass,
+        "inertia": float(np.linalg.norm(p.inertia - inertia) / np.linalg.norm(inertia)),
+    }
+
+
+def check_molecule_against_stl(template: Template, stl: Path | str, density: float) -> dict:
+    """Refuse a template whose mass properties disagree with its STL."""
+    errors = molecule_vs_stl(template, load_mesh(stl), density)
+    bad = {k: v for k, v in errors.items() if v > MOLECULE_TOLERANCE}
+    if bad:
+        listed = ", ".join(f"{k} off by {100 * v:.2g} %" for k, v in bad.items())
+        raise ValueError(
+            f"{template.name}: mass properties disagree with {stl} ({listed}; "
+            f"at most {100 * MOLECULE_TOLERANCE:g} % allowed)"
+        )
+    return errors

@@ -56,8 +56,8 @@ class Roller:
     ) -> list[str]:
         """The region and the wall fix, starting with the axis at y = `axis_y`."""
         return [
-            # vdisplace counts from the run's start step: the run command must
-            # say `start` (see `run_from_here`), or a restart's steps count too
+            # vdisplace counts from the step a run command names as its start
+            # (`run N start $(step)`), not from the restart's first step
             f"variable roller_dy equal vdisplace(0.0,{velocity:.10g})",
             f"variable roller_angle equal vdisplace(0.0,{self.angular_velocity:.10g})",
             # rotate's point moves with the region's displacement

@@ -1,0 +1,45 @@
+"""Fig. 11 of the paper: the roller against the optimised blade, realistic grains."""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+
+def replicate_stats(table: pd.DataFrame) -> pd.DataFrame:
+    """Mean, standard deviation and count of phi_s and epsilon over the
+    replicates (seeds) of each (spreader, V) point of the grain study."""
+    grains = table[table["mix"] == "grains"]
+    if grains.empty:
+        raise ValueError("the spreading table holds no grain-study run (mix == 'grains')")
+    return grains.groupby(["spreader", "velocity"])[["phi_s", "roughness"]].agg(
+        ["mean", "std", "count"]
+    )
+
+
+def plot_roller_vs_blade(table: pd.DataFrame, path: Path | str) -> None:
+    """(a) phi_s and (b) epsilon against V, one line per spreader, the
+    replicates' standard deviation as error bars."""
+    stats = replicate_stats(table)
+    fig, (ax_phi, ax_eps) = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
+    for (spreader, group), marker in zip(stats.groupby(level="spreader"), "os"):
+        v = group.index.get_level_values("velocity")
+        n = int(group[("phi_s", "count")].min())
+        label = f"{'optimised blade' if spreader == 'blade' else 'roller'} ({n} seeds)"
+        for ax, col in ((ax_phi, "phi_s"), (ax_eps, "roughness")):
+            ax.errorbar(
+                v,
+                group[(col, "mean")],
+                yerr=group[(col, "std")].fillna(0.0),
+                marker=marker,
+                capsize=3,
+                label=label,
+            )
+    ax_phi.set(xlabel="$V$ (m/s)", ylabel=r"$\phi_s$", title="(a) solid fraction")
+    ax_eps.set(xlabel="$V$ (m/s)", ylabel=r"$\epsilon$", title="(b) surface roughness (Eq. 11)")
+    ax_phi.legend(fontsize=8)
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
