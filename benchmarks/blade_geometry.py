@@ -36,7 +36,7 @@ def main() -> None:
                     b_s=b_s * d,
                     n_s=n_s,
                     gap=config["spreading"]["gap"] * d,
-                    height=b["face_height"] * d,
+                    height=(b["top"] - config["spreading"]["gap"] - b_s) * d,
                 )
                 s = blade_spheres(p, width, b["sphere_diameter"] * d, b["sphere_spacing"] * d)
                 e = geometric_error(p, s, probe_radius=d / 2, width=width)

@@ -39,7 +39,7 @@ spreading:                  # both spreaders
   travel_beyond_bed: 2.0    # [D], last point touching the layer ends this far past the bed
 
 blade:
-  face_height: 6.0          # [D], straight faces above the head (the heap stays below 10 D)
+  top: 21.0                 # [D], top edge above the wall: the heap must not spill over it
   sphere_diameter: 1.0      # [D], the spheres that make up the blade
   sphere_spacing: 0.5       # [D], their spacing along the profile and across x
 

@@ -16,7 +16,7 @@ domain: {width: 24.6, bed_length: 300.0}
 bed: {thickness: 10.0, packing_guess: 0.5, pour_velocity: 0.1, ke_per_body: 1.0e-15,
   check_interval: 0.0002, max_settle_time: 0.5, seed: 4242}
 spreading: {gap: 5.0, start_clearance: 1.0, travel_beyond_bed: 2.0}
-blade: {face_height: 30.0, sphere_diameter: 1.0, sphere_spacing: 0.5}
+blade: {top: 100.0, sphere_diameter: 1.0, sphere_spacing: 0.5}
 roller: {radius: 100.0, angular_velocity: 10.0}
 sweep:
   n_s: [0.5, 1.0, 1.5, 2.0, 5.0, 7.5, 10.0, 15.0]

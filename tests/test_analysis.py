@@ -6,10 +6,11 @@ import subprocess
 import sys
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from powderbed.analysis.bed import analyse_bed
-from powderbed.analysis.bodies import union_volume
+from powderbed.analysis.bodies import resting_bodies, union_volume
 from powderbed.analysis.dump import read_dump
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import laguerre_volumes
@@ -45,6 +46,13 @@ def test_simple_cubic_lattice_has_pi_over_6(tmp_path):
     result = analyse_bed(bed, footprint, (0, 6 * D), n_samples=500)
     assert result["phi_s"] == pytest.approx(math.pi / 6, rel=5e-3)
     assert result["n_bodies"] == 6 * 6 * 6
+
+
+def test_a_box_holding_no_whole_body_has_no_solid_fraction(tmp_path):
+    xyz, box = cubic_lattice(6, 10, 2, D)
+    write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
+    result = analyse_bed(read_dump(tmp_path / "sc.dump"), np.array([box[0], [2 * D, 8 * D]]), (0, 0.4 * D))
+    assert math.isnan(result["phi_s"]) and result["n_bodies"] == 0
 
 
 def test_rod_lattice_counts_each_body_once(tmp_path):
@@ -142,3 +150,23 @@ def test_analyse_bed_refuses_a_dump_without_radius(tmp_path):
     )
     with pytest.raises(ValueError, match="radius"):
         read_dump(tmp_path / "bad.dump")
+
+
+def test_bodies_in_flight_are_not_the_bed():
+    r = D / 2
+    # 1 on the wall, 2 on 1, 3 beside 2 across the periodic boundary at x = 10 D;
+    # 4 (two spheres) in the air with 5 touching it
+    spheres = pd.DataFrame(
+        {
+            "body": [1, 2, 3, 4, 4, 5],
+            "x": [0.2 * D, 0.2 * D, 9.2 * D, 5 * D, 5 * D, 5 * D],
+            "y": [5 * D] * 6,
+            "z": [r, 3 * r, 3 * r, 5 * r, 7 * r, 9 * r],
+            "radius": [r] * 6,
+        }
+    )
+    assert sorted(resting_bodies(spheres, period_x=10 * D, tolerance=0.05 * D)) == [1, 2, 3]
+    assert sorted(resting_bodies(spheres, period_x=None, tolerance=0.05 * D)) == [1, 2]
+    # a gap wider than the tolerance parts two bodies
+    spheres.loc[1, "z"] = 3 * r + 0.1 * D
+    assert sorted(resting_bodies(spheres, period_x=10 * D, tolerance=0.05 * D)) == [1]

@@ -54,7 +54,12 @@ def test_tiny_pipeline_runs_end_to_end(finished):
     table = pd.read_parquet(finished / "results/tables/spreading.parquet")
     rods = table[table["mix"] == "rods"]
     assert sorted(rods["n_s"]) == sorted(TEST_CONFIG["sweep"]["n_s"])
-    assert table["phi_s"].between(0.05, 0.74).all()
+    # a physical solid fraction (the tiny layers are thin, so low); a grain
+    # layer too thin to hold a whole body below its surface has none (NaN)
+    assert ((rods["phi_s"] > 0) & (rods["phi_s"] < 0.74)).all()
+    phi = table["phi_s"].dropna()
+    assert ((phi > 0) & (phi < 0.74)).all()
+    assert (table["n_bodies"] + table["n_airborne"] <= table["n_bodies_total"]).all()
     assert (table["roughness"] > 0).all()
     assert (finished / "results/tables/spreading.csv").exists()
     assert (finished / "results/figures/fig06_blade_sweep.png").stat().st_size > 10_000

@@ -37,11 +37,11 @@ spreading:
   start_clearance: 1.0
   travel_beyond_bed: 1.0
 blade:
-  face_height: 4.0
+  top: 12.0
   sphere_diameter: 1.0
   sphere_spacing: 0.5
 roller:
-  radius: 4.0
+  radius: 5.0
   angular_velocity: 100.0
 sweep:
   n_s:
@@ -75,10 +75,10 @@ grains:                     # realistic grains from SEM images (Section 4.1)
   mc_seed: 7                # seed of the Monte Carlo check of Table 2
 
 grain_study:
-  domain: {width: 4.0, bed_length: 6.0}
-  bed_thickness: 6.0
-  gap: 3.0
-  analysis_y: [1.0, 5.0]
+  domain: {width: 4.0, bed_length: 8.0}
+  bed_thickness: 8.0
+  gap: 4.0
+  analysis_y: [1.0, 7.0]
   blade: {n_s: 5.0, a_s: 100.0, b_s: 50.0}
-  velocities: [0.25, 0.5]
+  velocities: [0.2, 0.4]
   seeds: [1, 2]

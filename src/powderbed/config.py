@@ -72,6 +72,16 @@ def check_config(config: dict) -> None:
                 f"{key} = [{y_lo}, {y_hi}] reaches outside the spread layer [0, {end:g}] "
                 "(bed length + spreading.travel_beyond_bed)"
             )
+    heads = [
+        ("sweep.b_s", config["spreading"]["gap"] + max(config["sweep"]["b_s"])),
+        ("grain_study.blade.b_s", config["grain_study"]["gap"] + grain_study_blade(config)["b_s"]),
+    ]
+    for key, head_top in heads:
+        if not blade["top"] > head_top:
+            raise ConfigError(
+                f"blade.top = {blade['top']} D is not above the blade's head "
+                f"(gap + {key} = {head_top:g} D)"
+            )
     roller, gap = config["roller"], config["grain_study"]["gap"]
     if roller["radius"] < gap:
         raise ConfigError(

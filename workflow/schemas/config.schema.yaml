@@ -92,9 +92,9 @@ properties:
   blade:
     type: object
     additionalProperties: false
-    required: [face_height, sphere_diameter, sphere_spacing]
+    required: [top, sphere_diameter, sphere_spacing]
     properties:
-      face_height: {$ref: "#/definitions/positive"}
+      top: {$ref: "#/definitions/positive"}
       sphere_diameter: {$ref: "#/definitions/positive"}
       sphere_spacing: {$ref: "#/definitions/positive"}
 

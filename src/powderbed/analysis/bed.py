@@ -3,10 +3,15 @@
 import numpy as np
 import pandas as pd
 
-from powderbed.analysis.bodies import union_volume
+from powderbed.analysis.bodies import resting_bodies, union_volume
 from powderbed.analysis.dump import Bed
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import laguerre_volumes, solid_fraction
+
+
+# two bodies touch when their surfaces are closer than this fraction of the
+# mean sphere radius (a settled contact overlaps; a flowing one may just part)
+CONTACT_GAP = 0.1
 
 
 def _period(bed: Bed) -> float | None:
@@ -32,12 +37,18 @@ def analyse_bed(
     (default: two sphere diameters), since Voronoi cells next to free space
     stretch into it and would count it as void.
 
+    Only bodies resting on the wall through a chain of contacts are the bed:
+    bodies in flight at the end of a run (thrown by the spreader) are left
+    out of both measures and counted as `n_airborne`.
+
     A body's volume is its template's (`type_volumes`, by atom type: the
     stair-step volume of a grain, the exact union of a rod), else the union of
     its spheres. Eq. 11 divides by the cube root of `mean_volume` (V_p),
     by default the mean body volume of the bed.
     """
-    s = bed.spheres
+    everything = bed.spheres
+    resting = resting_bodies(everything, _period(bed), CONTACT_GAP * everything["radius"].mean())
+    s = everything[everything["body"].isin(resting)]
     xyz = s[["x", "y", "z"]].to_numpy()
     r = s["radius"].to_numpy()
     if footprint is None:
@@ -56,8 +67,6 @@ def analyse_bed(
     by_body = pd.DataFrame({"body": s["body"], "cell": cells, "inside": inside}).groupby("body")
     wholly_inside = by_body["inside"].all()
     chosen = wholly_inside.index[wholly_inside.to_numpy()]
-    if len(chosen) == 0:
-        raise ValueError(f"no body lies wholly inside the measurement box {box.tolist()}")
     if type_volumes is None:
         volumes = pd.Series(
             {
@@ -72,11 +81,14 @@ def analyse_bed(
             raise ValueError(f"atom types {unknown} have no template volume")
     if mean_volume is None:
         mean_volume = float(volumes.mean())
+    # a layer too thin to hold a body below its surface has no phi_s: NaN, not a crash
+    phi = solid_fraction(by_body["cell"].sum(), volumes.loc[chosen]) if len(chosen) else np.nan
     return {
-        "phi_s": solid_fraction(by_body["cell"].sum(), volumes.loc[chosen]),
+        "phi_s": phi,
         "roughness": roughness(h, mean_volume),
         "n_bodies": int(len(chosen)),
         "n_bodies_total": int(len(volumes)),
+        "n_airborne": int(everything["body"].nunique() - len(resting)),
         "mean_height": float(h.mean()),
         "n_height_samples": int(len(h)),
         "box": box.tolist(),

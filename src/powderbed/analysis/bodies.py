@@ -1,6 +1,11 @@
-"""True volumes of multi-sphere bodies (the union of their spheres)."""
+"""True volumes of multi-sphere bodies (the union of their spheres), and
+which bodies rest on the bed."""
 
 import numpy as np
+import pandas as pd
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
 
 
 def lens_volume(r1: float, r2: float, d: float) -> float:
@@ -46,3 +51,35 @@ def union_volume(centres: np.ndarray, radii: np.ndarray, cells_per_radius: int =
         dist2 = ((p[:, None, :] - centres[None, :, :]) ** 2).sum(axis=2)
         inside += int(np.any(dist2 <= radii**2, axis=1).sum())
     return inside * h**3
+
+
+def resting_bodies(
+    spheres: pd.DataFrame, period_x: float | None, tolerance: float
+) -> np.ndarray:
+    """Bodies held up by the bottom wall through a chain of contacts: those
+    touching the wall (z - r < tolerance) and every body touching one of
+    them (surface gap < tolerance), repeatedly. The rest are in flight (thrown
+    by the spreader) and not part of the bed. Returns their body ids."""
+    xyz = spheres[["x", "y", "z"]].to_numpy()
+    r = spheres["radius"].to_numpy()
+    body_codes, bodies = pd.factorize(spheres["body"])
+    # cKDTree wraps every axis given a box size: make y and z too wide to wrap
+    span = np.ptp(xyz, axis=0) + 4.0 * r.max() + 1.0
+    shifted = xyz - xyz.min(axis=0) + 2.0 * r.max()
+    if period_x:
+        shifted[:, 0] = np.mod(xyz[:, 0], period_x)
+        box = [period_x, 2 * span[1], 2 * span[2]]
+    else:
+        box = None
+    pairs = cKDTree(shifted, boxsize=box).query_pairs(2.0 * r.max() + tolerance, output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    delta = shifted[i] - shifted[j]
+    if period_x:
+        delta[:, 0] -= period_x * np.round(delta[:, 0] / period_x)
+    touching = np.linalg.norm(delta, axis=1) < r[i] + r[j] + tolerance
+    a, b = body_codes[i[touching]], body_codes[j[touching]]
+    n = len(bodies)
+    graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n))
+    _, component = connected_components(graph, directed=False)
+    on_wall = np.unique(component[body_codes[xyz[:, 2] - r < tolerance]])
+    return np.asarray(bodies[np.isin(component, on_wall)])

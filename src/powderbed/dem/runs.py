@@ -175,7 +175,7 @@ def spread_with_blade(
         b_s=b_s * d,
         n_s=n_s,
         gap=spreading["gap"] * d,
-        height=blade["face_height"] * d,
+        height=(blade["top"] - spreading["gap"] - b_s) * d,
     )
     spheres = blade_spheres(
         profile, domain["width"] * d, blade["sphere_diameter"] * d, blade["sphere_spacing"] * d

@@ -26,13 +26,15 @@ class BladeProfile:
     b_s: float  # m, head height (Eq. 6)
     n_s: float  # shape exponent (Eq. 6)
     gap: float  # m, lowest point above the bottom wall (delta)
-    height: float  # m, length of the straight faces above the head
+    height: float  # m, length of the straight faces above the head (> 0)
 
     def __post_init__(self):
         if not self.n_s > 0.0:
             raise ValueError(f"blade n_s = {self.n_s}: the super-ellipse exponent must be > 0")
         if not (self.a_s > 0.0 and self.b_s > 0.0):
             raise ValueError(f"blade a_s = {self.a_s}, b_s = {self.b_s}: both must be > 0")
+        if not self.height > 0.0:
+            raise ValueError(f"blade face height {self.height}: the top must be above the head")
 
     @property
     def centre_z(self) -> float:
