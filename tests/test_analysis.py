@@ -51,7 +51,9 @@ def test_simple_cubic_lattice_has_pi_over_6(tmp_path):
 def test_a_box_holding_no_whole_body_has_no_solid_fraction(tmp_path):
     xyz, box = cubic_lattice(6, 10, 2, D)
     write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
-    result = analyse_bed(read_dump(tmp_path / "sc.dump"), np.array([box[0], [2 * D, 8 * D]]), (0, 0.4 * D))
+    result = analyse_bed(
+        read_dump(tmp_path / "sc.dump"), np.array([box[0], [2 * D, 8 * D]]), (0, 0.4 * D)
+    )
     assert math.isnan(result["phi_s"]) and result["n_bodies"] == 0
 
 

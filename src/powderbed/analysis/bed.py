@@ -8,7 +8,6 @@ from powderbed.analysis.dump import Bed
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import laguerre_volumes, solid_fraction
 
-
 # two bodies touch when their surfaces are closer than this fraction of the
 # mean sphere radius (a settled contact overlaps; a flowing one may just part)
 CONTACT_GAP = 0.1

@@ -53,9 +53,7 @@ def union_volume(centres: np.ndarray, radii: np.ndarray, cells_per_radius: int =
     return inside * h**3
 
 
-def resting_bodies(
-    spheres: pd.DataFrame, period_x: float | None, tolerance: float
-) -> np.ndarray:
+def resting_bodies(spheres: pd.DataFrame, period_x: float | None, tolerance: float) -> np.ndarray:
     """Bodies held up by the bottom wall through a chain of contacts: those
     touching the wall (z - r < tolerance) and every body touching one of
     them (surface gap < tolerance), repeatedly. The rest are in flight (thrown
@@ -71,7 +69,9 @@ def resting_bodies(
         box = [period_x, 2 * span[1], 2 * span[2]]
     else:
         box = None
-    pairs = cKDTree(shifted, boxsize=box).query_pairs(2.0 * r.max() + tolerance, output_type="ndarray")
+    pairs = cKDTree(shifted, boxsize=box).query_pairs(
+        2.0 * r.max() + tolerance, output_type="ndarray"
+    )
     i, j = pairs[:, 0], pairs[:, 1]
     delta = shifted[i] - shifted[j]
     if period_x:
