@@ -44,8 +44,8 @@ blade:
   sphere_spacing: 0.5       # [D], their spacing along the profile and across x
 
 roller:                     # counter-rotating roller (grain study)
-  radius: 8.0               # [D], at least the gap
-  angular_velocity: 125.0   # rad/s, >= 0: front face up, lowest point moving forward (omega R = 0.1 m/s)
+  radius: 6.0               # [D], at least the gap
+  angular_velocity: 125.0   # rad/s, >= 0: front face up, lowest point moving forward (omega R = 0.075 m/s)
 
 sweep:                      # every combination is one spreading run
   n_s: [0.5, 1.0, 2.0, 5.0]
@@ -80,13 +80,14 @@ grains:                     # realistic grains from SEM images (Section 4.1)
 grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, grains 1-6 in equal numbers
   domain:
     width: 4.0              # [D], periodic
-    bed_length: 10.0        # [D]
+    bed_length: 8.0         # [D]
   bed_thickness: 8.0        # [D]
-  gap: 4.0                  # [D], both spreaders
-  analysis_y: [2.0, 9.0]    # [D], measurement box along the bed
-  blade:                    # the paper's optimum; a_s, b_s scaled by bed_length / 400 D (here 2.5, 1.25)
+  gap: 5.0                  # [D], both spreaders
+  analysis_y: [1.5, 7.5]    # [D], measurement box along the bed
+  depth_below_surface: 0.5  # [D], box top below the mean surface (the grains lie flat: ~0.8 D thick)
+  blade:                    # the paper's optimum; a_s, b_s scaled by bed_length / 400 D (here 2, 1)
     n_s: 5.0
     a_s: 100.0              # [D]
     b_s: 50.0               # [D]
-  velocities: [0.1, 0.2, 0.4]   # m/s, V of both spreaders
+  velocities: [0.1, 0.15, 0.2]  # m/s, V of both spreaders (the paper's 0.03-0.09: config/paper.yaml)
   seeds: [4242, 4243]       # one poured bed per seed: the replicates

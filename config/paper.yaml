@@ -50,6 +50,7 @@ grain_study:
   bed_thickness: 10.0
   gap: 5.0
   analysis_y: [50.0, 250.0]
+  depth_below_surface: 1.5
   blade: {n_s: 5.0, a_s: 100.0, b_s: 50.0}
   velocities: [0.03, 0.06, 0.09]
   seeds: [4242, 4243, 4244]

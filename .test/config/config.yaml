@@ -79,6 +79,7 @@ grain_study:
   bed_thickness: 8.0
   gap: 4.0
   analysis_y: [1.0, 7.0]
+  depth_below_surface: 0.0
   blade: {n_s: 5.0, a_s: 100.0, b_s: 50.0}
   velocities: [0.2, 0.4]
   seeds: [1, 2]

@@ -108,7 +108,10 @@ def scene(config: dict, mix: str, seed: int | None = None) -> dict:
         domain = dict(study["domain"])
         bed["thickness"] = study["bed_thickness"]
         spreading["gap"] = study["gap"]
-        analysis["box"] = {**analysis["box"], "y": study["analysis_y"]}
+        analysis["box"] = {
+            "y": study["analysis_y"],
+            "depth_below_surface": study["depth_below_surface"],
+        }
     if seed is not None:
         bed["seed"] = int(seed)
     return {"domain": domain, "bed": bed, "spreading": spreading, "analysis": analysis}

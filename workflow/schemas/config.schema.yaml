@@ -163,7 +163,8 @@ properties:
   grain_study:
     type: object
     additionalProperties: false
-    required: [domain, bed_thickness, gap, analysis_y, blade, velocities, seeds]
+    required: [domain, bed_thickness, gap, analysis_y, depth_below_surface, blade, velocities,
+               seeds]
     properties:
       domain:
         type: object
@@ -175,6 +176,7 @@ properties:
       bed_thickness: {$ref: "#/definitions/positive"}
       gap: {$ref: "#/definitions/gap"}
       analysis_y: {$ref: "#/definitions/range"}
+      depth_below_surface: {type: number, minimum: 0}
       blade:
         type: object
         additionalProperties: false
