@@ -49,10 +49,10 @@ def test_dump_with_non_numeric_coordinates_is_refused(tmp_path):
 def test_bed_that_does_not_settle_fails_its_rule_and_writes_no_bed(tmp_path):
     config = copy.deepcopy(TEST_CONFIG)
     config["bed"]["max_settle_time"] = 2.0e-4
-    proc = snakemake(tmp_path, config, "--cores", "1", "results/beds/rods/bed.json")
+    proc = snakemake(tmp_path, config, "--cores", "1", "results/beds/rods/seed4242/bed.json")
     assert proc.returncode != 0
-    log = (tmp_path / "results/logs/rainfall_bed/rods.log").read_text()
+    log = (tmp_path / "results/logs/rainfall_bed/rods_seed4242.log").read_text()
     assert "did not settle" in log and "ERROR" in log
-    assert not (tmp_path / "results/beds/rods/bed.restart").exists()
-    assert not (tmp_path / "results/beds/rods/bed.json").exists()
+    assert not (tmp_path / "results/beds/rods/seed4242/bed.restart").exists()
+    assert not (tmp_path / "results/beds/rods/seed4242/bed.json").exists()
     assert not np.any([p.name == "bed.dump" for p in (tmp_path / "results").rglob("*")])

@@ -59,7 +59,9 @@ def test_tiny_pipeline_runs_end_to_end(finished):
     assert ((rods["phi_s"] > 0) & (rods["phi_s"] < 0.74)).all()
     phi = table["phi_s"].dropna()
     assert ((phi > 0) & (phi < 0.74)).all()
-    assert (table["n_bodies"] + table["n_airborne"] <= table["n_bodies_total"]).all()
+    # every poured body is in the final dump, resting or in flight
+    assert (table["n_bodies"] <= table["n_bodies_total"]).all()
+    assert (table["n_bodies_total"] + table["n_airborne"] == table["bed_bodies_poured"]).all()
     assert (table["roughness"] > 0).all()
     assert (finished / "results/tables/spreading.csv").exists()
     assert (finished / "results/figures/fig06_blade_sweep.png").stat().st_size > 10_000

@@ -86,7 +86,7 @@ def analyse_bed(
         "phi_s": phi,
         "roughness": roughness(h, mean_volume),
         "n_bodies": int(len(chosen)),
-        "n_bodies_total": int(len(volumes)),
+        "n_bodies_total": int(len(volumes)),  # resting ones
         "n_airborne": int(everything["body"].nunique() - len(resting)),
         "mean_height": float(h.mean()),
         "n_height_samples": int(len(h)),
