@@ -201,8 +201,7 @@ def spread_with_blade(
         )
         motion = BladeMotion(data_file=blade_file.name, velocity=velocity, y_min=y_min, z_max=z_max)
     reach = (max(d, spheres.diameter) + spheres.diameter) / 2
-    info = _spread(restart, bed, contact, material, run, motion, reach, duration, dump, log, bare)
-    info = {
+    own = {
         "spreader": "blade",
         "n_s": n_s,
         "a_s": a_s,
@@ -212,10 +211,10 @@ def spread_with_blade(
         "n_blade_spheres": 0 if bare else len(positions),
         "spreader_start_y": y_start,
         **_inputs(contact, material, domain, spreading),
-        **info,
     }
-    Path(summary).write_text(json.dumps(info, indent=2))
-    return info
+    return _spread(
+        restart, bed, contact, material, run, motion, reach, duration, dump, log, summary, own, bare
+    )
 
 
 def spread_with_roller(
@@ -247,17 +246,18 @@ def spread_with_roller(
         bed_dump, spreading, domain, d, cylinder.gap, cylinder.radius, 0.0, velocity
     )
     motion = RollerMotion(roller=cylinder, axis_y=y_start, velocity=velocity)
-    info = _spread(restart, bed, contact, material, run, motion, 0.0, duration, dump, log)
-    info = {
+    own = {
         "spreader": "roller",
         "velocity": velocity,
         **{f"roller.{k}": v for k, v in roller.items()},
         "spreader_start_y": y_start,
-        # where LAMMPS moved the roller, to check against start + V t
-        "spreader_travel": last_thermo_value(log, "v_roller_dy"),
         **_inputs(contact, material, domain, spreading),
-        **info,
     }
+    info = _spread(
+        restart, bed, contact, material, run, motion, 0.0, duration, dump, log, summary, own
+    )
+    # where LAMMPS moved the roller, to check against V t
+    info["spreader_travel"] = last_thermo_value(log, "v_roller_dy")
     Path(summary).write_text(json.dumps(info, indent=2))
     return info
 
@@ -297,10 +297,14 @@ def _spread(
     duration: float,
     dump: Path,
     log: Path,
+    summary: Path,
+    own: dict,
     bare: bool = False,
 ) -> dict:
     """Continue the bed for `duration` with the spreader's motion; `reach`
-    is the ghost cutoff a spreader's own atoms need (0 for a region wall)."""
+    is the ghost cutoff a spreader's own atoms need (0 for a region wall).
+    Writes the run's summary: the spreader's `own` fields, then the bed's
+    and LAMMPS's."""
     dump, log = Path(dump), Path(log)
     workdir = dump.parent
     dt = bed["timestep"]
@@ -322,7 +326,8 @@ def _spread(
     deck_path = workdir / ("in.bare" if bare else "in.spread")
     deck_path.write_text(deck)
     run_lammps(deck_path, log, ranks=run["ranks_spreading"], cwd=workdir)
-    return {
+    info = {
+        **own,
         "bed_bodies_poured": bed["n_bodies"],
         "mean_body_volume": bed["mean_body_volume"],
         "type_volumes": bed["type_volumes"],
@@ -330,6 +335,8 @@ def _spread(
         "timestep": dt,
         **loop_stats(log),
     }
+    Path(summary).write_text(json.dumps(info, indent=2))
+    return info
 
 
 def _inputs(contact: dict, material: dict, domain: dict, spreading: dict) -> dict:
