@@ -83,7 +83,7 @@ def pour_and_spread(config, name, templates, fractions, thickness, workdir) -> d
         **common,
     )
     cost = run["wall_seconds"] / (poured["n_bodies"] * run["duration"])
-    return {"bodies": poured["n_bodies"], "atoms": poured["n_atoms"], "cost": cost, **run}
+    return {**run, "bodies": poured["n_bodies"], "particle_atoms": poured["n_atoms"], "cost": cost}
 
 
 def main() -> None:
@@ -120,7 +120,8 @@ def main() -> None:
     print("one spreading run, optimised blade of the grain study, 1 rank each:")
     for name, r in (("grains 1-6", grain), ("rod mix", rod)):
         print(
-            f"  {name:10s}: {r['bodies']} bodies, {r['atoms'] / r['bodies']:.1f} spheres/body, "
+            f"  {name:10s}: {r['bodies']} bodies, {r['particle_atoms'] / r['bodies']:.1f} spheres/body "
+            f"(+{r['n_blade_spheres']} blade spheres), "
             f"dt {r['timestep']:.3e} s, {r['steps']} steps, {r['wall_seconds']:.1f} s wall, "
             f"{r['cost']:.3e} s per body per simulated second"
         )
