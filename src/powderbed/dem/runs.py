@@ -22,7 +22,7 @@ from powderbed.dem.scenes import (
 from powderbed.grains.grain import check_molecule_against_stl
 from powderbed.grains.molecule import Template, read_molecule
 from powderbed.spreaders.blade import BladeProfile, blade_spheres
-from powderbed.spreaders.roller import Roller
+from powderbed.spreaders.roller import ROLLER_DISPLACEMENT, Roller
 
 # the rainfall cloud starts this loose (solid fraction), a few bed-heights tall
 CLOUD_FRACTION = 0.3
@@ -212,9 +212,11 @@ def spread_with_blade(
         "spreader_start_y": y_start,
         **_inputs(contact, material, domain, spreading),
     }
-    return _spread(
-        restart, bed, contact, material, run, motion, reach, duration, dump, log, summary, own, bare
+    info = _spread(
+        restart, bed, contact, material, run, motion, reach, duration, dump, log, own, bare
     )
+    Path(summary).write_text(json.dumps(info, indent=2))
+    return info
 
 
 def spread_with_roller(
@@ -253,11 +255,9 @@ def spread_with_roller(
         "spreader_start_y": y_start,
         **_inputs(contact, material, domain, spreading),
     }
-    info = _spread(
-        restart, bed, contact, material, run, motion, 0.0, duration, dump, log, summary, own
-    )
+    info = _spread(restart, bed, contact, material, run, motion, 0.0, duration, dump, log, own)
     # where LAMMPS moved the roller, to check against V t
-    info["spreader_travel"] = last_thermo_value(log, "v_roller_dy")
+    info["spreader_travel"] = last_thermo_value(log, f"v_{ROLLER_DISPLACEMENT}")
     Path(summary).write_text(json.dumps(info, indent=2))
     return info
 
@@ -297,13 +297,12 @@ def _spread(
     duration: float,
     dump: Path,
     log: Path,
-    summary: Path,
     own: dict,
     bare: bool = False,
 ) -> dict:
     """Continue the bed for `duration` with the spreader's motion; `reach`
     is the ghost cutoff a spreader's own atoms need (0 for a region wall).
-    Writes the run's summary: the spreader's `own` fields, then the bed's
+    Returns the run's summary: the spreader's `own` fields, then the bed's
     and LAMMPS's."""
     dump, log = Path(dump), Path(log)
     workdir = dump.parent
@@ -326,7 +325,7 @@ def _spread(
     deck_path = workdir / ("in.bare" if bare else "in.spread")
     deck_path.write_text(deck)
     run_lammps(deck_path, log, ranks=run["ranks_spreading"], cwd=workdir)
-    info = {
+    return {
         **own,
         "bed_bodies_poured": bed["n_bodies"],
         "mean_body_volume": bed["mean_body_volume"],
@@ -335,8 +334,6 @@ def _spread(
         "timestep": dt,
         **loop_stats(log),
     }
-    Path(summary).write_text(json.dumps(info, indent=2))
-    return info
 
 
 def _inputs(contact: dict, material: dict, domain: dict, spreading: dict) -> dict:

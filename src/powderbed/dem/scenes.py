@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.dem.contact import ContactModel
-from powderbed.spreaders.roller import Roller
+from powderbed.spreaders.roller import ROLLER_DISPLACEMENT, Roller
 
 # Bodies are rigid/small fixes over molecules; the fix ID and the group of
 # particle atoms are shared by every scene that continues a bed.
@@ -185,7 +185,7 @@ def continue_bed_deck(
                 contact, "particles", spreader.axis_y, spreader.velocity
             ),
         ]
-        thermo += " v_roller_dy"
+        thermo += f" v_{ROLLER_DISPLACEMENT}"
     lines += [
         "",
         *_gravity(gravity),

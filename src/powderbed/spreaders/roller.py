@@ -21,6 +21,9 @@ import numpy as np
 
 from powderbed.dem.contact import ContactModel
 
+# the LAMMPS variable holding the roller's displacement along y (m)
+ROLLER_DISPLACEMENT = "roller_dy"
+
 
 @dataclass(frozen=True)
 class Roller:
@@ -58,11 +61,11 @@ class Roller:
         return [
             # vdisplace counts from the step a run command names as its start
             # (`run N start $(step)`), not from the restart's first step
-            f"variable roller_dy equal vdisplace(0.0,{velocity:.10g})",
+            f"variable {ROLLER_DISPLACEMENT} equal vdisplace(0.0,{velocity:.10g})",
             f"variable roller_angle equal vdisplace(0.0,{self.angular_velocity:.10g})",
             # rotate's point moves with the region's displacement
             f"region roller cylinder x {axis_y:.10g} {self.axis_z:.10g} {self.radius:.10g} "
-            f"INF INF side out move NULL v_roller_dy NULL "
+            f"INF INF side out move NULL v_{ROLLER_DISPLACEMENT} NULL "
             f"rotate v_roller_angle 0.0 {axis_y:.10g} {self.axis_z:.10g} 1 0 0 units box",
             contact.region_wall_command("roller", group, "roller"),
         ]
