@@ -46,13 +46,23 @@ class ContactModel:
             )
         return fraction * self.collision_time(lightest_body_mass / 2.0)
 
-    def _model_args(self, rolling: bool) -> str:
+    def damping_coefficient(self, m_eff: float) -> float:
+        """Eq. 1's normal damping force per unit normal velocity, gamma_n m* (kg/s)."""
+        return self.gamma_n(m_eff) * m_eff
+
+    def _model_args(self, rolling: bool, m_eff: float | None = None) -> str:
         # Hookean normal force with Eq. 5 damping per contact; linear tangential
         # spring with history, damping gamma_t = x gamma_n, Coulomb limit mu_c.
+        # LAMMPS derives the damping from the restitution and each contact's
+        # effective mass, unless m_eff fixes it (bodies it does not know as such).
+        if m_eff is None:
+            normal, damping = f"{self.restitution:.10g}", "coeff_restitution"
+        else:
+            normal, damping = f"{self.damping_coefficient(m_eff):.10g}", "velocity"
         args = (
-            f"hooke {self.k_n:.10g} {self.restitution:.10g} "
+            f"hooke {self.k_n:.10g} {normal} "
             f"tangential linear_history {self.k_t:.10g} {self.gammat_over_gamman:.10g} "
-            f"{self.friction:.10g} damping coeff_restitution"
+            f"{self.friction:.10g} damping {damping}"
         )
         if rolling:
             # Spring-dashpot-slider rolling resistance: once the rolling spring
@@ -64,6 +74,17 @@ class ContactModel:
     def pair_commands(self) -> list[str]:
         """Particle-particle contacts (no rolling resistance between particles)."""
         return ["pair_style granular", f"pair_coeff * * {self._model_args(rolling=False)}"]
+
+    def bonded_body_pair_commands(self, body_masses: list[float]) -> list[str]:
+        """Contacts between bodies of bonded spheres, atom type k + 1 making up
+        bodies of mass body_masses[k]. LAMMPS sees only the spheres, so each
+        pair of body types gets the damping Eq. 5 gives the bodies' m*."""
+        lines = ["pair_style granular"]
+        for i, m_i in enumerate(body_masses):
+            for j in range(i, len(body_masses)):
+                m_eff = m_i * body_masses[j] / (m_i + body_masses[j])
+                lines.append(f"pair_coeff {i + 1} {j + 1} {self._model_args(False, m_eff)}")
+        return lines
 
     def bottom_wall_command(self, fix_id: str, group: str) -> str:
         """The rigid bottom wall at z = 0, with rolling resistance (Eq. 3)."""
