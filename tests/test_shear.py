@@ -148,8 +148,15 @@ def _run(tmp_path, templates, fractions, phi, rate, lattice=4, strain=2.0):
     }
     out = tmp_path / f"phi{phi}_rate{rate}"
     info = shear.shear_flow(
-        templates, fractions, CONTACT, shear_cfg, phi, rate,
-        stress_file=out / "stress.txt", log=out / "log.lammps", summary=out / "run.json",
+        templates,
+        fractions,
+        CONTACT,
+        shear_cfg,
+        phi,
+        rate,
+        stress_file=out / "stress.txt",
+        log=out / "log.lammps",
+        summary=out / "run.json",
     )
     return info, read_stress_series(out / "stress.txt")
 

@@ -25,7 +25,10 @@ JAMMED_SLOPE = 1.0
 def equivalent_diameter(templates, fractions: list[float]) -> float:
     """D_eqv = sum_i N_i (6 V_i / pi)^(1/3), m."""
     return float(
-        sum(f * (6.0 * t.props.volume / math.pi) ** (1.0 / 3.0) for t, f in zip(templates, fractions))
+        sum(
+            f * (6.0 * t.props.volume / math.pi) ** (1.0 / 3.0)
+            for t, f in zip(templates, fractions)
+        )
     )
 
 

@@ -63,7 +63,17 @@ class BondModel:
         unbreakable = 1.0e30
         return " ".join(
             f"{v:.10g}"
-            for v in (k, k, k_rot, k_rot, *[unbreakable] * 4, damping, damping, damping_rot, damping_rot)
+            for v in (
+                k,
+                k,
+                k_rot,
+                k_rot,
+                *[unbreakable] * 4,
+                damping,
+                damping,
+                damping_rot,
+                damping_rot,
+            )
         )
 
     def vibration_time(self, k_n: float, sphere_mass: float, n_spheres: int) -> float:
@@ -232,7 +242,14 @@ def stress_commands(shear_rate: float) -> list[str]:
     is recorded beside it: for single spheres the two are the same.
     """
     gd = f"{shear_rate:.10g}"
-    components = [("xx", 1, 1), ("yy", 2, 2), ("zz", 3, 3), ("xy", 1, 2), ("xz", 1, 3), ("yz", 2, 3)]
+    components = [
+        ("xx", 1, 1),
+        ("yy", 2, 2),
+        ("zz", 3, 3),
+        ("xy", 1, 2),
+        ("xz", 1, 3),
+        ("yz", 2, 3),
+    ]
     axes = {1: "x", 2: "y", 3: "z"}
     lines = [
         "compute rod all chunk/atom molecule",
