@@ -71,7 +71,7 @@ def critical_volume_fraction(curves: pd.DataFrame) -> dict:
         "slopes": {f"{phi:g}": s for phi, s in slopes.items()},
         "phi_c": None,
         "bracket": [None, None],
-        "monotonic": bool(np.all(np.diff(slopes.to_numpy()) <= 0)),
+        "monotonic": bool(np.all(np.diff(slopes.to_numpy()) <= 1e-9)),
     }
     if jammed.empty:
         result["bracket"] = [float(slopes.index.max()) if len(slopes) else None, None]
