@@ -17,6 +17,7 @@ include: "workflow/rules/templates.smk"
 include: "workflow/rules/grains.smk"
 include: "workflow/rules/bed.smk"
 include: "workflow/rules/spreading.smk"
+include: "workflow/rules/shear.smk"
 include: "workflow/rules/figures.smk"
 
 
@@ -25,6 +26,8 @@ rule all:
         "results/tables/spreading.parquet",
         "results/figures/fig06_blade_sweep.png",
         "results/figures/fig11_roller_vs_blade.png",
+        "results/figures/fig05_flow_curves.png",
+        "results/tables/phi_c.json",
         "results/tables/table2_discretisation.parquet",
         "results/tables/msa_sphere_counts.parquet",
         "results/figures/fig08_discretisation.png",

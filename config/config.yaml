@@ -62,7 +62,18 @@ analysis:
 run:
   ranks_bed: 2              # MPI ranks for the rainfall (the bed is one job)
   ranks_spreading: 1        # MPI ranks per spreading run (runs go in parallel)
+  ranks_shear: 1            # MPI ranks per shear-flow run
   thermo_interval: 1.0e-3   # s of simulated time between thermo lines
+
+shear:                      # Section 3.1, Fig. 5: simple shear of the rod mix, Lees-Edwards boundaries
+  lattice: 5                # rods per side of the starting lattice: N_p = 5^3 = 125 (the paper: 20^3)
+  volume_fractions: [0.50, 0.55, 0.58, 0.61]   # phi, each compressed to from the lattice
+  shear_rates: [1000.0, 3000.0, 10000.0]       # 1/s, gamma-dot (gamma-dot* = 1.3e-3 .. 1.3e-2)
+  strain: 4.0               # shear strain of each run, after the compression
+  sample_strain: 0.01       # shear strain between two stress samples
+  bond_stiffness: 3.0       # [k_n], the bonds holding a rod's spheres together (>= 1)
+  initial_velocity: 1.0     # [gamma-dot D_eqv], random velocity of each rod on the lattice
+  seed: 11
 
 grains:                     # realistic grains from SEM images (Section 4.1)
   sizes:                    # m, largest extent (as long as the rods); image resources/sem/{name}.png (or .tif)

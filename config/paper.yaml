@@ -4,7 +4,9 @@
 # blade speed of its Fig. 6 sweep are not given in its text: 300 D of bed and
 # V = 0.03 m/s (the lowest speed of its Fig. 11) are this config's choices.
 # The sweep is the full product of Fig. 6's values and the extra n_s of Fig. 6f
-# (72 runs, a superset of the paper's 48). Keys and units: config/README.md.
+# (72 runs, a superset of the paper's 48). The jamming study (Section 3.1,
+# Fig. 5) is its 60 runs: 20^3 rods, 10 volume fractions across 0.58 and 6
+# shear rates (gamma-dot* ~ 1.3e-4 .. 6.5e-3). Keys and units: config/README.md.
 material: {sphere_diameter: 0.0001, density: 1300.0, gravity: 9.81}
 contact: {k_n: 1500.0, restitution: 0.5, kt_over_kn: 0.2857142857142857, gammat_over_gamman: 0.5,
   friction: 0.5, rolling_friction: 0.005, timestep_fraction: 0.05}
@@ -28,7 +30,17 @@ analysis:
     y: [50.0, 250.0]
     depth_below_surface: 1.5
   height_samples: 5000
-run: {ranks_bed: 8, ranks_spreading: 4, thermo_interval: 0.001}
+run: {ranks_bed: 8, ranks_spreading: 4, ranks_shear: 8, thermo_interval: 0.001}
+
+shear:
+  lattice: 20
+  volume_fractions: [0.50, 0.54, 0.56, 0.57, 0.575, 0.58, 0.585, 0.59, 0.60, 0.62]
+  shear_rates: [100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0]
+  strain: 10.0
+  sample_strain: 0.01
+  bond_stiffness: 10.0
+  initial_velocity: 1.0
+  seed: 11
 
 grains:                     # realistic grains from SEM images (Section 4.1)
   sizes:                    # m, largest extent; image resources/sem/{name}.png (or .tif)

@@ -2,6 +2,7 @@
 that editing the config re-runs only what depends on the edit."""
 
 import copy
+import json
 import re
 import subprocess
 import sys
@@ -88,6 +89,36 @@ def test_grain_study_keeps_every_replicate_of_both_spreaders(finished):
     assert (roller["spreader_travel"] / expected).between(0.999, 1.001).all()
 
 
+def test_jamming_study_tabulates_every_run_and_brackets_phi_c(finished):
+    curves = pd.read_parquet(finished / "results/tables/flow_curves.parquet")
+    shear = TEST_CONFIG["shear"]
+    assert len(curves) == len(shear["volume_fractions"]) * len(shear["shear_rates"])
+    assert sorted(curves["phi"].unique()) == sorted(shear["volume_fractions"])
+    assert (curves["pressure_star"] > 0).all() and (curves["pressure_star_error"] >= 0).all()
+    # the averaging window lies within the shear run and holds samples
+    assert (curves["steady_from_strain"] >= 0).all()
+    assert (curves["steady_to_strain"] <= shear["strain"] + 1e-9).all()
+    assert (curves["n_samples"] >= 0.5 * shear["strain"] / shear["sample_strain"]).all()
+    phi_c = json.loads((finished / "results/tables/phi_c.json").read_text())
+    assert {"criterion", "bracket", "slopes", "phi_c"} <= set(phi_c)
+    assert (finished / "results/tables/flow_curves.csv").exists()
+    assert (finished / "results/figures/fig05_flow_curves.png").stat().st_size > 10_000
+
+
+def test_new_shear_rate_runs_only_the_new_shear_flows(finished):
+    config = copy.deepcopy(TEST_CONFIG)
+    config["shear"]["shear_rates"].append(4000.0)
+    n_phi = len(TEST_CONFIG["shear"]["volume_fractions"])
+    assert planned_jobs(finished, config) == {
+        "all": 1,
+        "shear_flow": n_phi,
+        "shear_stress": n_phi,
+        "flow_curves": 1,
+        "phi_c": 1,
+        "fig05_flow_curves": 1,
+    }
+
+
 def test_nothing_to_do_after_a_finished_run(finished):
     assert planned_jobs(finished, TEST_CONFIG) == {}
 
@@ -152,6 +183,9 @@ def _edit(config, dotted, value):
         ("rods.aspect_ratios", [], "aspect_ratios"),
         ("rods.aspect_ratios", [1.5, 1.7, 2.5], "1.7"),
         ("blade.sphere_spacing", 1.5, "sphere_spacing"),
+        ("shear.volume_fractions", [0.4, 0.7], "random close packing"),
+        ("shear.shear_rates", [2000.0, 1.0e6], "shear.shear_rates"),
+        ("shear.bond_stiffness", 0.5, "bond_stiffness"),
     ],
 )
 def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, dotted, value, named):
@@ -168,6 +202,7 @@ def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
     assert jobs["rainfall_bed"] == 1 + seeds
     assert jobs["spread_blade"] == 8 * 3 * 3 + seeds * speeds
     assert jobs["spread_roller"] == seeds * speeds
+    assert jobs["shear_flow"] == 60
 
 
 def test_fig11_is_drawn_from_the_table_alone(tmp_path):

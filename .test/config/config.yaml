@@ -63,7 +63,18 @@ analysis:
 run:
   ranks_bed: 1
   ranks_spreading: 1
+  ranks_shear: 1
   thermo_interval: 0.001
+
+shear:                      # 27 rods, one jammed and one flowing phi, two rates
+  lattice: 3
+  volume_fractions: [0.4, 0.62]
+  shear_rates: [2000.0, 8000.0]
+  strain: 1.0
+  sample_strain: 0.01
+  bond_stiffness: 3.0
+  initial_velocity: 1.0
+  seed: 3
 
 grains:                     # realistic grains from SEM images (Section 4.1)
   sizes:                    # m, largest extent; image resources/sem/{name}.png (or .tif)

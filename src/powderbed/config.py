@@ -5,23 +5,13 @@ import math
 
 import numpy as np
 
-from powderbed.dem.contact import ContactModel
-from powderbed.grains.rods import spheres_for_aspect_ratio
+from powderbed.dem import shear
+from powderbed.dem.contact import contact_model
+from powderbed.grains.rods import rod_template, spheres_for_aspect_ratio
 
 
 class ConfigError(ValueError):
     """A config value that cannot work; the message names the key."""
-
-
-def contact_model(contact: dict) -> ContactModel:
-    return ContactModel(
-        k_n=contact["k_n"],
-        restitution=contact["restitution"],
-        kt_over_kn=contact["kt_over_kn"],
-        gammat_over_gamman=contact["gammat_over_gamman"],
-        friction=contact["friction"],
-        rolling_friction=contact["rolling_friction"],
-    )
 
 
 def rod_mix(rods: dict) -> list[tuple[float, float]]:
@@ -82,6 +72,7 @@ def check_config(config: dict) -> None:
                 f"blade.top = {blade['top']} D is not above the blade's head "
                 f"(gap + {key} = {head_top:g} D)"
             )
+    _check_shear(config)
     roller, gap = config["roller"], config["grain_study"]["gap"]
     if roller["radius"] < gap:
         raise ConfigError(
@@ -94,6 +85,36 @@ def check_config(config: dict) -> None:
             "rolls the roller forward like a wheel; a counter-rotating roller needs >= 0 "
             "(its front face moves up)"
         )
+
+
+def shear_templates(config: dict) -> tuple[list, list[float]]:
+    """The rod templates of the mix and their number fractions."""
+    material, overlap = config["material"], config["rods"]["overlap"]
+    mix = rod_mix(config["rods"])
+    templates = [
+        rod_template(a, material["sphere_diameter"], overlap, material["density"]) for a, _ in mix
+    ]
+    return templates, [f for _, f in mix]
+
+
+def _check_shear(config: dict) -> None:
+    for phi in config["shear"]["volume_fractions"]:
+        try:
+            shear.check_volume_fraction(phi)
+        except ValueError as err:
+            raise ConfigError(f"shear.volume_fractions: {err}") from err
+    templates, _ = shear_templates(config)
+    dt = shear.shear_timestep(
+        templates,
+        contact_model(config["contact"]),
+        shear.BondModel(config["shear"]["bond_stiffness"]),
+        config["contact"]["timestep_fraction"],
+    )
+    for rate in config["shear"]["shear_rates"]:
+        try:
+            shear.check_shear_rate(rate, dt)
+        except ValueError as err:
+            raise ConfigError(f"shear.shear_rates: {err}") from err
 
 
 def scene(config: dict, mix: str, seed: int | None = None) -> dict:

@@ -31,6 +31,27 @@ BLADE_RUNS = Paramspace(
     ),
 )
 
+# every (phi, gamma-dot) of the jamming study is one shear-flow run
+SHEAR_RUNS = Paramspace(
+    pd.DataFrame(
+        list(
+            itertools.product(
+                map(as_float, config["shear"]["volume_fractions"]),
+                map(as_float, config["shear"]["shear_rates"]),
+            )
+        ),
+        columns=["phi", "rate"],
+    ),
+)
+
+# what one shear-flow run uses: the grid's lists would re-run every run whenever
+# a point is added
+SHEAR_RUN_SETTINGS = {
+    k: v
+    for k, v in config["shear"].items()
+    if k not in ("volume_fractions", "shear_rates")
+}
+
 
 wildcard_constraints:
     ar=r"\d+\.\d+",
@@ -40,6 +61,8 @@ wildcard_constraints:
     a_s=r"[0-9.eE+-]+",
     b_s=r"[0-9.eE+-]+",
     velocity=r"[0-9.eE+-]+",
+    phi=r"[0-9.eE+-]+",
+    rate=r"[0-9.eE+-]+",
     grain=r"[A-Za-z0-9]+",
 
 

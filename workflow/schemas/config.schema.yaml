@@ -3,7 +3,7 @@ description: powderbed configuration (units in config/README.md)
 type: object
 additionalProperties: false
 required: [material, contact, rods, domain, bed, spreading, blade, roller, sweep, analysis, run,
-           grains, grain_study]
+           shear, grains, grain_study]
 
 definitions:
   positive: {type: number, exclusiveMinimum: 0}
@@ -133,10 +133,11 @@ properties:
   run:
     type: object
     additionalProperties: false
-    required: [ranks_bed, ranks_spreading, thermo_interval]
+    required: [ranks_bed, ranks_spreading, ranks_shear, thermo_interval]
     properties:
       ranks_bed: {type: integer, minimum: 1}
       ranks_spreading: {type: integer, minimum: 1}
+      ranks_shear: {type: integer, minimum: 1}
       thermo_interval: {$ref: "#/definitions/positive"}
 
   grains:
@@ -159,6 +160,24 @@ properties:
         minItems: 1
         items: {type: number, minimum: 1}
       mc_seed: {type: integer, minimum: 0}
+
+  shear:
+    type: object
+    additionalProperties: false
+    required: [lattice, volume_fractions, shear_rates, strain, sample_strain, bond_stiffness,
+               initial_velocity, seed]
+    properties:
+      lattice: {type: integer, minimum: 2}
+      volume_fractions: {$ref: "#/definitions/positive_list"}
+      shear_rates: {$ref: "#/definitions/positive_list"}
+      strain: {$ref: "#/definitions/positive"}
+      sample_strain: {$ref: "#/definitions/positive"}
+      bond_stiffness:
+        description: bonds softer than a contact bend a rod as much as its contacts overlap
+        type: number
+        minimum: 1
+      initial_velocity: {type: number, minimum: 0}
+      seed: {type: integer, minimum: 0}
 
   grain_study:
     type: object

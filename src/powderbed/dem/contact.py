@@ -97,3 +97,15 @@ class ContactModel:
     def region_wall_command(self, fix_id: str, group: str, region: str) -> str:
         """A wall on the surface of a (moving) region, without rolling resistance."""
         return f"fix {fix_id} {group} wall/gran/region granular {self._model_args(False)} region {region}"
+
+
+def contact_model(contact: dict) -> ContactModel:
+    """The model of the config's `contact` section."""
+    return ContactModel(
+        k_n=contact["k_n"],
+        restitution=contact["restitution"],
+        kt_over_kn=contact["kt_over_kn"],
+        gammat_over_gamman=contact["gammat_over_gamman"],
+        friction=contact["friction"],
+        rolling_friction=contact["rolling_friction"],
+    )

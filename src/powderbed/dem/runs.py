@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.analysis.dump import read_dump
-from powderbed.config import bodies_for_thickness, contact_model
+from powderbed.config import bodies_for_thickness
+from powderbed.dem.contact import contact_model
 from powderbed.dem.engine import check_molecule_file, run_lammps
 from powderbed.dem.packing import random_cloud, write_cloud
 from powderbed.dem.scenes import (

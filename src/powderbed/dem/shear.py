@@ -23,8 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.analysis.jamming import equivalent_diameter
-from powderbed.config import contact_model
-from powderbed.dem.contact import ContactModel
+from powderbed.dem.contact import ContactModel, contact_model
 from powderbed.dem.engine import run_lammps
 from powderbed.grains.molecule import Template
 

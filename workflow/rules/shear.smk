@@ -1,0 +1,92 @@
+SHEAR_RUN = "results/shear/phi~{phi}/rate~{rate}"
+
+
+rule shear_flow:
+    """One shear-flow run: the rod lattice compressed to phi, then sheared
+    at gamma-dot with Lees-Edwards boundaries; Eq. 7's stress over time."""
+    input:
+        rod_template_files(),
+    output:
+        stress=f"{SHEAR_RUN}/stress.txt",
+        summary=f"{SHEAR_RUN}/run.json",
+    log:
+        lammps=f"{SHEAR_RUN}/log.lammps",
+        rule=f"results/logs/shear_flow/{SHEAR_RUN.removeprefix('results/shear/')}.log",
+    benchmark:
+        f"results/benchmarks/shear_flow/{SHEAR_RUN.removeprefix('results/shear/')}.tsv"
+    conda:
+        "../envs/powderbed.yaml"
+    threads: config["run"]["ranks_shear"]
+    params:
+        density=config["material"]["density"],
+        fractions=config["rods"]["fractions"],
+        contact=config["contact"],
+        shear=SHEAR_RUN_SETTINGS,
+    script:
+        "../scripts/shear_flow.py"
+
+
+rule shear_stress:
+    """The steady state of one run: its window, P and sigma_xy averaged over
+    it with their standard errors, and P*, gamma-dot*."""
+    input:
+        stress=f"{SHEAR_RUN}/stress.txt",
+        summary=f"{SHEAR_RUN}/run.json",
+    output:
+        f"{SHEAR_RUN}/stress.json",
+    log:
+        f"results/logs/shear_stress/{SHEAR_RUN.removeprefix('results/shear/')}.log",
+    conda:
+        "../envs/powderbed.yaml"
+    params:
+        density=config["material"]["density"],
+        k_n=config["contact"]["k_n"],
+    script:
+        "../scripts/shear_stress.py"
+
+
+rule flow_curves:
+    """Every shear-flow run in one table (Fig. 5's points)."""
+    input:
+        expand(
+            f"results/shear/{{params}}/stress.json",
+            params=SHEAR_RUNS.instance_patterns,
+        ),
+    output:
+        parquet="results/tables/flow_curves.parquet",
+        csv="results/tables/flow_curves.csv",
+    log:
+        "results/logs/flow_curves.log",
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/flow_curves.py"
+
+
+rule phi_c:
+    """The critical volume fraction from the flow curves, with its bracket."""
+    input:
+        "results/tables/flow_curves.parquet",
+    output:
+        "results/tables/phi_c.json",
+    log:
+        "results/logs/phi_c.log",
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/phi_c.py"
+
+
+rule fig05_flow_curves:
+    """P* against gamma-dot*, log-log, one curve per phi, phi_c marked."""
+    input:
+        curves="results/tables/flow_curves.parquet",
+        phi_c="results/tables/phi_c.json",
+    output:
+        "results/figures/fig05_flow_curves.png",
+    log:
+        "results/logs/fig05_flow_curves.log",
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/fig05_flow_curves.py"
