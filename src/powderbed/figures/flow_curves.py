@@ -7,6 +7,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
 
 
 def plot_flow_curves(curves: pd.DataFrame, phi_c: dict, path: Path | str) -> None:
@@ -42,6 +43,8 @@ def plot_flow_curves(curves: pd.DataFrame, phi_c: dict, path: Path | str) -> Non
         ylabel=r"$P^* = P D_{eqv} / \kappa_n$",
         title=title,
     )
+    # the decade labels suffice; labelled minor ticks overlap on a short axis
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=150)
     plt.close(fig)
