@@ -43,8 +43,10 @@ def plot_flow_curves(curves: pd.DataFrame, phi_c: dict, path: Path | str) -> Non
         ylabel=r"$P^* = P D_{eqv} / \kappa_n$",
         title=title,
     )
-    # the decade labels suffice; labelled minor ticks overlap on a short axis
+    # the grid spans about a decade: label its rates, not the crowded minor ticks
+    rates = sorted(curves["shear_rate_star"].unique())
     ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xticks(rates, [f"{r:.2g}" for r in rates])
     ax.legend(fontsize=8)
     fig.savefig(path, dpi=150)
     plt.close(fig)
