@@ -47,11 +47,11 @@ roller:                     # counter-rotating roller (grain study)
   radius: 6.0               # [D], at least the gap
   angular_velocity: 125.0   # rad/s, >= 0: front face up, lowest point moving forward (omega R = 0.075 m/s)
 
-sweep:                      # every combination is one spreading run
-  n_s: [0.5, 1.0, 2.0, 5.0]
-  a_s: [10.0]               # [D]
-  b_s: [10.0]               # [D]
-  velocity: [0.1]           # m/s, V
+sweep:                      # the rod sweep, one row per blade run: Eq. 6's n_s, a_s [D], b_s [D]; V m/s
+  - {n_s: 0.5, a_s: 10.0, b_s: 10.0, velocity: 0.1}
+  - {n_s: 1.0, a_s: 10.0, b_s: 10.0, velocity: 0.1}
+  - {n_s: 2.0, a_s: 10.0, b_s: 10.0, velocity: 0.1}
+  - {n_s: 5.0, a_s: 10.0, b_s: 10.0, velocity: 0.1}
 
 analysis:
   box:                      # bodies wholly inside count towards phi_s

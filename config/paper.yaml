@@ -1,10 +1,12 @@
 # The paper's scale (Haeri 2017, Table 1 and Section 3.2), for a cluster:
 #   snakemake --configfile config/paper.yaml --cores N   (or a cluster profile)
-# Width L_x = 2.46 mm = 24.6 D as in Table 1; the paper's bed length and the
-# blade speed of its Fig. 6 sweep are not given in its text: 300 D of bed and
-# V = 0.03 m/s (the lowest speed of its Fig. 11) are this config's choices.
-# The sweep is the full product of Fig. 6's values and the extra n_s of Fig. 6f
-# (72 runs, a superset of the paper's 48). The jamming study (Section 3.1,
+# Domain of Table 1: L_x = 2.46 mm = 24.6 D (periodic), L_y = 0.04 m = 400 D
+# (the bed's length), L_z = 0.03 m = 300 D (the box is open at the top, so L_z
+# only bounds the blade: its top at 100 D). The blade speed of the Fig. 6 sweep
+# is not given in the text: V = 0.03 m/s (the lowest of Fig. 11) is this
+# config's choice.
+# The sweep is the paper's 48 runs: Fig. 6's 3 x 3 x 5 grid and Fig. 6f's
+# three extra n_s at the best (a_s, b_s). The jamming study (Section 3.1,
 # Fig. 5) is its 60 runs: 20^3 rods, 10 volume fractions across 0.58 and 6
 # shear rates (gamma-dot* ~ 1.3e-4 .. 6.5e-3). Keys and units: config/README.md.
 material: {sphere_diameter: 0.0001, density: 1300.0, gravity: 9.81}
@@ -14,20 +16,65 @@ rods:
   overlap: 0.5
   aspect_ratios: [1.5, 2.0, 2.5]
   fractions: [0.5, 0.3, 0.2]
-domain: {width: 24.6, bed_length: 300.0}
+domain: {width: 24.6, bed_length: 400.0}
 bed: {thickness: 10.0, packing_guess: 0.5, pour_velocity: 0.1, ke_per_body: 1.0e-15,
   check_interval: 0.0002, max_settle_time: 0.5, seed: 4242}
 spreading: {gap: 5.0, start_clearance: 1.0, travel_beyond_bed: 2.0}
 blade: {top: 100.0, sphere_diameter: 1.0, sphere_spacing: 0.5}
 roller: {radius: 100.0, angular_velocity: 10.0}
-sweep:
-  n_s: [0.5, 1.0, 1.5, 2.0, 5.0, 7.5, 10.0, 15.0]
-  a_s: [10.0, 25.0, 100.0]
-  b_s: [10.0, 20.0, 50.0]
-  velocity: [0.03]
+sweep:                      # Fig. 6: a_s x b_s x n_s (45 runs), and n_s 7.5/10/15 at the best (a_s, b_s)
+  - {n_s: 0.5, a_s: 10.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 1.0, a_s: 10.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 1.5, a_s: 10.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 2.0, a_s: 10.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 5.0, a_s: 10.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 0.5, a_s: 10.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 1.0, a_s: 10.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 1.5, a_s: 10.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 2.0, a_s: 10.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 5.0, a_s: 10.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 0.5, a_s: 10.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 1.0, a_s: 10.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 1.5, a_s: 10.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 2.0, a_s: 10.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 5.0, a_s: 10.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 0.5, a_s: 25.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 1.0, a_s: 25.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 1.5, a_s: 25.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 2.0, a_s: 25.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 5.0, a_s: 25.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 0.5, a_s: 25.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 1.0, a_s: 25.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 1.5, a_s: 25.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 2.0, a_s: 25.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 5.0, a_s: 25.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 0.5, a_s: 25.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 1.0, a_s: 25.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 1.5, a_s: 25.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 2.0, a_s: 25.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 5.0, a_s: 25.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 0.5, a_s: 100.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 1.0, a_s: 100.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 1.5, a_s: 100.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 2.0, a_s: 100.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 5.0, a_s: 100.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 0.5, a_s: 100.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 1.0, a_s: 100.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 1.5, a_s: 100.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 2.0, a_s: 100.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 5.0, a_s: 100.0, b_s: 20.0, velocity: 0.03}
+  - {n_s: 0.5, a_s: 100.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 1.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 1.5, a_s: 100.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 2.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 5.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
+  # Fig. 6f: the paper's best (a_s, b_s) = (100, 50) D; if this sweep finds another, add rows there
+  - {n_s: 7.5, a_s: 100.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 10.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
+  - {n_s: 15.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
 analysis:
   box:
-    y: [50.0, 250.0]
+    y: [50.0, 350.0]
     depth_below_surface: 1.5
   height_samples: 5000
 run: {ranks_bed: 8, ranks_spreading: 4, ranks_shear: 8, thermo_interval: 0.001}
@@ -58,10 +105,10 @@ grains:                     # realistic grains from SEM images (Section 4.1)
 # Fig. 11: the unscaled optimum blade (a_s = 100 D, b_s = 50 D) and the roller
 # at three speeds from the paper's lowest, 0.03 m/s, three seeds each
 grain_study:
-  domain: {width: 24.6, bed_length: 300.0}
+  domain: {width: 24.6, bed_length: 400.0}
   bed_thickness: 10.0
   gap: 5.0
-  analysis_y: [50.0, 250.0]
+  analysis_y: [50.0, 350.0]
   depth_below_surface: 1.5
   blade: {n_s: 5.0, a_s: 100.0, b_s: 50.0}
   velocities: [0.03, 0.06, 0.09]

@@ -54,7 +54,7 @@ def finished(tmp_path_factory):
 def test_tiny_pipeline_runs_end_to_end(finished):
     table = pd.read_parquet(finished / "results/tables/spreading.parquet")
     rods = table[table["mix"] == "rods"]
-    assert sorted(rods["n_s"]) == sorted(TEST_CONFIG["sweep"]["n_s"])
+    assert sorted(rods["n_s"]) == sorted(row["n_s"] for row in TEST_CONFIG["sweep"])
     # a physical solid fraction (the tiny layers are thin, so low); a grain
     # layer too thin to hold a whole body below its surface has none (NaN)
     assert ((rods["phi_s"] > 0) & (rods["phi_s"] < 0.74)).all()
@@ -125,7 +125,7 @@ def test_nothing_to_do_after_a_finished_run(finished):
 
 def test_new_n_s_adds_one_run_and_keeps_the_bed(finished):
     config = copy.deepcopy(TEST_CONFIG)
-    config["sweep"]["n_s"].append(3.0)
+    config["sweep"].append({"n_s": 3.0, "a_s": 4.0, "b_s": 4.0, "velocity": 0.25})
     assert planned_jobs(finished, config) == {
         "all": 1,
         "spread_blade": 1,
@@ -140,7 +140,7 @@ def test_new_measurement_box_reanalyses_without_rerunning_lammps(finished):
     config = copy.deepcopy(TEST_CONFIG)
     config["analysis"]["box"]["y"] = [3.0, 7.0]
     jobs = planned_jobs(finished, config)
-    assert jobs.get("analyse_run") == len(TEST_CONFIG["sweep"]["n_s"])
+    assert jobs.get("analyse_run") == len(TEST_CONFIG["sweep"])
     assert "spread_blade" not in jobs and "rainfall_bed" not in jobs
 
 
@@ -151,7 +151,7 @@ def test_new_contact_stiffness_rebuilds_the_bed(finished):
     study = TEST_CONFIG["grain_study"]
     replicates = len(study["seeds"]) * len(study["velocities"])
     assert jobs.get("rainfall_bed") == 1 + len(study["seeds"])
-    assert jobs.get("spread_blade") == len(TEST_CONFIG["sweep"]["n_s"]) + replicates
+    assert jobs.get("spread_blade") == len(TEST_CONFIG["sweep"]) + replicates
     assert jobs.get("spread_roller") == replicates
 
 
@@ -160,7 +160,7 @@ def _edit(config, dotted, value):
     *path, key = dotted.split(".")
     node = config
     for p in path:
-        node = node[p]
+        node = node[int(p)] if isinstance(node, list) else node[p]
     if value is None:
         del node[key]
     else:
@@ -178,7 +178,9 @@ def _edit(config, dotted, value):
         ("roller.angular_velocity", -10.0, "roller.angular_velocity"),
         ("grain_study.analysis_y", [1.0, 50.0], "grain_study.analysis_y"),
         ("grain_study.seeds", [], "seeds"),
-        ("sweep.n_s", [0.0, 2.0], "n_s"),
+        ("sweep.1.n_s", 0.0, "instance['sweep'][1]"),
+        ("sweep.1.n_s", "two", "instance['sweep'][1]"),  # a non-numeric value
+        ("sweep.1.velocity", None, "instance['sweep'][1]"),  # a missing column
         ("rods.fractions", [0.0, 0.0, 0.0], "empty"),
         ("rods.aspect_ratios", [], "aspect_ratios"),
         ("rods.aspect_ratios", [1.5, 1.7, 2.5], "1.7"),
@@ -195,12 +197,21 @@ def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, dotted, value,
     assert not (tmp_path / "results").exists()
 
 
+def test_a_repeated_sweep_row_is_refused_naming_both_rows(tmp_path):
+    config = copy.deepcopy(TEST_CONFIG)
+    config["sweep"].append(dict(config["sweep"][0]))
+    proc = snakemake(tmp_path, config, "--dry-run", "--cores", "1")
+    assert proc.returncode != 0
+    last = len(config["sweep"]) - 1
+    assert f"sweep[0] and sweep[{last}] are the same run" in proc.stderr + proc.stdout
+
+
 def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
     config = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
     jobs = planned_jobs(tmp_path, config)
     seeds, speeds = 3, 3
     assert jobs["rainfall_bed"] == 1 + seeds
-    assert jobs["spread_blade"] == 8 * 3 * 3 + seeds * speeds
+    assert jobs["spread_blade"] == 48 + seeds * speeds
     assert jobs["spread_roller"] == seeds * speeds
     assert jobs["shear_flow"] == 60
 

@@ -44,15 +44,8 @@ roller:
   radius: 5.0
   angular_velocity: 100.0
 sweep:
-  n_s:
-  - 2.0
-  - 5.0
-  a_s:
-  - 4.0
-  b_s:
-  - 4.0
-  velocity:
-  - 0.25
+  - {n_s: 2.0, a_s: 4.0, b_s: 4.0, velocity: 0.25}
+  - {n_s: 5.0, a_s: 4.0, b_s: 4.0, velocity: 0.25}
 analysis:
   box:
     y:

@@ -4,6 +4,7 @@ several keys (the schema checks each key on its own)."""
 import math
 
 import numpy as np
+import pandas as pd
 
 from powderbed.dem import shear
 from powderbed.dem.contact import contact_model
@@ -45,6 +46,7 @@ MIXES = ("rods", "grains")
 def check_config(config: dict) -> None:
     """Refuse combinations of values that no run could use, before any job."""
     rod_mix(config["rods"])
+    sweep_table(config)
     blade = config["blade"]
     if blade["sphere_spacing"] >= blade["sphere_diameter"]:
         raise ConfigError(
@@ -63,7 +65,7 @@ def check_config(config: dict) -> None:
                 "(bed length + spreading.travel_beyond_bed)"
             )
     heads = [
-        ("sweep.b_s", config["spreading"]["gap"] + max(config["sweep"]["b_s"])),
+        ("sweep.b_s", config["spreading"]["gap"] + sweep_table(config)["b_s"].max()),
         ("grain_study.blade.b_s", config["grain_study"]["gap"] + grain_study_blade(config)["b_s"]),
     ]
     for key, head_top in heads:
@@ -85,6 +87,22 @@ def check_config(config: dict) -> None:
             "rolls the roller forward like a wheel; a counter-rotating roller needs >= 0 "
             "(its front face moves up)"
         )
+
+
+SWEEP_COLUMNS = ["n_s", "a_s", "b_s", "velocity"]
+
+
+def sweep_table(config: dict) -> pd.DataFrame:
+    """The rod sweep, one row per blade run; refuses a row that repeats
+    another (the same run twice), naming both as the schema's errors do
+    (sweep[0] is the first row)."""
+    table = pd.DataFrame(config["sweep"], columns=SWEEP_COLUMNS).astype(float)
+    repeats = table[table.duplicated(keep=False)]
+    for _, group in repeats.groupby(SWEEP_COLUMNS):
+        rows = " and ".join(f"sweep[{i}]" for i in group.index)
+        values = ", ".join(f"{k} = {v:g}" for k, v in group.iloc[0].items())
+        raise ConfigError(f"{rows} are the same run ({values}): keep one")
+    return table
 
 
 def shear_templates(config: dict) -> tuple[list, list[float]]:

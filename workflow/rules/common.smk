@@ -4,7 +4,7 @@ from pathlib import Path
 import pandas as pd
 from snakemake.utils import Paramspace
 
-from powderbed.config import check_config, grain_study_blade, scene
+from powderbed.config import check_config, grain_study_blade, scene, sweep_table
 
 check_config(config)
 
@@ -16,20 +16,8 @@ def as_float(value):
 
 ROD_RATIOS = [as_float(a) for a in config["rods"]["aspect_ratios"]]
 
-# every combination of the sweep is one blade run
-BLADE_RUNS = Paramspace(
-    pd.DataFrame(
-        list(
-            itertools.product(
-                *(
-                    map(as_float, config["sweep"][k])
-                    for k in ("n_s", "a_s", "b_s", "velocity")
-                )
-            )
-        ),
-        columns=["n_s", "a_s", "b_s", "velocity"],
-    ),
-)
+# every row of the sweep table is one blade run
+BLADE_RUNS = Paramspace(sweep_table(config).astype(float))
 
 # every (phi, gamma-dot) of the jamming study is one shear-flow run
 SHEAR_RUNS = Paramspace(

@@ -107,14 +107,18 @@ properties:
       angular_velocity: {type: number}
 
   sweep:
-    type: object
-    additionalProperties: false
-    required: [n_s, a_s, b_s, velocity]
-    properties:
-      n_s: {$ref: "#/definitions/positive_list"}
-      a_s: {$ref: "#/definitions/positive_list"}
-      b_s: {$ref: "#/definitions/positive_list"}
-      velocity: {$ref: "#/definitions/positive_list"}
+    description: the rod sweep as a table, one row per blade run
+    type: array
+    minItems: 1
+    items:
+      type: object
+      additionalProperties: false
+      required: [n_s, a_s, b_s, velocity]
+      properties:
+        n_s: {$ref: "#/definitions/positive"}
+        a_s: {$ref: "#/definitions/positive"}
+        b_s: {$ref: "#/definitions/positive"}
+        velocity: {$ref: "#/definitions/positive"}
 
   analysis:
     type: object
