@@ -24,7 +24,9 @@ include: "workflow/rules/figures.smk"
 rule all:
     input:
         "results/tables/spreading.parquet",
+        "results/figures/fig03_profiles.png",
         "results/figures/fig06_blade_sweep.png",
+        "results/tables/optimum.json",
         "results/figures/fig11_roller_vs_blade.png",
         "results/figures/fig05_flow_curves.png",
         "results/tables/phi_c.json",

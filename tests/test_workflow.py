@@ -238,3 +238,61 @@ def test_fig11_is_drawn_from_the_table_alone(tmp_path):
     assert sorted(p.name for p in (tmp_path / "results").iterdir()) == ["figures", "logs", "tables"]
     stats = replicate_stats(pd.read_parquet(table))
     assert len(stats) == 6 and (stats[("phi_s", "count")] == 2).all()
+
+
+def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
+    """A paper-like sweep (3 x 3 x 5 grid and 3 extra n_s at one blade, two
+    seeds) where phi_s peaks at n_s = 5, a_s = 100, b_s = 50."""
+    rng = np.random.default_rng(2)
+    rows = []
+    grid = [
+        (n, a, b)
+        for a in (10.0, 25.0, 100.0)
+        for b in (10.0, 20.0, 50.0)
+        for n in (0.5, 1.0, 1.5, 2.0, 5.0)
+    ]
+    for n, a, b in grid + [(n, 100.0, 50.0) for n in (7.5, 10.0, 15.0)]:
+        peak = 0.58 - 0.02 * abs(np.log(n / 5.0)) - 0.0005 * (100 - a) - 0.001 * (50 - b)
+        for seed in (1, 2):
+            rows.append(
+                {
+                    "mix": "rods",
+                    "spreader": "blade",
+                    "seed": seed,
+                    "n_s": n,
+                    "a_s": a,
+                    "b_s": b,
+                    "velocity": 0.03,
+                    "roughness": 0.5,
+                    "phi_s": peak + 0.002 * rng.standard_normal(),
+                }
+            )
+    table = tmp_path / "results/tables/spreading.parquet"
+    table.parent.mkdir(parents=True)
+    pd.DataFrame(rows).to_parquet(table)
+    targets = ["results/figures/fig06_blade_sweep.png", "results/tables/optimum.json"]
+    proc = snakemake(
+        tmp_path,
+        TEST_CONFIG,
+        "--cores",
+        "1",
+        *targets,
+        "--allowed-rules",
+        "fig06_blade_sweep",
+        "optimum",
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    best = json.loads((tmp_path / targets[1]).read_text())
+    assert (best["n_s"], best["a_s"], best["b_s"]) == (5.0, 100.0, 50.0)
+    assert best["replicates"] == 2 and best["blades_compared"] == 48
+    assert (tmp_path / targets[0]).stat().st_size > 20_000
+
+
+def test_sweep_paths_are_stable_for_float_values(tmp_path):
+    """1 and 1.0 name the same run; 0.5 and 7.5 keep their digits."""
+    config = copy.deepcopy(TEST_CONFIG)
+    config["sweep"] = [{"n_s": n, "a_s": 4, "b_s": 4.0, "velocity": 0.25} for n in (0.5, 1, 7.5)]
+    proc = snakemake(tmp_path, config, "--dry-run", "--cores", "1")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for n_s in ("0.5", "1.0", "7.5"):
+        assert f"blade/n_s~{n_s}/a_s~4.0/b_s~4.0/velocity~0.25/final.dump" in proc.stdout

@@ -1,5 +1,37 @@
+rule fig03_profiles:
+    """The head profiles of the sweep's blades (Eq. 6), one panel per (a_s, b_s)."""
+    output:
+        "results/figures/fig03_profiles.png",
+    log:
+        "results/logs/fig03_profiles.log",
+    conda:
+        "../envs/powderbed.yaml"
+    params:
+        shapes=BLADE_RUNS.dataframe[["n_s", "a_s", "b_s"]]
+        .drop_duplicates()
+        .to_dict("list"),
+        gap=config["spreading"]["gap"],
+    script:
+        "../scripts/fig03_profiles.py"
+
+
+rule optimum:
+    """The blade of the sweep with the highest mean phi_s."""
+    input:
+        "results/tables/spreading.parquet",
+    output:
+        "results/tables/optimum.json",
+    log:
+        "results/logs/optimum.log",
+    conda:
+        "../envs/powderbed.yaml"
+    script:
+        "../scripts/optimum.py"
+
+
 rule fig06_blade_sweep:
-    """phi_s and epsilon against n_s, one line per (a_s, b_s, V)."""
+    """phi_s over the sweep as the paper's Fig. 6: against b_s per n_s, and
+    against n_s at the optimum; the straight-edge blade for reference."""
     input:
         "results/tables/spreading.parquet",
     output:

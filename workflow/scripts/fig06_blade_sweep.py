@@ -1,4 +1,4 @@
-"""Rule fig06_blade_sweep: phi_s and epsilon against n_s."""
+"""Rule fig06_blade_sweep: phi_s over the rod sweep (Fig. 6)."""
 
 import sys
 

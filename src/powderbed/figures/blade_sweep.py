@@ -1,4 +1,5 @@
-"""Fig. 6 of the paper: bed quality against the blade's shape exponent n_s."""
+"""Figs. 3 and 6 of the paper: the blade profiles of the sweep, and the bed's
+solid fraction over the sweep with its optimum."""
 
 from pathlib import Path
 
@@ -6,27 +7,117 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+
+from powderbed.spreaders.blade import BladeProfile  # noqa: E402
+
+# phi_s of a straight-edge blade for this rod mix: the number-weighted mean of
+# the mono-sized beds of the paper's ref. [1] (Section 3.2)
+STRAIGHT_EDGE_PHI = 0.4
+
+SHAPE = ["n_s", "a_s", "b_s", "velocity"]
+
+
+def sweep_means(table: pd.DataFrame) -> pd.DataFrame:
+    """phi_s and epsilon of each blade of the sweep: mean and standard
+    deviation over its replicates (seeds), and their count."""
+    stats = table.groupby(SHAPE)[["phi_s", "roughness"]].agg(["mean", "std", "count"])
+    stats.columns = [f"{col}_{stat}" for col, stat in stats.columns]
+    return stats.reset_index()
+
+
+def optimum(table: pd.DataFrame) -> dict:
+    """The blade of the highest mean phi_s, with its epsilon and replicates."""
+    means = sweep_means(table).dropna(subset=["phi_s_mean"])
+    if means.empty:
+        raise ValueError("the sweep has no run with a measured phi_s")
+    best = means.loc[means["phi_s_mean"].idxmax()]
+    return {
+        **{k: float(best[k]) for k in SHAPE},
+        "phi_s": float(best["phi_s_mean"]),
+        "phi_s_std": None if np.isnan(best["phi_s_std"]) else float(best["phi_s_std"]),
+        "roughness": float(best["roughness_mean"]),
+        "replicates": int(best["phi_s_count"]),
+        "blades_compared": len(means),
+        "straight_edge_phi_s": STRAIGHT_EDGE_PHI,
+    }
 
 
 def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
-    """(a) phi_s and (b) epsilon against n_s, one line per (a_s, b_s, V);
-    replicates of a point are averaged and their spread drawn as error bars."""
-    fig, (ax_phi, ax_eps) = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
-    for (a_s, b_s, v), group in table.groupby(["a_s", "b_s", "velocity"]):
-        stats = group.groupby("n_s")[["phi_s", "roughness"]].agg(["mean", "std"]).fillna(0.0)
-        label = f"$a_s$={a_s:g}D, $b_s$={b_s:g}D, V={v:g} m/s"
-        for ax, col in ((ax_phi, "phi_s"), (ax_eps, "roughness")):
+    """Fig. 6: one panel per n_s of the grid with phi_s against b_s, a line
+    per (a_s, V) (the paper's (a)-(e)); a last panel with phi_s against n_s at the best
+    (a_s, b_s, V) (the paper's (f)); the straight-edge blade's phi_s drawn on
+    each. Error bars: the replicates' standard deviation."""
+    means = sweep_means(table)
+    best = optimum(table)
+    # n_s run at one (a_s, b_s) only (the paper's extra 7.5-15) are in the last panel
+    pairs = means.groupby("n_s")[["a_s", "b_s"]].apply(lambda g: len(g.drop_duplicates()))
+    shapes = sorted(pairs[pairs > 1].index) or sorted(pairs.index)
+    fig, axes = plt.subplots(
+        1,
+        len(shapes) + 1,
+        figsize=(2.6 * (len(shapes) + 1), 3.2),
+        sharey=True,
+        constrained_layout=True,
+    )
+    for ax, n_s, letter in zip(axes, shapes, "abcdefghijklmnop"):
+        for (a_s, v), g in means[means["n_s"] == n_s].groupby(["a_s", "velocity"]):
+            g = g.sort_values("b_s")
             ax.errorbar(
-                stats.index,
-                stats[(col, "mean")],
-                yerr=stats[(col, "std")],
+                g["b_s"],
+                g["phi_s_mean"],
+                yerr=g["phi_s_std"].fillna(0.0),
                 marker="o",
                 capsize=3,
-                label=label,
+                label=f"$a_s$={a_s:g}D, V={v:g}",
             )
-    ax_phi.set(xlabel="$n_s$", ylabel=r"$\phi_s$", title="(a) solid fraction")
-    ax_eps.set(xlabel="$n_s$", ylabel=r"$\epsilon$", title="(b) surface roughness (Eq. 11)")
-    ax_phi.legend(fontsize=7)
+        ax.set(title=f"({letter}) $n_s$ = {n_s:g}", xlabel="$b_s$ (D)")
+    at_best = means[
+        (means["a_s"] == best["a_s"])
+        & (means["b_s"] == best["b_s"])
+        & (means["velocity"] == best["velocity"])
+    ].sort_values("n_s")
+    last = axes[-1]
+    last.errorbar(
+        at_best["n_s"],
+        at_best["phi_s_mean"],
+        yerr=at_best["phi_s_std"].fillna(0.0),
+        marker="s",
+        color="k",
+        capsize=3,
+    )
+    last.set(
+        title=f"({'abcdefghijklmnop'[len(shapes)]}) $a_s$={best['a_s']:g}D, $b_s$={best['b_s']:g}D",
+        xlabel="$n_s$",
+    )
+    for ax in axes:
+        ax.axhline(STRAIGHT_EDGE_PHI, color="grey", ls="--", lw=1, label="straight edge")
+    axes[0].set_ylabel(r"$\phi_s$")
+    axes[0].legend(fontsize=6)
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+
+
+def plot_profiles(shapes: pd.DataFrame, gap: float, path: Path | str) -> None:
+    """Fig. 3: the head profile (Eq. 6) of every (n_s, a_s, b_s) of the
+    sweep, one panel per (a_s, b_s), lengths in D, the wall at z = 0."""
+    pairs = shapes[["a_s", "b_s"]].drop_duplicates().sort_values(["a_s", "b_s"])
+    fig, axes = plt.subplots(
+        1, len(pairs), figsize=(3.2 * len(pairs), 3.0), squeeze=False, constrained_layout=True
+    )
+    for ax, (a_s, b_s) in zip(axes[0], pairs.itertuples(index=False)):
+        for n_s in sorted(shapes[(shapes["a_s"] == a_s) & (shapes["b_s"] == b_s)]["n_s"]):
+            profile = BladeProfile(a_s=a_s, b_s=b_s, n_s=n_s, gap=gap, height=0.5 * b_s)
+            points, _ = profile.outline(spacing=a_s / 200)
+            ax.plot(points[:, 0], points[:, 1], label=f"$n_s$ = {n_s:g}")
+        ax.axhline(0.0, color="k", lw=1)
+        ax.set(
+            title=f"$a_s$ = {a_s:g} D, $b_s$ = {b_s:g} D",
+            xlabel="y (D)",
+            ylabel="z (D)",
+            aspect="equal",
+        )
+    axes[0][0].legend(fontsize=6)
     fig.savefig(path, dpi=150)
     plt.close(fig)

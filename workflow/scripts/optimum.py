@@ -1,0 +1,15 @@
+"""Rule optimum: the best blade of the rod sweep."""
+
+import json
+import sys
+
+import pandas as pd
+
+from powderbed.figures.blade_sweep import optimum
+
+sm = snakemake  # noqa: F821 (snakemake is injected)
+sys.stderr = open(sm.log[0], "w")
+table = pd.read_parquet(sm.input[0])
+best = optimum(table[table["mix"] == "rods"])
+open(sm.output[0], "w").write(json.dumps(best, indent=2))
+print(json.dumps(best, indent=2), file=sys.stderr)
