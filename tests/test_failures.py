@@ -2,12 +2,14 @@
 looks complete."""
 
 import copy
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from powderbed.analysis.dump import read_dump
-from powderbed.dem.engine import LammpsError, run_lammps
+from powderbed.dem.engine import LammpsError, lammps_binary, lammps_command, run_lammps
 from tests.conftest import D
 from tests.test_workflow import TEST_CONFIG, snakemake
 
@@ -56,3 +58,14 @@ def test_bed_that_does_not_settle_fails_its_rule_and_writes_no_bed(tmp_path):
     assert not (tmp_path / "results/beds/rods/seed4242/bed.restart").exists()
     assert not (tmp_path / "results/beds/rods/seed4242/bed.json").exists()
     assert not np.any([p.name == "bed.dump" for p in (tmp_path / "results").rglob("*")])
+
+
+def test_lammps_runs_under_the_launcher_the_rule_asks_for(tmp_path):
+    """One rank runs `lmp` itself; more run under the environment's MPICH
+    mpiexec; a cluster launcher (the SLURM profile's srun) takes the ranks."""
+    deck, log = tmp_path / "in.x", tmp_path / "log.x"
+    lmp = str(lammps_binary())
+    assert lammps_command(deck, log, 1)[0] == lmp
+    local = lammps_command(deck, log, 2)
+    assert local[:3] == [str(Path(sys.prefix) / "bin" / "mpiexec"), "-n", "2"] and local[3] == lmp
+    assert lammps_command(deck, log, 4, "srun")[:4] == ["srun", "-n", "4", lmp]

@@ -119,6 +119,33 @@ def test_new_shear_rate_runs_only_the_new_shear_flows(finished):
     }
 
 
+def test_report_holds_every_figure_with_captions_from_the_config(finished):
+    proc = snakemake(finished, TEST_CONFIG, "--report", str(finished / "report.html"))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    html = (finished / "report.html").read_text()
+    for figure in (
+        "fig03_profiles",
+        "fig05_flow_curves",
+        "fig06_blade_sweep",
+        "fig08_discretisation",
+        "fig09_smoothing",
+        "fig10_grains",
+        "fig11_roller_vs_blade",
+    ):
+        assert f"{figure}.png" in html, figure
+    for table in (
+        "spreading.csv",
+        "flow_curves.csv",
+        "phi_c.json",
+        "optimum.json",
+        "table2_discretisation.csv",
+    ):
+        assert table in html, table
+    # captions say what was run: counts from this config
+    assert f"{TEST_CONFIG['shear']['lattice'] ** 3} rods per run" in html
+    assert f"({len(TEST_CONFIG['sweep'])} runs in the config" in html
+
+
 def test_nothing_to_do_after_a_finished_run(finished):
     assert planned_jobs(finished, TEST_CONFIG) == {}
 
@@ -131,6 +158,8 @@ def test_new_n_s_adds_one_run_and_keeps_the_bed(finished):
         "spread_blade": 1,
         "analyse_run": 1,
         "spreading_table": 1,
+        "fig03_profiles": 1,
+        "optimum": 1,
         "fig06_blade_sweep": 1,
         "fig11_roller_vs_blade": 1,
     }
@@ -214,6 +243,20 @@ def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
     assert jobs["spread_blade"] == 48 + seeds * speeds
     assert jobs["spread_roller"] == seeds * speeds
     assert jobs["shear_flow"] == 60
+
+
+def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
+    """On a machine without SLURM the profile still plans; every DEM job asks
+    for its MPI ranks and srun."""
+    config = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
+    proc = snakemake(
+        tmp_path, config, "--dry-run", "--workflow-profile", str(ROOT / "workflow/profiles/slurm")
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    jobs = proc.stdout.split("\nrule ")[1:]
+    dem = [j for j in jobs if j.split(":")[0] in ("rainfall_bed", "spread_blade", "shear_flow")]
+    assert len(dem) == 4 + 57 + 60
+    assert all("mpi=srun" in j and "tasks=" in j and "runtime=" in j for j in dem)
 
 
 def test_fig11_is_drawn_from_the_table_alone(tmp_path):

@@ -17,6 +17,9 @@ rule rainfall_bed:
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_bed"]
+    resources:
+        tasks=config["run"]["ranks_bed"],
+        mpi=MPI_LAUNCHER,
     params:
         fractions=bed_fractions,
         material=config["material"],

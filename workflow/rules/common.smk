@@ -14,6 +14,10 @@ def as_float(value):
     return float(value)
 
 
+# DEM rules run LAMMPS as `resources.mpi -n resources.tasks lmp`; a cluster
+# profile sets both (workflow/profiles/slurm: srun), locally MPICH's mpiexec
+MPI_LAUNCHER = "mpiexec"
+
 ROD_RATIOS = [as_float(a) for a in config["rods"]["aspect_ratios"]]
 
 # every row of the sweep table is one blade run

@@ -1,7 +1,11 @@
 rule fig03_profiles:
     """The head profiles of the sweep's blades (Eq. 6), one panel per (a_s, b_s)."""
     output:
-        "results/figures/fig03_profiles.png",
+        report(
+            "results/figures/fig03_profiles.png",
+            caption="../report/fig03.rst",
+            category="Blade sweep",
+        ),
     log:
         "results/logs/fig03_profiles.log",
     conda:
@@ -20,7 +24,11 @@ rule optimum:
     input:
         "results/tables/spreading.parquet",
     output:
-        "results/tables/optimum.json",
+        report(
+            "results/tables/optimum.json",
+            caption="../report/optimum.rst",
+            category="Blade sweep",
+        ),
     log:
         "results/logs/optimum.log",
     conda:
@@ -35,7 +43,11 @@ rule fig06_blade_sweep:
     input:
         "results/tables/spreading.parquet",
     output:
-        "results/figures/fig06_blade_sweep.png",
+        report(
+            "results/figures/fig06_blade_sweep.png",
+            caption="../report/fig06.rst",
+            category="Blade sweep",
+        ),
     log:
         "results/logs/fig06_blade_sweep.log",
     conda:
@@ -50,7 +62,11 @@ rule fig11_roller_vs_blade:
     input:
         "results/tables/spreading.parquet",
     output:
-        "results/figures/fig11_roller_vs_blade.png",
+        report(
+            "results/figures/fig11_roller_vs_blade.png",
+            caption="../report/fig11.rst",
+            category="Roller vs blade",
+        ),
     log:
         "results/logs/fig11_roller_vs_blade.log",
     conda:

@@ -67,7 +67,11 @@ rule grain_tables:
         msa=expand("results/grains/{grain}/msa.json", grain=GRAINS),
     output:
         table2="results/tables/table2_discretisation.parquet",
-        table2_csv="results/tables/table2_discretisation.csv",
+        table2_csv=report(
+            "results/tables/table2_discretisation.csv",
+            caption="../report/grains.rst",
+            category="Grains",
+        ),
         counts="results/tables/msa_sphere_counts.parquet",
         counts_csv="results/tables/msa_sphere_counts.csv",
     log:
@@ -85,9 +89,21 @@ rule grain_figures:
         cells=f"results/grains/{GRAINS[0]}/cells.parquet",
         spheres=expand("results/grains/{grain}/msa_spheres.parquet", grain=GRAINS),
     output:
-        fig08="results/figures/fig08_discretisation.png",
-        fig09="results/figures/fig09_smoothing.png",
-        fig10="results/figures/fig10_grains.png",
+        fig08=report(
+            "results/figures/fig08_discretisation.png",
+            caption="../report/grains.rst",
+            category="Grains",
+        ),
+        fig09=report(
+            "results/figures/fig09_smoothing.png",
+            caption="../report/grains.rst",
+            category="Grains",
+        ),
+        fig10=report(
+            "results/figures/fig10_grains.png",
+            caption="../report/grains.rst",
+            category="Grains",
+        ),
     log:
         "results/logs/grain_figures.log",
     conda:

@@ -17,6 +17,9 @@ rule shear_flow:
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_shear"]
+    resources:
+        tasks=config["run"]["ranks_shear"],
+        mpi=MPI_LAUNCHER,
     params:
         density=config["material"]["density"],
         fractions=config["rods"]["fractions"],
@@ -54,7 +57,11 @@ rule flow_curves:
         ),
     output:
         parquet="results/tables/flow_curves.parquet",
-        csv="results/tables/flow_curves.csv",
+        csv=report(
+            "results/tables/flow_curves.csv",
+            caption="../report/tables.rst",
+            category="Jamming study",
+        ),
     log:
         "results/logs/flow_curves.log",
     conda:
@@ -68,7 +75,11 @@ rule phi_c:
     input:
         "results/tables/flow_curves.parquet",
     output:
-        "results/tables/phi_c.json",
+        report(
+            "results/tables/phi_c.json",
+            caption="../report/phi_c.rst",
+            category="Jamming study",
+        ),
     log:
         "results/logs/phi_c.log",
     conda:
@@ -83,7 +94,11 @@ rule fig05_flow_curves:
         curves="results/tables/flow_curves.parquet",
         phi_c="results/tables/phi_c.json",
     output:
-        "results/figures/fig05_flow_curves.png",
+        report(
+            "results/figures/fig05_flow_curves.png",
+            caption="../report/fig05.rst",
+            category="Jamming study",
+        ),
     log:
         "results/logs/fig05_flow_curves.log",
     conda:

@@ -21,6 +21,9 @@ rule spread_blade:
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
+    resources:
+        tasks=config["run"]["ranks_spreading"],
+        mpi=MPI_LAUNCHER,
     params:
         material=config["material"],
         contact=config["contact"],
@@ -50,6 +53,9 @@ rule spread_roller:
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
+    resources:
+        tasks=config["run"]["ranks_spreading"],
+        mpi=MPI_LAUNCHER,
     params:
         material=config["material"],
         contact=config["contact"],
@@ -86,7 +92,11 @@ rule spreading_table:
         spreading_metrics(),
     output:
         parquet="results/tables/spreading.parquet",
-        csv="results/tables/spreading.csv",
+        csv=report(
+            "results/tables/spreading.csv",
+            caption="../report/tables.rst",
+            category="Tables",
+        ),
     log:
         "results/logs/spreading_table.log",
     conda:

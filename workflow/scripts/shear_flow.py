@@ -19,6 +19,7 @@ info = shear_flow(
     stress_file=sm.output.stress,
     log=sm.log.lammps,
     summary=sm.output.summary,
-    ranks=sm.threads,
+    ranks=sm.resources.tasks,
+    launcher=sm.resources.mpi,
 )
 print(json.dumps(info, indent=2), file=sys.stderr)

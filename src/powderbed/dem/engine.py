@@ -66,22 +66,35 @@ def _child_env() -> dict[str, str]:
     return env
 
 
-def lammps_command(deck: Path, log: Path, ranks: int = 1) -> list[str]:
+# the launcher of MPI runs on a workstation: MPICH's, from the wheel
+LOCAL_LAUNCHER = "mpiexec"
+
+
+def lammps_command(
+    deck: Path, log: Path, ranks: int = 1, launcher: str = LOCAL_LAUNCHER
+) -> list[str]:
+    """`lmp` for one rank; under the environment's MPICH mpiexec for more, or
+    under any other launcher (a cluster's `srun`) as `launcher -n ranks lmp`."""
     cmd = [str(lammps_binary()), "-in", str(deck), "-log", str(log), "-screen", "none", "-nocite"]
-    if ranks > 1:
-        mpiexec = Path(sys.prefix) / "bin" / "mpiexec"
-        cmd = [str(mpiexec), "-n", str(ranks), *cmd]
-    return cmd
+    if launcher == LOCAL_LAUNCHER:
+        if ranks > 1:
+            cmd = [str(Path(sys.prefix) / "bin" / "mpiexec"), "-n", str(ranks), *cmd]
+        return cmd
+    return [*launcher.split(), "-n", str(ranks), *cmd]
 
 
 def run_lammps(
-    deck: Path | str, log: Path | str, ranks: int = 1, cwd: Path | str | None = None
+    deck: Path | str,
+    log: Path | str,
+    ranks: int = 1,
+    cwd: Path | str | None = None,
+    launcher: str = LOCAL_LAUNCHER,
 ) -> None:
     """Run a LAMMPS input deck; on failure raise LammpsError with the ERROR
     lines LAMMPS wrote to its log (which stays in place for the rule's log)."""
     deck, log = Path(deck).resolve(), Path(log).resolve()
     proc = subprocess.run(
-        lammps_command(deck, log, ranks),
+        lammps_command(deck, log, ranks, launcher),
         cwd=cwd or deck.parent,
         env=_child_env(),
         capture_output=True,

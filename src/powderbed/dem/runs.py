@@ -11,7 +11,7 @@ import numpy as np
 from powderbed.analysis.dump import read_dump
 from powderbed.config import bodies_for_thickness
 from powderbed.dem.contact import contact_model
-from powderbed.dem.engine import check_molecule_file, run_lammps
+from powderbed.dem.engine import LOCAL_LAUNCHER, check_molecule_file, run_lammps
 from powderbed.dem.packing import random_cloud, write_cloud
 from powderbed.dem.scenes import (
     BladeMotion,
@@ -67,6 +67,7 @@ def rainfall_bed(
     summary: Path,
     log: Path,
     reference_stls: list[Path] | None = None,
+    launcher: str = LOCAL_LAUNCHER,
 ) -> dict:
     """Rain a random cloud of the mix onto the wall and let it settle; writes
     `restart` (+ `.rigid`), a text dump of the bed, a JSON summary and the
@@ -125,7 +126,7 @@ def rainfall_bed(
     )
     deck_path = workdir / "in.rainfall"
     deck_path.write_text(deck)
-    run_lammps(deck_path, log, ranks=ranks, cwd=workdir)
+    run_lammps(deck_path, log, ranks=ranks, cwd=workdir, launcher=launcher)
     stats = loop_stats(log)
     info = {
         "n_bodies": n_bodies,
@@ -325,7 +326,9 @@ def _spread(
     )
     deck_path = workdir / ("in.bare" if bare else "in.spread")
     deck_path.write_text(deck)
-    run_lammps(deck_path, log, ranks=run["ranks_spreading"], cwd=workdir)
+    # the workflow adds its MPI launcher to `run`; direct callers run locally
+    launcher = run.get("launcher", LOCAL_LAUNCHER)
+    run_lammps(deck_path, log, ranks=run["ranks_spreading"], cwd=workdir, launcher=launcher)
     return {
         **own,
         "bed_bodies_poured": bed["n_bodies"],

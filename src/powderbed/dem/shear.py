@@ -24,7 +24,7 @@ import numpy as np
 
 from powderbed.analysis.jamming import equivalent_diameter
 from powderbed.dem.contact import ContactModel, contact_model
-from powderbed.dem.engine import run_lammps
+from powderbed.dem.engine import LOCAL_LAUNCHER, run_lammps
 from powderbed.grains.molecule import Template
 
 # bond stiffness per contact stiffness above which the configured value is
@@ -377,6 +377,7 @@ def shear_flow(
     log: Path | str,
     summary: Path | str,
     ranks: int = 1,
+    launcher: str = LOCAL_LAUNCHER,
 ) -> dict:
     """One run of the jamming study: the lattice of `shear['lattice']`^3 rods
     compressed to `phi` at a strain rate equal to `shear_rate`, then sheared
@@ -422,7 +423,7 @@ def shear_flow(
         )
     )
     start = time.perf_counter()
-    run_lammps(deck, log, ranks=ranks, cwd=workdir)
+    run_lammps(deck, log, ranks=ranks, cwd=workdir, launcher=launcher)
     info = {
         "phi": phi,
         "shear_rate": shear_rate,

@@ -1,0 +1,53 @@
+# SLURM profile (snakemake-executor-plugin-slurm: `pip install -e ".[cluster]"`)
+# for the paper's scale:
+#   snakemake --workflow-profile workflow/profiles/slurm --configfile config/paper.yaml
+# Set your account and partition below (or with --default-resources). Runtimes
+# are minutes, memory MB; DEM rules get `tasks` MPI ranks of one CPU each and
+# run LAMMPS under srun. The ranks and runtimes of the paper config come from
+# the cost model (README, results/tables/cost_model.csv).
+executor: slurm
+jobs: 200
+latency-wait: 60
+retries: 1
+rerun-incomplete: true
+default-resources:
+  slurm_account: ""
+  slurm_partition: ""
+  runtime: 30
+  mem_mb: 2000
+set-threads:
+  rainfall_bed: 16
+  spread_blade: 8
+  spread_roller: 8
+  shear_flow: 16
+set-resources:
+  rainfall_bed:
+    tasks: 16
+    cpus_per_task: 1
+    mpi: srun
+    runtime: 720
+    mem_mb: 16000
+  spread_blade:
+    tasks: 8
+    cpus_per_task: 1
+    mpi: srun
+    runtime: 2880
+    mem_mb: 8000
+  spread_roller:
+    tasks: 8
+    cpus_per_task: 1
+    mpi: srun
+    runtime: 2880
+    mem_mb: 8000
+  shear_flow:
+    tasks: 16
+    cpus_per_task: 1
+    mpi: srun
+    runtime: 4320
+    mem_mb: 16000
+  analyse_run:
+    runtime: 60
+    mem_mb: 8000
+  grain_discretisation:
+    runtime: 30
+    mem_mb: 4000
