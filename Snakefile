@@ -30,6 +30,7 @@ rule all:
         "results/figures/fig03_profiles.png",
         "results/figures/fig06_blade_sweep.png",
         "results/tables/optimum.json",
+        "results/tables/cost_model.csv",
         "results/figures/fig11_roller_vs_blade.png",
         "results/figures/fig05_flow_curves.png",
         "results/tables/phi_c.json",

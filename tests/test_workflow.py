@@ -13,6 +13,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from powderbed.cost import predicted_runs, throughputs
 from powderbed.figures.roller_vs_blade import replicate_stats
 from tests.conftest import ROOT
 
@@ -116,6 +117,7 @@ def test_new_shear_rate_runs_only_the_new_shear_flows(finished):
         "flow_curves": 1,
         "phi_c": 1,
         "fig05_flow_curves": 1,
+        "cost_model": 1,
     }
 
 
@@ -146,6 +148,41 @@ def test_report_holds_every_figure_with_captions_from_the_config(finished):
     assert f"({len(TEST_CONFIG['sweep'])} runs in the config" in html
 
 
+def test_cost_model_predicts_the_paper_config_and_its_own_run(finished):
+    cost = pd.read_csv(finished / "results/tables/cost_model.csv")
+    counts = cost["kind"].value_counts()
+    assert counts["bed"] == 4 and counts["spread_blade"] == 57 and counts["spread_roller"] == 9
+    assert counts["shear_flow"] == 60 and counts["total"] == 1
+    runs = cost[cost["kind"] != "total"]
+    assert (runs["core_hours"] > 0).all()
+    assert cost.loc[cost["kind"] == "total", "core_hours"].item() == pytest.approx(
+        runs["core_hours"].sum()
+    )
+    # the model predicts the test config's own runs from their own throughput:
+    # each kind's total within 10 % of what they cost
+    spreading = pd.read_parquet(finished / "results/tables/spreading.parquet")
+    curves = pd.read_parquet(finished / "results/tables/flow_curves.parquet")
+    beds = {
+        "rods": [json.loads((finished / "results/beds/rods/seed4242/bed.json").read_text())],
+        "grains": [
+            json.loads((finished / f"results/beds/grains/seed{s}/bed.json").read_text())
+            for s in TEST_CONFIG["grain_study"]["seeds"]
+        ],
+    }
+    own = predicted_runs(TEST_CONFIG, beds, throughputs(spreading, curves, beds))
+    measured = {
+        "spread_blade": spreading.query("spreader == 'blade'"),
+        "spread_roller": spreading.query("spreader == 'roller'"),
+    }
+    for kind, rows in measured.items():
+        cost_s = (rows["wall_seconds"] * rows["ranks"]).sum()
+        predicted = own.loc[own["kind"] == kind, "core_hours"].sum() * 3600
+        assert predicted == pytest.approx(cost_s, rel=0.1), kind
+    shear_s = (curves["wall_time"] * curves["ranks"]).sum()
+    predicted = own.loc[own["kind"] == "shear_flow", "core_hours"].sum() * 3600
+    assert predicted == pytest.approx(shear_s, rel=0.1)
+
+
 def test_nothing_to_do_after_a_finished_run(finished):
     assert planned_jobs(finished, TEST_CONFIG) == {}
 
@@ -162,6 +199,7 @@ def test_new_n_s_adds_one_run_and_keeps_the_bed(finished):
         "optimum": 1,
         "fig06_blade_sweep": 1,
         "fig11_roller_vs_blade": 1,
+        "cost_model": 1,
     }
 
 

@@ -2,6 +2,7 @@ import itertools
 from pathlib import Path
 
 import pandas as pd
+import yaml
 from snakemake.utils import Paramspace
 
 from powderbed.config import check_config, grain_study_blade, scene, sweep_table
@@ -112,6 +113,12 @@ def spreading_metrics():
 
 # inputs users bring live beside the Snakefile, whatever --directory says
 RESOURCES = Path(workflow.main_snakefile).parent / "resources"
+
+# the paper's scale, whose cost the cost model predicts (its values are params:
+# an edit of that file re-runs the prediction)
+PAPER_CONFIG = yaml.safe_load(
+    (Path(workflow.main_snakefile).parent / "config/paper.yaml").read_text()
+)
 
 
 def grain_image(wildcards):

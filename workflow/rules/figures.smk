@@ -73,3 +73,27 @@ rule fig11_roller_vs_blade:
         "../envs/powderbed.yaml"
     script:
         "../scripts/fig11_roller_vs_blade.py"
+
+
+rule cost_model:
+    """Core-hours of every run of config/paper.yaml, predicted from the
+    throughput this run measured."""
+    input:
+        spreading="results/tables/spreading.parquet",
+        flow_curves="results/tables/flow_curves.parquet",
+        rod_bed=f"results/beds/rods/seed{ROD_SEED}/bed.json",
+        grain_beds=expand("results/beds/grains/seed{seed}/bed.json", seed=GRAIN_SEEDS),
+    output:
+        report(
+            "results/tables/cost_model.csv",
+            caption="../report/cost_model.rst",
+            category="Tables",
+        ),
+    log:
+        "results/logs/cost_model.log",
+    conda:
+        "../envs/powderbed.yaml"
+    params:
+        target=PAPER_CONFIG,
+    script:
+        "../scripts/cost_model.py"

@@ -14,6 +14,11 @@ result = {
     "shear_rate": run["shear_rate"],
     "n_rods": run["n_rods"],
     "d_eqv": run["d_eqv"],
+    # the run's cost, for the cost model
+    "n_spheres": run["n_spheres"],
+    "steps": run["compression_steps"] + run["shear_steps"],
+    "wall_time": run["wall_time"],
+    "ranks": run["ranks"],
     **steady_stress(read_stress_series(sm.input.stress)),
 }
 k_n, d = sm.params.k_n, run["d_eqv"]

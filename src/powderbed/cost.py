@@ -1,0 +1,171 @@
+"""The cost model: core-hours of every run of a config (the paper's), predicted
+from the throughput measured in a finished run of another (the default).
+
+A run costs atoms x steps / (atom-steps per core-second), the throughput of
+its kind (bed, blade run, roller run of each mix; shear-flow run) measured in the
+finished run. Atoms and steps of a predicted run come from its config the way
+the pipeline makes them: a bed's bodies from its thickness (spheres per body
+and mean body volume as measured for that mix), a spreading run's steps from
+the spreader's travel over the bed at V (the blade's spheres added to its
+atoms), a shear run's from its strain, compression and timestep. A bed's
+settling steps are taken as measured (the same drop height in D).
+"""
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from powderbed.config import (
+    bodies_for_thickness,
+    grain_study_blade,
+    scene,
+    shear_templates,
+    sweep_table,
+)
+from powderbed.dem.contact import contact_model
+from powderbed.dem.shear import BondModel, lattice_assembly, shear_timestep
+from powderbed.spreaders.blade import BladeProfile, blade_spheres
+
+
+def throughputs(spreading: pd.DataFrame, flow_curves: pd.DataFrame, beds: dict) -> dict:
+    """Atom-steps per core-second of each kind of run, summed over the
+    finished runs of that kind (total atom-steps over total core-seconds)."""
+
+    def rate(atom_steps, core_seconds) -> float:
+        return float(np.sum(atom_steps) / np.sum(core_seconds))
+
+    out = {}
+    # a blade's atoms are cheaper than a particle's (moved, never integrated,
+    # no contacts among themselves): blade and roller runs are kinds apart
+    for (mix, spreader), group in spreading.groupby(["mix", "spreader"]):
+        out[f"spread_{mix}_{spreader}"] = rate(
+            group["atoms"] * group["steps"], group["wall_seconds"] * group["ranks"]
+        )
+    for mix, summaries in beds.items():
+        out[f"bed_{mix}"] = rate(
+            [b["atoms"] * b["steps"] for b in summaries],
+            [b["wall_seconds"] * b["ranks"] for b in summaries],
+        )
+    out["shear"] = rate(
+        flow_curves["n_spheres"] * flow_curves["steps"],
+        flow_curves["wall_time"] * flow_curves["ranks"],
+    )
+    return out
+
+
+def _bed(config: dict, mix: str, measured_bed: dict) -> dict:
+    s = scene(config, mix)
+    n_bodies = bodies_for_thickness(
+        s["bed"]["thickness"],
+        s["domain"]["width"],
+        s["domain"]["bed_length"],
+        s["bed"]["packing_guess"],
+        measured_bed["mean_body_volume"] / config["material"]["sphere_diameter"] ** 3,
+    )
+    spheres_per_body = measured_bed["n_atoms"] / measured_bed["n_bodies"]
+    return {"atoms": int(round(n_bodies * spheres_per_body)), "steps": measured_bed["steps"]}
+
+
+def _travel(config: dict, mix: str, ahead_behind: float) -> float:
+    """Distance [m] the spreader's lowest point travels over the bed."""
+    s = scene(config, mix)
+    d = config["material"]["sphere_diameter"]
+    sp = s["spreading"]
+    return (s["domain"]["bed_length"] + sp["travel_beyond_bed"] + sp["start_clearance"]) * d + (
+        ahead_behind
+    )
+
+
+def _blade_atoms(config: dict, mix: str, n_s: float, a_s: float, b_s: float) -> int:
+    s = scene(config, mix)
+    d, blade = config["material"]["sphere_diameter"], config["blade"]
+    gap = s["spreading"]["gap"]
+    profile = BladeProfile(
+        a_s=a_s * d, b_s=b_s * d, n_s=n_s, gap=gap * d, height=(blade["top"] - gap - b_s) * d
+    )
+    spheres = blade_spheres(
+        profile,
+        s["domain"]["width"] * d,
+        blade["sphere_diameter"] * d,
+        blade["sphere_spacing"] * d,
+    )
+    return len(spheres.positions)
+
+
+def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
+    """One row per run of `config`: kind, run, atoms, steps, core-hours."""
+    rows = []
+    d = config["material"]["sphere_diameter"]
+
+    def add(kind: str, run: str, atoms: int, steps: float, rate_key: str) -> None:
+        core_seconds = atoms * steps / rates[rate_key]
+        rows.append(
+            {
+                "kind": kind,
+                "run": run,
+                "atoms": int(atoms),
+                "steps": int(math.ceil(steps)),
+                "atom_steps_per_core_second": rates[rate_key],
+                "core_hours": core_seconds / 3600.0,
+            }
+        )
+
+    seeds = {"rods": [config["bed"]["seed"]], "grains": config["grain_study"]["seeds"]}
+    beds = {mix: _bed(config, mix, measured_beds[mix][0]) for mix in seeds}
+    for mix, mix_seeds in seeds.items():
+        for seed in mix_seeds:
+            add("bed", f"{mix}/seed{seed}", beds[mix]["atoms"], beds[mix]["steps"], f"bed_{mix}")
+    dt = {mix: measured_beds[mix][0]["timestep"] for mix in seeds}
+
+    rod_seed = config["bed"]["seed"]
+    for r in sweep_table(config).itertuples(index=False):
+        atoms = beds["rods"]["atoms"] + _blade_atoms(config, "rods", r.n_s, r.a_s, r.b_s)
+        steps = _travel(config, "rods", 2 * r.a_s * d) / r.velocity / dt["rods"]
+        run = f"rods/seed{rod_seed}/blade/n_s~{r.n_s}/a_s~{r.a_s}/b_s~{r.b_s}/velocity~{r.velocity}"
+        add("spread_blade", run, atoms, steps, "spread_rods_blade")
+    blade = grain_study_blade(config)
+    blade_atoms = _blade_atoms(config, "grains", blade["n_s"], blade["a_s"], blade["b_s"])
+    radius = config["roller"]["radius"] * d
+    for seed in seeds["grains"]:
+        for v in config["grain_study"]["velocities"]:
+            steps = _travel(config, "grains", 2 * blade["a_s"] * d) / v / dt["grains"]
+            add(
+                "spread_blade",
+                f"grains/seed{seed}/blade/velocity~{float(v)}",
+                beds["grains"]["atoms"] + blade_atoms,
+                steps,
+                "spread_grains_blade",
+            )
+            steps = _travel(config, "grains", radius) / v / dt["grains"]
+            add(
+                "spread_roller",
+                f"grains/seed{seed}/roller/velocity~{float(v)}",
+                beds["grains"]["atoms"],
+                steps,
+                "spread_grains_roller",
+            )
+
+    templates, fractions = shear_templates(config)
+    shear = config["shear"]
+    dt_shear = shear_timestep(
+        templates,
+        contact_model(config["contact"]),
+        BondModel(shear["bond_stiffness"]),
+        config["contact"]["timestep_fraction"],
+    )
+    lattice = lattice_assembly(
+        templates, fractions, shear["lattice"], 0.0, np.random.default_rng(0)
+    )
+    for phi in shear["volume_fractions"]:
+        compression = math.log(lattice.box / (lattice.volume_solid / phi) ** (1.0 / 3.0))
+        for rate in shear["shear_rates"]:
+            steps = (shear["strain"] + compression) / (rate * dt_shear)
+            add(
+                "shear_flow",
+                f"phi~{float(phi)}/rate~{float(rate)}",
+                len(lattice.positions),
+                steps,
+                "shear",
+            )
+    return pd.DataFrame(rows)
