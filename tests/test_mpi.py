@@ -92,9 +92,12 @@ def _spread_phi(bed_dir, out, ranks):
 
 
 def test_two_ranks_give_the_phi_s_of_one_within_the_replicate_spread(tmp_path, rods):
-    first, second = _bed(tmp_path, rods, 11), _bed(tmp_path, rods, 12)
-    one = _spread_phi(first, tmp_path / "one", 1)
-    two = _spread_phi(first, tmp_path / "two", 2)
-    replicate = _spread_phi(second, tmp_path / "replicate", 1)
-    print(f"phi_s: 1 rank {one:.4f}, 2 ranks {two:.4f}, other bed {replicate:.4f}")
-    assert abs(two - one) <= abs(replicate - one), (one, two, replicate)
+    """Summing forces in another order makes a chaotic run another
+    realisation: the 2-rank bed must differ from the 1-rank one no more than
+    replicate beds (three seeds) differ among themselves."""
+    beds = [_bed(tmp_path, rods, seed) for seed in (11, 12, 13)]
+    one = [_spread_phi(bed, tmp_path / f"one{k}", 1) for k, bed in enumerate(beds)]
+    two = _spread_phi(beds[0], tmp_path / "two", 2)
+    spread = max(one) - min(one)
+    print(f"phi_s: 1 rank {one}, 2 ranks {two:.4f} on the first bed")
+    assert abs(two - one[0]) <= spread, (one, two)

@@ -323,6 +323,7 @@ def _spread(
         spreader=None if bare else motion,
         dump_name=None if bare else dump.name,
         thermo_every=max(1, int(round(run["thermo_interval"] / dt))),
+        ranks=run["ranks_spreading"],
     )
     deck_path = workdir / ("in.bare" if bare else "in.spread")
     deck_path.write_text(deck)

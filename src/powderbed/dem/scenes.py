@@ -145,6 +145,7 @@ def continue_bed_deck(
     spreader: BladeMotion | RollerMotion | None,
     dump_name: str | None,
     thermo_every: int,
+    ranks: int = 1,
 ) -> str:
     """Continue a settled bed for `duration`: with a spreader and a final dump
     when given, or bare (the throughput baseline) when not."""
@@ -194,6 +195,17 @@ def continue_bed_deck(
         f"thermo_style custom {thermo}",
         "thermo_modify lost error flush yes",
         f"thermo {thermo_every}",
+    ]
+    if ranks > 1:
+        # cut the box where the atoms are, not in its middle: the bed fills only
+        # part of it (the blade starts behind it, the box reaches above it), and
+        # again as the spreader pushes the heap along (on one rank rebalancing
+        # would only reorder the atoms, which changes a chaotic run's digits)
+        lines += [
+            "balance 1.05 shift yz 20 1.02",
+            f"fix rebalance all balance {thermo_every} 1.05 shift yz 20 1.02",
+        ]
+    lines += [
         # time-dependent variables (the roller's) count from this run's first step
         f"run {int(np.ceil(duration / timestep))} start $(step)",
     ]
