@@ -20,9 +20,8 @@ import yaml
 
 from powderbed.analysis.jamming import dimensionless_pressure
 from powderbed.analysis.rheology import read_stress_series, steady_stress
-from powderbed.config import shear_templates
-from powderbed.dem.contact import contact_model
-from powderbed.dem.shear import BondModel, shear_flow, shear_timestep
+from powderbed.config import shear_templates, shear_timestep_of
+from powderbed.dem.shear import shear_flow
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -55,14 +54,8 @@ def run(config: dict, phi: float, rate: float, workdir: Path) -> dict:
 def grid_cost(config: dict, seconds_per_rod_step: float) -> float:
     """Single-core seconds of a config's whole grid at the measured cost per
     rod and step (compression counted as one unit of strain)."""
-    templates, _ = shear_templates(config)
     s = config["shear"]
-    dt = shear_timestep(
-        templates,
-        contact_model(config["contact"]),
-        BondModel(s["bond_stiffness"]),
-        config["contact"]["timestep_fraction"],
-    )
+    dt = shear_timestep_of(config)
     steps = sum((s["strain"] + 1.0) / (rate * dt) for rate in s["shear_rates"])
     return steps * len(s["volume_fractions"]) * s["lattice"] ** 3 * seconds_per_rod_step
 

@@ -115,19 +115,24 @@ def shear_templates(config: dict) -> tuple[list, list[float]]:
     return templates, [f for _, f in mix]
 
 
+def shear_timestep_of(config: dict) -> float:
+    """The timestep of the config's shear-flow runs (bonded rods)."""
+    templates, _ = shear_templates(config)
+    return shear.shear_timestep(
+        templates,
+        contact_model(config["contact"]),
+        shear.BondModel(config["shear"]["bond_stiffness"]),
+        config["contact"]["timestep_fraction"],
+    )
+
+
 def _check_shear(config: dict) -> None:
     for phi in config["shear"]["volume_fractions"]:
         try:
             shear.check_volume_fraction(phi)
         except ValueError as err:
             raise ConfigError(f"shear.volume_fractions: {err}") from err
-    templates, _ = shear_templates(config)
-    dt = shear.shear_timestep(
-        templates,
-        contact_model(config["contact"]),
-        shear.BondModel(config["shear"]["bond_stiffness"]),
-        config["contact"]["timestep_fraction"],
-    )
+    dt = shear_timestep_of(config)
     for rate in config["shear"]["shear_rates"]:
         try:
             shear.check_shear_rate(rate, dt)

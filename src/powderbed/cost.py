@@ -21,10 +21,10 @@ from powderbed.config import (
     grain_study_blade,
     scene,
     shear_templates,
+    shear_timestep_of,
     sweep_table,
 )
-from powderbed.dem.contact import contact_model
-from powderbed.dem.shear import BondModel, lattice_assembly, shear_timestep
+from powderbed.dem.shear import lattice_assembly
 from powderbed.spreaders.blade import BladeProfile, blade_spheres
 
 
@@ -148,12 +148,7 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
 
     templates, fractions = shear_templates(config)
     shear = config["shear"]
-    dt_shear = shear_timestep(
-        templates,
-        contact_model(config["contact"]),
-        BondModel(shear["bond_stiffness"]),
-        config["contact"]["timestep_fraction"],
-    )
+    dt_shear = shear_timestep_of(config)
     lattice = lattice_assembly(
         templates, fractions, shear["lattice"], 0.0, np.random.default_rng(0)
     )
