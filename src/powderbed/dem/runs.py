@@ -14,6 +14,7 @@ from powderbed.dem.contact import contact_model
 from powderbed.dem.engine import LOCAL_LAUNCHER, check_molecule_file, run_lammps
 from powderbed.dem.packing import random_cloud, write_cloud
 from powderbed.dem.scenes import (
+    SKIN,
     BladeMotion,
     RollerMotion,
     continue_bed_deck,
@@ -30,8 +31,6 @@ CLOUD_FRACTION = 0.3
 # a blade sphere is this much denser than a particle, so the effective mass of
 # a blade contact is the particle's own
 BLADE_DENSITY_FACTOR = 1.0e6
-# neighbour-list skin in sphere diameters
-SKIN = 0.2
 
 
 def bounding_radius(t: Template) -> float:

@@ -16,6 +16,8 @@ from powderbed.spreaders.roller import ROLLER_DISPLACEMENT, Roller
 # Bodies are rigid/small fixes over molecules; the fix ID and the group of
 # particle atoms are shared by every scene that continues a bed.
 RIGID_FIX = "bodies"
+# neighbour-list skin of every scene, in sphere diameters
+SKIN = 0.2
 
 
 def _fmt(v: float) -> str:

@@ -25,13 +25,9 @@ import numpy as np
 from powderbed.analysis.jamming import equivalent_diameter
 from powderbed.dem.contact import ContactModel, contact_model
 from powderbed.dem.engine import LOCAL_LAUNCHER, run_lammps
+from powderbed.dem.scenes import SKIN
 from powderbed.grains.molecule import Template
 
-# bond stiffness per contact stiffness above which the configured value is
-# accepted; softer rods bend as much as their contacts overlap
-MIN_BOND_STIFFNESS = 1.0
-# neighbour-list skin, in sphere diameters
-SKIN = 0.2
 # a lattice site holds any rod in any orientation with this clearance [D]
 LATTICE_CLEARANCE = 0.1
 # the imposed shear may move neighbours one diameter apart by at most this
