@@ -64,6 +64,7 @@ run:
   ranks_spreading: 1        # MPI ranks per spreading run (runs go in parallel)
   ranks_shear: 1            # MPI ranks per shear-flow run
   thermo_interval: 1.0e-3   # s of simulated time between thermo lines
+  checkpoint_steps: 1000000 # a spreading or shear run restarts from a checkpoint this many steps apart (0: none)
 
 shear:                      # Section 3.1, Fig. 5: simple shear of the rod mix, Lees-Edwards boundaries
   lattice: 5                # rods per side of the starting lattice: N_p = 5^3 = 125 (the paper: 20^3)

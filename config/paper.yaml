@@ -77,7 +77,7 @@ analysis:
     y: [50.0, 350.0]
     depth_below_surface: 1.5
   height_samples: 5000
-run: {ranks_bed: 8, ranks_spreading: 4, ranks_shear: 8, thermo_interval: 0.001}
+run: {ranks_bed: 8, ranks_spreading: 4, ranks_shear: 8, thermo_interval: 0.001, checkpoint_steps: 100000}
 
 shear:
   lattice: 20

@@ -2,10 +2,19 @@ import os
 from pathlib import Path
 
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 D = 1.0e-4  # sphere diameter of the paper, m
 RHO = 1300.0
+
+TEST_CONFIG = yaml.safe_load((ROOT / ".test/config/config.yaml").read_text())
+# a small rod bed, thick enough that the box below its surface holds whole rods
+ROD_SCENE = {
+    "domain": {"width": 6.0, "bed_length": 14.0},
+    "bed": {**TEST_CONFIG["bed"], "thickness": 6.0},
+    "spreading": {**TEST_CONFIG["spreading"], "gap": 4.0},
+}
 
 
 @pytest.fixture
@@ -33,3 +42,47 @@ def paper_contact():
 
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+
+@pytest.fixture(scope="session")
+def rods(tmp_path_factory):
+    """The test config's rod templates as molecule files."""
+    from powderbed.grains.molecule import write_molecule
+    from powderbed.grains.rods import rod_template
+
+    folder = tmp_path_factory.mktemp("rods")
+    m, r = TEST_CONFIG["material"], TEST_CONFIG["rods"]
+    paths = []
+    for ar in r["aspect_ratios"]:
+        path = folder / f"rod_Ar{ar}.mol"
+        write_molecule(path, rod_template(ar, m["sphere_diameter"], r["overlap"], m["density"]))
+        paths.append(path)
+    return paths
+
+
+def pour_rod_bed(folder: Path, rods: list[Path], seed: int) -> Path:
+    """A settled bed of ROD_SCENE in `folder`/bed{seed} (real LAMMPS, ~8 s)."""
+    from powderbed.dem.runs import rainfall_bed
+
+    out = folder / f"bed{seed}"
+    out.mkdir()
+    rainfall_bed(
+        rods,
+        TEST_CONFIG["rods"]["fractions"],
+        TEST_CONFIG["material"],
+        TEST_CONFIG["contact"],
+        ROD_SCENE["domain"],
+        {**ROD_SCENE["bed"], "seed": seed},
+        1,
+        out / "bed.restart",
+        out / "bed.dump",
+        out / "bed.json",
+        out / "log.lammps",
+    )
+    return out
+
+
+@pytest.fixture(scope="session")
+def rod_bed(tmp_path_factory, rods):
+    """One settled bed of ROD_SCENE (seed 11), shared by the tests that spread it."""
+    return pour_rod_bed(tmp_path_factory.mktemp("rod_bed"), rods, 11)

@@ -10,6 +10,7 @@ import pytest
 
 from powderbed.analysis.rheology import read_stress_series, steady_stress
 from powderbed.dem import shear
+from powderbed.dem.checkpoint import Segment
 from powderbed.grains.rods import rod_template
 from tests.conftest import RHO, D
 
@@ -53,9 +54,10 @@ def _rod_crossing_top(lmp, paper_contact, bonded: bool):
             box=BOX,
             compression_steps=0,
             shear_rate=GAMMA_DOT,
-            shear_steps=0,
             sample_every=1000,
             stress_file=str(lmp_dir / "stress.txt"),
+            # the shear set up, no step run: the test steps it itself
+            segment=Segment(first=0, start=0, end=0, last=0, restart=None),
         )
         lmp.commands_string(deck)
         # translation only (the deck gave each sphere the flow at its own y)

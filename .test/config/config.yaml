@@ -58,6 +58,7 @@ run:
   ranks_spreading: 1
   ranks_shear: 1
   thermo_interval: 0.001
+  checkpoint_steps: 1000000
 
 shear:                      # 27 rods, one jammed and one flowing phi, two rates
   lattice: 3

@@ -25,6 +25,7 @@ rule shear_flow:
         fractions=config["rods"]["fractions"],
         contact=config["contact"],
         shear=SHEAR_RUN_SETTINGS,
+        checkpoint_steps=config["run"]["checkpoint_steps"],
     script:
         "../scripts/shear_flow.py"
 

@@ -137,12 +137,16 @@ properties:
   run:
     type: object
     additionalProperties: false
-    required: [ranks_bed, ranks_spreading, ranks_shear, thermo_interval]
+    required: [ranks_bed, ranks_spreading, ranks_shear, thermo_interval, checkpoint_steps]
     properties:
       ranks_bed: {type: integer, minimum: 1}
       ranks_spreading: {type: integer, minimum: 1}
       ranks_shear: {type: integer, minimum: 1}
       thermo_interval: {$ref: "#/definitions/positive"}
+      checkpoint_steps:
+        description: steps between the checkpoints of a spreading or shear run; 0 writes none
+        type: integer
+        minimum: 0
 
   grains:
     type: object

@@ -21,5 +21,6 @@ info = shear_flow(
     summary=sm.output.summary,
     ranks=sm.resources.tasks,
     launcher=sm.resources.mpi,
+    checkpoint_steps=sm.params.checkpoint_steps,
 )
 print(json.dumps(info, indent=2), file=sys.stderr)

@@ -71,11 +71,13 @@ LOCAL_LAUNCHER = "mpiexec"
 
 
 def lammps_command(
-    deck: Path, log: Path, ranks: int = 1, launcher: str = LOCAL_LAUNCHER
+    deck: Path, log: Path | None, ranks: int = 1, launcher: str = LOCAL_LAUNCHER
 ) -> list[str]:
     """`lmp` for one rank; under the environment's MPICH mpiexec for more, or
-    under any other launcher (a cluster's `srun`) as `launcher -n ranks lmp`."""
-    cmd = [str(lammps_binary()), "-in", str(deck), "-log", str(log), "-screen", "none", "-nocite"]
+    under any other launcher (a cluster's `srun`) as `launcher -n ranks lmp`.
+    With no `log` LAMMPS writes none unless the deck opens one itself."""
+    log_arg = "none" if log is None else str(log)
+    cmd = [str(lammps_binary()), "-in", str(deck), "-log", log_arg, "-screen", "none", "-nocite"]
     if launcher == LOCAL_LAUNCHER:
         if ranks > 1:
             cmd = [str(Path(sys.prefix) / "bin" / "mpiexec"), "-n", str(ranks), *cmd]
@@ -89,12 +91,14 @@ def run_lammps(
     ranks: int = 1,
     cwd: Path | str | None = None,
     launcher: str = LOCAL_LAUNCHER,
+    append_log: bool = False,
 ) -> None:
     """Run a LAMMPS input deck; on failure raise LammpsError with the ERROR
-    lines LAMMPS wrote to its log (which stays in place for the rule's log)."""
+    lines LAMMPS wrote to its log (which stays in place for the rule's log).
+    With `append_log` the deck itself opens `log` to append (`log ... append`)."""
     deck, log = Path(deck).resolve(), Path(log).resolve()
     proc = subprocess.run(
-        lammps_command(deck, log, ranks, launcher),
+        lammps_command(deck, None if append_log else log, ranks, launcher),
         cwd=cwd or deck.parent,
         env=_child_env(),
         capture_output=True,
@@ -111,6 +115,27 @@ def _failure_message(log: Path, proc: subprocess.CompletedProcess, deck: Path) -
     last_input = [ln.strip() for ln in text.splitlines() if ln.startswith("Last input line")]
     detail = "\n".join(dict.fromkeys(errors + last_input[-1:])) or proc.stderr.strip()[-2000:]
     return f"LAMMPS failed on {deck} (exit {proc.returncode}); log {log}:\n{detail}"
+
+
+def loop_stats(log: Path) -> dict:
+    """Steps and wall time summed over the runs in a LAMMPS log (a run in
+    segments writes one per segment); atoms and ranks of the last."""
+    text = Path(log).read_text()
+    loops = re.findall(
+        r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text
+    )
+    if not loops:
+        raise ValueError(f"{log}: no completed LAMMPS run")
+    seconds = sum(float(loop[0]) for loop in loops)
+    steps = sum(int(loop[2]) for loop in loops)
+    _, procs, _, atoms = loops[-1]
+    return {
+        "wall_seconds": seconds,
+        "ranks": int(procs),
+        "steps": steps,
+        "atoms": int(atoms),
+        "atom_steps_per_second": int(atoms) * steps / seconds if seconds > 0 else float("nan"),
+    }
 
 
 def check_molecule_file(path: Path | str) -> None:

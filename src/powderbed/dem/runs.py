@@ -3,15 +3,15 @@ written beside its outputs and run by `engine.run_lammps`."""
 
 import json
 import math
-import re
 from pathlib import Path
 
 import numpy as np
 
 from powderbed.analysis.dump import read_dump
 from powderbed.config import bodies_for_thickness
+from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments
 from powderbed.dem.contact import contact_model
-from powderbed.dem.engine import LOCAL_LAUNCHER, check_molecule_file, run_lammps
+from powderbed.dem.engine import LOCAL_LAUNCHER, check_molecule_file, loop_stats, run_lammps
 from powderbed.dem.packing import random_cloud, write_cloud
 from powderbed.dem.scenes import (
     SKIN,
@@ -141,6 +141,8 @@ def rainfall_bed(
         "ghost_cutoff": cutoff,
         "settled_ke_per_body": last_thermo_value(log, "v_ke_per_body"),
         "settle_time": stats["steps"] * dt,
+        # the rainfall is one run from step 0: the restart is of its last step
+        "restart_step": stats["steps"],
         **stats,
     }
     summary.write_text(json.dumps(info, indent=2))
@@ -309,26 +311,44 @@ def _spread(
     workdir = dump.parent
     dt = bed["timestep"]
     skin = SKIN * material["sphere_diameter"]
-    deck = continue_bed_deck(
-        restart=str(Path(restart).resolve()),
-        n_types=bed["n_types"],
-        n_bodies=bed["n_bodies"],
-        contact=contact_model(contact),
-        timestep=dt,
-        gravity=material["gravity"],
-        comm_cutoff=max(bed["ghost_cutoff"], reach + skin),
-        skin=skin,
-        duration=duration,
-        spreader=None if bare else motion,
-        dump_name=None if bare else dump.name,
-        thermo_every=max(1, int(round(run["thermo_interval"] / dt))),
-        ranks=run["ranks_spreading"],
-    )
-    deck_path = workdir / ("in.bare" if bare else "in.spread")
-    deck_path.write_text(deck)
+    ranks = run["ranks_spreading"]
     # the workflow adds its MPI launcher to `run`; direct callers run locally
     launcher = run.get("launcher", LOCAL_LAUNCHER)
-    run_lammps(deck_path, log, ranks=run["ranks_spreading"], cwd=workdir, launcher=launcher)
+
+    def deck_of(segment: Segment) -> str:
+        return continue_bed_deck(
+            restart=str(Path(restart).resolve()),
+            n_types=bed["n_types"],
+            n_bodies=bed["n_bodies"],
+            contact=contact_model(contact),
+            timestep=dt,
+            gravity=material["gravity"],
+            comm_cutoff=max(bed["ghost_cutoff"], reach + skin),
+            skin=skin,
+            segment=segment,
+            spreader=None if bare else motion,
+            dump_name=None if bare else dump.name,
+            thermo_every=max(1, int(round(run["thermo_interval"] / dt))),
+            ranks=ranks,
+        )
+
+    inputs = [Path(restart), Path(f"{restart}.rigid")]
+    if isinstance(motion, BladeMotion):
+        inputs.append(workdir / motion.data_file)
+    first = bed["restart_step"]
+    resumed = run_in_segments(
+        deck_of,
+        first=first,
+        last=first + int(np.ceil(duration / dt)),
+        every=run["checkpoint_steps"],
+        workdir=workdir,
+        deck_name="in.bare" if bare else "in.spread",
+        log=log,
+        inputs=inputs,
+        ranks=ranks,
+        launcher=launcher,
+    )
+    discard_checkpoints(workdir)
     return {
         **own,
         "bed_bodies_poured": bed["n_bodies"],
@@ -336,6 +356,7 @@ def _spread(
         "type_volumes": bed["type_volumes"],
         "duration": duration,
         "timestep": dt,
+        "resumed_from_step": resumed,
         **loop_stats(log),
     }
 
@@ -351,25 +372,6 @@ def _inputs(contact: dict, material: dict, domain: dict, spreading: dict) -> dic
             ("spreading", spreading),
         )
         for k, v in values.items()
-    }
-
-
-def loop_stats(log: Path) -> dict:
-    """Steps, atoms, ranks and wall time of the last run in a LAMMPS log."""
-    text = Path(log).read_text()
-    loops = re.findall(
-        r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text
-    )
-    if not loops:
-        raise ValueError(f"{log}: no completed LAMMPS run")
-    seconds, procs, steps, atoms = loops[-1]
-    seconds, steps, atoms = float(seconds), int(steps), int(atoms)
-    return {
-        "wall_seconds": seconds,
-        "ranks": int(procs),
-        "steps": steps,
-        "atoms": atoms,
-        "atom_steps_per_second": atoms * steps / seconds if seconds > 0 else float("nan"),
     }
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from powderbed.dem.checkpoint import Segment
 from powderbed.dem.contact import ContactModel
 from powderbed.spreaders.roller import ROLLER_DISPLACEMENT, Roller
 
@@ -143,16 +144,19 @@ def continue_bed_deck(
     gravity: float,
     comm_cutoff: float,
     skin: float,
-    duration: float,
+    segment: Segment,
     spreader: BladeMotion | RollerMotion | None,
     dump_name: str | None,
     thermo_every: int,
     ranks: int = 1,
 ) -> str:
-    """Continue a settled bed for `duration`: with a spreader and a final dump
-    when given, or bare (the throughput baseline) when not."""
+    """One segment of a run continuing a settled bed (`restart`, at step
+    `segment.first`): with a spreader and, at the end, a dump when given, or
+    bare (the throughput baseline) when not. A segment after the first starts
+    from its checkpoint, which already holds the blade and its motion."""
     particle_types = f"1:{n_types}"
     thermo = "step atoms v_ke_per_body cpu"
+    restart = str(segment.restart or restart)
     lines = [
         "# powderbed spreading run"
         if spreader
@@ -166,16 +170,20 @@ def continue_bed_deck(
     ]
     if isinstance(spreader, BladeMotion):
         blade, blade_type = spreader, n_types + 1
+        if segment.restart is None:
+            lines += [
+                "",
+                "# the blade: a lattice of heavy spheres moved rigidly, never integrated;",
+                "# `run 0` claims the contact histories of the restart (change_box needs that)",
+                "run 0 post no",
+                f"change_box all y final {_fmt(blade.y_min)} $(yhi) "
+                f"z final $(zlo) {_fmt(blade.z_max)} units box",
+                f"read_data {blade.data_file} add append group blade",
+                f"velocity blade set 0 {_fmt(blade.velocity)} 0 units box",
+            ]
         lines += [
-            "",
-            "# the blade: a lattice of heavy spheres moved rigidly, never integrated;",
-            "# `run 0` claims the contact histories of the restart (change_box needs that)",
-            "run 0 post no",
-            f"change_box all y final {_fmt(blade.y_min)} $(yhi) "
-            f"z final $(zlo) {_fmt(blade.z_max)} units box",
-            f"read_data {blade.data_file} add append group blade",
             f"neigh_modify exclude molecule/intra particles exclude type {blade_type} {blade_type}",
-            f"velocity blade set 0 {_fmt(blade.velocity)} 0 units box",
+            # a checkpoint holds where the motion started: it carries on from there
             f"fix push blade move linear 0 {_fmt(blade.velocity)} 0",
         ]
     else:
@@ -207,11 +215,11 @@ def continue_bed_deck(
             "balance 1.05 shift yz 20 1.02",
             f"fix rebalance all balance {thermo_every} 1.05 shift yz 20 1.02",
         ]
-    lines += [
-        # time-dependent variables (the roller's) count from this run's first step
-        f"run {int(np.ceil(duration / timestep))} start $(step)",
-    ]
-    if dump_name:
+    lines.append(
+        # time-dependent variables (the roller's) count from the run's first step
+        f"run {segment.end} upto start {segment.first} stop {segment.last}"
+    )
+    if dump_name and segment.is_last:
         lines.append(_dump_command("particles", dump_name))
     return "\n".join(lines) + "\n"
 

@@ -16,15 +16,20 @@ that of its spheres' masses (M / n each); its compliance is the bonds'.
 
 import json
 import math
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from powderbed.analysis.jamming import equivalent_diameter
+from powderbed.dem.checkpoint import (
+    CHECKPOINT_DIR,
+    Segment,
+    discard_checkpoints,
+    run_in_segments,
+)
 from powderbed.dem.contact import ContactModel, contact_model
-from powderbed.dem.engine import LOCAL_LAUNCHER, run_lammps
+from powderbed.dem.engine import LOCAL_LAUNCHER, loop_stats
 from powderbed.dem.scenes import SKIN
 from powderbed.grains.molecule import Template
 
@@ -301,65 +306,84 @@ def shear_deck(
     box: float,
     compression_steps: int,
     shear_rate: float,
-    shear_steps: int,
     sample_every: int,
     stress_file: str,
+    segment: Segment,
 ) -> str:
-    """Compress the lattice homogeneously to a cube of side `box`, then shear
-    it at `shear_rate` with Lees-Edwards boundaries, writing Eq. 7's stress
-    (and LAMMPS's pressure) every `sample_every` steps to `stress_file`."""
-    bond_lines = []
-    if max(sphere_counts) > 1:  # bodies of one sphere have no bonds, nor a bond style
-        bond_lines = ["bond_style bpm/rotational break no smooth no"] + [
-            f"bond_coeff {k + 1} {bonds.coefficients(contact.k_n, m / n, diameter)}"
-            for k, (m, n) in enumerate(zip(body_masses, sphere_counts))
-        ]
+    """One segment of a run that compresses the lattice homogeneously to a
+    cube of side `box` (steps 0 to `compression_steps`), then shears it at
+    `shear_rate` with Lees-Edwards boundaries (to `segment.last`), writing
+    Eq. 7's stress (and LAMMPS's pressure) every `sample_every` steps to
+    `stress_file`. A segment after the first starts from its checkpoint,
+    which holds the bonds' reference state (so their style is not set again)
+    and the deformation so far."""
+    compressed = compression_steps
     cols = " ".join(
         f"v_{part}_{c}" for part in ("coll", "kin") for c in ("xx", "yy", "zz", "xy", "xz", "yz")
     )
-    return (
-        "\n".join(
-            [
-                "# powderbed shear flow: bonded rods, fully periodic, no gravity, no walls",
-                "units si",
-                "atom_style bpm/sphere",
-                "atom_modify map array",
-                "boundary p p p",
-                "newton off",
-                # bonded spheres do not touch each other (what bpm/rotational
-                # requires); nor do the other spheres of one rod
-                "special_bonds lj 0 1 1 coul 1 1 1",
-                f"read_data {data_file}",
-                "neigh_modify exclude molecule/intra all",
-                *contact.bonded_body_pair_commands(body_masses),
-                *bond_lines,
-                f"neighbor {SKIN * diameter:.10g} bin",
-                "neigh_modify delay 0 every 1 check yes",
-                "comm_modify vel yes",
-                f"timestep {timestep:.10g}",
-                "fix integrate all nve/bpm/sphere",
-                "thermo_style custom step time atoms vol pxx pyy pzz pxy cpu",
-                "thermo_modify lost error flush yes",
-                f"thermo {max(1, (compression_steps + shear_steps) // 50)}",
-                "",
-                "# 1. homogeneous compression to the target solid fraction",
-                f"fix compress all deform 1 x final 0 {box:.10g} y final 0 {box:.10g} "
-                f"z final 0 {box:.10g} remap x",
-                f"run {compression_steps}",
-                "unfix compress",
-                "",
-                "# 2. simple shear, Lees-Edwards: the box tilts in xy, velocities remapped",
-                f"velocity all ramp vx 0 {shear_rate * box:.10g} y 0 {box:.10g} sum yes units box",
-                f"fix shear all deform 1 xy erate {shear_rate:.10g} remap v",
-                *stress_commands(shear_rate),
-                f"variable strain equal {shear_rate * timestep:.10g}*elapsed",
-                f"fix stress all ave/time {sample_every} 1 {sample_every} v_strain {cols} "
-                f"c_lammps_pressure[*] file {stress_file}",
-                f"run {shear_steps}",
-            ]
-        )
-        + "\n"
-    )
+    lines = ["# powderbed shear flow: bonded rods, fully periodic, no gravity, no walls"]
+    if segment.restart is None:
+        lines += [
+            "units si",
+            "atom_style bpm/sphere",
+            "atom_modify map array",
+            "boundary p p p",
+            "newton off",
+            # bonded spheres do not touch each other (what bpm/rotational
+            # requires); nor do the other spheres of one rod
+            "special_bonds lj 0 1 1 coul 1 1 1",
+            f"read_data {data_file}",
+        ]
+    else:
+        lines.append(f"read_restart {segment.restart}")
+    lines += [
+        "neigh_modify exclude molecule/intra all",
+        *contact.bonded_body_pair_commands(body_masses),
+    ]
+    # bodies of one sphere have no bonds, nor a bond style
+    if segment.restart is None and max(sphere_counts) > 1:
+        lines += ["bond_style bpm/rotational break no smooth no"] + [
+            f"bond_coeff {k + 1} {bonds.coefficients(contact.k_n, m / n, diameter)}"
+            for k, (m, n) in enumerate(zip(body_masses, sphere_counts))
+        ]
+    lines += [
+        f"neighbor {SKIN * diameter:.10g} bin",
+        "neigh_modify delay 0 every 1 check yes",
+        "comm_modify vel yes",
+        f"timestep {timestep:.10g}",
+        "fix integrate all nve/bpm/sphere",
+        "thermo_style custom step time atoms vol pxx pyy pzz pxy cpu",
+        "thermo_modify lost error flush yes",
+        f"thermo {max(1, segment.last // 50)}",
+    ]
+    # a deform fix defined again after a restart takes up the deformation where
+    # the checkpoint left it (LAMMPS keeps the box it started from); the run's
+    # start and stop are the whole phase's
+    if segment.start < compressed:
+        lines += [
+            "",
+            "# 1. homogeneous compression to the target solid fraction",
+            f"fix compress all deform 1 x final 0 {box:.10g} y final 0 {box:.10g} "
+            f"z final 0 {box:.10g} remap x",
+            f"run {min(segment.end, compressed)} upto start 0 stop {compressed}",
+        ]
+    if segment.start < compressed < segment.end:
+        lines.append("unfix compress")
+    if segment.end > compressed or segment.is_last:
+        lines += ["", "# 2. simple shear, Lees-Edwards: the box tilts in xy, velocities remapped"]
+        if segment.start <= compressed:
+            lines.append(
+                f"velocity all ramp vx 0 {shear_rate * box:.10g} y 0 {box:.10g} sum yes units box"
+            )
+        lines += [
+            f"fix shear all deform 1 xy erate {shear_rate:.10g} remap v",
+            *stress_commands(shear_rate),
+            f"variable strain equal {shear_rate * timestep:.10g}*(step-{compressed})",
+            f"fix stress all ave/time {sample_every} 1 {sample_every} v_strain {cols} "
+            f"c_lammps_pressure[*] file {stress_file}",
+            f"run {segment.end} upto start {compressed} stop {segment.last}",
+        ]
+    return "\n".join(lines) + "\n"
 
 
 def shear_flow(
@@ -374,6 +398,7 @@ def shear_flow(
     summary: Path | str,
     ranks: int = 1,
     launcher: str = LOCAL_LAUNCHER,
+    checkpoint_steps: int = 0,
 ) -> dict:
     """One run of the jamming study: the lattice of `shear['lattice']`^3 rods
     compressed to `phi` at a strain rate equal to `shear_rate`, then sheared
@@ -400,9 +425,9 @@ def shear_flow(
     workdir = stress_file.parent
     workdir.mkdir(parents=True, exist_ok=True)
     write_assembly_data(workdir / "assembly.data", assembly, templates)
-    deck = workdir / "in.shear"
-    deck.write_text(
-        shear_deck(
+
+    def deck_of(segment: Segment) -> str:
+        return shear_deck(
             data_file="assembly.data",
             body_masses=[t.props.mass for t in templates],
             sphere_counts=[len(t.centres) for t in templates],
@@ -413,13 +438,26 @@ def shear_flow(
             box=box,
             compression_steps=compression_steps,
             shear_rate=shear_rate,
-            shear_steps=shear_steps,
             sample_every=sample_every,
-            stress_file=stress_file.name,
+            stress_file=str(_stress_part(workdir, segment.start)),
+            segment=segment,
         )
+
+    resumed = run_in_segments(
+        deck_of,
+        first=0,
+        last=compression_steps + shear_steps,
+        every=checkpoint_steps,
+        workdir=workdir,
+        deck_name="in.shear",
+        log=log,
+        inputs=[workdir / "assembly.data"],
+        ranks=ranks,
+        launcher=launcher,
     )
-    start = time.perf_counter()
-    run_lammps(deck, log, ranks=ranks, cwd=workdir, launcher=launcher)
+    _join_stress_parts(workdir, stress_file)
+    discard_checkpoints(workdir)
+    stats = loop_stats(log)
     info = {
         "phi": phi,
         "shear_rate": shear_rate,
@@ -434,7 +472,35 @@ def shear_flow(
         "sample_every": sample_every,
         "strain": shear["strain"],
         "ranks": ranks,
-        "wall_time": time.perf_counter() - start,
+        "wall_time": stats["wall_seconds"],
+        "steps": stats["steps"],
+        "resumed_from_step": resumed,
     }
     Path(summary).write_text(json.dumps(info, indent=2))
     return info
+
+
+def _stress_part(workdir: Path, start: int) -> Path:
+    """The stress samples of the segment starting at `start`."""
+    return (workdir / CHECKPOINT_DIR / f"stress.from{start}.txt").resolve()
+
+
+def _join_stress_parts(workdir: Path, stress_file: Path) -> None:
+    """The segments' samples in one file, in order; a sample on a segment
+    boundary is its first segment's (the next one writes it again at setup)."""
+    parts = sorted(
+        (workdir / CHECKPOINT_DIR).glob("stress.from*.txt"),
+        key=lambda p: int(p.name.removeprefix("stress.from").removesuffix(".txt")),
+    )
+    lines, last = [], -1
+    for k, part in enumerate(parts):
+        for line in part.read_text().splitlines():
+            if line.startswith("#"):
+                if k == 0:
+                    lines.append(line)
+            elif int(line.split()[0]) > last:
+                lines.append(line)
+                last = int(line.split()[0])
+    tmp = stress_file.with_suffix(".tmp")
+    tmp.write_text("\n".join(lines) + "\n")
+    tmp.replace(stress_file)

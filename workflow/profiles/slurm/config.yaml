@@ -8,7 +8,9 @@
 executor: slurm
 jobs: 200
 latency-wait: 60
-retries: 1
+# a job SLURM kills (node failure, walltime) is resubmitted and resumes from
+# its last checkpoint (run.checkpoint_steps)
+retries: 3
 rerun-incomplete: true
 default-resources:
   slurm_account: ""

@@ -1,0 +1,278 @@
+"""Long runs in segments (real LAMMPS, small scenes): a run killed mid-way
+resumes from its last checkpoint and repeats the uninterrupted run digit for
+digit, and a segment started from a checkpoint carries on the state the run
+had there (the blade's motion, the box's deformation, the bonds, the
+velocities), as if the run had gone on in one process."""
+
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from powderbed.dem.checkpoint import resume_point, run_key, segment_ends
+from powderbed.dem.runs import spread_with_blade
+from tests.conftest import ROD_SCENE, ROOT, TEST_CONFIG
+from tests.test_workflow import SNAKEMAKE, snakemake
+
+ROW = TEST_CONFIG["sweep"][-1]
+# three segments of the small rod bed's ~96,000-step blade run
+SPREAD_EVERY = 35_000
+# a few hundred steps are too few for the chaos of the flow to matter, and
+# enough for a lost motion or a re-applied velocity to show
+PROBE_STEPS = 200
+
+
+def test_segments_end_every_so_many_steps_and_at_the_end():
+    assert segment_ends(10, 35, 10) == [20, 30, 35]
+    assert segment_ends(10, 30, 10) == [20, 30]
+    assert segment_ends(10, 35, 0) == [35]
+    assert segment_ends(10, 35, 100) == [35]
+
+
+def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
+    folder = tmp_path / "checkpoint"
+    folder.mkdir()
+    data = tmp_path / "input.data"
+    data.write_text("atoms")
+    key = run_key("deck", [data], [10, 20])
+    (folder / "step10.json").write_text(json.dumps({"key": key, "step": 10}))
+    (folder / "step10.restart").write_text("")
+    assert resume_point(folder, key) == 10
+    data.write_text("other atoms")
+    assert resume_point(folder, run_key("deck", [data], [10, 20])) is None
+    assert not folder.exists()
+
+
+def _blade_run(bed: Path, out: Path, every: int) -> dict:
+    """Keyword arguments of spread_with_blade (JSON, for a child process)."""
+    return {
+        "restart": str(bed / "bed.restart"),
+        "bed_dump": str(bed / "bed.dump"),
+        "bed_summary": str(bed / "bed.json"),
+        "material": TEST_CONFIG["material"],
+        "contact": TEST_CONFIG["contact"],
+        "domain": ROD_SCENE["domain"],
+        "spreading": ROD_SCENE["spreading"],
+        "blade": TEST_CONFIG["blade"],
+        "run": {**TEST_CONFIG["run"], "ranks_spreading": 1, "checkpoint_steps": every},
+        "n_s": ROW["n_s"],
+        "a_s": ROW["a_s"],
+        "b_s": ROW["b_s"],
+        "velocity": ROW["velocity"],
+        "dump": str(out / "final.dump"),
+        "log": str(out / "log.lammps"),
+        "summary": str(out / "run.json"),
+    }
+
+
+def _kill_after_first_checkpoint(cmd: list[str], folder: Path, cwd: Path = ROOT) -> None:
+    """Start `cmd`, and SIGKILL it with all its children (LAMMPS) once the
+    first checkpoint of the run in `folder` is committed, as a node failure would."""
+    proc = subprocess.Popen(
+        cmd, cwd=cwd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    deadline = time.monotonic() + 300
+    while not list(folder.glob("step*.json")):
+        assert proc.poll() is None, f"{cmd} ended before its first checkpoint"
+        assert time.monotonic() < deadline, "no checkpoint within 300 s"
+        time.sleep(0.02)
+    time.sleep(0.3)  # into the next segment
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+
+
+RUN_LINE = re.compile(r"run (\d+) upto start (\d+) stop (\d+)")
+
+
+@pytest.fixture
+def recorded(monkeypatch):
+    """Every segment's deck as it is run, in order; every checkpoint is kept
+    (in `kept/` beside the run's own folder, which holds only the last)."""
+    import powderbed.dem.checkpoint as checkpoint
+    import powderbed.dem.runs as runs
+    import powderbed.dem.shear as shear
+
+    decks, run = [], checkpoint.run_lammps
+
+    def run_lammps(deck, log, *args, cwd, **kwargs):
+        decks.append(Path(deck).read_text())
+        run(deck, log, *args, cwd=cwd, **kwargs)
+        shutil.copytree(Path(cwd) / "checkpoint", Path(cwd) / "kept", dirs_exist_ok=True)
+
+    monkeypatch.setattr(checkpoint, "run_lammps", run_lammps)
+    for module in (runs, shear):
+        monkeypatch.setattr(module, "discard_checkpoints", lambda workdir: None)
+    return decks
+
+
+def _carry_on(
+    deck: str, workdir: Path, name: str, from_checkpoint: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """Run a segment's deck to PROBE_STEPS past the checkpoint it starts from
+    or, going on in its own process, past the one it writes; every atom's
+    type, position and velocity, and the box."""
+    from powderbed.dem.engine import run_lammps
+
+    lines = [ln for ln in deck.splitlines() if not ln.startswith(("log ", "write_dump"))]
+    runs = [k for k, ln in enumerate(lines) if RUN_LINE.match(ln)]
+    at = runs[0] if from_checkpoint else runs[-1]
+    end, start, stop = map(int, RUN_LINE.match(lines[at]).groups())
+    if from_checkpoint:
+        lines, step = lines[:at], int(re.search(r"checkpoint of step (\d+)", deck).group(1))
+    else:
+        lines, step = [*lines[: at + 1], f"write_restart {workdir / 'probe.restart'}"], end
+    path = workdir / f"in.{name}"
+    path.write_text(
+        "\n".join(
+            [
+                *lines,
+                f"run {step + PROBE_STEPS} upto start {start} stop {stop}",
+                f"write_dump all custom {name}.dump id type x y z vx vy vz "
+                'modify sort id format float "%.15g"',
+                'print "BOX $(xy:%.15g) $(lx:%.15g)"',
+            ]
+        )
+        + "\n"
+    )
+    run_lammps(path, workdir / f"log.{name}", cwd=workdir)
+    box = re.search(r"^BOX (.*)$", (workdir / f"log.{name}").read_text(), re.M).group(1)
+    return np.loadtxt(workdir / f"{name}.dump", skiprows=9), np.array(box.split(), dtype=float)
+
+
+def _assert_the_checkpoint_carries_on(writer: str, reader: str, workdir: Path, diameter: float):
+    """The segment that wrote a checkpoint, going on in its own process, and
+    the next one, from the checkpoint, agree PROBE_STEPS later."""
+    on, box_on = _carry_on(writer, workdir, "going_on", from_checkpoint=False)
+    shutil.copytree(workdir / "kept", workdir / "checkpoint", dirs_exist_ok=True)
+    again, box_again = _carry_on(reader, workdir, "from_checkpoint", from_checkpoint=True)
+    # the deformation of the box carries on (x is periodic in every scene)
+    assert np.allclose(box_on, box_again, rtol=1e-12, atol=0.0), (box_on, box_again)
+    assert np.array_equal(on[:, :2], again[:, :2])
+    # LAMMPS does not restore the history of a few contacts across a periodic
+    # boundary (newton off): their forces differ by a percent at the restart,
+    # far less than a lost motion or a velocity applied twice would show
+    assert np.abs(on[:, 2:5] - again[:, 2:5]).max() < 1e-3 * diameter
+    assert np.abs(on[:, 5:8] - again[:, 5:8]).max() < 1e-2 * np.abs(on[:, 5:8]).max()
+
+
+def test_a_killed_spreading_run_resumes_and_repeats_the_uninterrupted_run(
+    tmp_path, rod_bed, recorded
+):
+    whole = tmp_path / "whole"
+    whole.mkdir()
+    uninterrupted = spread_with_blade(**_blade_run(rod_bed, whole, SPREAD_EVERY))
+    assert uninterrupted["resumed_from_step"] is None and len(recorded) == 3
+    # the blade keeps moving from where the checkpoint had it, the bed too
+    d = TEST_CONFIG["material"]["sphere_diameter"]
+    _assert_the_checkpoint_carries_on(recorded[0], recorded[1], whole, d)
+
+    killed = tmp_path / "killed"
+    killed.mkdir()
+    child = (
+        "import json, sys\n"
+        "from powderbed.dem.runs import spread_with_blade\n"
+        "spread_with_blade(**json.loads(sys.argv[1]))"
+    )
+    args = json.dumps(_blade_run(rod_bed, killed, SPREAD_EVERY))
+    _kill_after_first_checkpoint([sys.executable, "-c", child, args], killed / "checkpoint")
+    assert not (killed / "final.dump").exists() and not (killed / "run.json").exists()
+    first_step = json.loads((rod_bed / "bed.json").read_text())["restart_step"]
+    assert (killed / "checkpoint" / f"step{first_step + SPREAD_EVERY}.restart.rigid").exists()
+
+    resumed = spread_with_blade(**_blade_run(rod_bed, killed, SPREAD_EVERY))
+    assert resumed["resumed_from_step"] == first_step + SPREAD_EVERY
+    assert (killed / "final.dump").read_bytes() == (whole / "final.dump").read_bytes()
+    assert resumed["steps"] == uninterrupted["steps"]
+    assert "# from the checkpoint of step" in (killed / "log.lammps").read_text()
+
+
+def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_path, recorded):
+    from powderbed.dem.shear import shear_flow
+    from powderbed.grains.rods import rod_template
+
+    m, r = TEST_CONFIG["material"], TEST_CONFIG["rods"]
+    templates = [
+        rod_template(ar, m["sphere_diameter"], r["overlap"], m["density"])
+        for ar in r["aspect_ratios"]
+    ]
+    info = shear_flow(
+        templates,
+        r["fractions"],
+        TEST_CONFIG["contact"],
+        {**TEST_CONFIG["shear"], "strain": 0.5},
+        phi=0.55,
+        shear_rate=3000.0,
+        stress_file=tmp_path / "stress.txt",
+        log=tmp_path / "log.lammps",
+        summary=tmp_path / "run.json",
+        checkpoint_steps=5000,
+    )
+    boundaries = range(5000, info["compression_steps"] + info["shear_steps"], 5000)
+    assert len(recorded) == len(boundaries) + 1
+    assert any(b < info["compression_steps"] for b in boundaries)
+    assert any(b > info["compression_steps"] for b in boundaries)
+    for writer, reader in zip(recorded[:-1], recorded[1:]):
+        _assert_the_checkpoint_carries_on(writer, reader, tmp_path, m["sphere_diameter"])
+
+
+SHEAR_RUN = "results/shear/phi~0.62/rate~2000.0"
+
+
+@pytest.fixture(scope="module")
+def killed_shear_workflow(tmp_path_factory):
+    """One shear run of the test config, in checkpoints of 4000 steps, its
+    `snakemake` process group killed after the first."""
+    workdir = tmp_path_factory.mktemp("killed_shear")
+    config = {**TEST_CONFIG, "run": {**TEST_CONFIG["run"], "checkpoint_steps": 4000}}
+    snakemake(workdir, config, "--dry-run", f"{SHEAR_RUN}/stress.txt")  # writes the config
+    cmd = [
+        *SNAKEMAKE,
+        "--directory",
+        str(workdir),
+        "--configfile",
+        str(workdir / "config.yaml"),
+        "--cores",
+        "1",
+        f"{SHEAR_RUN}/stress.txt",
+    ]
+    _kill_after_first_checkpoint(cmd, workdir / SHEAR_RUN / "checkpoint")
+    return workdir, config
+
+
+def test_a_killed_shear_run_is_not_complete_and_resumes_to_the_uninterrupted_result(
+    killed_shear_workflow,
+):
+    workdir, config = killed_shear_workflow
+    run_dir = workdir / SHEAR_RUN
+    assert not (run_dir / "stress.txt").exists()
+    plan = snakemake(workdir, config, "--dry-run", f"{SHEAR_RUN}/stress.txt")
+    assert plan.returncode == 0 and "shear_flow" in plan.stdout, plan.stdout + plan.stderr
+    # a killed Snakemake leaves its lock behind: the user unlocks, then reruns
+    assert snakemake(workdir, config, "--unlock").returncode == 0
+
+    again = snakemake(
+        workdir, config, "--cores", "1", "--rerun-incomplete", f"{SHEAR_RUN}/stress.txt"
+    )
+    assert again.returncode == 0, again.stderr[-3000:]
+    resumed = json.loads((run_dir / "run.json").read_text())
+    assert resumed["resumed_from_step"] is not None and resumed["resumed_from_step"] >= 4000
+    stress = (run_dir / "stress.txt").read_text()
+    steps = [int(ln.split()[0]) for ln in stress.splitlines() if not ln.startswith("#")]
+    assert steps == sorted(set(steps)), "every sample once, in order"
+
+    # an option first (--configfile takes every word after it for a file),
+    # then the target, then --forcerun (which takes every word after it for a rule)
+    fresh = snakemake(
+        workdir, config, "--cores", "1", f"{SHEAR_RUN}/stress.txt", "--forcerun", "shear_flow"
+    )
+    assert fresh.returncode == 0, fresh.stderr[-3000:]
+    assert json.loads((run_dir / "run.json").read_text())["resumed_from_step"] is None
+    assert (run_dir / "stress.txt").read_text() == stress
