@@ -69,15 +69,15 @@ def checkpoint_restart(folder: Path, step: int) -> Path:
 
 
 def resume_point(folder: Path, key: str) -> int | None:
-    """The last step of this run (this key) with a finished checkpoint;
-    anything else in the folder is another run's or half-written: deleted."""
+    """The last step of this run (this key) with a finished checkpoint; with
+    none, the folder (another run's checkpoints, or none finished) is deleted."""
     steps = []
     for marker in folder.glob("step*.json"):
         try:
             if json.loads(marker.read_text())["key"] == key:
                 steps.append(int(marker.stem.removeprefix("step")))
         except (ValueError, KeyError):
-            pass
+            continue  # a marker cut short by the kill: its checkpoint is not finished
     if not steps:
         shutil.rmtree(folder, ignore_errors=True)
         return None
