@@ -77,7 +77,7 @@ def resume_point(folder: Path, key: str) -> int | None:
             if json.loads(marker.read_text())["key"] == key:
                 steps.append(int(marker.stem.removeprefix("step")))
         except (ValueError, KeyError):
-            continue  # a marker cut short by the kill: its checkpoint is not finished
+            continue  # not a marker (they are written whole, by a rename)
     if not steps:
         shutil.rmtree(folder, ignore_errors=True)
         return None
