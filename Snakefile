@@ -3,6 +3,8 @@
 
 from snakemake.utils import min_version, validate
 
+from powderbed.fidelity import resolve_fidelity
+
 min_version("9.0")
 
 
@@ -10,6 +12,10 @@ configfile: "config/config.yaml"
 
 
 report: "workflow/report/workflow.rst"
+
+
+# the knobs of the fidelity level the config does not set itself
+resolve_fidelity(config)
 
 
 validate(config, "workflow/schemas/config.schema.yaml")
@@ -22,6 +28,12 @@ include: "workflow/rules/bed.smk"
 include: "workflow/rules/spreading.smk"
 include: "workflow/rules/shear.smk"
 include: "workflow/rules/figures.smk"
+
+
+# the speed-accuracy trade: a target of its own, for configs that define it
+if "tradeoff" in config:
+
+    include: "workflow/rules/tradeoff.smk"
 
 
 rule all:

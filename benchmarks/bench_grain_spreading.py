@@ -14,10 +14,9 @@ import json
 import tempfile
 from pathlib import Path
 
-import yaml
-
 from powderbed.config import grain_study_blade, scene
 from powderbed.dem.runs import rainfall_bed, spread_with_blade
+from powderbed.fidelity import load_config
 from powderbed.grains.grain import msa_report
 from powderbed.grains.molecule import read_molecule, write_molecule
 from powderbed.grains.rods import rod_template
@@ -95,7 +94,7 @@ def main() -> None:
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-grain-bench-"))
     workdir.mkdir(parents=True, exist_ok=True)
-    config = yaml.safe_load(args.config.read_text())
+    config = load_config(args.config)
     density = config["material"]["density"]
 
     grains = grain_molecules(config, workdir)

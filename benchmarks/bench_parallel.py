@@ -6,9 +6,15 @@
    ratio, the mean number of cores in use (target above 1.8).
 2. One blade run of that sweep on the same bed, alone on the machine, on one
    and on two MPI ranks (at `--velocity`, default 0.3 m/s, 3x the config's, to
-   keep it short): wall times and the speed-up (target above 1.6).
+   keep it short), each `--repeats` times (default 3: the wall time of one run
+   varies by 15 % on a shared machine): the median wall times, the speed-up of
+   the medians (target above 1.6) and its range over the repeats.
+3. With `--scale K`, the same on a bed K times as wide and as long, poured here
+   on two ranks (the paper's bed holds ~70 times the default's).
 
 Usage: python benchmarks/bench_parallel.py [--workdir DIR] [--velocity V]
+           [--repeats N] [--scale K] [--skip-sweep]
+(--skip-sweep reuses the sweep's bed in an earlier run's --workdir.)
 """
 
 import argparse
@@ -20,10 +26,11 @@ import tempfile
 import time
 from pathlib import Path
 
-import yaml
+import numpy as np
 
 from powderbed.config import sweep_table
-from powderbed.dem.runs import spread_with_blade
+from powderbed.dem.runs import rainfall_bed, spread_with_blade
+from powderbed.fidelity import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -37,15 +44,39 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workdir", type=Path, default=None)
     parser.add_argument("--velocity", type=float, default=0.3)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--scale", type=float, default=0.0)
+    parser.add_argument("--skip-sweep", action="store_true")
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="bench_parallel_"))
-    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    config = load_config(ROOT / "config/config.yaml")
     seed = config["bed"]["seed"]
     runs = [
         f"results/spreading/rods/seed{seed}/blade/n_s~{r.n_s}/a_s~{r.a_s}/b_s~{r.b_s}/"
         f"velocity~{r.velocity}/metrics.json"
         for r in sweep_table(config).itertuples(index=False)
     ]
+    summary = {}
+    if not args.skip_sweep:
+        summary.update(sweep_cores(runs, workdir))
+    bed = workdir / f"results/beds/rods/seed{seed}"
+    summary["speedup"] = speedup_on(
+        bed, config, config["domain"], workdir / "speedup", args.velocity, args.repeats
+    )
+    if args.scale:
+        summary[f"speedup_bed_x{args.scale:g}"] = speedup_on(
+            pour_large_bed(config, workdir, args.scale),
+            config,
+            {k: v * args.scale for k, v in config["domain"].items()},
+            workdir / "speedup_large",
+            args.velocity,
+            args.repeats,
+        )
+    print(json.dumps(summary))
+
+
+def sweep_cores(runs: list[str], workdir: Path) -> dict:
+    """Wall and CPU time of the sweep from scratch, and their ratio."""
     cpu0, wall0 = children_cpu(), time.perf_counter()
     subprocess.run(
         [
@@ -69,41 +100,78 @@ def main() -> None:
     wall, cpu = time.perf_counter() - wall0, children_cpu() - cpu0
     print(f"rod sweep ({len(runs)} blade runs and their bed), snakemake --cores 2:")
     print(f"  wall {wall:.0f} s, CPU {cpu:.0f} s, mean cores in use {cpu / wall:.2f}")
+    return {"wall": wall, "cpu": cpu, "cores": cpu / wall}
 
-    bed = workdir / f"results/beds/rods/seed{seed}"
-    row = sweep_table(config).iloc[-1]
-    walls = {}
-    for ranks in (1, 2):
-        out = workdir / f"speedup/ranks{ranks}"
-        out.mkdir(parents=True, exist_ok=True)
-        start = time.perf_counter()
-        info = spread_with_blade(
-            bed / "bed.restart",
-            bed / "bed.dump",
-            bed / "bed.json",
-            config["material"],
-            config["contact"],
-            config["domain"],
-            config["spreading"],
-            config["blade"],
-            {**config["run"], "ranks_spreading": ranks},
-            row["n_s"],
-            row["a_s"],
-            row["b_s"],
-            args.velocity,
-            out / "final.dump",
-            out / "log.lammps",
-            out / "run.json",
-        )
-        walls[ranks] = time.perf_counter() - start
-        print(
-            f"blade run n_s = {row['n_s']:g} at V = {args.velocity} m/s on {ranks} rank(s): "
-            f"{walls[ranks]:.1f} s wall, {info['steps']} steps, {info['atoms']} atoms"
-        )
-    print(f"2-rank speed-up: {walls[1] / walls[2]:.2f}")
-    print(
-        json.dumps({"wall": wall, "cpu": cpu, "cores": cpu / wall, "speedup": walls[1] / walls[2]})
+
+def pour_large_bed(config: dict, workdir: Path, scale: float) -> Path:
+    large = {k: v * scale for k, v in config["domain"].items()}
+    bed = workdir / "large_bed"
+    bed.mkdir(exist_ok=True)
+    templates = [
+        workdir / f"results/templates/rod_Ar{float(ar)}.mol"
+        for ar in config["rods"]["aspect_ratios"]
+    ]
+    start = time.perf_counter()
+    rainfall_bed(
+        templates,
+        config["rods"]["fractions"],
+        config["material"],
+        config["contact"],
+        large,
+        config["bed"],
+        2,
+        bed / "bed.restart",
+        bed / "bed.dump",
+        bed / "bed.json",
+        bed / "log.lammps",
     )
+    print(
+        f"bed {scale:g} x as wide and long poured on 2 ranks in {time.perf_counter() - start:.0f} s"
+    )
+    return bed
+
+
+def speedup_on(
+    bed: Path, config: dict, domain: dict, out: Path, velocity: float, repeats: int
+) -> float:
+    """Median wall times of the sweep's last blade run on `bed`, on 1 and 2 ranks."""
+    row = sweep_table(config).iloc[-1]
+    walls = {1: [], 2: []}
+    for repeat in range(repeats):
+        for ranks in (1, 2):
+            run_dir = out / f"ranks{ranks}_{repeat}"
+            run_dir.mkdir(parents=True, exist_ok=True)
+            start = time.perf_counter()
+            info = spread_with_blade(
+                bed / "bed.restart",
+                bed / "bed.dump",
+                bed / "bed.json",
+                config["material"],
+                config["contact"],
+                domain,
+                config["spreading"],
+                config["blade"],
+                {**config["run"], "ranks_spreading": ranks},
+                row["n_s"],
+                row["a_s"],
+                row["b_s"],
+                velocity,
+                run_dir / "final.dump",
+                run_dir / "log.lammps",
+                run_dir / "run.json",
+            )
+            walls[ranks].append(time.perf_counter() - start)
+            print(
+                f"blade run n_s = {row['n_s']:g} at V = {velocity} m/s, bed {domain['width']:g} x "
+                f"{domain['bed_length']:g} D, {ranks} rank(s): {walls[ranks][-1]:.1f} s wall, "
+                f"{info['steps']} steps, {info['atoms']} atoms"
+            )
+    one, two = (float(np.median(walls[r])) for r in (1, 2))
+    print(
+        f"median wall 1 rank {one:.1f} s, 2 ranks {two:.1f} s: 2-rank speed-up {one / two:.2f} "
+        f"(over the repeats {min(walls[1]) / max(walls[2]):.2f}-{max(walls[1]) / min(walls[2]):.2f})"
+    )
+    return one / two
 
 
 if __name__ == "__main__":

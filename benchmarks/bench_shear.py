@@ -16,12 +16,11 @@ import copy
 import tempfile
 from pathlib import Path
 
-import yaml
-
 from powderbed.analysis.jamming import dimensionless_pressure
 from powderbed.analysis.rheology import read_stress_series, steady_stress
 from powderbed.config import shear_templates, shear_timestep_of
 from powderbed.dem.shear import shear_flow
+from powderbed.fidelity import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -67,7 +66,7 @@ def main() -> None:
     parser.add_argument("--phi", type=float, default=0.55)
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="bench_shear_"))
-    default = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    default = load_config(ROOT / "config/config.yaml")
     config = copy.deepcopy(default)
     config["shear"]["strain"] = args.strain
     rates = sorted(config["shear"]["shear_rates"])
@@ -95,7 +94,7 @@ def main() -> None:
             f"{r['p_star']:>10.3g} {r['p_star_error']:>9.2g}"
         )
     per_rod_step = results[configured]["us_per_rod_step"] * 1e-6
-    paper = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
+    paper = load_config(ROOT / "config/paper.yaml")
     for name, c in (("default config", default), ("config/paper.yaml", paper)):
         hours = grid_cost(c, per_rod_step) / 3600
         print(f"{name}: whole grid ~ {hours:.3g} core-hours at the measured cost per rod-step")

@@ -19,9 +19,8 @@ import tempfile
 import time
 from pathlib import Path
 
-import yaml
-
 from powderbed.dem.runs import spread_with_blade
+from powderbed.fidelity import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -37,7 +36,7 @@ def main() -> None:
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-bench-"))
     workdir.mkdir(parents=True, exist_ok=True)
-    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    config = load_config(ROOT / "config/config.yaml")
 
     start = time.perf_counter()
     subprocess.run(

@@ -7,18 +7,15 @@ Usage: python benchmarks/blade_geometry.py [CONFIG]
 import sys
 from pathlib import Path
 
-import yaml
-
 from powderbed.config import sweep_table
+from powderbed.fidelity import load_config
 from powderbed.spreaders.blade import BladeProfile, blade_spheres, geometric_error
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def main() -> None:
-    config = yaml.safe_load(
-        Path(sys.argv[1] if len(sys.argv) > 1 else ROOT / "config/config.yaml").read_text()
-    )
+    config = load_config(sys.argv[1] if len(sys.argv) > 1 else ROOT / "config/config.yaml")
     d = config["material"]["sphere_diameter"]
     b = config["blade"]
     width = config["domain"]["width"] * d

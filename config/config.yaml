@@ -1,6 +1,12 @@
 # powderbed default scene: sized for a 2-core workstation (see config/README.md
 # for every key and its unit; config/paper.yaml holds the paper's scale).
 
+# The knobs that cost run time are set together by one key: `fidelity` picks a
+# level of config/fidelity.yaml (quick, standard, paper). A knob written in its
+# own section below wins over the level (e.g. `contact: {timestep_fraction:
+# 0.02}`); each knob's range is what the stability tests cover (config/README.md).
+fidelity: standard
+
 material:
   sphere_diameter: 1.0e-4   # m, D_sph: lengths marked [D] below are in units of it
   density: 1300.0           # kg/m3, PEEK
@@ -13,22 +19,16 @@ contact:
   gammat_over_gamman: 0.5
   friction: 0.5             # mu_c
   rolling_friction: 0.005   # mu_r, bottom wall only
-  timestep_fraction: 0.05   # dt / t_c
 
 rods:
   overlap: 0.5              # [D]
   aspect_ratios: [1.5, 2.0, 2.5]
   fractions: [0.5, 0.3, 0.2]   # number fractions, same order
 
-domain:
-  width: 6.0                # [D], L_x, periodic
-  bed_length: 24.0          # [D], length of the poured bed along y
-
 bed:
   thickness: 10.0           # [D], delta_init: sets the number of bodies poured
   packing_guess: 0.5        # solid fraction assumed to turn the thickness into a body count
   pour_velocity: 0.1        # m/s, downward speed of the bodies as they start to fall
-  ke_per_body: 1.0e-14      # J, settled once the mean kinetic energy per body is below it
   check_interval: 2.0e-4    # s, how often the settling criterion is checked
   max_settle_time: 0.1      # s, the rule fails if the bed has not settled by then
   seed: 4242
@@ -40,8 +40,6 @@ spreading:                  # both spreaders
 
 blade:
   top: 21.0                 # [D], top edge above the wall: the heap must not spill over it
-  sphere_diameter: 1.0      # [D], the spheres that make up the blade
-  sphere_spacing: 0.5       # [D], their spacing along the profile and across x
 
 roller:                     # counter-rotating roller (grain study)
   radius: 6.0               # [D], at least the gap
@@ -54,9 +52,6 @@ sweep:                      # the rod sweep, one row per blade run: Eq. 6's n_s,
   - {n_s: 5.0, a_s: 10.0, b_s: 10.0, velocity: 0.1}
 
 analysis:
-  box:                      # bodies wholly inside count towards phi_s
-    y: [5.0, 20.0]          # [D], along the bed, away from its ends
-    depth_below_surface: 1.5   # [D], from the wall up to this far below the mean surface
   height_samples: 5000      # surface heights for epsilon (Eq. 11)
 
 run:
@@ -67,7 +62,6 @@ run:
   checkpoint_steps: 1000000 # a spreading or shear run restarts from a checkpoint this many steps apart (0: none)
 
 shear:                      # Section 3.1, Fig. 5: simple shear of the rod mix, Lees-Edwards boundaries
-  lattice: 5                # rods per side of the starting lattice: N_p = 5^3 = 125 (the paper: 20^3)
   volume_fractions: [0.50, 0.55, 0.58, 0.61]   # phi, each compressed to from the lattice
   shear_rates: [1000.0, 3000.0, 10000.0]       # 1/s, gamma-dot (gamma-dot* = 1.3e-3 .. 1.3e-2)
   strain: 4.0               # shear strain of each run, after the compression
@@ -85,7 +79,6 @@ grains:                     # realistic grains from SEM images (Section 4.1)
     grain5: 1.875e-4
     grain6: 2.125e-4
   cells: 50                 # stair-step cells per direction of each bounding box
-  smoothing: 5.0            # S_F of the molecule files
   smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported
   mc_seed: 7                # seed of the Monte Carlo check of Table 2
 
@@ -103,3 +96,24 @@ grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, g
     b_s: 50.0               # [D]
   velocities: [0.1, 0.15, 0.2]  # m/s, V of both spreaders (the paper's 0.03-0.09: config/paper.yaml)
   seeds: [4242, 4243]       # one poured bed per seed: the replicates
+
+tradeoff:                   # `snakemake tradeoff`: what each fidelity knob costs in accuracy (not in `all`)
+  seeds: [101, 102, 103]    # replicate beds of every setting: their spread is the noise
+  case: {n_s: 2.0, a_s: 10.0, b_s: 10.0, velocity: 0.25}   # the reference blade run (a_s, b_s [D], V m/s)
+  reference:                # the most accurate value of each knob a 2-core machine affords here
+    contact.timestep_fraction: 0.05
+    domain.width: 5.0
+    domain.bed_length: 12.0
+    analysis.box.y: [3.0, 9.0]
+    analysis.box.depth_below_surface: 0.5   # the layer this short bed leaves is ~2 D thick
+    blade.sphere_diameter: 1.0
+    blade.sphere_spacing: 0.5
+    bed.ke_per_body: 1.0e-14
+  cheaper:                  # each knob alone at these values, every other at the reference
+    contact.timestep_fraction: [0.1]
+    domain.width: [4.0]
+    domain.bed_length: [8.0]
+    analysis.box.y: [[4.0, 8.0]]
+    blade.sphere_spacing: [0.75, 0.9]
+    bed.ke_per_body: [1.0e-13]
+  smoothing: [1.0, 3.0, 5.0, 8.0]   # S_F of the MSA knob, on the first grain (no DEM)

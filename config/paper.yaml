@@ -9,18 +9,18 @@
 # three extra n_s at the best (a_s, b_s). The jamming study (Section 3.1,
 # Fig. 5) is its 60 runs: 20^3 rods, 10 volume fractions across 0.58 and 6
 # shear rates (gamma-dot* ~ 1.3e-4 .. 6.5e-3). Keys and units: config/README.md.
+fidelity: paper             # Table 1's domain, S_F 5, 20^3 rods: config/config.yaml's fidelity_levels
 material: {sphere_diameter: 0.0001, density: 1300.0, gravity: 9.81}
 contact: {k_n: 1500.0, restitution: 0.5, kt_over_kn: 0.2857142857142857, gammat_over_gamman: 0.5,
-  friction: 0.5, rolling_friction: 0.005, timestep_fraction: 0.05}
+  friction: 0.5, rolling_friction: 0.005}
 rods:
   overlap: 0.5
   aspect_ratios: [1.5, 2.0, 2.5]
   fractions: [0.5, 0.3, 0.2]
-domain: {width: 24.6, bed_length: 400.0}
-bed: {thickness: 10.0, packing_guess: 0.5, pour_velocity: 0.1, ke_per_body: 1.0e-15,
-  check_interval: 0.0002, max_settle_time: 0.5, seed: 4242}
+bed: {thickness: 10.0, packing_guess: 0.5, pour_velocity: 0.1, check_interval: 0.0002,
+  max_settle_time: 0.5, seed: 4242}
 spreading: {gap: 5.0, start_clearance: 1.0, travel_beyond_bed: 2.0}
-blade: {top: 100.0, sphere_diameter: 1.0, sphere_spacing: 0.5}
+blade: {top: 100.0}
 roller: {radius: 100.0, angular_velocity: 10.0}
 sweep:                      # Fig. 6: a_s x b_s x n_s (45 runs), and n_s 7.5/10/15 at the best (a_s, b_s)
   - {n_s: 0.5, a_s: 10.0, b_s: 10.0, velocity: 0.03}
@@ -73,14 +73,10 @@ sweep:                      # Fig. 6: a_s x b_s x n_s (45 runs), and n_s 7.5/10/
   - {n_s: 10.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
   - {n_s: 15.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
 analysis:
-  box:
-    y: [50.0, 350.0]
-    depth_below_surface: 1.5
   height_samples: 5000
 run: {ranks_bed: 8, ranks_spreading: 4, ranks_shear: 8, thermo_interval: 0.001, checkpoint_steps: 100000}
 
 shear:
-  lattice: 20
   volume_fractions: [0.50, 0.54, 0.56, 0.57, 0.575, 0.58, 0.585, 0.59, 0.60, 0.62]
   shear_rates: [100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0]
   strain: 10.0
@@ -98,7 +94,6 @@ grains:                     # realistic grains from SEM images (Section 4.1)
     grain5: 1.875e-4
     grain6: 2.125e-4
   cells: 50                 # stair-step cells per direction of each bounding box
-  smoothing: 5.0            # S_F of the molecule files
   smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported
   mc_seed: 7                # seed of the Monte Carlo check of Table 2
 

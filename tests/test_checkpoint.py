@@ -22,9 +22,10 @@ from powderbed.dem.runs import spread_with_blade
 from tests.conftest import ROD_SCENE, ROOT, TEST_CONFIG
 from tests.test_workflow import SNAKEMAKE, snakemake
 
-ROW = TEST_CONFIG["sweep"][-1]
-# three segments of the small rod bed's ~96,000-step blade run
-SPREAD_EVERY = 35_000
+# twice the test config's blade speed: a ~48,000-step run on the small rod bed
+ROW = {**TEST_CONFIG["sweep"][-1], "velocity": 0.5}
+# three segments of it
+SPREAD_EVERY = 17_500
 # a few hundred steps are too few for the chaos of the flow to matter, and
 # enough for a lost motion or a re-applied velocity to show
 PROBE_STEPS = 200

@@ -2,6 +2,8 @@
 looks complete."""
 
 import copy
+import json
+import re
 import sys
 from pathlib import Path
 
@@ -69,3 +71,67 @@ def test_lammps_runs_under_the_launcher_the_rule_asks_for(tmp_path):
     local = lammps_command(deck, log, 2)
     assert local[:3] == [str(Path(sys.prefix) / "bin" / "mpiexec"), "-n", "2"] and local[3] == lmp
     assert lammps_command(deck, log, 4, "srun")[:4] == ["srun", "-n", "4", lmp]
+
+
+def test_blow_up_guard_stops_a_run_far_beyond_the_collision_time(tmp_path, rod_bed):
+    """A settled bed spread with a timestep 10 x its own (half the collision
+    time, where the contact integration is unstable) stops within three
+    thermo intervals with the guard's message, not at the end of the run."""
+    from powderbed.dem.runs import spread_with_blade
+    from tests.conftest import ROD_SCENE
+
+    bed = tmp_path / "bed"
+    bed.mkdir()
+    for name in ("bed.restart", "bed.restart.rigid", "bed.dump"):
+        (bed / name).write_bytes((rod_bed / name).read_bytes())
+    summary = json.loads((rod_bed / "bed.json").read_text())
+    # the test-only override: the spreading run takes its timestep from the bed
+    summary["timestep"] *= 10.0
+    (bed / "bed.json").write_text(json.dumps(summary))
+    row = TEST_CONFIG["sweep"][-1]
+    run = TEST_CONFIG["run"]
+    (tmp_path / "run").mkdir()
+    with pytest.raises(LammpsError, match="blow-up guard, step") as caught:
+        spread_with_blade(
+            bed / "bed.restart",
+            bed / "bed.dump",
+            bed / "bed.json",
+            TEST_CONFIG["material"],
+            TEST_CONFIG["contact"],
+            ROD_SCENE["domain"],
+            ROD_SCENE["spreading"],
+            TEST_CONFIG["blade"],
+            run,
+            row["n_s"],
+            row["a_s"],
+            row["b_s"],
+            row["velocity"],
+            tmp_path / "run" / "final.dump",
+            tmp_path / "run" / "log.lammps",
+            tmp_path / "run" / "run.json",
+        )
+    message = str(caught.value)
+    assert "timestep too long" in message and "Fix halt condition" in message
+    step = int(re.search(r"blow-up guard, step (\d+)", message).group(1))
+    thermo_every = round(run["thermo_interval"] / summary["timestep"])
+    assert step - summary["restart_step"] <= 3 * thermo_every, message
+    assert not (tmp_path / "run" / "final.dump").exists()
+
+
+def test_guard_says_which_bound_a_halt_crossed():
+    from powderbed.dem.guard import SPEED_FACTOR, Guard
+
+    guard = Guard(0.1, "the blade", 1e-9, 100, check_every=10)
+    assert f"> {guard.max_speed:.10g}" in "\n".join(guard.commands())
+    assert guard.max_speed == pytest.approx(SPEED_FACTOR * 0.1)
+    lammps = LammpsError(
+        "LAMMPS failed\nERROR: Fix halt condition for fix-id guard_speed met on step 1200 "
+        "with value 5.5"
+    )
+    said = str(guard.explain(lammps))
+    assert said.startswith("blow-up guard, step 1200: the fastest sphere moves at 5.5 m/s")
+    assert "the blade" in said and "Fix halt condition" in said
+    lost = LammpsError("ERROR on proc 0: Rigid body atoms 68 69 missing on proc 0 at step 80397")
+    assert str(guard.explain(lost)).startswith("blow-up, step 80397: spheres moved farther")
+    other = LammpsError("ERROR: Cannot open restart file bed.restart")
+    assert guard.explain(other) is other

@@ -6,12 +6,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import trimesh
-import yaml
 from PIL import Image
 
 from powderbed.cli import main
 from powderbed.dem.engine import LammpsError, check_molecule_file
 from powderbed.dem.runs import rainfall_bed
+from powderbed.fidelity import load_config
 from powderbed.grains.grain import MeshError, check_molecule_against_stl, load_mesh, msa_report
 from powderbed.grains.molecule import read_molecule, write_molecule
 from powderbed.grains.sem import ImageError, reconstruct, synthetic_sem
@@ -167,7 +167,7 @@ def test_the_bed_rule_checks_grains_before_pouring(tmp_path, grain_files):
     p = template.props
     wrong = tmp_path / "wrong.mol"
     write_molecule(wrong, replace(template, props=replace(p, inertia=2.0 * p.inertia)))
-    config = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    config = load_config(ROOT / "config/config.yaml")
     with pytest.raises(ValueError, match="inertia off"):
         rainfall_bed(
             [wrong],

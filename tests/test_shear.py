@@ -11,6 +11,7 @@ import pytest
 from powderbed.analysis.rheology import read_stress_series, steady_stress
 from powderbed.dem import shear
 from powderbed.dem.checkpoint import Segment
+from powderbed.dem.guard import Guard
 from powderbed.grains.rods import rod_template
 from tests.conftest import RHO, D
 
@@ -58,6 +59,7 @@ def _rod_crossing_top(lmp, paper_contact, bonded: bool):
             stress_file=str(lmp_dir / "stress.txt"),
             # the shear set up, no step run: the test steps it itself
             segment=Segment(first=0, start=0, end=0, last=0, restart=None),
+            guard=Guard(GAMMA_DOT * BOX, "the shear flow", rod.props.mass, 1, check_every=100),
         )
         lmp.commands_string(deck)
         # translation only (the deck gave each sphere the flow at its own y)

@@ -239,7 +239,12 @@ def _edit(config, dotted, value):
     "dotted, value, named",
     [
         ("contact.k_nn", 1500.0, "k_nn"),  # misspelt key
-        ("contact.timestep_fraction", 0.5, "timestep_fraction"),
+        # one step past the edge the stability test covers (0.1 t_c): refused
+        ("contact.timestep_fraction", 0.101, "contact.timestep_fraction = 0.101 is outside"),
+        ("grains.smoothing", 0.9, "grains.smoothing = 0.9 is outside the range the stability"),
+        ("shear.lattice", 2, "[3, 30]"),
+        ("domain.width", 3.0, "domain.width"),
+        ("fidelity", "fastest", "fidelity = 'fastest' is not a level"),
         ("spreading.gap", 0.5, "gap"),
         ("roller.radius", 1.0, "roller.radius"),
         ("roller.angular_velocity", -10.0, "roller.angular_velocity"),
@@ -377,3 +382,25 @@ def test_sweep_paths_are_stable_for_float_values(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     for n_s in ("0.5", "1.0", "7.5"):
         assert f"blade/n_s~{n_s}/a_s~4.0/b_s~4.0/velocity~0.25/final.dump" in proc.stdout
+
+
+def test_tradeoff_target_tabulates_every_setting_against_the_reference(finished):
+    """`snakemake tradeoff` on the tiny scene: a row per setting and S_F, the
+    reference's costs the unit, twice the timestep half the atom-steps."""
+    proc = snakemake(finished, TEST_CONFIG, "--cores", "2", "tradeoff")
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    table = pd.read_parquet(finished / "results/tables/tradeoff.parquet").set_index("setting")
+    tradeoff = TEST_CONFIG["tradeoff"]
+    n_settings = 1 + sum(len(v) for v in tradeoff["cheaper"].values())
+    assert len(table) == n_settings + len(tradeoff["smoothing"])
+    dem = table[table["knob"] != "grains.smoothing"]
+    assert dem.loc["reference", "core_seconds_ratio"] == pytest.approx(1.0)
+    assert (dem["n_seeds"] == len(tradeoff["seeds"])).all()
+    assert dem.loc["contact.timestep_fraction~0.1", "atom_steps_ratio"] < 0.8
+    # the measurement box re-analyses the reference run: the same cost
+    assert dem.loc["analysis.box.y~3_7", "atom_steps_ratio"] == pytest.approx(1.0)
+    assert dem[["phi_s_change", "phi_s_noise", "epsilon_change"]].notna().all().all()
+    msa = table[table["knob"] == "grains.smoothing"].sort_values("value")
+    assert (msa["n_spheres"].diff().dropna() < 0).all()
+    assert (msa["volume_error"] > 0).all()
+    assert (finished / "results/figures/tradeoff.png").stat().st_size > 10_000

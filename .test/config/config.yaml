@@ -1,4 +1,5 @@
 # tiny scene for the end-to-end test (minutes on 2 cores)
+fidelity: quick             # every knob is also set below, for this tiny scene
 material:
   sphere_diameter: 0.0001
   density: 1300.0
@@ -88,3 +89,16 @@ grain_study:
   blade: {n_s: 5.0, a_s: 100.0, b_s: 50.0}
   velocities: [0.2, 0.4]
   seeds: [1, 2]
+
+tradeoff:                   # the tradeoff target on the tiny scene: two knobs and the box
+  seeds: [1, 2]
+  case: {n_s: 5.0, a_s: 4.0, b_s: 4.0, velocity: 0.25}
+  reference:
+    contact.timestep_fraction: 0.05
+    analysis.box.y: [2.0, 8.0]
+    blade.sphere_spacing: 0.5
+  cheaper:
+    contact.timestep_fraction: [0.1]
+    analysis.box.y: [[3.0, 7.0]]
+    blade.sphere_spacing: [0.75]
+  smoothing: [3.0, 5.0]

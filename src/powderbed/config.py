@@ -8,7 +8,9 @@ import pandas as pd
 
 from powderbed.dem import shear
 from powderbed.dem.contact import contact_model
+from powderbed.fidelity import check_knob_ranges
 from powderbed.grains.rods import rod_template, spheres_for_aspect_ratio
+from powderbed.tradeoff import check_tradeoff
 
 
 class ConfigError(ValueError):
@@ -45,6 +47,9 @@ MIXES = ("rods", "grains")
 
 def check_config(config: dict) -> None:
     """Refuse combinations of values that no run could use, before any job."""
+    check_knob_ranges(config)
+    if "tradeoff" in config:
+        check_tradeoff(config)
     rod_mix(config["rods"])
     sweep_table(config)
     blade = config["blade"]

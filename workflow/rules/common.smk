@@ -2,10 +2,12 @@ import itertools
 from pathlib import Path
 
 import pandas as pd
-import yaml
 from snakemake.utils import Paramspace
 
 from powderbed.config import check_config, grain_study_blade, scene, sweep_table
+from powderbed.fidelity import load_config
+from powderbed.tradeoff import bed_of, run_of, setting_config
+from powderbed.tradeoff import settings as tradeoff_settings
 
 check_config(config)
 
@@ -116,8 +118,11 @@ RESOURCES = Path(workflow.main_snakefile).parent / "resources"
 
 # the paper's scale, whose cost the cost model predicts (its values are params:
 # an edit of that file re-runs the prediction)
-PAPER_CONFIG = yaml.safe_load(
-    (Path(workflow.main_snakefile).parent / "config/paper.yaml").read_text()
+PAPER_CONFIG = load_config(
+    *(
+        Path(workflow.main_snakefile).parent / f"config/{name}.yaml"
+        for name in ("config", "paper")
+    )
 )
 
 
@@ -140,3 +145,29 @@ def grain_stl_path(grain):
 
 def grain_stl(wildcards):
     return grain_stl_path(wildcards.grain)
+
+
+# the speed-accuracy trade (workflow/rules/tradeoff.smk), for configs that define it
+TRADEOFF = config.get("tradeoff")
+TRADEOFF_RUN = "results/tradeoff/{setting}/seed{seed}"
+TRADEOFF_SETTINGS = [s.name for s in tradeoff_settings(TRADEOFF)] if TRADEOFF else []
+
+
+def tradeoff_scene(part):
+    """A param function: one section of a setting's config."""
+    return lambda w: setting_config(config, w.setting)[part]
+
+
+def tradeoff_bed(w):
+    bed = TRADEOFF_RUN.format(setting=bed_of(TRADEOFF, w.setting), seed=w.seed)
+    return {
+        "restart": f"{bed}/bed.restart",
+        "rigid": f"{bed}/bed.restart.rigid",
+        "bed_dump": f"{bed}/bed.dump",
+        "bed": f"{bed}/bed.json",
+    }
+
+
+def tradeoff_spread(w):
+    run = TRADEOFF_RUN.format(setting=run_of(TRADEOFF, w.setting), seed=w.seed)
+    return {"dump": f"{run}/run/final.dump", "summary": f"{run}/run/run.json"}

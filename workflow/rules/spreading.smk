@@ -31,6 +31,9 @@ rule spread_blade:
         spreading=scene_of("spreading"),
         blade=config["blade"],
         run=config["run"],
+        row=lambda w: {
+            k: float(getattr(w, k)) for k in ("n_s", "a_s", "b_s", "velocity")
+        },
     script:
         "../scripts/spread_blade.py"
 
@@ -81,6 +84,7 @@ rule analyse_run:
     params:
         diameter=config["material"]["sphere_diameter"],
         analysis=scene_of("analysis"),
+        labels=lambda w: {"mix": w.mix, "seed": int(w.seed)},
     script:
         "../scripts/analyse_run.py"
 

@@ -2,8 +2,8 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: powderbed configuration (units in config/README.md)
 type: object
 additionalProperties: false
-required: [material, contact, rods, domain, bed, spreading, blade, roller, sweep, analysis, run,
-           shear, grains, grain_study]
+required: [fidelity, material, contact, rods, domain, bed, spreading, blade,
+           roller, sweep, analysis, run, shear, grains, grain_study]
 
 definitions:
   positive: {type: number, exclusiveMinimum: 0}
@@ -22,6 +22,9 @@ definitions:
     items: {type: number}
 
 properties:
+  fidelity:
+    description: the level of config/fidelity.yaml that sets every knob the config does not set itself
+    type: string
   material:
     type: object
     additionalProperties: false
@@ -43,11 +46,10 @@ properties:
       gammat_over_gamman: {type: number, minimum: 0}
       friction: {type: number, minimum: 0}
       rolling_friction: {type: number, minimum: 0}
-      timestep_fraction:
-        description: dt / t_c; above 0.1 a collision is not resolved
-        type: number
-        exclusiveMinimum: 0
-        maximum: 0.1
+      # the ranges of the fidelity knobs (timestep_fraction, width, bed_length,
+      # ke_per_body, the blade's spheres, smoothing, lattice) are checked by
+      # powderbed.fidelity against what the stability tests cover
+      timestep_fraction: {$ref: "#/definitions/positive"}
 
   rods:
     type: object
@@ -63,7 +65,7 @@ properties:
     additionalProperties: false
     required: [width, bed_length]
     properties:
-      width: {type: number, minimum: 4}
+      width: {$ref: "#/definitions/positive"}
       bed_length: {$ref: "#/definitions/positive"}
 
   bed:
@@ -162,7 +164,7 @@ properties:
         description: stair-step cells per direction; below 10 a grain is not resolved
         type: integer
         minimum: 10
-      smoothing: {type: number, minimum: 1}
+      smoothing: {$ref: "#/definitions/positive"}
       smoothing_report:
         type: array
         minItems: 1
@@ -175,7 +177,7 @@ properties:
     required: [lattice, volume_fractions, shear_rates, strain, sample_strain, bond_stiffness,
                initial_velocity, seed]
     properties:
-      lattice: {type: integer, minimum: 2}
+      lattice: {type: integer, minimum: 1}
       volume_fractions: {$ref: "#/definitions/positive_list"}
       shear_rates: {$ref: "#/definitions/positive_list"}
       strain: {$ref: "#/definitions/positive"}
@@ -218,3 +220,27 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: integer, minimum: 1}
+
+  tradeoff:
+    type: object
+    additionalProperties: false
+    required: [seeds, case, reference, cheaper, smoothing]
+    properties:
+      seeds:
+        type: array
+        minItems: 1
+        items: {type: integer}
+      case:
+        type: object
+        additionalProperties: false
+        required: [n_s, a_s, b_s, velocity]
+        properties:
+          n_s: {$ref: "#/definitions/positive"}
+          a_s: {$ref: "#/definitions/positive"}
+          b_s: {$ref: "#/definitions/positive"}
+          velocity: {$ref: "#/definitions/positive"}
+      reference: {type: object}
+      cheaper:
+        type: object
+        additionalProperties: {type: array, minItems: 1}
+      smoothing: {$ref: "#/definitions/positive_list"}

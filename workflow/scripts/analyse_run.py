@@ -24,7 +24,5 @@ metrics = analyse_bed(
     mean_volume=run["mean_body_volume"],
 )
 with open(sm.output[0], "w") as f:
-    json.dump(
-        {**run, "mix": sm.wildcards.mix, "seed": int(sm.wildcards.seed), **metrics}, f, indent=2
-    )
+    json.dump({**run, **sm.params.labels, **metrics}, f, indent=2)
 print(json.dumps(metrics, indent=2), file=sys.stderr)

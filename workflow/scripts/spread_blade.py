@@ -7,7 +7,7 @@ from powderbed.dem.runs import spread_with_blade
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log.rule, "w")
-w = sm.wildcards
+row = sm.params.row
 info = spread_with_blade(
     restart=sm.input.restart,
     bed_dump=sm.input.bed_dump,
@@ -18,10 +18,10 @@ info = spread_with_blade(
     spreading=sm.params.spreading,
     blade=sm.params.blade,
     run={**sm.params.run, "ranks_spreading": sm.resources.tasks, "launcher": sm.resources.mpi},
-    n_s=float(w.n_s),
-    a_s=float(w.a_s),
-    b_s=float(w.b_s),
-    velocity=float(w.velocity),
+    n_s=float(row["n_s"]),
+    a_s=float(row["a_s"]),
+    b_s=float(row["b_s"]),
+    velocity=float(row["velocity"]),
     dump=sm.output.dump,
     log=sm.log.lammps,
     summary=sm.output.summary,

@@ -11,7 +11,14 @@ from powderbed.analysis.dump import read_dump
 from powderbed.config import bodies_for_thickness
 from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments
 from powderbed.dem.contact import contact_model
-from powderbed.dem.engine import LOCAL_LAUNCHER, check_molecule_file, loop_stats, run_lammps
+from powderbed.dem.engine import (
+    LOCAL_LAUNCHER,
+    LammpsError,
+    check_molecule_file,
+    loop_stats,
+    run_lammps,
+)
+from powderbed.dem.guard import Guard, collision_steps
 from powderbed.dem.packing import random_cloud, write_cloud
 from powderbed.dem.scenes import (
     SKIN,
@@ -107,6 +114,14 @@ def rainfall_bed(
     dt = timestep(templates, contact)
     skin = SKIN * d
     cutoff = ghost_cutoff(templates, skin)
+    check_every = max(1, int(round(bed["check_interval"] / dt)))
+    guard = Guard(
+        scene_speed=bed["pour_velocity"] + fall_speed(material["gravity"], float(box[2, 1])),
+        source="the pour and a fall from the top of the box",
+        mean_body_mass=mean_volume * material["density"],
+        n_bodies=n_bodies,
+        check_every=collision_steps(contact["timestep_fraction"]),
+    )
     deck = rainfall_deck(
         cloud_data="cloud.data",
         cloud_rigid="cloud.rigid",
@@ -115,17 +130,21 @@ def rainfall_bed(
         timestep=dt,
         gravity=material["gravity"],
         ke_per_body=bed["ke_per_body"],
-        check_every=max(1, int(round(bed["check_interval"] / dt))),
+        check_every=check_every,
         max_steps=int(math.ceil(bed["max_settle_time"] / dt)),
         length=length,
         restart_name=restart.name,
         dump_name=dump.name,
         comm_cutoff=cutoff,
         skin=skin,
+        guard=guard,
     )
     deck_path = workdir / "in.rainfall"
     deck_path.write_text(deck)
-    run_lammps(deck_path, log, ranks=ranks, cwd=workdir, launcher=launcher)
+    try:
+        run_lammps(deck_path, log, ranks=ranks, cwd=workdir, launcher=launcher)
+    except LammpsError as err:
+        raise guard.explain(err) from err
     stats = loop_stats(log)
     info = {
         "n_bodies": n_bodies,
@@ -314,6 +333,16 @@ def _spread(
     ranks = run["ranks_spreading"]
     # the workflow adds its MPI launcher to `run`; direct callers run locally
     launcher = run.get("launcher", LOCAL_LAUNCHER)
+    thermo_every = max(1, int(round(run["thermo_interval"] / dt)))
+    speed, source = _scene_speed(None if bare else motion, material["gravity"], bed["box_top"])
+    guard = Guard(
+        scene_speed=speed,
+        source=source,
+        mean_body_mass=bed["mean_body_volume"] * material["density"],
+        n_bodies=bed["n_bodies"],
+        check_every=collision_steps(contact["timestep_fraction"]),
+        group="particles",
+    )
 
     def deck_of(segment: Segment) -> str:
         return continue_bed_deck(
@@ -328,7 +357,8 @@ def _spread(
             segment=segment,
             spreader=None if bare else motion,
             dump_name=None if bare else dump.name,
-            thermo_every=max(1, int(round(run["thermo_interval"] / dt))),
+            thermo_every=thermo_every,
+            guard=guard,
             ranks=ranks,
         )
 
@@ -336,18 +366,21 @@ def _spread(
     if isinstance(motion, BladeMotion):
         inputs.append(workdir / motion.data_file)
     first = bed["restart_step"]
-    resumed = run_in_segments(
-        deck_of,
-        first=first,
-        last=first + int(np.ceil(duration / dt)),
-        every=run["checkpoint_steps"],
-        workdir=workdir,
-        deck_name="in.bare" if bare else "in.spread",
-        log=log,
-        inputs=inputs,
-        ranks=ranks,
-        launcher=launcher,
-    )
+    try:
+        resumed = run_in_segments(
+            deck_of,
+            first=first,
+            last=first + int(np.ceil(duration / dt)),
+            every=run["checkpoint_steps"],
+            workdir=workdir,
+            deck_name="in.bare" if bare else "in.spread",
+            log=log,
+            inputs=inputs,
+            ranks=ranks,
+            launcher=launcher,
+        )
+    except LammpsError as err:
+        raise guard.explain(err) from err
     discard_checkpoints(workdir)
     return {
         **own,
@@ -359,6 +392,25 @@ def _spread(
         "resumed_from_step": resumed,
         **loop_stats(log),
     }
+
+
+def fall_speed(gravity: float, height: float) -> float:
+    """Speed of a body fallen `height` from rest."""
+    return math.sqrt(2.0 * gravity * height)
+
+
+def _scene_speed(
+    motion: "BladeMotion | RollerMotion | None", gravity: float, top: float
+) -> tuple[float, str]:
+    """The fastest motion a spreading scene drives, and which it is."""
+    speeds = {"a fall from the top of the box": fall_speed(gravity, top)}
+    if isinstance(motion, BladeMotion):
+        speeds["the blade"] = motion.velocity
+    elif isinstance(motion, RollerMotion):
+        surface = motion.velocity + motion.roller.angular_velocity * motion.roller.radius
+        speeds["the roller's surface"] = surface
+    source = max(speeds, key=speeds.get)
+    return speeds[source], source
 
 
 def _inputs(contact: dict, material: dict, domain: dict, spreading: dict) -> dict:

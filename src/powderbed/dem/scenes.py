@@ -12,6 +12,7 @@ import numpy as np
 
 from powderbed.dem.checkpoint import Segment
 from powderbed.dem.contact import ContactModel
+from powderbed.dem.guard import Guard
 from powderbed.spreaders.roller import ROLLER_DISPLACEMENT, Roller
 
 # Bodies are rigid/small fixes over molecules; the fix ID and the group of
@@ -69,6 +70,7 @@ def rainfall_deck(
     dump_name: str,
     comm_cutoff: float,
     skin: float,
+    guard: Guard,
 ) -> str:
     """Let a cloud of bodies (a data file and its rigid-body file) fall onto
     the bottom wall, between end walls at y = 0 and `length`, and settle until the kinetic energy per body is below
@@ -99,6 +101,7 @@ def rainfall_deck(
                 "thermo_style custom step atoms v_ke_per_body cpu",
                 "thermo_modify lost error flush yes",
                 f"thermo {check_every}",
+                *guard.commands(),
                 "",
                 "# fall and settle: stop once the kinetic energy per body is below the threshold",
                 f"fix settled all halt {check_every} v_ke_per_body < {_fmt(ke_per_body)} error continue",
@@ -148,6 +151,7 @@ def continue_bed_deck(
     spreader: BladeMotion | RollerMotion | None,
     dump_name: str | None,
     thermo_every: int,
+    guard: Guard,
     ranks: int = 1,
 ) -> str:
     """One segment of a run continuing a settled bed (`restart`, at step
@@ -205,6 +209,7 @@ def continue_bed_deck(
         f"thermo_style custom {thermo}",
         "thermo_modify lost error flush yes",
         f"thermo {thermo_every}",
+        *guard.commands(),
     ]
     if ranks > 1:
         # cut the box where the atoms are, not in its middle: the bed fills only

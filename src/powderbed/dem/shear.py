@@ -29,7 +29,8 @@ from powderbed.dem.checkpoint import (
     run_in_segments,
 )
 from powderbed.dem.contact import ContactModel, contact_model
-from powderbed.dem.engine import LOCAL_LAUNCHER, loop_stats
+from powderbed.dem.engine import LOCAL_LAUNCHER, LammpsError, loop_stats
+from powderbed.dem.guard import Guard, collision_steps
 from powderbed.dem.scenes import SKIN
 from powderbed.grains.molecule import Template
 
@@ -309,6 +310,7 @@ def shear_deck(
     sample_every: int,
     stress_file: str,
     segment: Segment,
+    guard: Guard,
 ) -> str:
     """One segment of a run that compresses the lattice homogeneously to a
     cube of side `box` (steps 0 to `compression_steps`), then shears it at
@@ -355,6 +357,7 @@ def shear_deck(
         "thermo_style custom step time atoms vol pxx pyy pzz pxy cpu",
         "thermo_modify lost error flush yes",
         f"thermo {max(1, segment.last // 50)}",
+        *guard.commands(),
     ]
     # a deform fix defined again after a restart takes up the deformation where
     # the checkpoint left it (LAMMPS keeps the box it started from); the run's
@@ -425,6 +428,15 @@ def shear_flow(
     workdir = stress_file.parent
     workdir.mkdir(parents=True, exist_ok=True)
     write_assembly_data(workdir / "assembly.data", assembly, templates)
+    last = compression_steps + shear_steps
+    guard = Guard(
+        # the lattice's box is the largest the run has
+        scene_speed=shear_rate * assembly.box,
+        source="the shear flow across the box",
+        mean_body_mass=float(np.mean([templates[k].props.mass for k in assembly.kind])),
+        n_bodies=len(assembly.kind),
+        check_every=collision_steps(contact["timestep_fraction"]),
+    )
 
     def deck_of(segment: Segment) -> str:
         return shear_deck(
@@ -441,20 +453,24 @@ def shear_flow(
             sample_every=sample_every,
             stress_file=str(_stress_part(workdir, segment.start)),
             segment=segment,
+            guard=guard,
         )
 
-    resumed = run_in_segments(
-        deck_of,
-        first=0,
-        last=compression_steps + shear_steps,
-        every=checkpoint_steps,
-        workdir=workdir,
-        deck_name="in.shear",
-        log=log,
-        inputs=[workdir / "assembly.data"],
-        ranks=ranks,
-        launcher=launcher,
-    )
+    try:
+        resumed = run_in_segments(
+            deck_of,
+            first=0,
+            last=last,
+            every=checkpoint_steps,
+            workdir=workdir,
+            deck_name="in.shear",
+            log=log,
+            inputs=[workdir / "assembly.data"],
+            ranks=ranks,
+            launcher=launcher,
+        )
+    except LammpsError as err:
+        raise guard.explain(err) from err
     _join_stress_parts(workdir, stress_file)
     discard_checkpoints(workdir)
     stats = loop_stats(log)

@@ -143,3 +143,34 @@ def check_molecule_against_stl(template: Template, stl: Path | str, density: flo
             f"at most {100 * MOLECULE_TOLERANCE:g} % allowed)"
         )
     return errors
+
+
+def sphere_union_vs_stl(template: Template, mesh: trimesh.Trimesh, n: int = 96) -> dict:
+    """Relative volume and inertia errors of the union of a template's spheres
+    (the shape its contacts see; its header's mass properties are the
+    stair-step cells') against the closed mesh it approximates, per unit
+    density. The union is measured by counting the points of an n^3 grid
+    over its bounding box (resolution error ~ 1/n of the surface layer)."""
+    c, r = np.asarray(template.centres), template.diameters / 2.0
+    lo, hi = (c - r[:, None]).min(axis=0), (c + r[:, None]).max(axis=0)
+    h = (hi - lo) / n
+    axes = [lo[k] + (np.arange(n) + 0.5) * h[k] for k in range(3)]
+    inside = np.zeros((n, n, n), dtype=bool)
+    for centre, radius in zip(c, r):  # each sphere marks the grid points of its own box
+        first = np.maximum(np.floor((centre - radius - lo) / h).astype(int), 0)
+        last = np.minimum(np.ceil((centre + radius - lo) / h).astype(int), n)
+        x, y, z = (axes[k][first[k] : last[k]] - centre[k] for k in range(3))
+        ball = x[:, None, None] ** 2 + y[None, :, None] ** 2 + z[None, None, :] ** 2 <= radius**2
+        inside[first[0] : last[0], first[1] : last[1], first[2] : last[2]] |= ball
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+    p = grid[inside]
+    cell = float(np.prod(h))
+    volume = len(p) * cell
+    rel = p - p.mean(axis=0)
+    inertia = cell * (np.einsum("ij,ij->i", rel, rel).sum() * np.eye(3) - rel.T @ rel)
+    stl_vol = stl_volume(mesh.vertices, mesh.faces)
+    stl_inertia = np.asarray(mesh.moment_inertia)
+    return {
+        "volume_error": abs(volume - stl_vol) / stl_vol,
+        "inertia_error": float(np.linalg.norm(inertia - stl_inertia) / np.linalg.norm(stl_inertia)),
+    }
