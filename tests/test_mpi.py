@@ -13,8 +13,7 @@ BOX_Y = (2.0, 12.0)
 
 def _spread_phi(bed_dir, out, ranks):
     out.mkdir()
-    # twice the test config's blade speed: half the steps
-    row = {**TEST_CONFIG["sweep"][-1], "velocity": 0.5}
+    row = TEST_CONFIG["sweep"][-1]
     run = {**TEST_CONFIG["run"], "ranks_spreading": ranks}
     info = spread_with_blade(
         bed_dir / "bed.restart",

@@ -399,7 +399,11 @@ def test_tradeoff_target_tabulates_every_setting_against_the_reference(finished)
     assert dem.loc["contact.timestep_fraction~0.1", "atom_steps_ratio"] < 0.8
     # the measurement box re-analyses the reference run: the same cost
     assert dem.loc["analysis.box.y~3_7", "atom_steps_ratio"] == pytest.approx(1.0)
-    assert dem[["phi_s_change", "phi_s_noise", "epsilon_change"]].notna().all().all()
+    # the tiny scene's blade leaves under half a diameter of layer: no rod lies
+    # wholly in its measurement box, so its phi_s is NaN (the statistics are
+    # tested on a synthetic table in test_tradeoff.py); epsilon is measured
+    assert {"phi_s_change", "phi_s_noise", "phi_s_beyond_noise"} <= set(dem.columns)
+    assert dem[["epsilon_change", "epsilon_noise"]].notna().all().all()
     msa = table[table["knob"] == "grains.smoothing"].sort_values("value")
     assert (msa["n_spheres"].diff().dropna() < 0).all()
     assert (msa["volume_error"] > 0).all()

@@ -90,8 +90,8 @@ grain_study:
   velocities: [0.2, 0.4]
   seeds: [1, 2]
 
-tradeoff:                   # the tradeoff target on the tiny scene: two knobs and the box
-  seeds: [1, 2]
+tradeoff:                   # the tradeoff target on the tiny scene: a bed knob, a blade knob, the box
+  seeds: [1]                # one replicate: the plumbing is tested here, the statistics in test_tradeoff.py
   case: {n_s: 5.0, a_s: 4.0, b_s: 4.0, velocity: 0.25}
   reference:
     contact.timestep_fraction: 0.05
