@@ -86,3 +86,30 @@ def pour_rod_bed(folder: Path, rods: list[Path], seed: int) -> Path:
 def rod_bed(tmp_path_factory, rods):
     """One settled bed of ROD_SCENE (seed 11), shared by the tests that spread it."""
     return pour_rod_bed(tmp_path_factory.mktemp("rod_bed"), rods, 11)
+
+
+def rod_blade_run(bed: Path, out: Path, row: dict | None = None, **sections) -> dict:
+    """spread_with_blade's arguments for a blade run of ROD_SCENE on `bed`,
+    written to `out` (JSON-ready: a child process takes them too): the test
+    config's last sweep row unless `row`, its sections unless given in
+    `sections` (material, contact, domain, spreading, blade, run)."""
+    row = row or TEST_CONFIG["sweep"][-1]
+    scene = {
+        "material": TEST_CONFIG["material"],
+        "contact": TEST_CONFIG["contact"],
+        "domain": ROD_SCENE["domain"],
+        "spreading": ROD_SCENE["spreading"],
+        "blade": TEST_CONFIG["blade"],
+        "run": TEST_CONFIG["run"],
+        **sections,
+    }
+    return {
+        "restart": str(bed / "bed.restart"),
+        "bed_dump": str(bed / "bed.dump"),
+        "bed_summary": str(bed / "bed.json"),
+        **scene,
+        **{k: row[k] for k in ("n_s", "a_s", "b_s", "velocity")},
+        "dump": str(out / "final.dump"),
+        "log": str(out / "log.lammps"),
+        "summary": str(out / "run.json"),
+    }

@@ -19,7 +19,7 @@ import pytest
 
 from powderbed.dem.checkpoint import resume_point, run_key, segment_ends
 from powderbed.dem.runs import spread_with_blade
-from tests.conftest import ROD_SCENE, ROOT, TEST_CONFIG
+from tests.conftest import ROOT, TEST_CONFIG, rod_blade_run
 from tests.test_workflow import SNAKEMAKE, snakemake
 
 # twice the test config's blade speed: a ~48,000-step run on the small rod bed
@@ -53,25 +53,9 @@ def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
 
 
 def _blade_run(bed: Path, out: Path, every: int) -> dict:
-    """Keyword arguments of spread_with_blade (JSON, for a child process)."""
-    return {
-        "restart": str(bed / "bed.restart"),
-        "bed_dump": str(bed / "bed.dump"),
-        "bed_summary": str(bed / "bed.json"),
-        "material": TEST_CONFIG["material"],
-        "contact": TEST_CONFIG["contact"],
-        "domain": ROD_SCENE["domain"],
-        "spreading": ROD_SCENE["spreading"],
-        "blade": TEST_CONFIG["blade"],
-        "run": {**TEST_CONFIG["run"], "ranks_spreading": 1, "checkpoint_steps": every},
-        "n_s": ROW["n_s"],
-        "a_s": ROW["a_s"],
-        "b_s": ROW["b_s"],
-        "velocity": ROW["velocity"],
-        "dump": str(out / "final.dump"),
-        "log": str(out / "log.lammps"),
-        "summary": str(out / "run.json"),
-    }
+    """The checkpointed blade run's arguments (JSON, for a child process)."""
+    run = {**TEST_CONFIG["run"], "ranks_spreading": 1, "checkpoint_steps": every}
+    return rod_blade_run(bed, out, row=ROW, run=run)
 
 
 def _kill_after_first_checkpoint(cmd: list[str], folder: Path, cwd: Path = ROOT) -> None:

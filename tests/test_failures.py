@@ -78,7 +78,7 @@ def test_blow_up_guard_stops_a_run_far_beyond_the_collision_time(tmp_path, rod_b
     time, where the contact integration is unstable) stops within three
     thermo intervals with the guard's message, not at the end of the run."""
     from powderbed.dem.runs import spread_with_blade
-    from tests.conftest import ROD_SCENE
+    from tests.conftest import rod_blade_run
 
     bed = tmp_path / "bed"
     bed.mkdir()
@@ -88,28 +88,10 @@ def test_blow_up_guard_stops_a_run_far_beyond_the_collision_time(tmp_path, rod_b
     # the test-only override: the spreading run takes its timestep from the bed
     summary["timestep"] *= 10.0
     (bed / "bed.json").write_text(json.dumps(summary))
-    row = TEST_CONFIG["sweep"][-1]
     run = TEST_CONFIG["run"]
     (tmp_path / "run").mkdir()
     with pytest.raises(LammpsError, match="blow-up guard, step") as caught:
-        spread_with_blade(
-            bed / "bed.restart",
-            bed / "bed.dump",
-            bed / "bed.json",
-            TEST_CONFIG["material"],
-            TEST_CONFIG["contact"],
-            ROD_SCENE["domain"],
-            ROD_SCENE["spreading"],
-            TEST_CONFIG["blade"],
-            run,
-            row["n_s"],
-            row["a_s"],
-            row["b_s"],
-            row["velocity"],
-            tmp_path / "run" / "final.dump",
-            tmp_path / "run" / "log.lammps",
-            tmp_path / "run" / "run.json",
-        )
+        spread_with_blade(**rod_blade_run(bed, tmp_path / "run"))
     message = str(caught.value)
     assert "timestep too long" in message and "Fix halt condition" in message
     step = int(re.search(r"blow-up guard, step (\d+)", message).group(1))

@@ -6,33 +6,15 @@ import numpy as np
 from powderbed.analysis.bed import analyse_bed
 from powderbed.analysis.dump import read_dump
 from powderbed.dem.runs import spread_with_blade
-from tests.conftest import ROD_SCENE, TEST_CONFIG, pour_rod_bed
+from tests.conftest import TEST_CONFIG, pour_rod_bed, rod_blade_run
 
 BOX_Y = (2.0, 12.0)
 
 
 def _spread_phi(bed_dir, out, ranks):
     out.mkdir()
-    row = TEST_CONFIG["sweep"][-1]
     run = {**TEST_CONFIG["run"], "ranks_spreading": ranks}
-    info = spread_with_blade(
-        bed_dir / "bed.restart",
-        bed_dir / "bed.dump",
-        bed_dir / "bed.json",
-        TEST_CONFIG["material"],
-        TEST_CONFIG["contact"],
-        ROD_SCENE["domain"],
-        ROD_SCENE["spreading"],
-        TEST_CONFIG["blade"],
-        run,
-        row["n_s"],
-        row["a_s"],
-        row["b_s"],
-        row["velocity"],
-        out / "final.dump",
-        out / "log.lammps",
-        out / "run.json",
-    )
+    info = spread_with_blade(**rod_blade_run(bed_dir, out, run=run))
     assert info["ranks"] == ranks
     d = TEST_CONFIG["material"]["sphere_diameter"]
     bed = read_dump(out / "final.dump")

@@ -15,7 +15,7 @@ from powderbed.analysis.dump import read_dump
 from powderbed.dem.contact import ContactModel
 from powderbed.dem.runs import spread_with_blade
 from powderbed.fidelity import KNOB_RANGES
-from tests.conftest import RHO, ROD_SCENE, TEST_CONFIG, D
+from tests.conftest import RHO, ROD_SCENE, TEST_CONFIG, D, rod_blade_run
 
 EDGE_FRACTION = KNOB_RANGES["contact.timestep_fraction"][1]
 # the relative drift of the kinetic energy between contact-free moments that
@@ -109,22 +109,13 @@ def test_extreme_blades_spread_the_bed_with_no_body_lost(tmp_path, rod_bed, case
         "sphere_spacing": spacing,
     }
     info = spread_with_blade(
-        rod_bed / "bed.restart",
-        rod_bed / "bed.dump",
-        rod_bed / "bed.json",
-        TEST_CONFIG["material"],
-        TEST_CONFIG["contact"],
-        ROD_SCENE["domain"],
-        {**ROD_SCENE["spreading"], "gap": case["gap"]},
-        blade,
-        TEST_CONFIG["run"],
-        case["n_s"],
-        case["a_s"],
-        case["b_s"],
-        case["velocity"],
-        tmp_path / "final.dump",
-        tmp_path / "log.lammps",
-        tmp_path / "run.json",
+        **rod_blade_run(
+            rod_bed,
+            tmp_path,
+            row=case,
+            spreading={**ROD_SCENE["spreading"], "gap": case["gap"]},
+            blade=blade,
+        )
     )
     poured = json.loads((rod_bed / "bed.json").read_text())["n_bodies"]
     final = read_dump(tmp_path / "final.dump").spheres

@@ -95,18 +95,22 @@ def resolve_fidelity(config: dict, levels_file: Path = LEVELS_FILE) -> dict:
     return config
 
 
+def check_knob(key: str, knob: str, value) -> None:
+    """Refuse a value of `knob` (a list: each of its entries), given at
+    config key `key`, outside the range the stability tests cover."""
+    lo, hi = KNOB_RANGES[knob]
+    if not all(lo <= v <= hi for v in (value if isinstance(value, list) else [value])):
+        raise FidelityError(
+            f"{key} = {value} is outside the range the stability tests cover, [{lo:g}, {hi:g}]"
+        )
+
+
 def check_knob_ranges(config: dict) -> None:
     """Refuse a knob outside the range the stability tests cover."""
-    for knob, (lo, hi) in KNOB_RANGES.items():
+    for knob in KNOB_RANGES:
         value = knob_value(config, knob)
-        if value is None:
-            continue  # the schema says what is missing
-        for v in value if isinstance(value, list) else [value]:
-            if not lo <= v <= hi:
-                raise FidelityError(
-                    f"{knob} = {value} is outside the range the stability tests cover, "
-                    f"[{lo:g}, {hi:g}]"
-                )
+        if value is not None:  # the schema says what is missing
+            check_knob(knob, knob, value)
 
 
 def _merge(base: dict, update: dict) -> dict:

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from powderbed.fidelity import KNOB_RANGES, FidelityError, set_knob
+from powderbed.fidelity import FidelityError, check_knob, set_knob
 
 REFERENCE = "reference"
 # a knob of these changes the bed (poured anew), only the blade, or only the analysis
@@ -70,14 +70,8 @@ def check_tradeoff(config: dict) -> None:
                     f"tradeoff.{section}: {knob} is not a knob the tradeoff target runs "
                     f"(it runs {list(MEASURED_KNOBS)}; grains.smoothing is tradeoff.smoothing)"
                 )
-            lo, hi = KNOB_RANGES[knob]
             for value in values if section == "cheaper" else [values]:
-                flat = value if isinstance(value, list) else [value]
-                if not all(lo <= v <= hi for v in flat):
-                    raise FidelityError(
-                        f"tradeoff.{section}.{knob} = {value} is outside the range the "
-                        f"stability tests cover, [{lo:g}, {hi:g}]"
-                    )
+                check_knob(f"tradeoff.{section}.{knob}", knob, value)
     for s in settings(tradeoff)[1:]:
         if s.knob not in tradeoff["reference"]:
             raise FidelityError(f"tradeoff.cheaper.{s.knob} has no value in tradeoff.reference")

@@ -14,7 +14,10 @@ spheres are all in reach). The error then says which quantity, its value, the
 bound, the step and the likely cause.
 """
 
+import math
 import re
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from powderbed.dem.engine import LammpsError
@@ -28,6 +31,11 @@ LIKELY_CAUSE = (
     "likely cause: a timestep too long for the contact stiffness "
     "(contact.timestep_fraction of the collision time), or bodies created overlapping"
 )
+
+
+def fall_speed(gravity: float, height: float) -> float:
+    """Speed of a body fallen `height` from rest."""
+    return math.sqrt(2.0 * gravity * height)
 
 
 def collision_steps(timestep_fraction: float) -> int:
@@ -68,6 +76,14 @@ class Guard:
             f"fix guard_energy all halt {self.check_every} v_guard_energy > "
             f"{self.max_energy_per_body:.10g} error hard message yes",
         ]
+
+    @contextmanager
+    def explaining(self) -> Iterator[None]:
+        """Around the runs of the scene: their failures said by `explain`."""
+        try:
+            yield
+        except LammpsError as err:
+            raise self.explain(err) from err
 
     def explain(self, error: LammpsError) -> LammpsError:
         """A guard's stop, or LAMMPS losing a blown-up body, said in the

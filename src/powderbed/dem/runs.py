@@ -13,12 +13,11 @@ from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segmen
 from powderbed.dem.contact import contact_model
 from powderbed.dem.engine import (
     LOCAL_LAUNCHER,
-    LammpsError,
     check_molecule_file,
     loop_stats,
     run_lammps,
 )
-from powderbed.dem.guard import Guard, collision_steps
+from powderbed.dem.guard import Guard, collision_steps, fall_speed
 from powderbed.dem.packing import random_cloud, write_cloud
 from powderbed.dem.scenes import (
     SKIN,
@@ -141,10 +140,8 @@ def rainfall_bed(
     )
     deck_path = workdir / "in.rainfall"
     deck_path.write_text(deck)
-    try:
+    with guard.explaining():
         run_lammps(deck_path, log, ranks=ranks, cwd=workdir, launcher=launcher)
-    except LammpsError as err:
-        raise guard.explain(err) from err
     stats = loop_stats(log)
     info = {
         "n_bodies": n_bodies,
@@ -366,7 +363,7 @@ def _spread(
     if isinstance(motion, BladeMotion):
         inputs.append(workdir / motion.data_file)
     first = bed["restart_step"]
-    try:
+    with guard.explaining():
         resumed = run_in_segments(
             deck_of,
             first=first,
@@ -379,8 +376,6 @@ def _spread(
             ranks=ranks,
             launcher=launcher,
         )
-    except LammpsError as err:
-        raise guard.explain(err) from err
     discard_checkpoints(workdir)
     return {
         **own,
@@ -392,11 +387,6 @@ def _spread(
         "resumed_from_step": resumed,
         **loop_stats(log),
     }
-
-
-def fall_speed(gravity: float, height: float) -> float:
-    """Speed of a body fallen `height` from rest."""
-    return math.sqrt(2.0 * gravity * height)
 
 
 def _scene_speed(

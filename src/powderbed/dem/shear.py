@@ -29,7 +29,7 @@ from powderbed.dem.checkpoint import (
     run_in_segments,
 )
 from powderbed.dem.contact import ContactModel, contact_model
-from powderbed.dem.engine import LOCAL_LAUNCHER, LammpsError, loop_stats
+from powderbed.dem.engine import LOCAL_LAUNCHER, loop_stats
 from powderbed.dem.guard import Guard, collision_steps
 from powderbed.dem.scenes import SKIN
 from powderbed.grains.molecule import Template
@@ -319,7 +319,6 @@ def shear_deck(
     `stress_file`. A segment after the first starts from its checkpoint,
     which holds the bonds' reference state (so their style is not set again)
     and the deformation so far."""
-    compressed = compression_steps
     cols = " ".join(
         f"v_{part}_{c}" for part in ("coll", "kin") for c in ("xx", "yy", "zz", "xy", "xz", "yz")
     )
@@ -362,29 +361,29 @@ def shear_deck(
     # a deform fix defined again after a restart takes up the deformation where
     # the checkpoint left it (LAMMPS keeps the box it started from); the run's
     # start and stop are the whole phase's
-    if segment.start < compressed:
+    if segment.start < compression_steps:
         lines += [
             "",
             "# 1. homogeneous compression to the target solid fraction",
             f"fix compress all deform 1 x final 0 {box:.10g} y final 0 {box:.10g} "
             f"z final 0 {box:.10g} remap x",
-            f"run {min(segment.end, compressed)} upto start 0 stop {compressed}",
+            f"run {min(segment.end, compression_steps)} upto start 0 stop {compression_steps}",
         ]
-    if segment.start < compressed < segment.end:
+    if segment.start < compression_steps < segment.end:
         lines.append("unfix compress")
-    if segment.end > compressed or segment.is_last:
+    if segment.end > compression_steps or segment.is_last:
         lines += ["", "# 2. simple shear, Lees-Edwards: the box tilts in xy, velocities remapped"]
-        if segment.start <= compressed:
+        if segment.start <= compression_steps:
             lines.append(
                 f"velocity all ramp vx 0 {shear_rate * box:.10g} y 0 {box:.10g} sum yes units box"
             )
         lines += [
             f"fix shear all deform 1 xy erate {shear_rate:.10g} remap v",
             *stress_commands(shear_rate),
-            f"variable strain equal {shear_rate * timestep:.10g}*(step-{compressed})",
+            f"variable strain equal {shear_rate * timestep:.10g}*(step-{compression_steps})",
             f"fix stress all ave/time {sample_every} 1 {sample_every} v_strain {cols} "
             f"c_lammps_pressure[*] file {stress_file}",
-            f"run {segment.end} upto start {compressed} stop {segment.last}",
+            f"run {segment.end} upto start {compression_steps} stop {segment.last}",
         ]
     return "\n".join(lines) + "\n"
 
@@ -456,7 +455,7 @@ def shear_flow(
             guard=guard,
         )
 
-    try:
+    with guard.explaining():
         resumed = run_in_segments(
             deck_of,
             first=0,
@@ -469,8 +468,6 @@ def shear_flow(
             ranks=ranks,
             launcher=launcher,
         )
-    except LammpsError as err:
-        raise guard.explain(err) from err
     _join_stress_parts(workdir, stress_file)
     discard_checkpoints(workdir)
     stats = loop_stats(log)
