@@ -1,11 +1,12 @@
 # Two commands for a fresh clone: `make run` (set up, then the main job) and
-# `make test` (set up, then the test suite).
+# `make test` (set up, then the test suite; `make test-fast` leaves out the
+# tests marked slow, those that run LAMMPS or Snakemake, in under a minute).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 
-.PHONY: setup run test lint benchmark clean
+.PHONY: setup run test test-fast lint config-docs benchmark clean
 
 $(BIN)/powderbed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -19,12 +20,19 @@ run: setup
 	$(BIN)/snakemake --cores $(CORES)
 
 test: setup
-	$(BIN)/python -m pytest -q
+	$(BIN)/pytest -q
+
+test-fast: setup
+	$(BIN)/pytest -q -m "not slow"
 
 lint: setup
 	$(BIN)/ruff check src tests workflow/scripts benchmarks
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 	$(BIN)/snakemake --lint
+
+# config/README.md's tables, from the schema and the config files
+config-docs: setup
+	$(BIN)/python -m powderbed.config_reference > config/README.md
 
 benchmark: setup
 	$(BIN)/python benchmarks/bench_spreading.py

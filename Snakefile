@@ -1,24 +1,26 @@
 # powderbed: blade spreaders for powder bed fusion by DEM on LAMMPS (Haeri 2017).
 # `snakemake --cores 2` builds every figure and table of the default config.
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
-from powderbed.fidelity import resolve_fidelity
+from powderbed.prepare import prepare_config
 
 min_version("9.0")
 
 
-configfile: "config/config.yaml"
+# the default scene, beside the Snakefile whatever --directory says;
+# `--configfile X` merges X over it (config/paper.yaml and
+# .test/config/config.yaml are such overlays: see config/README.md)
+configfile: f"{workflow.basedir}/config/config.yaml"
 
 
 report: "workflow/report/workflow.rst"
 
 
-# the knobs of the fidelity level the config does not set itself
-resolve_fidelity(config)
-
-
-validate(config, "workflow/schemas/config.schema.yaml")
+# drop an overlay's nulls, fill the knobs of the fidelity level the config does
+# not set itself, validate against the schema (powderbed/config.schema.yaml),
+# check what spans several keys
+prepare_config(config, f"{workflow.basedir}/config/fidelity.yaml")
 
 
 include: "workflow/rules/common.smk"

@@ -1,5 +1,7 @@
 # The paper's scale (Haeri 2017, Table 1 and Section 3.2), for a cluster:
 #   snakemake --configfile config/paper.yaml --cores N   (or a cluster profile)
+# An overlay on config/config.yaml: Snakemake merges this file over it (dicts
+# key by key, a list replaces the list), so only what differs is here.
 # Domain of Table 1: L_x = 2.46 mm = 24.6 D (periodic), L_y = 0.04 m = 400 D
 # (the bed's length), L_z = 0.03 m = 300 D (the box is open at the top, so L_z
 # only bounds the blade: its top at 100 D). The blade speed of the Fig. 6 sweep
@@ -9,18 +11,11 @@
 # three extra n_s at the best (a_s, b_s). The jamming study (Section 3.1,
 # Fig. 5) is its 60 runs: 20^3 rods, 10 volume fractions across 0.58 and 6
 # shear rates (gamma-dot* ~ 1.3e-4 .. 6.5e-3). Keys and units: config/README.md.
-fidelity: paper             # Table 1's domain, S_F 5, 20^3 rods: config/config.yaml's fidelity_levels
-material: {sphere_diameter: 0.0001, density: 1300.0, gravity: 9.81}
-contact: {k_n: 1500.0, restitution: 0.5, kt_over_kn: 0.2857142857142857, gammat_over_gamman: 0.5,
-  friction: 0.5, rolling_friction: 0.005}
-rods:
-  overlap: 0.5
-  aspect_ratios: [1.5, 2.0, 2.5]
-  fractions: [0.5, 0.3, 0.2]
-bed: {thickness: 10.0, packing_guess: 0.5, pour_velocity: 0.1, check_interval: 0.0002,
-  max_settle_time: 0.5, seed: 4242}
-spreading: {gap: 5.0, start_clearance: 1.0, travel_beyond_bed: 2.0}
-blade: {top: 100.0}
+fidelity: paper             # Table 1's domain, S_F 5, 20^3 rods: config/fidelity.yaml's paper level
+bed:
+  max_settle_time: 0.5      # s
+blade:
+  top: 100.0                # [D]
 roller: {radius: 100.0, angular_velocity: 10.0}
 sweep:                      # Fig. 6: a_s x b_s x n_s (45 runs), and n_s 7.5/10/15 at the best (a_s, b_s)
   - {n_s: 0.5, a_s: 10.0, b_s: 10.0, velocity: 0.03}
@@ -72,39 +67,20 @@ sweep:                      # Fig. 6: a_s x b_s x n_s (45 runs), and n_s 7.5/10/
   - {n_s: 7.5, a_s: 100.0, b_s: 50.0, velocity: 0.03}
   - {n_s: 10.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
   - {n_s: 15.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
-analysis:
-  height_samples: 5000
-run: {ranks_bed: 8, ranks_spreading: 4, ranks_shear: 8, thermo_interval: 0.001, checkpoint_steps: 100000}
+run: {ranks_bed: 8, ranks_spreading: 4, ranks_shear: 8, checkpoint_steps: 100000}
 
 shear:
   volume_fractions: [0.50, 0.54, 0.56, 0.57, 0.575, 0.58, 0.585, 0.59, 0.60, 0.62]
   shear_rates: [100.0, 200.0, 500.0, 1000.0, 2000.0, 5000.0]
   strain: 10.0
-  sample_strain: 0.01
   bond_stiffness: 10.0
-  initial_velocity: 1.0
-  seed: 11
-
-grains:                     # realistic grains from SEM images (Section 4.1)
-  sizes:                    # m, largest extent; image resources/sem/{name}.png (or .tif)
-    grain1: 2.0e-4
-    grain2: 1.75e-4
-    grain3: 2.25e-4
-    grain4: 2.0e-4
-    grain5: 1.875e-4
-    grain6: 2.125e-4
-  cells: 50                 # stair-step cells per direction of each bounding box
-  smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported
-  mc_seed: 7                # seed of the Monte Carlo check of Table 2
 
 # Fig. 11: the unscaled optimum blade (a_s = 100 D, b_s = 50 D) and the roller
 # at three speeds from the paper's lowest, 0.03 m/s, three seeds each
 grain_study:
   domain: {width: 24.6, bed_length: 400.0}
   bed_thickness: 10.0
-  gap: 5.0
   analysis_y: [50.0, 350.0]
   depth_below_surface: 1.5
-  blade: {n_s: 5.0, a_s: 100.0, b_s: 50.0}
   velocities: [0.03, 0.06, 0.09]
   seeds: [4242, 4243, 4244]

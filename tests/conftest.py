@@ -2,13 +2,15 @@ import os
 from pathlib import Path
 
 import pytest
-import yaml
+
+from powderbed.fidelity import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 D = 1.0e-4  # sphere diameter of the paper, m
 RHO = 1300.0
 
-TEST_CONFIG = yaml.safe_load((ROOT / ".test/config/config.yaml").read_text())
+# the test scene: its overlay on the default config, merged as Snakemake merges them
+TEST_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / ".test/config/config.yaml")
 # a small rod bed, thick enough that the box below its surface holds whole rods
 ROD_SCENE = {
     "domain": {"width": 6.0, "bed_length": 14.0},

@@ -7,9 +7,9 @@ import pytest
 import yaml
 
 from powderbed.config import check_config
+from powderbed.dem.contact import MAX_TIMESTEP_FRACTION
 from powderbed.fidelity import (
     KNOB_RANGES,
-    LEVELS_FILE,
     FidelityError,
     check_knob_ranges,
     fidelity_levels,
@@ -19,6 +19,7 @@ from powderbed.fidelity import (
 from tests.conftest import ROOT
 
 DEFAULT = ROOT / "config/config.yaml"
+LEVELS_FILE = ROOT / "config/fidelity.yaml"
 
 
 def _knob(config, dotted):
@@ -29,7 +30,7 @@ def _knob(config, dotted):
 
 @pytest.mark.parametrize("level", ["quick", "standard", "paper"])
 def test_the_fidelity_key_sets_every_knob_of_its_level(level, tmp_path):
-    levels = fidelity_levels()
+    levels = fidelity_levels(LEVELS_FILE)
     assert set(levels[level]) == set(KNOB_RANGES), "every level sets every knob"
     picked = tmp_path / "level.yaml"
     picked.write_text(yaml.safe_dump({"fidelity": level}))
@@ -46,12 +47,42 @@ def test_a_knob_set_in_its_section_wins_over_the_level(tmp_path):
     )
     config = load_config(DEFAULT, override)
     assert config["contact"]["timestep_fraction"] == 0.02
-    assert config["domain"]["width"] == fidelity_levels()["quick"]["domain.width"]
+    assert config["domain"]["width"] == fidelity_levels(LEVELS_FILE)["quick"]["domain.width"]
+
+
+def test_the_levels_file_is_the_one_beside_the_first_config_unless_given(tmp_path):
+    levels = yaml.safe_load(LEVELS_FILE.read_text())
+    levels["quick"]["contact.timestep_fraction"] = 0.07
+    mine = tmp_path / "levels.yaml"
+    mine.write_text(yaml.safe_dump(levels))
+    picked = tmp_path / "quick.yaml"
+    picked.write_text(yaml.safe_dump({"fidelity": "quick"}))
+    assert load_config(DEFAULT, picked)["contact"]["timestep_fraction"] == 0.1
+    config = load_config(DEFAULT, picked, levels=mine)
+    assert config["contact"]["timestep_fraction"] == 0.07
+
+
+def test_an_overlay_removes_a_key_of_the_default_with_null(tmp_path):
+    overlay = tmp_path / "overlay.yaml"
+    overlay.write_text(
+        "grains: {sizes: {grain2: null}}\nsweep: [{n_s: 1.0, a_s: 2.0, b_s: 3.0, velocity: 0.1}]\n"
+    )
+    config = load_config(DEFAULT, overlay)
+    default = load_config(DEFAULT)
+    assert set(config["grains"]["sizes"]) == set(default["grains"]["sizes"]) - {"grain2"}
+    assert config["sweep"] == [
+        {"n_s": 1.0, "a_s": 2.0, "b_s": 3.0, "velocity": 0.1}
+    ]  # lists replace
+    assert config["grains"]["cells"] == default["grains"]["cells"]  # dicts merge key by key
+
+
+def test_the_timestep_knob_ends_where_the_contact_model_refuses():
+    assert KNOB_RANGES["contact.timestep_fraction"][1] == MAX_TIMESTEP_FRACTION
 
 
 def test_an_unknown_level_is_refused_naming_the_levels():
     with pytest.raises(FidelityError, match=r"fidelity = 'fastest' is not a level .*quick"):
-        resolve_fidelity({"fidelity": "fastest"})
+        resolve_fidelity({"fidelity": "fastest"}, LEVELS_FILE)
 
 
 def test_a_level_naming_a_key_that_is_no_knob_is_refused(tmp_path):

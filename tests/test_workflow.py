@@ -1,5 +1,6 @@
-"""The Snakemake workflow: config checks, a tiny end-to-end run on LAMMPS, and
-that editing the config re-runs only what depends on the edit."""
+"""The Snakemake workflow: config checks end to end, a tiny end-to-end run on
+LAMMPS, and that editing the config re-runs only what depends on the edit.
+(Every bad-config case is checked in-process in tests/test_config_checks.py.)"""
 
 import copy
 import json
@@ -14,11 +15,25 @@ import pytest
 import yaml
 
 from powderbed.cost import predicted_runs, throughputs
+from powderbed.fidelity import load_config
 from powderbed.figures.roller_vs_blade import replicate_stats
-from tests.conftest import ROOT
+from tests.conftest import ROOT, TEST_CONFIG
+from tests.test_config_checks import edit
 
-SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
-TEST_CONFIG = yaml.safe_load((ROOT / ".test/config/config.yaml").read_text())
+pytestmark = pytest.mark.slow  # every test runs Snakemake, most of them LAMMPS
+
+# the tests pass whole configs (TEST_CONFIG, or one merged from the overlays):
+# each replaces the default the Snakefile would merge it over
+SNAKEMAKE = [
+    sys.executable,
+    "-m",
+    "snakemake",
+    "--snakefile",
+    str(ROOT / "Snakefile"),
+    "--replace-workflow-config",
+]
+# the paper's scale as Snakemake builds it: its overlay over the default
+PAPER_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/paper.yaml")
 
 
 def snakemake(workdir: Path, config: dict, *args: str) -> subprocess.CompletedProcess:
@@ -222,65 +237,24 @@ def test_new_contact_stiffness_rebuilds_the_bed(finished):
     assert jobs.get("spread_roller") == replicates
 
 
-def _edit(config, dotted, value):
-    config = copy.deepcopy(config)
-    *path, key = dotted.split(".")
-    node = config
-    for p in path:
-        node = node[int(p)] if isinstance(node, list) else node[p]
-    if value is None:
-        del node[key]
-    else:
-        node[key] = value
-    return config
-
-
 @pytest.mark.parametrize(
     "dotted, value, named",
     [
-        ("contact.k_nn", 1500.0, "k_nn"),  # misspelt key
-        # one step past the edge the stability test covers (0.1 t_c): refused
-        ("contact.timestep_fraction", 0.101, "contact.timestep_fraction = 0.101 is outside"),
-        ("grains.smoothing", 0.9, "grains.smoothing = 0.9 is outside the range the stability"),
-        ("shear.lattice", 2, "[3, 30]"),
-        ("domain.width", 3.0, "domain.width"),
-        ("fidelity", "fastest", "fidelity = 'fastest' is not a level"),
-        ("spreading.gap", 0.5, "gap"),
-        ("roller.radius", 1.0, "roller.radius"),
-        ("roller.angular_velocity", -10.0, "roller.angular_velocity"),
-        ("grain_study.analysis_y", [1.0, 50.0], "grain_study.analysis_y"),
-        ("grain_study.seeds", [], "seeds"),
-        ("sweep.1.n_s", 0.0, "instance['sweep'][1]"),
-        ("sweep.1.n_s", "two", "instance['sweep'][1]"),  # a non-numeric value
-        ("sweep.1.velocity", None, "instance['sweep'][1]"),  # a missing column
-        ("rods.fractions", [0.0, 0.0, 0.0], "empty"),
-        ("rods.aspect_ratios", [], "aspect_ratios"),
-        ("rods.aspect_ratios", [1.5, 1.7, 2.5], "1.7"),
-        ("blade.sphere_spacing", 1.5, "sphere_spacing"),
-        ("shear.volume_fractions", [0.4, 0.7], "random close packing"),
-        ("shear.shear_rates", [2000.0, 1.0e6], "shear.shear_rates"),
-        ("shear.bond_stiffness", 0.5, "bond_stiffness"),
+        ("contact.k_nn", 1500.0, "k_nn"),  # misspelt key: the schema
+        ("roller.radius", 1.0, "roller.radius"),  # a check across keys: check_config
     ],
 )
 def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, dotted, value, named):
-    proc = snakemake(tmp_path, _edit(TEST_CONFIG, dotted, value), "--dry-run", "--cores", "1")
+    """Two of the bad configs of tests/test_config_checks.py end to end: the
+    Snakefile prepares its config with that same function."""
+    proc = snakemake(tmp_path, edit(TEST_CONFIG, dotted, value), "--dry-run", "--cores", "1")
     assert proc.returncode != 0
     assert named in proc.stderr + proc.stdout
     assert not (tmp_path / "results").exists()
 
 
-def test_a_repeated_sweep_row_is_refused_naming_both_rows(tmp_path):
-    config = copy.deepcopy(TEST_CONFIG)
-    config["sweep"].append(dict(config["sweep"][0]))
-    proc = snakemake(tmp_path, config, "--dry-run", "--cores", "1")
-    assert proc.returncode != 0
-    last = len(config["sweep"]) - 1
-    assert f"sweep[0] and sweep[{last}] are the same run" in proc.stderr + proc.stdout
-
-
 def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
-    config = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
-    jobs = planned_jobs(tmp_path, config)
+    jobs = planned_jobs(tmp_path, PAPER_CONFIG)
     seeds, speeds = 3, 3
     assert jobs["rainfall_bed"] == 1 + seeds
     assert jobs["spread_blade"] == 48 + seeds * speeds
@@ -291,9 +265,8 @@ def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
 def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
     """On a machine without SLURM the profile still plans; every DEM job asks
     for its MPI ranks and srun."""
-    config = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
     proc = snakemake(
-        tmp_path, config, "--dry-run", "--workflow-profile", str(ROOT / "workflow/profiles/slurm")
+        tmp_path, PAPER_CONFIG, "--dry-run", "--workflow-profile", str(ROOT / "workflow/profiles/slurm")
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = proc.stdout.split("\nrule ")[1:]

@@ -1,10 +1,12 @@
 """Fidelity levels: one key sets every knob that costs run time.
 
-`fidelity: quick | standard | paper` picks a level of config/fidelity.yaml,
-which gives each knob (a dotted key such as `contact.timestep_fraction`) its
-value. A knob written in its own section of the config wins over the level,
-so any single knob can still be set by hand. Every knob has the range the stability tests cover
-(tests/test_stability.py and the scenes of the other tests); a value outside
+`fidelity: quick | standard | paper` picks a level of a levels file (the
+pipeline's is config/fidelity.yaml, beside its config), which gives each knob
+(a dotted key such as `contact.timestep_fraction`) its value. A knob written in
+its own section of the config wins over the level, so any single knob can
+still be set by hand. Every knob has the range the stability tests cover
+(tests/test_stability.py and the scenes of the other tests), the `x-covered` of
+its key in the schema (config.schema.yaml, beside this module); a value outside
 it is refused, naming the key and the range.
 """
 
@@ -13,33 +15,36 @@ from pathlib import Path
 
 import yaml
 
-from powderbed.dem.contact import MAX_TIMESTEP_FRACTION
+# the config's schema: type, unit, description and (knobs) covered range of every key
+SCHEMA = Path(__file__).with_name("config.schema.yaml")
 
-# the pipeline runs from its clone: the levels sit in its config/ folder
-LEVELS_FILE = Path(__file__).resolve().parents[2] / "config" / "fidelity.yaml"
+# the levels file's name: load_config finds it beside the first config file
+LEVELS_NAME = "fidelity.yaml"
 
-# knob -> (lowest, highest) value the stability tests cover
-KNOB_RANGES = {
-    # energy bounded in an undamped gas at the edge (tests/test_stability.py)
-    "contact.timestep_fraction": (1e-3, MAX_TIMESTEP_FRACTION),
-    # [D]: the narrowest periodic width a test spreads (grain scenes); the paper's is 24.6
-    "domain.width": (4.0, 50.0),
-    # [D]: the shortest poured bed of a test; the paper's is 400
-    "domain.bed_length": (8.0, 800.0),
-    # [D]: the Voronoi measurement box along the bed (lower and upper end), and
-    # how far below the mean surface its top lies (its bottom is the wall)
-    "analysis.box.y": (0.0, 800.0),
-    "analysis.box.depth_below_surface": (0.0, 3.0),
-    # [D]: blade spheres (the coarsest and the finest blade a test builds)
-    "blade.sphere_diameter": (0.5, 2.0),
-    "blade.sphere_spacing": (0.25, 1.0),
-    # J: mean kinetic energy per body below which a bed counts as settled
-    "bed.ke_per_body": (1e-16, 1e-12),
-    # S_F of the grains' multi-sphere approximation: 1 is the finest (hundreds of spheres)
-    "grains.smoothing": (1.0, 10.0),
-    # rods per side of the shear study's lattice (27 to 27,000 rods)
-    "shear.lattice": (3, 30),
-}
+
+def schema() -> dict:
+    return yaml.safe_load(SCHEMA.read_text())
+
+
+def schema_keys(node: dict, prefix: str = ""):
+    """(dotted key, its schema node) of every property below `node`, in the
+    schema's order; the rows of an array of objects are `key[i]`."""
+    for name, prop in node.get("properties", {}).items():
+        key = f"{prefix}{name}"
+        yield key, prop
+        yield from schema_keys(prop, f"{key}.")
+        if isinstance(prop.get("items"), dict) and "properties" in prop["items"]:
+            yield from schema_keys(prop["items"], f"{key}[i].")
+
+
+def _knob_ranges() -> dict[str, tuple]:
+    return {
+        key: tuple(prop["x-covered"]) for key, prop in schema_keys(schema()) if "x-covered" in prop
+    }
+
+
+# knob -> (lowest, highest) value the stability tests cover (the schema's x-covered)
+KNOB_RANGES = _knob_ranges()
 
 
 class FidelityError(ValueError):
@@ -66,8 +71,8 @@ def set_knob(config: dict, dotted: str, value) -> None:
     node[last] = copy.deepcopy(value)
 
 
-def fidelity_levels(path: Path = LEVELS_FILE) -> dict:
-    """The levels, each checked to name knobs only."""
+def fidelity_levels(path: Path | str) -> dict:
+    """The levels of a levels file, each checked to name knobs only."""
     levels = yaml.safe_load(Path(path).read_text())
     for name, knobs in levels.items():
         unknown = sorted(set(knobs) - set(KNOB_RANGES))
@@ -79,14 +84,14 @@ def fidelity_levels(path: Path = LEVELS_FILE) -> dict:
     return levels
 
 
-def resolve_fidelity(config: dict, levels_file: Path = LEVELS_FILE) -> dict:
-    """Fill every knob the config does not set from its fidelity level (in
-    place, and returned); refuse an unknown level."""
+def resolve_fidelity(config: dict, levels_file: Path | str) -> dict:
+    """Fill every knob the config does not set from its fidelity level of
+    `levels_file` (in place, and returned); refuse an unknown level."""
     levels = fidelity_levels(levels_file)
     level = config.get("fidelity")
     if level not in levels:
         raise FidelityError(
-            f"fidelity = {level!r} is not a level of {levels_file.name}: expected one of "
+            f"fidelity = {level!r} is not a level of {Path(levels_file).name}: expected one of "
             f"{sorted(levels)}"
         )
     for knob, value in levels[level].items():
@@ -113,20 +118,35 @@ def check_knob_ranges(config: dict) -> None:
             check_knob(knob, knob, value)
 
 
-def _merge(base: dict, update: dict) -> dict:
-    """Snakemake's merge of config files: dicts key by key, anything else replaced."""
+def merge_config(base: dict, update: dict) -> dict:
+    """Snakemake's merge of config files (snakemake.utils.update_config):
+    dicts key by key, anything else (lists too) replaced."""
     for key, value in update.items():
         if isinstance(value, dict) and isinstance(base.get(key), dict):
-            _merge(base[key], value)
+            merge_config(base[key], value)
         else:
             base[key] = copy.deepcopy(value)
     return base
 
 
-def load_config(*paths: Path | str) -> dict:
-    """The config Snakemake builds from these files, merged in order, with
-    its fidelity level applied."""
+def drop_unset(config: dict) -> dict:
+    """Remove every key whose value is null (in place, and returned): an
+    overlay removes a key of the config it is merged over by setting it to
+    null, since a merge can only add and replace."""
+    for key in [k for k, v in config.items() if v is None]:
+        del config[key]
+    for value in config.values():
+        if isinstance(value, dict):
+            drop_unset(value)
+    return config
+
+
+def load_config(*paths: Path | str, levels: Path | str | None = None) -> dict:
+    """The config Snakemake builds from these files, merged in order (the
+    nulls of an overlay removing keys), with its fidelity level of `levels`
+    applied; by default the fidelity.yaml beside the first file."""
     config: dict = {}
     for path in paths:
-        _merge(config, yaml.safe_load(Path(path).read_text()) or {})
-    return resolve_fidelity(config)
+        merge_config(config, yaml.safe_load(Path(path).read_text()) or {})
+    drop_unset(config)
+    return resolve_fidelity(config, levels or Path(paths[0]).parent / LEVELS_NAME)

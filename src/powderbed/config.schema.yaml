@@ -1,0 +1,608 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+# The one home of every config key: its type and bounds (checked before any
+# job starts), its meaning (`description`, with the paper's reference where
+# there is one), its unit (`x-unit`: "[D]" is a length in sphere diameters,
+# material.sphere_diameter; "-" is dimensionless) and, for the fidelity knobs,
+# the range the stability tests cover (`x-covered: [lo, hi]`, refused outside
+# it by powderbed.fidelity, which reads it from here). config/README.md's
+# tables are generated from this file (python -m powderbed.config_reference);
+# the defaults are config/config.yaml's, the knobs' values config/fidelity.yaml's.
+description: powderbed configuration
+type: object
+additionalProperties: false
+required: [fidelity, material, contact, rods, domain, bed, spreading, blade,
+           roller, sweep, analysis, run, shear, grains, grain_study]
+
+definitions:
+  positive: {type: number, exclusiveMinimum: 0}
+  positive_list:
+    type: array
+    minItems: 1
+    items: {type: number, exclusiveMinimum: 0}
+  gap:
+    description: lowest point of a spreader above the wall [D]; below one diameter no layer forms
+    type: number
+    minimum: 1
+  range:
+    type: array
+    minItems: 2
+    maxItems: 2
+    items: {type: number}
+
+properties:
+  fidelity:
+    description: >-
+      the level of `config/fidelity.yaml` that sets every knob the config does not set
+      itself (the table of levels above)
+    x-unit: "-"
+    type: string
+
+  material:
+    description: the material of the bodies
+    type: object
+    additionalProperties: false
+    required: [sphere_diameter, density, gravity]
+    properties:
+      sphere_diameter:
+        description: >-
+          D_sph, diameter of the spheres that make up the rods (Table 1: 1e-4); the unit
+          [D] of every length marked so
+        x-unit: m
+        $ref: "#/definitions/positive"
+      density:
+        description: "particle density, PEEK (Table 1: 1300)"
+        x-unit: kg/m3
+        $ref: "#/definitions/positive"
+      gravity:
+        description: gravitational acceleration, along -z
+        x-unit: m/s2
+        type: number
+        minimum: 0
+
+  contact:
+    description: the contact model of every pair of bodies and of the walls (Eq. 1-5)
+    type: object
+    additionalProperties: false
+    required: [k_n, restitution, kt_over_kn, gammat_over_gamman, friction, rolling_friction,
+               timestep_fraction]
+    properties:
+      k_n:
+        description: normal spring constant kappa_n (Eq. 1, 4; 1500)
+        x-unit: N/m
+        $ref: "#/definitions/positive"
+      restitution:
+        description: >-
+          coefficient of restitution E; the normal damping of every contact follows from it
+          and the contact's effective mass by Eq. 5 (0.5)
+        x-unit: "-"
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+      kt_over_kn:
+        description: kappa_t / kappa_n (2/7)
+        x-unit: "-"
+        type: number
+        minimum: 0
+      gammat_over_gamman:
+        description: gamma_t / gamma_n (1/2)
+        x-unit: "-"
+        type: number
+        minimum: 0
+      friction:
+        description: Coulomb friction mu_c, particle-particle, particle-wall and particle-blade (0.5)
+        x-unit: "-"
+        type: number
+        minimum: 0
+      rolling_friction:
+        description: rolling friction mu_r (Eq. 3), bottom wall only (0.005)
+        x-unit: "-"
+        type: number
+        minimum: 0
+      timestep_fraction:
+        description: >-
+          dt / t_c, with t_c the collision time of the two lightest bodies (a fidelity knob;
+          the paper does not give its timestep)
+        x-unit: "-"
+        $ref: "#/definitions/positive"
+        # energy bounded in an undamped gas at the edge (tests/test_stability.py);
+        # the edge is powderbed.dem.contact.MAX_TIMESTEP_FRACTION (a test checks they agree)
+        x-covered: [1.0e-3, 0.1]
+
+  rods:
+    description: the rod mix of the sweep and of the jamming study
+    type: object
+    additionalProperties: false
+    required: [overlap, aspect_ratios, fractions]
+    properties:
+      overlap:
+        description: overlap l of neighbouring spheres in a rod (0.5)
+        x-unit: "[D]"
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+      aspect_ratios:
+        description: >-
+          A_r of each rod type; each must need a whole number of spheres (1.5, 2.0, 2.5 -> 2,
+          3, 4 spheres)
+        x-unit: "-"
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 1}
+      fractions:
+        description: number fraction of each rod type, same order, summing to 1 (0.5, 0.3, 0.2)
+        x-unit: "-"
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 0}
+
+  domain:
+    description: the rod sweep's simulation box (both keys are fidelity knobs)
+    type: object
+    additionalProperties: false
+    required: [width, bed_length]
+    properties:
+      width:
+        description: "L_x, the periodic width (paper: 24.6; a fidelity knob)"
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
+        # the narrowest periodic width a test spreads (grain scenes); the paper's is 24.6
+        x-covered: [4.0, 50.0]
+      bed_length:
+        description: "length along y of the poured bed (paper: 400; a fidelity knob)"
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
+        # the shortest poured bed of a test; the paper's is 400
+        x-covered: [8.0, 800.0]
+
+  bed:
+    description: the poured bed (rainfall) the spreaders spread
+    type: object
+    additionalProperties: false
+    required: [thickness, packing_guess, pour_velocity, ke_per_body, check_interval,
+               max_settle_time, seed]
+    properties:
+      thickness:
+        description: delta_init, target thickness of the poured bed (10); sets the number of bodies
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
+      packing_guess:
+        description: solid fraction used to turn `bed.thickness` into a number of bodies
+        x-unit: "-"
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 0.75
+      pour_velocity:
+        description: downward speed of the bodies when the rain starts
+        x-unit: m/s
+        type: number
+        minimum: 0
+      ke_per_body:
+        description: >-
+          the bed is settled once the mean kinetic energy (translational + rotational) per
+          body is below this (a fidelity knob)
+        x-unit: J
+        $ref: "#/definitions/positive"
+        # mean kinetic energy per body below which a bed counts as settled; the
+        # stability tests pour at the upper end (tests/test_stability.py)
+        x-covered: [1.0e-16, 1.0e-12]
+      check_interval:
+        description: simulated time between checks of the settling criterion
+        x-unit: s
+        $ref: "#/definitions/positive"
+      max_settle_time:
+        description: the rainfall fails (with the reason in its log) if not settled by then
+        x-unit: s
+        $ref: "#/definitions/positive"
+      seed:
+        description: seed of the random cloud the rain starts from
+        x-unit: "-"
+        type: integer
+        minimum: 1
+
+  spreading:
+    description: what both spreaders share
+    type: object
+    additionalProperties: false
+    required: [gap, start_clearance, travel_beyond_bed]
+    properties:
+      gap:
+        description: >-
+          delta_blade, a spreader's lowest point above the bottom wall (5), the rod sweep's;
+          at least 1
+        x-unit: "[D]"
+        $ref: "#/definitions/gap"
+      start_clearance:
+        description: >-
+          a spreader's front edge starts this far behind the rearmost bed sphere that reaches
+          above the gap
+        x-unit: "[D]"
+        type: number
+        minimum: 0
+      travel_beyond_bed:
+        description: >-
+          a spreader stops when the last of it that touches the layer (the blade's back edge,
+          the roller's lowest point) is this far past the bed's end
+        x-unit: "[D]"
+        type: number
+        minimum: 0
+
+  blade:
+    description: the blade, made of spheres on its super-ellipse profile (Eq. 6)
+    type: object
+    additionalProperties: false
+    required: [top, sphere_diameter, sphere_spacing]
+    properties:
+      top:
+        description: >-
+          height of the blade's top edge above the wall (the paper's h_s >> b_s): the heap
+          must not spill over it; above gap + b_s of every blade run
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
+      sphere_diameter:
+        description: diameter of the spheres that make up the blade surface (a fidelity knob)
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
+        # the coarsest and the finest blade a test builds
+        x-covered: [0.5, 2.0]
+      sphere_spacing:
+        description: >-
+          their spacing along the profile and across x; below `blade.sphere_diameter` (a
+          fidelity knob)
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
+        # the coarsest and the finest blade a test builds
+        x-covered: [0.25, 1.0]
+
+  roller:
+    description: the counter-rotating roller of the grain study (Fig. 11)
+    type: object
+    additionalProperties: false
+    required: [radius, angular_velocity]
+    properties:
+      radius:
+        description: radius of the counter-rotating roller; at least `grain_study.gap`
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
+      angular_velocity:
+        description: >-
+          spin about +x while the roller travels along +y: >= 0, counter-rotating (front face
+          moving up, lowest point moving forward at V + omega R); a negative value (rolling
+          like a wheel) is refused
+        x-unit: rad/s
+        type: number
+
+  sweep:
+    description: the rod sweep as a table, one row per blade run `{n_s, a_s, b_s, velocity}`
+    x-unit: table
+    type: array
+    minItems: 1
+    items:
+      type: object
+      additionalProperties: false
+      required: [n_s, a_s, b_s, velocity]
+      properties:
+        n_s:
+          description: super-ellipse exponent n_s (Eq. 6)
+          x-unit: "-"
+          $ref: "#/definitions/positive"
+        a_s:
+          description: half thickness a_s (Eq. 6)
+          x-unit: "[D]"
+          $ref: "#/definitions/positive"
+        b_s:
+          description: head height b_s (Eq. 6)
+          x-unit: "[D]"
+          $ref: "#/definitions/positive"
+        velocity:
+          description: translational velocity V of the blade
+          x-unit: m/s
+          $ref: "#/definitions/positive"
+
+  analysis:
+    description: the measurement of a spread layer
+    type: object
+    additionalProperties: false
+    required: [box, height_samples]
+    properties:
+      box:
+        description: the Voronoi measurement box of the rod sweep
+        type: object
+        additionalProperties: false
+        required: [y, depth_below_surface]
+        properties:
+          y:
+            description: >-
+              the measurement box along the bed, away from its ends (the box spans the full
+              width in x); inside the spread layer (a fidelity knob)
+            x-unit: "[D]"
+            $ref: "#/definitions/range"
+            # the Voronoi measurement box along the bed (lower and upper end): the longest bed
+            x-covered: [0.0, 800.0]
+          depth_below_surface:
+            description: >-
+              the box reaches from the wall to this far below the mean surface height: Voronoi
+              cells next to free space stretch into it, so bodies at the surface must stay out;
+              a body counts when every sphere centre is inside (a fidelity knob)
+            x-unit: "[D]"
+            type: number
+            minimum: 0
+            # how far below the mean surface the box's top lies (its bottom is the wall)
+            x-covered: [0.0, 3.0]
+      height_samples:
+        description: number of surface heights for epsilon (Eq. 11; 5000)
+        x-unit: "-"
+        type: integer
+        minimum: 100
+
+  run:
+    description: how the DEM jobs run
+    type: object
+    additionalProperties: false
+    required: [ranks_bed, ranks_spreading, ranks_shear, thermo_interval, checkpoint_steps]
+    properties:
+      ranks_bed:
+        description: MPI ranks of the rainfall (the bed is a single job)
+        x-unit: "-"
+        type: integer
+        minimum: 1
+      ranks_spreading:
+        description: MPI ranks of each spreading run (runs go side by side)
+        x-unit: "-"
+        type: integer
+        minimum: 1
+      ranks_shear:
+        description: MPI ranks per shear-flow run
+        x-unit: "-"
+        type: integer
+        minimum: 1
+      thermo_interval:
+        description: simulated time between thermo lines in the LAMMPS logs
+        x-unit: s
+        $ref: "#/definitions/positive"
+      checkpoint_steps:
+        description: >-
+          a spreading or shear run is cut into segments this long, each ending with a restart
+          file in the run's `checkpoint/` folder; a killed run resumes from the last one and
+          repeats the uninterrupted run digit for digit; 0 writes none. The default (10^6) is
+          longer than any default run: only long runs (the paper's, 10^5) are cut. Changing it
+          re-runs the DEM jobs: a run cut elsewhere is another realisation of the same flow
+        x-unit: steps
+        type: integer
+        minimum: 0
+
+  grains:
+    description: realistic grains from SEM images (Section 4.1)
+    type: object
+    additionalProperties: false
+    required: [sizes, cells, smoothing, smoothing_report, mc_seed]
+    properties:
+      sizes:
+        description: >-
+          one entry per grain: its name (the image `resources/sem/{name}.png` or `.tif`, or
+          `resources/stl/{name}.stl`) and its largest extent (default 1.75-2.25e-4, as long
+          as the rods: see the main README)
+        x-unit: m
+        type: object
+        minProperties: 1
+        propertyNames: {pattern: "^[A-Za-z0-9]+$"}
+        additionalProperties: {$ref: "#/definitions/positive"}
+      cells:
+        description: >-
+          stair-step cells per direction of each grain's bounding box (n; 50 in the paper, at
+          least 10: below 10 a grain is not resolved)
+        x-unit: "-"
+        type: integer
+        minimum: 10
+      smoothing:
+        description: smoothing factor S_F of the molecule files (5 in the paper; a fidelity knob)
+        x-unit: "-"
+        $ref: "#/definitions/positive"
+        # S_F of the grains' multi-sphere approximation: 1 is the finest (hundreds of
+        # spheres; the stability tests pour grains at it)
+        x-covered: [1.0, 10.0]
+      smoothing_report:
+        description: S_F values whose MSA sphere counts are reported and drawn in Fig. 9 (1, 3, 5)
+        x-unit: "-"
+        type: array
+        minItems: 1
+        items: {type: number, minimum: 1}
+      mc_seed:
+        description: seed of the Monte Carlo integration that checks the stair-step inertia (Table 2)
+        x-unit: "-"
+        type: integer
+        minimum: 0
+
+  shear:
+    description: "the jamming study (Section 3.1, Fig. 5): simple shear of the rod mix, Lees-Edwards boundaries"
+    type: object
+    additionalProperties: false
+    required: [lattice, volume_fractions, shear_rates, strain, sample_strain, bond_stiffness,
+               initial_velocity, seed]
+    properties:
+      lattice:
+        description: >-
+          rods per side of the starting cubic lattice: N_p = lattice^3 (Section 3.1: 20), in
+          the 0.5/0.3/0.2 mix of `rods` (a fidelity knob)
+        x-unit: "-"
+        type: integer
+        minimum: 1
+        # rods per side of the shear study's lattice: 27 to 27,000 rods (the test
+        # scene's 3 to beyond the paper's 20)
+        x-covered: [3, 30]
+      volume_fractions:
+        description: >-
+          phi of the runs (each compressed to from the lattice); at or above 0.64 (random
+          close packing) refused
+        x-unit: "-"
+        $ref: "#/definitions/positive_list"
+      shear_rates:
+        description: gamma-dot of the runs; refused where the strain per timestep gamma-dot dt exceeds 1e-3
+        x-unit: 1/s
+        $ref: "#/definitions/positive_list"
+      strain:
+        description: shear strain of each run after the compression (the steady state is found in it)
+        x-unit: "-"
+        $ref: "#/definitions/positive"
+      sample_strain:
+        description: shear strain between two stress samples (Eq. 7)
+        x-unit: "-"
+        $ref: "#/definitions/positive"
+      bond_stiffness:
+        description: >-
+          normal and shear stiffness of the bonds holding a rod's spheres together (>= 1:
+          bonds softer than a contact bend a rod as much as its contacts overlap; the timestep
+          shrinks as 1/sqrt of it)
+        x-unit: "[k_n]"
+        type: number
+        minimum: 1
+      initial_velocity:
+        description: standard deviation of each rod's random velocity components on the lattice
+        x-unit: "[gamma-dot D_eqv]"
+        type: number
+        minimum: 0
+      seed:
+        description: seed of the lattice's orientations, rod order and velocities
+        x-unit: "-"
+        type: integer
+        minimum: 0
+
+  grain_study:
+    description: >-
+      Section 4.2, Fig. 11: roller vs optimised blade, grains 1-6 in equal numbers; its own
+      domain, bed thickness, gap and box, everything else from the same sections as the rod
+      sweep
+    type: object
+    additionalProperties: false
+    required: [domain, bed_thickness, gap, analysis_y, depth_below_surface, blade, velocities,
+               seeds]
+    properties:
+      domain:
+        description: the grain study's simulation box
+        type: object
+        additionalProperties: false
+        required: [width, bed_length]
+        properties:
+          width:
+            description: L_x of the grain study's scene (Fig. 11), periodic
+            x-unit: "[D]"
+            type: number
+            minimum: 4
+          bed_length:
+            description: its poured bed's length
+            x-unit: "[D]"
+            $ref: "#/definitions/positive"
+      bed_thickness:
+        description: >-
+          its bed's target thickness (sets the number of grains; `bed.packing_guess` turns it
+          into a count)
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
+      gap:
+        description: lowest point of both spreaders above the wall
+        x-unit: "[D]"
+        $ref: "#/definitions/gap"
+      analysis_y:
+        description: its measurement box along the bed
+        x-unit: "[D]"
+        $ref: "#/definitions/range"
+      depth_below_surface:
+        description: >-
+          its box top below the mean surface (as `analysis.box.depth_below_surface`; the
+          synthetic grains lie flat, about 0.8 D thick, so less than for rods)
+        x-unit: "[D]"
+        type: number
+        minimum: 0
+      blade:
+        description: >-
+          the optimised blade (the paper's 5, 100 D, 50 D); a_s and b_s are multiplied by
+          `bed_length / 400` where the bed is shorter than the paper's L_y = 400 D
+        type: object
+        additionalProperties: false
+        required: [n_s, a_s, b_s]
+        properties:
+          n_s:
+            description: its super-ellipse exponent n_s (Eq. 6)
+            x-unit: "-"
+            $ref: "#/definitions/positive"
+          a_s:
+            description: its half thickness a_s (Eq. 6), before the scaling
+            x-unit: "[D]"
+            $ref: "#/definitions/positive"
+          b_s:
+            description: its head height b_s (Eq. 6), before the scaling
+            x-unit: "[D]"
+            $ref: "#/definitions/positive"
+      velocities:
+        description: V of both spreaders (the paper's lowest is 0.03)
+        x-unit: m/s
+        $ref: "#/definitions/positive_list"
+      seeds:
+        description: >-
+          one poured bed per seed; each (spreader, V) runs on every bed, and the spread over
+          seeds is Fig. 11's error bars
+        x-unit: "-"
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+
+  tradeoff:
+    description: >-
+      the `tradeoff` target: what each fidelity knob costs in accuracy (optional section:
+      without it there is no `tradeoff` target)
+    type: object
+    additionalProperties: false
+    required: [seeds, case, reference, cheaper, smoothing]
+    properties:
+      seeds:
+        description: >-
+          replicate beds of every setting, whose spread is the noise a change is measured
+          against
+        x-unit: "-"
+        type: array
+        minItems: 1
+        items: {type: integer}
+      case:
+        description: the reference blade run
+        type: object
+        additionalProperties: false
+        required: [n_s, a_s, b_s, velocity]
+        properties:
+          n_s:
+            description: its super-ellipse exponent n_s (Eq. 6)
+            x-unit: "-"
+            $ref: "#/definitions/positive"
+          a_s:
+            description: its half thickness a_s (Eq. 6)
+            x-unit: "[D]"
+            $ref: "#/definitions/positive"
+          b_s:
+            description: its head height b_s (Eq. 6)
+            x-unit: "[D]"
+            $ref: "#/definitions/positive"
+          velocity:
+            description: its velocity V
+            x-unit: m/s
+            $ref: "#/definitions/positive"
+      reference:
+        description: >-
+          every measured knob at the most accurate value the machine affords (the knobs of
+          the fidelity levels but `grains.smoothing` and `shear.lattice`)
+        x-unit: knob values
+        type: object
+      cheaper:
+        description: >-
+          each knob alone at these values, every other at the reference; a setting that
+          changes the timestep, domain or settling pours its own beds, one of the blade only
+          re-runs on the reference beds, one of the measurement box re-analyses the reference
+          runs
+        x-unit: "knob: list"
+        type: object
+        additionalProperties: {type: array, minItems: 1}
+      smoothing:
+        description: >-
+          S_F values of the MSA knob, measured on the first grain without DEM (spheres per
+          grain against the volume and inertia errors of their union); the finest is its
+          reference
+        x-unit: "-"
+        $ref: "#/definitions/positive_list"

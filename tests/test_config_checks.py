@@ -1,0 +1,88 @@
+"""Bad configs are refused before any job, naming the key: in-process, through
+the one function the Snakefile prepares its config with (two of these cases
+also run end to end in tests/test_workflow.py). The overlays merged over the
+default are configs the pipeline runs."""
+
+import copy
+
+import pytest
+
+from powderbed.fidelity import load_config
+from powderbed.prepare import prepare_config
+from tests.conftest import ROOT, TEST_CONFIG
+
+LEVELS = ROOT / "config/fidelity.yaml"
+
+
+def edit(config, dotted, value):
+    """A copy of `config` with the value at a dotted key (list entries by
+    index) set, or removed where `value` is None."""
+    config = copy.deepcopy(config)
+    *path, key = dotted.split(".")
+    node = config
+    for p in path:
+        node = node[int(p)] if isinstance(node, list) else node[p]
+    if value is None:
+        del node[key]
+    else:
+        node[key] = value
+    return config
+
+
+@pytest.mark.parametrize("overlay", [None, "config/paper.yaml", ".test/config/config.yaml"])
+def test_the_default_and_each_overlay_on_it_are_valid_configs(overlay):
+    files = [ROOT / "config/config.yaml"] + ([ROOT / overlay] if overlay else [])
+    prepare_config(load_config(*files), LEVELS)
+
+
+def test_the_raw_test_config_prepares_to_what_the_tests_use():
+    """The Snakefile's path: the merged raw config, its nulls still in."""
+    import yaml
+    from snakemake.utils import update_config
+
+    raw = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    update_config(raw, yaml.safe_load((ROOT / ".test/config/config.yaml").read_text()))
+    assert raw["grains"]["sizes"]["grain3"] is None  # an overlay's null removes a key
+    assert prepare_config(raw, LEVELS) == TEST_CONFIG
+    assert sorted(TEST_CONFIG["grains"]["sizes"]) == ["grain1", "grain2"]
+
+
+@pytest.mark.parametrize(
+    "dotted, value, named",
+    [
+        ("contact.k_nn", 1500.0, "k_nn"),  # misspelt key
+        # one step past the edge the stability test covers (0.1 t_c): refused
+        ("contact.timestep_fraction", 0.101, "contact.timestep_fraction = 0.101 is outside"),
+        ("grains.smoothing", 0.9, "grains.smoothing = 0.9 is outside the range the stability"),
+        ("shear.lattice", 2, "[3, 30]"),
+        ("domain.width", 3.0, "domain.width"),
+        ("fidelity", "fastest", "fidelity = 'fastest' is not a level"),
+        ("spreading.gap", 0.5, "gap"),
+        ("roller.radius", 1.0, "roller.radius"),
+        ("roller.angular_velocity", -10.0, "roller.angular_velocity"),
+        ("grain_study.analysis_y", [1.0, 50.0], "grain_study.analysis_y"),
+        ("grain_study.seeds", [], "seeds"),
+        ("sweep.1.n_s", 0.0, "instance['sweep'][1]"),
+        ("sweep.1.n_s", "two", "instance['sweep'][1]"),  # a non-numeric value
+        ("sweep.1.velocity", None, "instance['sweep'][1]"),  # a missing column
+        ("rods.fractions", [0.0, 0.0, 0.0], "empty"),
+        ("rods.aspect_ratios", [], "aspect_ratios"),
+        ("rods.aspect_ratios", [1.5, 1.7, 2.5], "1.7"),
+        ("blade.sphere_spacing", 1.5, "sphere_spacing"),
+        ("shear.volume_fractions", [0.4, 0.7], "random close packing"),
+        ("shear.shear_rates", [2000.0, 1.0e6], "shear.shear_rates"),
+        ("shear.bond_stiffness", 0.5, "bond_stiffness"),
+    ],
+)
+def test_bad_config_is_refused_naming_the_key(dotted, value, named):
+    with pytest.raises(Exception) as refused:
+        prepare_config(edit(TEST_CONFIG, dotted, value), LEVELS)
+    assert named in str(refused.value)
+
+
+def test_a_repeated_sweep_row_is_refused_naming_both_rows():
+    config = copy.deepcopy(TEST_CONFIG)
+    config["sweep"].append(dict(config["sweep"][0]))
+    last = len(config["sweep"]) - 1
+    with pytest.raises(Exception, match=rf"sweep\[0\] and sweep\[{last}\] are the same run"):
+        prepare_config(config, LEVELS)
