@@ -148,6 +148,7 @@ def _assert_the_checkpoint_carries_on(writer: str, reader: str, workdir: Path, d
     assert np.abs(on[:, 5:8] - again[:, 5:8]).max() < 1e-2 * np.abs(on[:, 5:8]).max()
 
 
+@pytest.mark.slow
 def test_a_killed_spreading_run_resumes_and_repeats_the_uninterrupted_run(
     tmp_path, rod_bed, recorded
 ):
@@ -179,6 +180,7 @@ def test_a_killed_spreading_run_resumes_and_repeats_the_uninterrupted_run(
     assert "# from the checkpoint of step" in (killed / "log.lammps").read_text()
 
 
+@pytest.mark.slow
 def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_path, recorded):
     from powderbed.dem.shear import shear_flow
     from powderbed.grains.rods import rod_template
@@ -232,6 +234,7 @@ def killed_shear_workflow(tmp_path_factory):
     return workdir, config
 
 
+@pytest.mark.slow
 def test_a_killed_shear_run_is_not_complete_and_resumes_to_the_uninterrupted_result(
     killed_shear_workflow,
 ):

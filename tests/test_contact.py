@@ -47,6 +47,7 @@ def test_eq5_damping_gives_the_restitution(paper_contact):
     assert e == pytest.approx(0.5, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_sphere_dropped_on_wall_rebounds_with_restitution(lmp, paper_contact):
     dt = _scene(lmp, paper_contact, gravity=0.0)
     v_in = 0.2
@@ -56,6 +57,7 @@ def test_sphere_dropped_on_wall_rebounds_with_restitution(lmp, paper_contact):
     assert vz / v_in == pytest.approx(0.5, abs=0.02)
 
 
+@pytest.mark.slow
 def test_two_spheres_collide_with_restitution(lmp, paper_contact):
     dt = _scene(lmp, paper_contact, gravity=0.0)
     lmp.commands_list(
@@ -76,6 +78,7 @@ def test_two_spheres_collide_with_restitution(lmp, paper_contact):
     assert (v[1] - v[0]) / 0.2 == pytest.approx(0.5, abs=0.02)
 
 
+@pytest.mark.slow
 def test_sphere_sliding_on_wall_decelerates_at_mu_g(lmp, paper_contact):
     g = 9.81
     dt = _scene(lmp, paper_contact, gravity=g)

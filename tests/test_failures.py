@@ -16,6 +16,7 @@ from tests.conftest import D
 from tests.test_workflow import TEST_CONFIG, snakemake
 
 
+@pytest.mark.slow
 def test_lost_atoms_raise_with_lammps_message(tmp_path):
     deck = tmp_path / "in.lost"
     deck.write_text(
@@ -50,6 +51,7 @@ def test_dump_with_non_numeric_coordinates_is_refused(tmp_path):
         read_dump(tmp_path / "nan.dump")
 
 
+@pytest.mark.slow
 def test_bed_that_does_not_settle_fails_its_rule_and_writes_no_bed(tmp_path):
     config = copy.deepcopy(TEST_CONFIG)
     config["bed"]["max_settle_time"] = 2.0e-4
@@ -73,6 +75,7 @@ def test_lammps_runs_under_the_launcher_the_rule_asks_for(tmp_path):
     assert lammps_command(deck, log, 4, "srun")[:4] == ["srun", "-n", "4", lmp]
 
 
+@pytest.mark.slow
 def test_blow_up_guard_stops_a_run_far_beyond_the_collision_time(tmp_path, rod_bed):
     """A settled bed spread with a timestep 10 x its own (half the collision
     time, where the contact integration is unstable) stops within three

@@ -125,6 +125,7 @@ def test_sphere_count_falls_with_smoothing(capsule_cells):
     assert counts[0] > counts[1] >= counts[2] >= 1
 
 
+@pytest.mark.slow
 def test_lazy_greedy_matches_the_dense_matrix_greedy(capsule_cells):
     """The paper's algorithm on its N x N_int matrix chooses the same spheres."""
     for sf in (1.0, 3.0):

@@ -2,11 +2,14 @@
 spread between two replicate beds (real LAMMPS, MPICH's mpiexec)."""
 
 import numpy as np
+import pytest
 
 from powderbed.analysis.bed import analyse_bed
 from powderbed.analysis.dump import read_dump
 from powderbed.dem.runs import spread_with_blade
 from tests.conftest import TEST_CONFIG, pour_rod_bed, rod_blade_run
+
+pytestmark = pytest.mark.slow  # real LAMMPS
 
 BOX_Y = (2.0, 12.0)
 

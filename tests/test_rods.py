@@ -62,6 +62,7 @@ def test_overlap_is_not_counted_twice():
     assert props.volume < 2 * sphere
 
 
+@pytest.mark.slow
 def test_molecule_file_round_trip_and_lammps_reads_it(tmp_path, lmp):
     t = rod_template(2.5, D, 0.5, RHO)
     path = tmp_path / "rod.mol"

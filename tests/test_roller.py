@@ -46,6 +46,7 @@ def _force(lmp):
     return lmp.numpy.extract_atom("f")[0].copy()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("x", [3 * D, 0.01 * D, WIDTH - 0.01 * D])
 def test_roller_presses_down_with_the_spring_force(lmp, paper_contact, x):
     _sphere_under_roller(lmp, paper_contact, x, omega=0.0, velocity=0.0)
@@ -56,6 +57,7 @@ def test_roller_presses_down_with_the_spring_force(lmp, paper_contact, x):
     assert abs(f[0]) < 1e-9 * abs(f[2]) and abs(f[1]) < 1e-9 * abs(f[2])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("x", [3 * D, 0.01 * D])
 def test_roller_drags_at_its_surface_velocity(lmp, paper_contact, x):
     omega, velocity = 40.0, 0.01  # counter-rotating: bottom moves at V + omega R
@@ -73,6 +75,7 @@ def test_roller_drags_at_its_surface_velocity(lmp, paper_contact, x):
     assert abs(rate[0]) < 1e-6 * expected[1]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("x", [3 * D, 0.01 * D])
 def test_sliding_under_the_roller_feels_coulomb_friction(lmp, paper_contact, x):
     _sphere_under_roller(lmp, paper_contact, x, omega=40.0, velocity=0.0)

@@ -96,6 +96,7 @@ def test_voxelize_and_msa_commands(tmp_path, capsys):
     assert mol.exists()
 
 
+@pytest.mark.slow
 def test_grain_molecule_round_trips_through_lammps(tmp_path, grain_png, lmp):
     mesh = reconstruct(grain_png, 8e-5)
     template, summary = msa_report(mesh, 30, 5.0, RHO, "grain")
@@ -136,6 +137,7 @@ def grain_files(tmp_path_factory, grain_png):
     return folder / "grain.stl", folder / "grain.mol", template
 
 
+@pytest.mark.slow
 def test_a_grain_molecule_agrees_with_its_stl(grain_files):
     stl, mol, _ = grain_files
     check_molecule_file(mol)
@@ -143,6 +145,7 @@ def test_a_grain_molecule_agrees_with_its_stl(grain_files):
     assert errors["mass"] < 0.01 and errors["inertia"] < 0.02
 
 
+@pytest.mark.slow
 def test_a_molecule_file_lammps_refuses_is_named_with_lammps_reason(tmp_path, grain_files):
     _, mol, _ = grain_files
     broken = tmp_path / "broken.mol"
@@ -162,6 +165,7 @@ def test_mass_properties_that_disagree_with_the_stl_are_refused(tmp_path, grain_
         check_molecule_against_stl(heavier, stl, RHO)
 
 
+@pytest.mark.slow
 def test_the_bed_rule_checks_grains_before_pouring(tmp_path, grain_files):
     stl, _, template = grain_files
     p = template.props

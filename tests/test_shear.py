@@ -15,6 +15,8 @@ from powderbed.dem.guard import Guard
 from powderbed.grains.rods import rod_template
 from tests.conftest import RHO, D
 
+pytestmark = pytest.mark.slow  # real LAMMPS
+
 CONTACT = {
     "k_n": 1500.0,
     "restitution": 0.5,

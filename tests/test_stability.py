@@ -17,6 +17,8 @@ from powderbed.dem.runs import spread_with_blade
 from powderbed.fidelity import KNOB_RANGES
 from tests.conftest import RHO, ROD_SCENE, TEST_CONFIG, D, rod_blade_run
 
+pytestmark = pytest.mark.slow  # real LAMMPS
+
 EDGE_FRACTION = KNOB_RANGES["contact.timestep_fraction"][1]
 # the relative drift of the kinetic energy between contact-free moments that
 # the edge timestep may leave over the gas test's ~5000 collisions (measured
