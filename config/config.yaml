@@ -1,5 +1,6 @@
 # powderbed default scene: sized for a 2-core workstation (see config/README.md
-# for every key and its unit; config/paper.yaml holds the paper's scale).
+# for every key and its unit). config/paper.yaml (the paper's scale) and
+# .test/config/config.yaml (the test scene) are overlays on this file.
 
 # The knobs that cost run time are set together by one key: `fidelity` picks a
 # level of config/fidelity.yaml (quick, standard, paper). A knob written in its

@@ -1,8 +1,9 @@
 # Fidelity levels: the knobs that cost run time, one value each per level.
 # A config picks a level with `fidelity: <name>`; a knob written in the
 # config's own section wins over its level. Keys are the config's, dotted;
-# each knob's covered range (refused outside it) is in src/powderbed/fidelity.py
-# and config/README.md. The `tradeoff` target measures what each knob costs.
+# each knob's covered range (refused outside it) is its `x-covered` in the
+# schema, src/powderbed/config.schema.yaml (tabled in config/README.md). The
+# `tradeoff` target measures what each knob costs.
 quick:
   contact.timestep_fraction: 0.1    # dt / t_c
   domain.width: 4.0                 # [D], L_x, periodic
