@@ -15,12 +15,13 @@ import tempfile
 from pathlib import Path
 
 from powderbed.config import grain_study_blade, scene
-from powderbed.dem.runs import rainfall_bed, spread_with_blade
+from powderbed.dem.rainfall import pour_bed
 from powderbed.fidelity import load_config
 from powderbed.grains.grain import msa_report
 from powderbed.grains.molecule import read_molecule, write_molecule
 from powderbed.grains.rods import rod_template
 from powderbed.grains.sem import reconstruct
+from powderbed.spreaders.blade import blade_run
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -51,38 +52,22 @@ def rod_molecules(config: dict, folder: Path) -> list[Path]:
 
 def pour_and_spread(config, name, templates, fractions, thickness, workdir) -> dict:
     s = scene(config, "grains")
-    bed = {**s["bed"], "thickness": thickness}
     out = workdir / name
-    (out / "run").mkdir(parents=True, exist_ok=True)
-    common = dict(material=config["material"], contact=config["contact"], domain=s["domain"])
-    poured = rainfall_bed(
-        templates,
-        fractions,
-        bed=bed,
-        ranks=1,
-        restart=out / "bed.restart",
-        dump=out / "bed.dump",
-        summary=out / "bed.json",
-        log=out / "bed.log",
-        **common,
-    )
+    sections = {
+        "material": config["material"],
+        "contact": config["contact"],
+        "domain": s["domain"],
+        "bed": {**s["bed"], "thickness": thickness},
+        "spreading": s["spreading"],
+        "blade": config["blade"],
+        "run": config["run"],
+    }
+    poured = pour_bed(sections, templates, fractions, out)
     blade = grain_study_blade(config)
-    run = spread_with_blade(
-        out / "bed.restart",
-        out / "bed.dump",
-        out / "bed.json",
-        spreading=s["spreading"],
-        blade=config["blade"],
-        run={**config["run"], "ranks_spreading": 1},
-        velocity=min(config["grain_study"]["velocities"]),
-        dump=out / "run/final.dump",
-        log=out / "run/log.lammps",
-        summary=out / "run/run.json",
-        **blade,
-        **common,
-    )
-    cost = run["wall_seconds"] / (poured["n_bodies"] * run["duration"])
-    return {**run, "bodies": poured["n_bodies"], "particle_atoms": poured["n_atoms"], "cost": cost}
+    row = {**blade, "velocity": min(config["grain_study"]["velocities"])}
+    run = blade_run(sections, row, bed=out, out=out / "run").to_dict()
+    cost = run["wall_seconds"] / (poured.n_bodies * run["duration"])
+    return {**run, "bodies": poured.n_bodies, "particle_atoms": poured.atoms, "cost": cost}
 
 
 def main() -> None:
@@ -94,7 +79,8 @@ def main() -> None:
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-grain-bench-"))
     workdir.mkdir(parents=True, exist_ok=True)
-    config = load_config(args.config)
+    # a config other than the default is an overlay on it
+    config = load_config(ROOT / "config/config.yaml", args.config)
     density = config["material"]["density"]
 
     grains = grain_molecules(config, workdir)

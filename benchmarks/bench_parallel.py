@@ -29,8 +29,9 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.config import sweep_table
-from powderbed.dem.runs import rainfall_bed, spread_with_blade
+from powderbed.dem.rainfall import pour_bed
 from powderbed.fidelity import load_config
+from powderbed.spreaders.blade import blade_run
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -112,19 +113,8 @@ def pour_large_bed(config: dict, workdir: Path, scale: float) -> Path:
         for ar in config["rods"]["aspect_ratios"]
     ]
     start = time.perf_counter()
-    rainfall_bed(
-        templates,
-        config["rods"]["fractions"],
-        config["material"],
-        config["contact"],
-        large,
-        config["bed"],
-        2,
-        bed / "bed.restart",
-        bed / "bed.dump",
-        bed / "bed.json",
-        bed / "log.lammps",
-    )
+    sections = {k: config[k] for k in ("material", "contact", "bed")}
+    pour_bed({**sections, "domain": large}, templates, config["rods"]["fractions"], bed, ranks=2)
     print(
         f"bed {scale:g} x as wide and long poured on 2 ranks in {time.perf_counter() - start:.0f} s"
     )
@@ -135,36 +125,24 @@ def speedup_on(
     bed: Path, config: dict, domain: dict, out: Path, velocity: float, repeats: int
 ) -> float:
     """Median wall times of the sweep's last blade run on `bed`, on 1 and 2 ranks."""
-    row = sweep_table(config).iloc[-1]
+    row_values = sweep_table(config).iloc[-1]
     walls = {1: [], 2: []}
     for repeat in range(repeats):
         for ranks in (1, 2):
             run_dir = out / f"ranks{ranks}_{repeat}"
             run_dir.mkdir(parents=True, exist_ok=True)
             start = time.perf_counter()
-            info = spread_with_blade(
-                bed / "bed.restart",
-                bed / "bed.dump",
-                bed / "bed.json",
-                config["material"],
-                config["contact"],
-                domain,
-                config["spreading"],
-                config["blade"],
-                {**config["run"], "ranks_spreading": ranks},
-                row["n_s"],
-                row["a_s"],
-                row["b_s"],
-                velocity,
-                run_dir / "final.dump",
-                run_dir / "log.lammps",
-                run_dir / "run.json",
-            )
+            sections = {
+                **{k: config[k] for k in ("material", "contact", "spreading", "blade", "run")},
+                "domain": domain,
+            }
+            row = {k: row_values[k] for k in ("n_s", "a_s", "b_s")}
+            info = blade_run(sections, {**row, "velocity": velocity}, bed, run_dir, ranks=ranks)
             walls[ranks].append(time.perf_counter() - start)
             print(
-                f"blade run n_s = {row['n_s']:g} at V = {velocity} m/s, bed {domain['width']:g} x "
+                f"blade run n_s = {row_values['n_s']:g} at V = {velocity} m/s, bed {domain['width']:g} x "
                 f"{domain['bed_length']:g} D, {ranks} rank(s): {walls[ranks][-1]:.1f} s wall, "
-                f"{info['steps']} steps, {info['atoms']} atoms"
+                f"{info.steps} steps, {info.atoms} atoms"
             )
     one, two = (float(np.median(walls[r])) for r in (1, 2))
     print(

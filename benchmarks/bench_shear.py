@@ -19,7 +19,8 @@ from pathlib import Path
 from powderbed.analysis.jamming import dimensionless_pressure
 from powderbed.analysis.rheology import read_stress_series, steady_stress
 from powderbed.config import shear_templates, shear_timestep_of
-from powderbed.dem.shear import shear_flow
+from powderbed.dem.scene import Scene
+from powderbed.dem.shear import ShearFiles, ShearSettings, shear_flow
 from powderbed.fidelity import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -28,23 +29,21 @@ ROOT = Path(__file__).resolve().parents[1]
 def run(config: dict, phi: float, rate: float, workdir: Path) -> dict:
     templates, fractions = shear_templates(config)
     info = shear_flow(
+        Scene.from_config(config["material"], config["contact"]),
         templates,
         fractions,
-        config["contact"],
-        config["shear"],
+        ShearSettings.from_config(config["shear"]),
         phi,
         rate,
-        stress_file=workdir / "stress.txt",
-        log=workdir / "log.lammps",
-        summary=workdir / "run.json",
-    )
+        ShearFiles.in_folder(workdir),
+    ).to_dict()
     s = steady_stress(read_stress_series(workdir / "stress.txt"))
     k_n = config["contact"]["k_n"]
     steps = info["compression_steps"] + info["shear_steps"]
     return {
         **info,
         "steps": steps,
-        "us_per_rod_step": 1e6 * info["wall_time"] / (steps * info["n_rods"]),
+        "us_per_rod_step": 1e6 * info["wall_seconds"] / (steps * info["n_rods"]),
         "p_star": dimensionless_pressure(s["pressure"], info["d_eqv"], k_n),
         "p_star_error": dimensionless_pressure(s["pressure_error"], info["d_eqv"], k_n),
     }
@@ -89,12 +88,12 @@ def main() -> None:
     )
     for stiffness, r in results.items():
         print(
-            f"{stiffness:>11g} {r['timestep']:>10.3g} {r['steps']:>8d} {r['wall_time']:>9.1f} "
-            f"{r['us_per_rod_step']:>12.3f} {r['wall_time'] / base['wall_time']:>10.2f} "
+            f"{stiffness:>11g} {r['timestep']:>10.3g} {r['steps']:>8d} {r['wall_seconds']:>9.1f} "
+            f"{r['us_per_rod_step']:>12.3f} {r['wall_seconds'] / base['wall_seconds']:>10.2f} "
             f"{r['p_star']:>10.3g} {r['p_star_error']:>9.2g}"
         )
     per_rod_step = results[configured]["us_per_rod_step"] * 1e-6
-    paper = load_config(ROOT / "config/paper.yaml")
+    paper = load_config(ROOT / "config/config.yaml", ROOT / "config/paper.yaml")
     for name, c in (("default config", default), ("config/paper.yaml", paper)):
         hours = grid_cost(c, per_rod_step) / 3600
         print(f"{name}: whole grid ~ {hours:.3g} core-hours at the measured cost per rod-step")

@@ -19,8 +19,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from powderbed.dem.runs import spread_with_blade
 from powderbed.fidelity import load_config
+from powderbed.spreaders.blade import blade_run
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -65,46 +65,32 @@ def main() -> None:
 
     seed = config["bed"]["seed"]
     runs = sorted((workdir / f"results/spreading/rods/seed{seed}/blade").rglob("run.json"))
-    blade_run = json.loads(runs[-1].read_text())
+    blade_run_info = json.loads(runs[-1].read_text())
     bare_dir = workdir / "bench_bare"
     bare_dir.mkdir(exist_ok=True)
     bed = workdir / f"results/beds/rods/seed{seed}"
-    bare = spread_with_blade(
-        restart=bed / "bed.restart",
-        bed_dump=bed / "bed.dump",
-        bed_summary=bed / "bed.json",
-        material=config["material"],
-        contact=config["contact"],
-        domain=config["domain"],
-        spreading=config["spreading"],
-        blade=config["blade"],
-        run=config["run"],
-        n_s=blade_run["n_s"],
-        a_s=blade_run["a_s"],
-        b_s=blade_run["b_s"],
-        velocity=blade_run["velocity"],
-        dump=bare_dir / "final.dump",
-        log=bare_dir / "log.lammps",
-        summary=bare_dir / "run.json",
-        bare=True,
-    )
+    sections = {
+        k: config[k] for k in ("material", "contact", "domain", "spreading", "blade", "run")
+    }
+    row = {k: blade_run_info[k] for k in ("n_s", "a_s", "b_s", "velocity")}
+    bare = blade_run(sections, row, bed, bare_dir, bare=True).to_dict()
     n_particle_atoms = bare["atoms"]
-    blade_particles = n_particle_atoms * blade_run["steps"] / blade_run["wall_seconds"]
+    blade_particles = n_particle_atoms * blade_run_info["steps"] / blade_run_info["wall_seconds"]
     bare_particles = n_particle_atoms * bare["steps"] / bare["wall_seconds"]
     print(f"spreading run {runs[-1].parent.relative_to(workdir)}:")
     print(
-        f"  {blade_run['atoms']} atoms ({n_particle_atoms} in particles, "
-        f"{blade_run['n_blade_spheres']} blade spheres), {blade_run['steps']} steps, "
-        f"{blade_run['wall_seconds']:.1f} s on {blade_run['ranks']} rank(s)"
+        f"  {blade_run_info['atoms']} atoms ({n_particle_atoms} in particles, "
+        f"{blade_run_info['n_blade_spheres']} blade spheres), {blade_run_info['steps']} steps, "
+        f"{blade_run_info['wall_seconds']:.1f} s on {blade_run_info['ranks']} rank(s)"
     )
     print(
         f"  particle atom-steps/s: spreading {blade_particles:.3e}, bare {bare_particles:.3e}, "
         f"ratio {blade_particles / bare_particles:.2f}"
     )
     print(
-        f"  all atom-steps/s:      spreading {blade_run['atom_steps_per_second']:.3e}, "
+        f"  all atom-steps/s:      spreading {blade_run_info['atom_steps_per_second']:.3e}, "
         f"bare {bare['atom_steps_per_second']:.3e}, "
-        f"ratio {blade_run['atom_steps_per_second'] / bare['atom_steps_per_second']:.2f}"
+        f"ratio {blade_run_info['atom_steps_per_second'] / bare['atom_steps_per_second']:.2f}"
     )
 
 

@@ -15,7 +15,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def main() -> None:
-    config = load_config(sys.argv[1] if len(sys.argv) > 1 else ROOT / "config/config.yaml")
+    # a config other than the default is an overlay on it
+    config = load_config(ROOT / "config/config.yaml", *sys.argv[1:2])
     d = config["material"]["sphere_diameter"]
     b = config["blade"]
     width = config["domain"]["width"] * d

@@ -22,9 +22,9 @@ ROD_SCENE = {
 @pytest.fixture
 def lmp():
     """A fresh in-process LAMMPS instance, closed after the test."""
-    from lammps import lammps
+    from powderbed.dem.engine import lammps_instance
 
-    instance = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    instance = lammps_instance()
     yield instance
     instance.close()
 
@@ -64,23 +64,16 @@ def rods(tmp_path_factory):
 
 def pour_rod_bed(folder: Path, rods: list[Path], seed: int) -> Path:
     """A settled bed of ROD_SCENE in `folder`/bed{seed} (real LAMMPS, ~8 s)."""
-    from powderbed.dem.runs import rainfall_bed
+    from powderbed.dem.rainfall import pour_bed
 
     out = folder / f"bed{seed}"
-    out.mkdir()
-    rainfall_bed(
-        rods,
-        TEST_CONFIG["rods"]["fractions"],
-        TEST_CONFIG["material"],
-        TEST_CONFIG["contact"],
-        ROD_SCENE["domain"],
-        {**ROD_SCENE["bed"], "seed": seed},
-        1,
-        out / "bed.restart",
-        out / "bed.dump",
-        out / "bed.json",
-        out / "log.lammps",
-    )
+    sections = {
+        "material": TEST_CONFIG["material"],
+        "contact": TEST_CONFIG["contact"],
+        "domain": ROD_SCENE["domain"],
+        "bed": {**ROD_SCENE["bed"], "seed": seed},
+    }
+    pour_bed(sections, rods, TEST_CONFIG["rods"]["fractions"], out)
     return out
 
 
@@ -91,10 +84,10 @@ def rod_bed(tmp_path_factory, rods):
 
 
 def rod_blade_run(bed: Path, out: Path, row: dict | None = None, **sections) -> dict:
-    """spread_with_blade's arguments for a blade run of ROD_SCENE on `bed`,
-    written to `out` (JSON-ready: a child process takes them too): the test
-    config's last sweep row unless `row`, its sections unless given in
-    `sections` (material, contact, domain, spreading, blade, run)."""
+    """`powderbed.spreaders.blade.blade_run`'s arguments for a blade run of ROD_SCENE
+    on `bed`, written to `out` (JSON-ready: a child process takes them too):
+    the test config's last sweep row unless `row`, its sections unless given
+    in `sections` (material, contact, domain, spreading, blade, run)."""
     row = row or TEST_CONFIG["sweep"][-1]
     scene = {
         "material": TEST_CONFIG["material"],
@@ -106,12 +99,8 @@ def rod_blade_run(bed: Path, out: Path, row: dict | None = None, **sections) -> 
         **sections,
     }
     return {
-        "restart": str(bed / "bed.restart"),
-        "bed_dump": str(bed / "bed.dump"),
-        "bed_summary": str(bed / "bed.json"),
-        **scene,
-        **{k: row[k] for k in ("n_s", "a_s", "b_s", "velocity")},
-        "dump": str(out / "final.dump"),
-        "log": str(out / "log.lammps"),
-        "summary": str(out / "run.json"),
+        "sections": scene,
+        "row": {k: row[k] for k in ("n_s", "a_s", "b_s", "velocity")},
+        "bed": str(bed),
+        "out": str(out),
     }

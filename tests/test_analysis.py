@@ -11,10 +11,10 @@ import pytest
 
 from powderbed.analysis.bed import analyse_bed
 from powderbed.analysis.bodies import resting_bodies, union_volume
-from powderbed.analysis.dump import read_dump
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import laguerre_volumes
 from powderbed.cli import main
+from powderbed.dem.dump import read_dump
 from tests.conftest import D
 
 

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from powderbed.dem.checkpoint import resume_point, run_key, segment_ends
-from powderbed.dem.runs import spread_with_blade
+from powderbed.spreaders.blade import blade_run
 from tests.conftest import ROOT, TEST_CONFIG, rod_blade_run
 from tests.test_workflow import SNAKEMAKE, snakemake
 
@@ -54,7 +54,7 @@ def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
 
 def _blade_run(bed: Path, out: Path, every: int) -> dict:
     """The checkpointed blade run's arguments (JSON, for a child process)."""
-    run = {**TEST_CONFIG["run"], "ranks_spreading": 1, "checkpoint_steps": every}
+    run = {**TEST_CONFIG["run"], "checkpoint_steps": every}
     return rod_blade_run(bed, out, row=ROW, run=run)
 
 
@@ -82,8 +82,8 @@ def recorded(monkeypatch):
     """Every segment's deck as it is run, in order; every checkpoint is kept
     (in `kept/` beside the run's own folder, which holds only the last)."""
     import powderbed.dem.checkpoint as checkpoint
-    import powderbed.dem.runs as runs
-    import powderbed.dem.shear as shear
+    import powderbed.dem.shear.run as shear
+    import powderbed.dem.spreading as spreading
 
     decks, run = [], checkpoint.run_lammps
 
@@ -93,7 +93,7 @@ def recorded(monkeypatch):
         shutil.copytree(Path(cwd) / "checkpoint", Path(cwd) / "kept", dirs_exist_ok=True)
 
     monkeypatch.setattr(checkpoint, "run_lammps", run_lammps)
-    for module in (runs, shear):
+    for module in (spreading, shear):
         monkeypatch.setattr(module, "discard_checkpoints", lambda workdir: None)
     return decks
 
@@ -154,8 +154,8 @@ def test_a_killed_spreading_run_resumes_and_repeats_the_uninterrupted_run(
 ):
     whole = tmp_path / "whole"
     whole.mkdir()
-    uninterrupted = spread_with_blade(**_blade_run(rod_bed, whole, SPREAD_EVERY))
-    assert uninterrupted["resumed_from_step"] is None and len(recorded) == 3
+    uninterrupted = blade_run(**_blade_run(rod_bed, whole, SPREAD_EVERY))
+    assert uninterrupted.resumed_from_step is None and len(recorded) == 3
     # the blade keeps moving from where the checkpoint had it, the bed too
     d = TEST_CONFIG["material"]["sphere_diameter"]
     _assert_the_checkpoint_carries_on(recorded[0], recorded[1], whole, d)
@@ -164,8 +164,8 @@ def test_a_killed_spreading_run_resumes_and_repeats_the_uninterrupted_run(
     killed.mkdir()
     child = (
         "import json, sys\n"
-        "from powderbed.dem.runs import spread_with_blade\n"
-        "spread_with_blade(**json.loads(sys.argv[1]))"
+        "from powderbed.spreaders.blade import blade_run\n"
+        "blade_run(**json.loads(sys.argv[1]))"
     )
     args = json.dumps(_blade_run(rod_bed, killed, SPREAD_EVERY))
     _kill_after_first_checkpoint([sys.executable, "-c", child, args], killed / "checkpoint")
@@ -173,16 +173,17 @@ def test_a_killed_spreading_run_resumes_and_repeats_the_uninterrupted_run(
     first_step = json.loads((rod_bed / "bed.json").read_text())["restart_step"]
     assert (killed / "checkpoint" / f"step{first_step + SPREAD_EVERY}.restart.rigid").exists()
 
-    resumed = spread_with_blade(**_blade_run(rod_bed, killed, SPREAD_EVERY))
-    assert resumed["resumed_from_step"] == first_step + SPREAD_EVERY
+    resumed = blade_run(**_blade_run(rod_bed, killed, SPREAD_EVERY))
+    assert resumed.resumed_from_step == first_step + SPREAD_EVERY
     assert (killed / "final.dump").read_bytes() == (whole / "final.dump").read_bytes()
-    assert resumed["steps"] == uninterrupted["steps"]
+    assert resumed.steps == uninterrupted.steps
     assert "# from the checkpoint of step" in (killed / "log.lammps").read_text()
 
 
 @pytest.mark.slow
 def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_path, recorded):
-    from powderbed.dem.shear import shear_flow
+    from powderbed.dem.scene import Scene
+    from powderbed.dem.shear import ShearFiles, ShearSettings, shear_flow
     from powderbed.grains.rods import rod_template
 
     m, r = TEST_CONFIG["material"], TEST_CONFIG["rods"]
@@ -191,21 +192,18 @@ def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_pa
         for ar in r["aspect_ratios"]
     ]
     info = shear_flow(
+        Scene.from_config(m, TEST_CONFIG["contact"], checkpoint_steps=5000),
         templates,
         r["fractions"],
-        TEST_CONFIG["contact"],
-        {**TEST_CONFIG["shear"], "strain": 0.5},
+        ShearSettings.from_config({**TEST_CONFIG["shear"], "strain": 0.5}),
         phi=0.55,
         shear_rate=3000.0,
-        stress_file=tmp_path / "stress.txt",
-        log=tmp_path / "log.lammps",
-        summary=tmp_path / "run.json",
-        checkpoint_steps=5000,
+        out=ShearFiles.in_folder(tmp_path),
     )
-    boundaries = range(5000, info["compression_steps"] + info["shear_steps"], 5000)
+    boundaries = range(5000, info.compression_steps + info.shear_steps, 5000)
     assert len(recorded) == len(boundaries) + 1
-    assert any(b < info["compression_steps"] for b in boundaries)
-    assert any(b > info["compression_steps"] for b in boundaries)
+    assert any(b < info.compression_steps for b in boundaries)
+    assert any(b > info.compression_steps for b in boundaries)
     for writer, reader in zip(recorded[:-1], recorded[1:]):
         _assert_the_checkpoint_carries_on(writer, reader, tmp_path, m["sphere_diameter"])
 

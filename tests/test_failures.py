@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from powderbed.analysis.dump import read_dump
+from powderbed.dem.dump import read_dump
 from powderbed.dem.engine import LammpsError, lammps_binary, lammps_command, run_lammps
 from tests.conftest import D
 from tests.test_workflow import TEST_CONFIG, snakemake
@@ -80,7 +80,7 @@ def test_blow_up_guard_stops_a_run_far_beyond_the_collision_time(tmp_path, rod_b
     """A settled bed spread with a timestep 10 x its own (half the collision
     time, where the contact integration is unstable) stops within three
     thermo intervals with the guard's message, not at the end of the run."""
-    from powderbed.dem.runs import spread_with_blade
+    from powderbed.spreaders.blade import blade_run
     from tests.conftest import rod_blade_run
 
     bed = tmp_path / "bed"
@@ -94,7 +94,7 @@ def test_blow_up_guard_stops_a_run_far_beyond_the_collision_time(tmp_path, rod_b
     run = TEST_CONFIG["run"]
     (tmp_path / "run").mkdir()
     with pytest.raises(LammpsError, match="blow-up guard, step") as caught:
-        spread_with_blade(**rod_blade_run(bed, tmp_path / "run"))
+        blade_run(**rod_blade_run(bed, tmp_path / "run"))
     message = str(caught.value)
     assert "timestep too long" in message and "Fix halt condition" in message
     step = int(re.search(r"blow-up guard, step (\d+)", message).group(1))

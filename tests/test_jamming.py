@@ -12,9 +12,9 @@ from powderbed.analysis.jamming import (
     critical_volume_fraction,
     dimensionless_pressure,
     dimensionless_shear_rate,
-    equivalent_diameter,
 )
 from powderbed.analysis.rheology import mean_and_error, steady_state_start
+from powderbed.grains.molecule import equivalent_diameter
 from powderbed.grains.rods import rod_template
 from tests.conftest import RHO, D
 

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from powderbed.analysis.bed import analyse_bed
-from powderbed.analysis.dump import read_dump
-from powderbed.dem.runs import spread_with_blade
+from powderbed.dem.dump import read_dump
+from powderbed.spreaders.blade import blade_run
 from tests.conftest import TEST_CONFIG, pour_rod_bed, rod_blade_run
 
 pytestmark = pytest.mark.slow  # real LAMMPS
@@ -16,9 +16,8 @@ BOX_Y = (2.0, 12.0)
 
 def _spread_phi(bed_dir, out, ranks):
     out.mkdir()
-    run = {**TEST_CONFIG["run"], "ranks_spreading": ranks}
-    info = spread_with_blade(**rod_blade_run(bed_dir, out, run=run))
-    assert info["ranks"] == ranks
+    info = blade_run(**rod_blade_run(bed_dir, out), ranks=ranks)
+    assert info.ranks == ranks
     d = TEST_CONFIG["material"]["sphere_diameter"]
     bed = read_dump(out / "final.dump")
     metrics = analyse_bed(
@@ -26,8 +25,8 @@ def _spread_phi(bed_dir, out, ranks):
         footprint=np.array([bed.box[0], np.array(BOX_Y) * d]),
         depth=0.0,
         n_samples=1000,
-        type_volumes={int(t): v for t, v in info["type_volumes"].items()},
-        mean_volume=info["mean_body_volume"],
+        type_volumes=info.type_volumes,
+        mean_volume=info.mean_body_volume,
     )
     assert metrics["n_bodies"] >= 5, metrics
     return metrics["phi_s"]

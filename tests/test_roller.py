@@ -19,7 +19,7 @@ WIDTH = 6 * D
 def _sphere_under_roller(lmp, contact, x, omega, velocity):
     """One sphere resting on nothing, held still (never integrated), its top
     `OVERLAP` into the roller whose axis is right above it."""
-    roller = Roller(radius=RADIUS, angular_velocity=omega, gap=D - OVERLAP)
+    roller = Roller(radius=RADIUS, angular_velocity=omega, gap=D - OVERLAP, velocity=velocity)
     dt = contact.timestep(SPHERE_MASS, 0.02)
     lmp.commands_list(
         [
@@ -35,7 +35,7 @@ def _sphere_under_roller(lmp, contact, x, omega, velocity):
             f"timestep {dt}",
             f"create_atoms 1 single {x} {10 * D} {D / 2} units box",
             f"set atom 1 diameter {D} density {RHO}",
-            *roller.lammps_commands(contact, "all", axis_y=10 * D, velocity=velocity),
+            *roller.lammps_commands(contact, "all", axis_y=10 * D),
             "run 0",
         ]
     )
@@ -62,7 +62,7 @@ def test_roller_presses_down_with_the_spring_force(lmp, paper_contact, x):
 def test_roller_drags_at_its_surface_velocity(lmp, paper_contact, x):
     omega, velocity = 40.0, 0.01  # counter-rotating: bottom moves at V + omega R
     roller, dt = _sphere_under_roller(lmp, paper_contact, x, omega, velocity)
-    expected = roller.surface_velocity([x, 10 * D, D - OVERLAP], 10 * D, velocity)
+    expected = roller.surface_velocity([x, 10 * D, D - OVERLAP], 10 * D)
     assert expected[1] == pytest.approx(velocity + omega * RADIUS)
     # while the contact sticks, the tangential spring stretches at the
     # relative velocity: the force grows at k_t times the surface velocity

@@ -10,7 +10,7 @@ from PIL import Image
 
 from powderbed.cli import main
 from powderbed.dem.engine import LammpsError, check_molecule_file
-from powderbed.dem.runs import rainfall_bed
+from powderbed.dem.rainfall import pour_bed
 from powderbed.fidelity import load_config
 from powderbed.grains.grain import MeshError, check_molecule_against_stl, load_mesh, msa_report
 from powderbed.grains.molecule import read_molecule, write_molecule
@@ -173,18 +173,5 @@ def test_the_bed_rule_checks_grains_before_pouring(tmp_path, grain_files):
     write_molecule(wrong, replace(template, props=replace(p, inertia=2.0 * p.inertia)))
     config = load_config(ROOT / "config/config.yaml")
     with pytest.raises(ValueError, match="inertia off"):
-        rainfall_bed(
-            [wrong],
-            [1.0],
-            config["material"],
-            config["contact"],
-            config["domain"],
-            config["bed"],
-            1,
-            tmp_path / "bed.restart",
-            tmp_path / "bed.dump",
-            tmp_path / "bed.json",
-            tmp_path / "log.lammps",
-            reference_stls=[stl],
-        )
+        pour_bed(config, [wrong], [1.0], tmp_path, reference_stls=[stl])
     assert sorted(f.name for f in tmp_path.iterdir()) == ["wrong.mol"]

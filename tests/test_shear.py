@@ -2,6 +2,7 @@
 crosses the sheared boundary, Eq. 7 against LAMMPS's own pressure, and
 Bagnold scaling in the dilute inertial regime."""
 
+import os
 import tempfile
 from pathlib import Path
 
@@ -12,6 +13,9 @@ from powderbed.analysis.rheology import read_stress_series, steady_stress
 from powderbed.dem import shear
 from powderbed.dem.checkpoint import Segment
 from powderbed.dem.guard import Guard
+from powderbed.dem.scene import Scene
+from powderbed.dem.shear.deck import ASSEMBLY_DATA, ShearPlan, shear_deck
+from powderbed.dem.shear.lattice import Assembly, write_assembly_data
 from powderbed.grains.rods import rod_template
 from tests.conftest import RHO, D
 
@@ -26,6 +30,7 @@ CONTACT = {
     "rolling_friction": 0.005,
     "timestep_fraction": 0.05,
 }
+SCENE = Scene.from_config({"sphere_diameter": D, "density": RHO, "gravity": 0.0}, CONTACT)
 BOX = 10 * D
 GAMMA_DOT = 100.0  # 1/s: the boundary jump gamma-dot L_y is 0.1 m/s
 V_Y = 0.2  # m/s, the rod crosses the top boundary after ~0.7 ms
@@ -41,29 +46,37 @@ def _rod_crossing_top(lmp, paper_contact, bonded: bool):
     y_c = BOX - 1.5 * D
     v = np.array([[GAMMA_DOT * y_c, V_Y, 0.0]])
     if bonded:
-        a = shear.Assembly(centres, np.zeros(3, int), np.zeros(1, int), v, BOX, rod.props.volume)
+        a = Assembly(centres, np.zeros(3, int), np.zeros(1, int), v, BOX, rod.props.volume)
         lmp_dir = Path(tempfile.mkdtemp())
-        shear.write_assembly_data(lmp_dir / "rod.data", a, [rod])
+        write_assembly_data(lmp_dir / ASSEMBLY_DATA, a, [rod])
         bonds = shear.BondModel(3.0)
         dt = shear.shear_timestep([rod], paper_contact, bonds, 0.05)
-        deck = shear.shear_deck(
-            data_file=str(lmp_dir / "rod.data"),
+        plan = ShearPlan(
             body_masses=[rod.props.mass],
             sphere_counts=[3],
-            diameter=D,
-            contact=paper_contact,
-            bonds=bonds,
             timestep=dt,
             box=BOX,
             compression_steps=0,
+            shear_steps=0,
             shear_rate=GAMMA_DOT,
             sample_every=1000,
-            stress_file=str(lmp_dir / "stress.txt"),
+        )
+        deck = shear_deck(
+            SCENE,
+            bonds,
+            plan,
             # the shear set up, no step run: the test steps it itself
-            segment=Segment(first=0, start=0, end=0, last=0, restart=None),
+            Segment(first=0, start=0, end=0, last=0, restart=None),
+            stress_file=str(lmp_dir / "stress.txt"),
             guard=Guard(GAMMA_DOT * BOX, "the shear flow", rod.props.mass, 1, check_every=100),
         )
-        lmp.commands_string(deck)
+        # the deck reads its assembly from the folder it runs in
+        here = os.getcwd()
+        os.chdir(lmp_dir)
+        try:
+            lmp.commands_string(deck)
+        finally:
+            os.chdir(here)
         # translation only (the deck gave each sphere the flow at its own y)
         lmp.command(f"velocity all set {v[0, 0]} {V_Y} 0 units box")
     else:
@@ -154,15 +167,13 @@ def _run(tmp_path, templates, fractions, phi, rate, lattice=4, strain=2.0):
     }
     out = tmp_path / f"phi{phi}_rate{rate}"
     info = shear.shear_flow(
+        SCENE,
         templates,
         fractions,
-        CONTACT,
-        shear_cfg,
+        shear.ShearSettings.from_config(shear_cfg),
         phi,
         rate,
-        stress_file=out / "stress.txt",
-        log=out / "log.lammps",
-        summary=out / "run.json",
+        shear.ShearFiles.in_folder(out),
     )
     return info, read_stress_series(out / "stress.txt")
 

@@ -11,10 +11,10 @@ import math
 import numpy as np
 import pytest
 
-from powderbed.analysis.dump import read_dump
 from powderbed.dem.contact import ContactModel
-from powderbed.dem.runs import spread_with_blade
+from powderbed.dem.dump import read_dump
 from powderbed.fidelity import KNOB_RANGES
+from powderbed.spreaders.blade import blade_run
 from tests.conftest import RHO, ROD_SCENE, TEST_CONFIG, D, rod_blade_run
 
 pytestmark = pytest.mark.slow  # real LAMMPS
@@ -110,7 +110,7 @@ def test_extreme_blades_spread_the_bed_with_no_body_lost(tmp_path, rod_bed, case
         "sphere_diameter": diameter,
         "sphere_spacing": spacing,
     }
-    info = spread_with_blade(
+    info = blade_run(
         **rod_blade_run(
             rod_bed,
             tmp_path,
@@ -126,7 +126,7 @@ def test_extreme_blades_spread_the_bed_with_no_body_lost(tmp_path, rod_bed, case
     # none pushed through the wall (at 1 m/s bodies the flat face hits fly
     # off ballistically, up to V^2 / 2g = 500 D: no bound on height)
     assert (final["z"] - final["radius"]).min() > -0.05 * d
-    assert info["steps"] > 0 and info["n_blade_spheres"] > 0
+    assert info.steps > 0 and info.spreader["n_blade_spheres"] > 0
 
 
 def test_grains_at_the_finest_smoothing_pour_and_settle(tmp_path):
@@ -134,7 +134,7 @@ def test_grains_at_the_finest_smoothing_pour_and_settle(tmp_path):
     per grain), poured and settled with the guard on: no body lost."""
     from PIL import Image
 
-    from powderbed.dem.runs import rainfall_bed
+    from powderbed.dem.rainfall import pour_bed
     from powderbed.grains.grain import msa_report
     from powderbed.grains.molecule import write_molecule
     from powderbed.grains.sem import reconstruct, synthetic_sem
@@ -147,27 +147,24 @@ def test_grains_at_the_finest_smoothing_pour_and_settle(tmp_path):
     mol = tmp_path / "grain.mol"
     write_molecule(mol, template)
     out = tmp_path / "bed"
-    out.mkdir()
     domain = {
         "width": KNOB_RANGES["domain.width"][0],
         "bed_length": KNOB_RANGES["domain.bed_length"][0],
     }
-    info = rainfall_bed(
-        [mol],
-        [1.0],
-        TEST_CONFIG["material"],
-        TEST_CONFIG["contact"],
-        domain,
+    sections = {
+        "material": TEST_CONFIG["material"],
+        "contact": TEST_CONFIG["contact"],
+        "domain": domain,
         # settled at the loosest covered threshold: stability, not packing, is tested
-        {**TEST_CONFIG["bed"], "thickness": 1.0, "ke_per_body": KNOB_RANGES["bed.ke_per_body"][1]},
-        1,
-        out / "bed.restart",
-        out / "bed.dump",
-        out / "bed.json",
-        out / "log.lammps",
-    )
+        "bed": {
+            **TEST_CONFIG["bed"],
+            "thickness": 1.0,
+            "ke_per_body": KNOB_RANGES["bed.ke_per_body"][1],
+        },
+    }
+    info = pour_bed(sections, [mol], [1.0], out)
     print(
-        f"{info['n_bodies']} grains of {len(template.centres)} spheres settled in {info['settle_time']:.3g} s"
+        f"{info.n_bodies} grains of {len(template.centres)} spheres settled in {info.settle_time:.3g} s"
     )
-    assert info["n_atoms"] == info["n_bodies"] * len(template.centres)
-    assert read_dump(out / "bed.dump").spheres["body"].nunique() == info["n_bodies"]
+    assert info.atoms == info.n_bodies * len(template.centres)
+    assert read_dump(out / "bed.dump").spheres["body"].nunique() == info.n_bodies

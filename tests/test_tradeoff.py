@@ -7,8 +7,7 @@ import trimesh
 
 from powderbed.fidelity import FidelityError, load_config
 from powderbed.grains.grain import sphere_union_vs_stl
-from powderbed.grains.molecule import Template
-from powderbed.grains.rods import MassProperties
+from powderbed.grains.molecule import MassProperties, Template
 from powderbed.tradeoff import (
     REFERENCE,
     bed_of,

@@ -14,9 +14,9 @@ import pandas as pd
 import pytest
 import yaml
 
+from powderbed.analysis.sweep import replicate_stats
 from powderbed.cost import predicted_runs, throughputs
 from powderbed.fidelity import load_config
-from powderbed.figures.roller_vs_blade import replicate_stats
 from tests.conftest import ROOT, TEST_CONFIG
 from tests.test_config_checks import edit
 
@@ -193,7 +193,7 @@ def test_cost_model_predicts_the_paper_config_and_its_own_run(finished):
         cost_s = (rows["wall_seconds"] * rows["ranks"]).sum()
         predicted = own.loc[own["kind"] == kind, "core_hours"].sum() * 3600
         assert predicted == pytest.approx(cost_s, rel=0.1), kind
-    shear_s = (curves["wall_time"] * curves["ranks"]).sum()
+    shear_s = (curves["wall_seconds"] * curves["ranks"]).sum()
     predicted = own.loc[own["kind"] == "shear_flow", "core_hours"].sum() * 3600
     assert predicted == pytest.approx(shear_s, rel=0.1)
 

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 
 from powderbed.analysis.bed import analyse_bed
-from powderbed.analysis.dump import read_dump
+from powderbed.dem.dump import read_dump
 
 
 def main(argv: list[str] | None = None) -> int:

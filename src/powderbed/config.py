@@ -3,13 +3,13 @@ several keys (the schema checks each key on its own)."""
 
 import math
 
-import numpy as np
 import pandas as pd
 
 from powderbed.dem import shear
 from powderbed.dem.contact import contact_model
 from powderbed.fidelity import check_knob_ranges
 from powderbed.grains.rods import rod_template, spheres_for_aspect_ratio
+from powderbed.spreaders.runs import SWEEP_COLUMNS
 from powderbed.tradeoff import check_tradeoff
 
 
@@ -94,9 +94,6 @@ def check_config(config: dict) -> None:
         )
 
 
-SWEEP_COLUMNS = ["n_s", "a_s", "b_s", "velocity"]
-
-
 def sweep_table(config: dict) -> pd.DataFrame:
     """The rod sweep, one row per blade run; refuses a row that repeats
     another (the same run twice), naming both as the schema's errors do
@@ -178,10 +175,3 @@ def grain_study_blade(config: dict) -> dict:
         "a_s": round(b["a_s"] * scale, 6),
         "b_s": round(b["b_s"] * scale, 6),
     }
-
-
-def bodies_for_thickness(
-    thickness: float, width: float, length: float, packing: float, mean_volume: float
-) -> int:
-    """Number of bodies that make a bed of `thickness` at solid fraction `packing`."""
-    return int(np.ceil(packing * thickness * width * length / mean_volume))

@@ -17,15 +17,17 @@ import numpy as np
 import pandas as pd
 
 from powderbed.config import (
-    bodies_for_thickness,
     grain_study_blade,
     scene,
     shear_templates,
     shear_timestep_of,
     sweep_table,
 )
+from powderbed.dem.packing import bodies_for_thickness
 from powderbed.dem.shear import lattice_assembly
-from powderbed.spreaders.blade import BladeProfile, blade_spheres
+from powderbed.dem.spreading import Pass, Spreader
+from powderbed.spreaders.blade import SuperEllipseBlade
+from powderbed.spreaders.roller import Roller
 
 
 def throughputs(spreading: pd.DataFrame, flow_curves: pd.DataFrame, beds: dict) -> dict:
@@ -48,8 +50,8 @@ def throughputs(spreading: pd.DataFrame, flow_curves: pd.DataFrame, beds: dict) 
             [b["wall_seconds"] * b["ranks"] for b in summaries],
         )
     out["shear"] = rate(
-        flow_curves["n_spheres"] * flow_curves["steps"],
-        flow_curves["wall_time"] * flow_curves["ranks"],
+        flow_curves["atoms"] * flow_curves["steps"],
+        flow_curves["wall_seconds"] * flow_curves["ranks"],
     )
     return out
 
@@ -63,34 +65,29 @@ def _bed(config: dict, mix: str, measured_bed: dict) -> dict:
         s["bed"]["packing_guess"],
         measured_bed["mean_body_volume"] / config["material"]["sphere_diameter"] ** 3,
     )
-    spheres_per_body = measured_bed["n_atoms"] / measured_bed["n_bodies"]
+    spheres_per_body = measured_bed["atoms"] / measured_bed["n_bodies"]
     return {"atoms": int(round(n_bodies * spheres_per_body)), "steps": measured_bed["steps"]}
 
 
-def _travel(config: dict, mix: str, ahead_behind: float) -> float:
-    """Distance [m] the spreader's lowest point travels over the bed."""
+def _spreader_steps(config: dict, mix: str, spreader: Spreader, timestep: float) -> float:
+    """Steps of the spreader's pass over a bed of `mix` (its rear taken at y = 0)."""
     s = scene(config, mix)
-    d = config["material"]["sphere_diameter"]
-    sp = s["spreading"]
-    return (s["domain"]["bed_length"] + sp["travel_beyond_bed"] + sp["start_clearance"]) * d + (
-        ahead_behind
-    )
+    travel = Pass.from_config(s["spreading"], s["domain"], config["material"]["sphere_diameter"])
+    return (spreader.end_y(travel) - spreader.start_y(0.0, travel)) / spreader.velocity / timestep
 
 
-def _blade_atoms(config: dict, mix: str, n_s: float, a_s: float, b_s: float) -> int:
+def _blade(config: dict, mix: str, n_s: float, a_s: float, b_s: float, v: float) -> SuperEllipseBlade:
     s = scene(config, mix)
-    d, blade = config["material"]["sphere_diameter"], config["blade"]
-    gap = s["spreading"]["gap"]
-    profile = BladeProfile(
-        a_s=a_s * d, b_s=b_s * d, n_s=n_s, gap=gap * d, height=(blade["top"] - gap - b_s) * d
+    return SuperEllipseBlade.from_config(
+        n_s,
+        a_s,
+        b_s,
+        v,
+        config["blade"],
+        s["spreading"]["gap"],
+        s["domain"],
+        config["material"]["sphere_diameter"],
     )
-    spheres = blade_spheres(
-        profile,
-        s["domain"]["width"] * d,
-        blade["sphere_diameter"] * d,
-        blade["sphere_spacing"] * d,
-    )
-    return len(spheres.positions)
 
 
 def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
@@ -118,33 +115,27 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
             add("bed", f"{mix}/seed{seed}", beds[mix]["atoms"], beds[mix]["steps"], f"bed_{mix}")
     dt = {mix: measured_beds[mix][0]["timestep"] for mix in seeds}
 
-    rod_seed = config["bed"]["seed"]
+    def add_spread(mix: str, seed: int, spreader: Spreader) -> None:
+        add(
+            f"spread_{spreader.kind}",
+            f"{mix}/seed{seed}/{spreader.run_name()}",
+            beds[mix]["atoms"] + spreader.atom_count(spreader_width[mix]),
+            _spreader_steps(config, mix, spreader, dt[mix]),
+            f"spread_{mix}_{spreader.kind}",
+        )
+
+    spreader_width = {mix: scene(config, mix)["domain"]["width"] * d for mix in seeds}
     for r in sweep_table(config).itertuples(index=False):
-        atoms = beds["rods"]["atoms"] + _blade_atoms(config, "rods", r.n_s, r.a_s, r.b_s)
-        steps = _travel(config, "rods", 2 * r.a_s * d) / r.velocity / dt["rods"]
-        run = f"rods/seed{rod_seed}/blade/n_s~{r.n_s}/a_s~{r.a_s}/b_s~{r.b_s}/velocity~{r.velocity}"
-        add("spread_blade", run, atoms, steps, "spread_rods_blade")
+        add_spread("rods", config["bed"]["seed"], _blade(config, "rods", *r))
     blade = grain_study_blade(config)
-    blade_atoms = _blade_atoms(config, "grains", blade["n_s"], blade["a_s"], blade["b_s"])
-    radius = config["roller"]["radius"] * d
+    study = config["grain_study"]
     for seed in seeds["grains"]:
-        for v in config["grain_study"]["velocities"]:
-            steps = _travel(config, "grains", 2 * blade["a_s"] * d) / v / dt["grains"]
-            add(
-                "spread_blade",
-                f"grains/seed{seed}/blade/velocity~{float(v)}",
-                beds["grains"]["atoms"] + blade_atoms,
-                steps,
-                "spread_grains_blade",
-            )
-            steps = _travel(config, "grains", radius) / v / dt["grains"]
-            add(
-                "spread_roller",
-                f"grains/seed{seed}/roller/velocity~{float(v)}",
-                beds["grains"]["atoms"],
-                steps,
-                "spread_grains_roller",
-            )
+        for v in study["velocities"]:
+            v = float(v)
+            grain_blade = _blade(config, "grains", blade["n_s"], blade["a_s"], blade["b_s"], v)
+            add_spread("grains", seed, grain_blade)
+            roller = Roller.from_config(v, config["roller"], study["gap"], d)
+            add_spread("grains", seed, roller)
 
     templates, fractions = shear_templates(config)
     shear = config["shear"]

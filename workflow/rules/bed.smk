@@ -21,6 +21,7 @@ rule rainfall_bed:
         tasks=config["run"]["ranks_bed"],
         mpi=MPI_LAUNCHER,
     params:
+        code=code("rainfall_bed"),
         fractions=bed_fractions,
         material=config["material"],
         contact=config["contact"],

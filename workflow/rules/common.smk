@@ -6,6 +6,7 @@ from snakemake.utils import Paramspace
 
 from powderbed.config import check_config, grain_study_blade, scene, sweep_table
 from powderbed.fidelity import load_config
+from powderbed.fingerprint import fingerprint
 from powderbed.tradeoff import bed_of, run_of, setting_config
 from powderbed.tradeoff import settings as tradeoff_settings
 
@@ -17,11 +18,20 @@ def as_float(value):
     return float(value)
 
 
+def code(script):
+    """A param: the fingerprint of the package code the rule's script runs,
+    so that an edit of that code re-runs the rule (powderbed.fingerprint)."""
+    return fingerprint(Path(workflow.basedir) / "workflow" / "scripts" / f"{script}.py")
+
+
 # DEM rules run LAMMPS as `resources.mpi -n resources.tasks lmp`; a cluster
 # profile sets both (workflow/profiles/slurm: srun), locally MPICH's mpiexec
 MPI_LAUNCHER = "mpiexec"
 
 ROD_RATIOS = [as_float(a) for a in config["rods"]["aspect_ratios"]]
+
+# what a spreading run uses of `run` (its ranks come from the rule's resources)
+RUN_SETTINGS = {k: config["run"][k] for k in ("thermo_interval", "checkpoint_steps")}
 
 # every row of the sweep table is one blade run
 BLADE_RUNS = Paramspace(sweep_table(config).astype(float))

@@ -11,6 +11,7 @@ rule fig03_profiles:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("fig03_profiles"),
         shapes=BLADE_RUNS.dataframe[["n_s", "a_s", "b_s"]]
         .drop_duplicates()
         .to_dict("list"),
@@ -33,6 +34,8 @@ rule optimum:
         "results/logs/optimum.log",
     conda:
         "../envs/powderbed.yaml"
+    params:
+        code=code("optimum"),
     script:
         "../scripts/optimum.py"
 
@@ -52,6 +55,8 @@ rule fig06_blade_sweep:
         "results/logs/fig06_blade_sweep.log",
     conda:
         "../envs/powderbed.yaml"
+    params:
+        code=code("fig06_blade_sweep"),
     script:
         "../scripts/fig06_blade_sweep.py"
 
@@ -71,6 +76,8 @@ rule fig11_roller_vs_blade:
         "results/logs/fig11_roller_vs_blade.log",
     conda:
         "../envs/powderbed.yaml"
+    params:
+        code=code("fig11_roller_vs_blade"),
     script:
         "../scripts/fig11_roller_vs_blade.py"
 
@@ -94,6 +101,7 @@ rule cost_model:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("cost_model"),
         target=PAPER_CONFIG,
     script:
         "../scripts/cost_model.py"

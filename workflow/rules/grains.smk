@@ -10,6 +10,7 @@ rule grain_stl:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("grain_stl"),
         size=lambda wildcards: config["grains"]["sizes"][wildcards.grain],
     script:
         "../scripts/grain_stl.py"
@@ -29,6 +30,7 @@ rule grain_discretisation:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("grain_discretisation"),
         cells=config["grains"]["cells"],
         density=config["material"]["density"],
         seed=config["grains"]["mc_seed"],
@@ -52,6 +54,7 @@ rule grain_msa:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("grain_msa"),
         cells=config["grains"]["cells"],
         density=config["material"]["density"],
         smoothing=config["grains"]["smoothing"],
@@ -78,6 +81,8 @@ rule grain_tables:
         "results/logs/grain_tables.log",
     conda:
         "../envs/powderbed.yaml"
+    params:
+        code=code("grain_tables"),
     script:
         "../scripts/grain_tables.py"
 
@@ -109,6 +114,7 @@ rule grain_figures:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("grain_figures"),
         grains=GRAINS,
         smoothing=config["grains"]["smoothing"],
     script:

@@ -21,7 +21,13 @@ rule shear_flow:
         tasks=config["run"]["ranks_shear"],
         mpi=MPI_LAUNCHER,
     params:
-        density=config["material"]["density"],
+        code=code("shear_flow"),
+        # the shear flow has no gravity
+        material={
+            "sphere_diameter": config["material"]["sphere_diameter"],
+            "density": config["material"]["density"],
+            "gravity": 0.0,
+        },
         fractions=config["rods"]["fractions"],
         contact=config["contact"],
         shear=SHEAR_RUN_SETTINGS,
@@ -43,6 +49,7 @@ rule shear_stress:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("shear_stress"),
         density=config["material"]["density"],
         k_n=config["contact"]["k_n"],
     script:
@@ -67,6 +74,8 @@ rule flow_curves:
         "results/logs/flow_curves.log",
     conda:
         "../envs/powderbed.yaml"
+    params:
+        code=code("flow_curves"),
     script:
         "../scripts/flow_curves.py"
 
@@ -85,6 +94,8 @@ rule phi_c:
         "results/logs/phi_c.log",
     conda:
         "../envs/powderbed.yaml"
+    params:
+        code=code("phi_c"),
     script:
         "../scripts/phi_c.py"
 
@@ -104,5 +115,7 @@ rule fig05_flow_curves:
         "results/logs/fig05_flow_curves.log",
     conda:
         "../envs/powderbed.yaml"
+    params:
+        code=code("fig05_flow_curves"),
     script:
         "../scripts/fig05_flow_curves.py"

@@ -25,12 +25,13 @@ rule spread_blade:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
     params:
+        code=code("spread_blade"),
         material=config["material"],
         contact=config["contact"],
         domain=scene_of("domain"),
         spreading=scene_of("spreading"),
         blade=config["blade"],
-        run=config["run"],
+        run=RUN_SETTINGS,
         row=lambda w: {
             k: float(getattr(w, k)) for k in ("n_s", "a_s", "b_s", "velocity")
         },
@@ -60,12 +61,13 @@ rule spread_roller:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
     params:
+        code=code("spread_roller"),
         material=config["material"],
         contact=config["contact"],
         domain=scene_of("domain"),
         spreading=scene_of("spreading"),
         roller=config["roller"],
-        run=config["run"],
+        run=RUN_SETTINGS,
     script:
         "../scripts/spread_roller.py"
 
@@ -82,6 +84,7 @@ rule analyse_run:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("analyse_run"),
         diameter=config["material"]["sphere_diameter"],
         analysis=scene_of("analysis"),
         labels=lambda w: {"mix": w.mix, "seed": int(w.seed)},
@@ -105,5 +108,7 @@ rule spreading_table:
         "results/logs/spreading_table.log",
     conda:
         "../envs/powderbed.yaml"
+    params:
+        code=code("spreading_table"),
     script:
         "../scripts/spreading_table.py"

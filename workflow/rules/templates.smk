@@ -8,6 +8,7 @@ rule rod_template:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("rod_template"),
         material=config["material"],
         overlap=config["rods"]["overlap"],
     script:

@@ -19,6 +19,7 @@ rule tradeoff_bed:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
     params:
+        code=code("rainfall_bed"),
         fractions=config["rods"]["fractions"],
         material=config["material"],
         contact=tradeoff_scene("contact"),
@@ -45,12 +46,13 @@ rule tradeoff_spread:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
     params:
+        code=code("spread_blade"),
         material=config["material"],
         contact=tradeoff_scene("contact"),
         domain=tradeoff_scene("domain"),
         spreading=config["spreading"],
         blade=tradeoff_scene("blade"),
-        run=config["run"],
+        run=RUN_SETTINGS,
         row=TRADEOFF["case"],
     script:
         "../scripts/spread_blade.py"
@@ -68,6 +70,7 @@ rule tradeoff_analyse:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("analyse_run"),
         diameter=config["material"]["sphere_diameter"],
         analysis=tradeoff_scene("analysis"),
         labels=lambda w: {"setting": w.setting, "seed": int(w.seed)},
@@ -87,6 +90,7 @@ rule tradeoff_msa:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("tradeoff_msa"),
         cells=config["grains"]["cells"],
         density=config["material"]["density"],
         smoothing=TRADEOFF["smoothing"],
@@ -120,6 +124,7 @@ rule tradeoff_table:
     conda:
         "../envs/powderbed.yaml"
     params:
+        code=code("tradeoff_table"),
         tradeoff=TRADEOFF,
     script:
         "../scripts/tradeoff_table.py"
@@ -139,6 +144,8 @@ rule tradeoff_figure:
         "results/logs/tradeoff_figure.log",
     conda:
         "../envs/powderbed.yaml"
+    params:
+        code=code("tradeoff_figure"),
     script:
         "../scripts/tradeoff_figure.py"
 

@@ -6,7 +6,7 @@ import sys
 import numpy as np
 
 from powderbed.analysis.bed import analyse_bed
-from powderbed.analysis.dump import read_dump
+from powderbed.dem.dump import read_dump
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")

@@ -5,7 +5,7 @@ import sys
 
 import pandas as pd
 
-from powderbed.figures.blade_sweep import optimum
+from powderbed.analysis.sweep import optimum
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")

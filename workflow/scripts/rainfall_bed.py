@@ -2,24 +2,19 @@
 
 import json
 import sys
+from pathlib import Path
 
-from powderbed.dem.runs import rainfall_bed
+from powderbed.dem.rainfall import pour_bed
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log.rule, "w")
-info = rainfall_bed(
+summary = pour_bed(
+    {k: sm.params[k] for k in ("material", "contact", "domain", "bed")},
     template_files=list(sm.input.templates),
     fractions=sm.params.fractions,
-    material=sm.params.material,
-    contact=sm.params.contact,
-    domain=sm.params.domain,
-    bed=sm.params.bed,
+    out=Path(sm.output.summary).parent,
+    reference_stls=list(sm.input.stls) or None,
     ranks=sm.resources.tasks,
     launcher=sm.resources.mpi,
-    restart=sm.output.restart,
-    dump=sm.output.dump,
-    summary=sm.output.summary,
-    log=sm.log.lammps,
-    reference_stls=list(sm.input.stls) or None,
 )
-print(json.dumps(info, indent=2), file=sys.stderr)
+print(json.dumps(summary.to_dict(), indent=2), file=sys.stderr)

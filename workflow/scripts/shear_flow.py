@@ -2,25 +2,29 @@
 
 import json
 import sys
+from pathlib import Path
 
-from powderbed.dem.shear import shear_flow
+from powderbed.dem.scene import Scene
+from powderbed.dem.shear import ShearFiles, ShearSettings, shear_flow
 from powderbed.grains.molecule import read_molecule
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log.rule, "w")
-templates = [read_molecule(path, sm.params.density) for path in sm.input]
-info = shear_flow(
-    templates=templates,
-    fractions=sm.params.fractions,
-    contact=sm.params.contact,
-    shear=sm.params.shear,
-    phi=float(sm.wildcards.phi),
-    shear_rate=float(sm.wildcards.rate),
-    stress_file=sm.output.stress,
-    log=sm.log.lammps,
-    summary=sm.output.summary,
+p = sm.params
+scene = Scene.from_config(
+    p.material,
+    p.contact,
     ranks=sm.resources.tasks,
     launcher=sm.resources.mpi,
-    checkpoint_steps=sm.params.checkpoint_steps,
+    checkpoint_steps=p.checkpoint_steps,
 )
-print(json.dumps(info, indent=2), file=sys.stderr)
+summary = shear_flow(
+    scene,
+    [read_molecule(path, scene.density) for path in sm.input],
+    p.fractions,
+    ShearSettings.from_config(p.shear),
+    phi=float(sm.wildcards.phi),
+    shear_rate=float(sm.wildcards.rate),
+    out=ShearFiles(Path(sm.output.stress), Path(sm.log.lammps), Path(sm.output.summary)),
+)
+print(json.dumps(summary.to_dict(), indent=2), file=sys.stderr)

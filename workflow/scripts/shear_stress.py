@@ -15,9 +15,9 @@ result = {
     "n_rods": run["n_rods"],
     "d_eqv": run["d_eqv"],
     # the run's cost, for the cost model
-    "n_spheres": run["n_spheres"],
+    "atoms": run["atoms"],
     "steps": run["compression_steps"] + run["shear_steps"],
-    "wall_time": run["wall_time"],
+    "wall_seconds": run["wall_seconds"],
     "ranks": run["ranks"],
     **steady_stress(read_stress_series(sm.input.stress)),
 }

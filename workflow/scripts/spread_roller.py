@@ -2,24 +2,20 @@
 
 import json
 import sys
+from pathlib import Path
 
-from powderbed.dem.runs import spread_with_roller
+from powderbed.spreaders.roller import roller_of
+from powderbed.spreaders.runs import SPREADING_SECTIONS, spread_run
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log.rule, "w")
-info = spread_with_roller(
-    restart=sm.input.restart,
-    bed_dump=sm.input.bed_dump,
-    bed_summary=sm.input.bed,
-    material=sm.params.material,
-    contact=sm.params.contact,
-    domain=sm.params.domain,
-    spreading=sm.params.spreading,
-    roller=sm.params.roller,
-    run={**sm.params.run, "ranks_spreading": sm.resources.tasks, "launcher": sm.resources.mpi},
-    velocity=float(sm.wildcards.velocity),
-    dump=sm.output.dump,
-    log=sm.log.lammps,
-    summary=sm.output.summary,
+sections = {k: sm.params[k] for k in (*SPREADING_SECTIONS, "roller")}
+summary = spread_run(
+    sections,
+    roller_of(sections, sm.wildcards.velocity),
+    bed=Path(sm.input.bed).parent,
+    out=Path(sm.output.summary).parent,
+    ranks=sm.resources.tasks,
+    launcher=sm.resources.mpi,
 )
-print(json.dumps(info, indent=2), file=sys.stderr)
+print(json.dumps(summary.to_dict(), indent=2), file=sys.stderr)

@@ -4,9 +4,9 @@ import numpy as np
 import pandas as pd
 
 from powderbed.analysis.bodies import resting_bodies, union_volume
-from powderbed.analysis.dump import Bed
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import laguerre_volumes, solid_fraction
+from powderbed.dem.dump import Bed
 
 # two bodies touch when their surfaces are closer than this fraction of the
 # mean sphere radius (a settled contact overlaps; a flowing one may just part)

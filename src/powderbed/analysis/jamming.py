@@ -2,7 +2,7 @@
 
 P* = P D_eqv / k_n against gamma-dot* = gamma-dot D_eqv / sqrt(k_n / (rho D_eqv)),
 with D_eqv = sum_i N_i D_eqv^i over the mix (N_i number fractions, D_eqv^i
-the diameter of the sphere of the rod's volume).
+the diameter of the sphere of the rod's volume; `grains.molecule.equivalent_diameter`).
 
 The criterion for phi_c: below jamming the assembly flows like a dense gas,
 P* ~ gamma-dot*^2 (Bagnold), and P* vanishes as the shear rate goes to zero;
@@ -20,16 +20,6 @@ import pandas as pd
 
 # the slope between the inertial (2) and quasi-static (0) regimes
 JAMMED_SLOPE = 1.0
-
-
-def equivalent_diameter(templates, fractions: list[float]) -> float:
-    """D_eqv = sum_i N_i (6 V_i / pi)^(1/3), m."""
-    return float(
-        sum(
-            f * (6.0 * t.props.volume / math.pi) ** (1.0 / 3.0)
-            for t, f in zip(templates, fractions)
-        )
-    )
 
 
 def dimensionless_pressure(pressure: float, d_eqv: float, k_n: float) -> float:

@@ -9,6 +9,8 @@ their cells.
 import numpy as np
 import pandas as pd
 
+from powderbed.dem.engine import lammps_instance
+
 
 def laguerre_volumes(
     positions: np.ndarray,
@@ -22,11 +24,9 @@ def laguerre_volumes(
     `ghost_cutoff` must span a few sphere diameters: voro++ in LAMMPS sees only
     the ghost atoms within it, and cells next to free space are cut there.
     """
-    from lammps import lammps
-
     n = len(radii)
     positions, box = _inside(np.asarray(positions, float), np.asarray(box, float), periodic)
-    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp = lammps_instance()
     try:
         bflags = " ".join("p" if p else "f" for p in periodic)
         lmp.commands_list(

@@ -103,25 +103,17 @@ def run_in_segments(
     caller to collect per-segment files from (`discard_checkpoints`)."""
     workdir, log = Path(workdir), Path(log).resolve()
     folder = workdir / CHECKPOINT_DIR
-    ends = segment_ends(first, last, every)
-    first_deck = deck_of(Segment(first, first, ends[0], last, None))
-    key = run_key(first_deck, inputs, ends)
+    planned = segments(first, last, every, folder)
+    first_deck = deck_of(planned[0])
+    key = run_key(first_deck, inputs, [s.end for s in planned])
     resumed = resume_point(folder, key)
     start = first if resumed is None else resumed
     folder.mkdir(parents=True, exist_ok=True)
-    for end in (e for e in ends if e > start):
-        restart = None if start == first else checkpoint_restart(folder, start)
-        segment = Segment(first, start, end, last, restart)
-        if restart is None:
-            text, deck = first_deck, workdir / deck_name
-        else:
-            # a later segment adds to the run's log, which LAMMPS then opens
-            # itself (the command line opens none)
-            text = f"log {log} append\n# from the checkpoint of step {start}\n" + deck_of(segment)
-            deck = folder / f"{deck_name}.from{start}"
-        if not segment.is_last:
-            text += f"write_restart {checkpoint_restart(folder, end)}\n"
-        deck.write_text(text)
+    for segment in (s for s in planned if s.start >= start):
+        restart = segment.restart
+        text = first_deck if restart is None else deck_of(segment)
+        deck = workdir / deck_name if restart is None else folder / f"{deck_name}.from{segment.start}"
+        deck.write_text(segment_text(segment, text, folder, log))
         run_lammps(
             deck,
             log,
@@ -131,9 +123,31 @@ def run_in_segments(
             append_log=restart is not None,
         )
         if not segment.is_last:
-            _commit(folder, end, key, previous=None if restart is None else start)
-        start = end
+            _commit(folder, segment.end, key, previous=None if restart is None else segment.start)
     return resumed
+
+
+def segments(first: int, last: int, every: int, folder: Path) -> list[Segment]:
+    """Every segment of a run from its start, each after the first from the
+    checkpoint its predecessor writes in `folder`."""
+    ends = segment_ends(first, last, every)
+    starts = [first, *ends[:-1]]
+    return [
+        Segment(first, s, e, last, None if s == first else checkpoint_restart(folder, s))
+        for s, e in zip(starts, ends)
+    ]
+
+
+def segment_text(segment: Segment, deck: str, folder: Path, log: Path) -> str:
+    """A segment's deck as it runs: a later segment adds to the run's log,
+    which LAMMPS then opens itself (the command line opens none); every
+    segment but the last writes the checkpoint the next starts from."""
+    text = deck
+    if segment.restart is not None:
+        text = f"log {log} append\n# from the checkpoint of step {segment.start}\n" + deck
+    if not segment.is_last:
+        text += f"write_restart {checkpoint_restart(folder, segment.end)}\n"
+    return text
 
 
 def _commit(folder: Path, step: int, key: str, previous: int | None) -> None:

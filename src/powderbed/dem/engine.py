@@ -41,7 +41,8 @@ def mpi_library_dir() -> Path:
 
 
 def preload_mpi() -> None:
-    """Load libmpi globally so that `import lammps` finds it."""
+    """Load libmpi globally so that `import lammps` finds it; call it just
+    before that import (loading it twice is harmless)."""
     ctypes.CDLL(str(mpi_library_dir() / _MPI_SONAME), mode=ctypes.RTLD_GLOBAL)
 
 
@@ -138,12 +139,37 @@ def loop_stats(log: Path) -> dict:
     }
 
 
+def last_thermo_value(log: Path, column: str) -> float:
+    """The last value of a thermo column in a LAMMPS log."""
+    header, value = None, None
+    for line in Path(log).read_text().splitlines():
+        words = line.split()
+        if line.startswith("Loop time"):  # the run's thermo block ends here
+            header = None
+        elif column in words:
+            header = words
+        elif header and len(words) == len(header):
+            try:
+                value = float(words[header.index(column)])
+            except ValueError:
+                header = None
+    if value is None:
+        raise ValueError(f"{log}: no thermo column {column}")
+    return value
+
+
+def lammps_instance():
+    """An in-process LAMMPS that writes neither log nor screen output."""
+    preload_mpi()
+    from lammps import lammps
+
+    return lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+
+
 def check_molecule_file(path: Path | str) -> None:
     """Let LAMMPS itself read a molecule file, in-process; raise LammpsError
     with LAMMPS's message and the file's name if it refuses it."""
-    from lammps import lammps
-
-    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp = lammps_instance()
     try:
         lmp.commands_list(
             [

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from powderbed.dem.scene import write_data_file
 from powderbed.grains.molecule import Template
 
 
@@ -41,7 +42,7 @@ def random_cloud(
     kinds = rng.choice(len(templates), size=n_bodies, p=np.asarray(fractions) / np.sum(fractions))
     local = [t.centres - t.props.com for t in templates]
     radii = [t.diameters / 2 for t in templates]
-    reach = max(float(np.max(np.linalg.norm(c, axis=1) + r)) for c, r in zip(local, radii))
+    reach = max(t.reach for t in templates)
     volume = sum(templates[k].props.volume for k in kinds)
     height = volume / (solid_fraction * width * length)
     cell = 2 * reach
@@ -131,36 +132,24 @@ def write_cloud(
             f"{inertia[0, 1]:.10g} {inertia[0, 2]:.10g} {inertia[1, 2]:.10g} "
             f"{velocity[0]:.10g} {velocity[1]:.10g} {velocity[2]:.10g} 0 0 0 0 0 0"
         )
-    header = [
-        "# powderbed rainfall cloud",
-        "",
-        f"{aid} atoms",
-        f"{len(templates) + 1} atom types",
-        "",
-        *(f"{lo:.10g} {hi:.10g} {a}lo {a}hi" for (lo, hi), a in zip(box, "xyz")),
-        "",
-    ]
-    Path(data_path).write_text(
-        "\n".join(
-            header
-            + [
-                "Atoms # sphere",
-                "",
-                *atoms,
-                "",
-                "Velocities",
-                "",
-                *vels,
-                "",
-                "Molecules",
-                "",
-                *mols,
-                "",
-            ]
-        )
+    write_data_file(
+        data_path,
+        "rainfall cloud",
+        "sphere",
+        len(templates) + 1,
+        box,
+        atoms,
+        sections={"Velocities": vels, "Molecules": mols},
     )
     Path(rigid_path).write_text(
         "# body-ID mass xcm ycm zcm ixx iyy izz ixy ixz iyz vxcm vycm vzcm lx ly lz ixcm iycm izcm\n"
         f"{len(body_lines)}\n" + "\n".join(body_lines) + "\n"
     )
     return aid
+
+
+def bodies_for_thickness(
+    thickness: float, width: float, length: float, packing: float, mean_volume: float
+) -> int:
+    """Number of bodies that make a bed of `thickness` at solid fraction `packing`."""
+    return int(np.ceil(packing * thickness * width * length / mean_volume))

@@ -7,41 +7,10 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from powderbed.analysis.sweep import STRAIGHT_EDGE_PHI, optimum, sweep_means  # noqa: E402
 from powderbed.spreaders.blade import BladeProfile  # noqa: E402
-
-# phi_s of a straight-edge blade for this rod mix: the number-weighted mean of
-# the mono-sized beds of the paper's ref. [1] (Section 3.2)
-STRAIGHT_EDGE_PHI = 0.4
-
-SHAPE = ["n_s", "a_s", "b_s", "velocity"]
-
-
-def sweep_means(table: pd.DataFrame) -> pd.DataFrame:
-    """phi_s and epsilon of each blade of the sweep: mean and standard
-    deviation over its replicates (seeds), and their count."""
-    stats = table.groupby(SHAPE)[["phi_s", "roughness"]].agg(["mean", "std", "count"])
-    stats.columns = [f"{col}_{stat}" for col, stat in stats.columns]
-    return stats.reset_index()
-
-
-def optimum(table: pd.DataFrame) -> dict:
-    """The blade of the highest mean phi_s, with its epsilon and replicates."""
-    means = sweep_means(table).dropna(subset=["phi_s_mean"])
-    if means.empty:
-        raise ValueError("the sweep has no run with a measured phi_s")
-    best = means.loc[means["phi_s_mean"].idxmax()]
-    return {
-        **{k: float(best[k]) for k in SHAPE},
-        "phi_s": float(best["phi_s_mean"]),
-        "phi_s_std": None if np.isnan(best["phi_s_std"]) else float(best["phi_s_std"]),
-        "roughness": float(best["roughness_mean"]),
-        "replicates": int(best["phi_s_count"]),
-        "blades_compared": len(means),
-        "straight_edge_phi_s": STRAIGHT_EDGE_PHI,
-    }
 
 
 def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:

@@ -8,16 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-
-def replicate_stats(table: pd.DataFrame) -> pd.DataFrame:
-    """Mean, standard deviation and count of phi_s and epsilon over the
-    replicates (seeds) of each (spreader, V) point of the grain study."""
-    grains = table[table["mix"] == "grains"]
-    if grains.empty:
-        raise ValueError("the spreading table holds no grain-study run (mix == 'grains')")
-    return grains.groupby(["spreader", "velocity"])[["phi_s", "roughness"]].agg(
-        ["mean", "std", "count"]
-    )
+from powderbed.analysis.sweep import replicate_stats  # noqa: E402
 
 
 def plot_roller_vs_blade(table: pd.DataFrame, path: Path | str) -> None:

@@ -8,8 +8,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from powderbed.tradeoff import REFERENCE  # noqa: E402
-
 
 def plot_tradeoff(table: pd.DataFrame, path: Path | str) -> None:
     """Left and middle: |change| of phi_s and of epsilon against the cost
@@ -18,13 +16,15 @@ def plot_tradeoff(table: pd.DataFrame, path: Path | str) -> None:
     it). Right: the MSA knob, the union's volume and inertia errors against
     spheres per grain relative to the finest S_F."""
     dem = table[table["knob"] != "grains.smoothing"]
-    reference = dem[dem["knob"] == REFERENCE].iloc[0]
+    # the reference's row is the one setting that is no knob at a value
+    is_reference = dem["setting"] == dem["knob"]
+    reference = dem[is_reference].iloc[0]
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.4), constrained_layout=True)
     for ax, quantity, label in (
         (axes[0], "phi_s", r"$|\Delta\phi_s|$"),
         (axes[1], "epsilon", r"$|\Delta\epsilon|$"),
     ):
-        for knob, group in dem[dem["knob"] != REFERENCE].groupby("knob", sort=False):
+        for knob, group in dem[~is_reference].groupby("knob", sort=False):
             g = pd.concat([reference.to_frame().T, group]).sort_values("core_seconds_ratio")
             x = g["core_seconds_ratio"].astype(float)
             y = g[f"{quantity}_change"].astype(float).abs()

@@ -7,9 +7,8 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from powderbed.grains.molecule import Template
+from powderbed.grains.molecule import MassProperties, Template
 from powderbed.grains.msa import SphereSet, greedy_cover
-from powderbed.grains.rods import MassProperties
 from powderbed.grains.voxels import (
     Cells,
     discretise,

@@ -4,12 +4,21 @@ LAMMPS assumes a template's spheres do not overlap when it computes mass
 properties, so the true mass, centre of mass and inertia go in the header.
 """
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from powderbed.grains.rods import MassProperties
+
+@dataclass(frozen=True)
+class MassProperties:
+    """Mass, centre of mass and inertia tensor (about the centre of mass)."""
+
+    mass: float
+    volume: float
+    com: np.ndarray
+    inertia: np.ndarray  # 3x3, kg m^2
 
 
 @dataclass(frozen=True)
@@ -20,6 +29,11 @@ class Template:
     centres: np.ndarray  # n x 3, m
     diameters: np.ndarray  # n, m
     props: MassProperties
+
+    @property
+    def reach(self) -> float:
+        """Radius of the sphere about the centre of mass that holds the body."""
+        return float(np.max(np.linalg.norm(self.centres - self.props.com, axis=1) + self.diameters / 2))
 
 
 def write_molecule(path: Path | str, template: Template) -> None:
@@ -92,4 +106,14 @@ def read_molecule(path: Path | str, density: float) -> Template:
         props=MassProperties(
             mass=mass, volume=mass / density, com=np.array(header["com"]), inertia=inertia
         ),
+    )
+
+
+def equivalent_diameter(templates: list[Template], fractions: list[float]) -> float:
+    """D_eqv = sum_i N_i (6 V_i / pi)^(1/3) of a mix (Section 3.1), m."""
+    return float(
+        sum(
+            f * (6.0 * t.props.volume / math.pi) ** (1.0 / 3.0)
+            for t, f in zip(templates, fractions)
+        )
     )

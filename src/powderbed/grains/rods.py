@@ -7,20 +7,10 @@ the union is a solid of revolution about the rod axis, which makes its volume
 and inertia exact one-dimensional integrals.
 """
 
-from dataclasses import dataclass
-
 import numpy as np
 from scipy.integrate import quad
 
-
-@dataclass(frozen=True)
-class MassProperties:
-    """Mass, centre of mass and inertia tensor (about the centre of mass)."""
-
-    mass: float
-    volume: float
-    com: np.ndarray
-    inertia: np.ndarray  # 3x3, kg m^2
+from powderbed.grains.molecule import MassProperties, Template
 
 
 def spheres_for_aspect_ratio(aspect_ratio: float, overlap: float) -> int:
@@ -80,10 +70,8 @@ def rod_mass_properties(
     )
 
 
-def rod_template(aspect_ratio: float, diameter: float, overlap: float, density: float):
+def rod_template(aspect_ratio: float, diameter: float, overlap: float, density: float) -> Template:
     """The rigid-body template of a rod of `aspect_ratio`."""
-    from powderbed.grains.molecule import Template
-
     n = spheres_for_aspect_ratio(aspect_ratio, overlap)
     return Template(
         name=f"rod_Ar{float(aspect_ratio)}",

@@ -1,1 +1,2 @@
-"""Spreaders: the super-ellipse blade (Eq. 6) and how it becomes LAMMPS atoms."""
+"""Spreaders: the super-ellipse blade (Eq. 6) and the counter-rotating roller,
+each a `powderbed.dem.spreading.Spreader`."""

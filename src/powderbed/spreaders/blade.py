@@ -10,9 +10,24 @@ faces up to the blade height. Coordinates are in the blade's (y, z) plane,
 with the head's centre at y = 0; the blade spans the periodic width in x.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
 
 import numpy as np
+from scipy.spatial import cKDTree
+
+from powderbed.dem.engine import LOCAL_LAUNCHER
+from powderbed.dem.scene import Scene, fmt, write_data_file
+from powderbed.dem.spreading import PARTICLES, Spreader
+from powderbed.dem.summaries import BedSummary, RunSummary
+from powderbed.spreaders.runs import SWEEP_COLUMNS, spread_run
+
+# a blade sphere is this much denser than a particle, so the effective mass of
+# a blade contact is the particle's own
+BLADE_DENSITY_FACTOR = 1.0e6
+# the blade's spheres, beside the run's deck
+BLADE_DATA = "blade.data"
 
 
 def superellipse_z(y: np.ndarray, a: float, b: float, n: float) -> np.ndarray:
@@ -109,8 +124,6 @@ def blade_spheres(
     # Where the profile bends tighter than r (corners, the small-n_s tip) the
     # inward offset folds over itself; its folded points lie closer than r to
     # some other part of the profile and would poke through it: drop them.
-    from scipy.spatial import cKDTree
-
     nearest, _ = cKDTree(dense).query(centres)
     centres = centres[(nearest > r * (1.0 - 1e-3)) & profile.contains(centres)]
     # resample each side of the lowest centre, so that it stays a sphere
@@ -160,8 +173,6 @@ def geometric_error(
     the small-n_s tip are reported separately, since no sphere envelope can
     follow a sharp corner.
     """
-    from scipy.spatial import cKDTree
-
     r = spheres.diameter / 2.0
     pts, normals = profile.outline(r / 4.0)
     corner_y = np.array([-profile.a_s, profile.a_s] + ([0.0] if profile.n_s <= 1.0 else []))
@@ -192,3 +203,161 @@ def geometric_error(
         else 0.0,
         "corner_normal_error_max_deg": float(angle[~smooth].max()) if (~smooth).any() else 0.0,
     }
+
+
+@dataclass(frozen=True)
+class SuperEllipseBlade(Spreader):
+    """The super-ellipse blade as a spreader: its sphere lattice across the
+    periodic `width`, moved rigidly with `fix move`, never integrated."""
+
+    profile: BladeProfile
+    sphere_diameter: float  # m
+    sphere_spacing: float  # m
+    width: float  # m, the periodic width it spans
+    velocity: float  # m/s
+    recorded: dict = field(default_factory=dict)  # its config values, for the run's summary
+
+    kind = "blade"
+
+    @classmethod
+    def from_config(
+        cls,
+        n_s: float,
+        a_s: float,
+        b_s: float,
+        velocity: float,
+        blade: dict,
+        gap: float,
+        domain: dict,
+        diameter: float,
+    ) -> "SuperEllipseBlade":
+        """A blade of the sweep: a_s, b_s, the gap, the config's `blade`
+        section and the domain in sphere diameters."""
+        d = diameter
+        profile = BladeProfile(
+            a_s=a_s * d, b_s=b_s * d, n_s=n_s, gap=gap * d, height=(blade["top"] - gap - b_s) * d
+        )
+        return cls(
+            profile=profile,
+            sphere_diameter=blade["sphere_diameter"] * d,
+            sphere_spacing=blade["sphere_spacing"] * d,
+            width=domain["width"] * d,
+            velocity=velocity,
+            recorded={
+                "n_s": n_s,
+                "a_s": a_s,
+                "b_s": b_s,
+                "velocity": velocity,
+                **{f"blade.{k}": v for k, v in blade.items()},
+            },
+        )
+
+    @property
+    def gap(self) -> float:
+        return self.profile.gap
+
+    # the flat head touches the layer along its whole length: it must clear the bed
+    @property
+    def ahead(self) -> float:
+        return self.profile.a_s
+
+    @property
+    def behind(self) -> float:
+        return self.profile.a_s
+
+    @cached_property
+    def spheres(self) -> BladeSpheres:
+        return blade_spheres(self.profile, self.width, self.sphere_diameter, self.sphere_spacing)
+
+    def fastest_motion(self) -> tuple[float, str]:
+        return self.velocity, "the blade"
+
+    def ghost_reach(self, particle_diameter: float) -> float:
+        # a particle's contact with a blade sphere
+        return (max(particle_diameter, self.sphere_diameter) + self.sphere_diameter) / 2
+
+    def atom_count(self, width: float) -> int:
+        return len(self.spheres.positions)
+
+    def run_name(self) -> str:
+        r = self.recorded
+        return (
+            f"blade/n_s~{float(r['n_s'])}/a_s~{float(r['a_s'])}/b_s~{float(r['b_s'])}"
+            f"/velocity~{float(r['velocity'])}"
+        )
+
+    def fields(self) -> dict:
+        return {"spreader": self.kind, **self.recorded, "n_blade_spheres": self.atom_count(self.width)}
+
+    def _placed(self, start_y: float, bed: BedSummary) -> tuple[np.ndarray, float, float]:
+        """Its spheres with the lowest point at y = `start_y`, and how far back
+        (y) and high (z) the box must reach to hold them."""
+        positions = self.spheres.positions + [0.0, start_y, 0.0]
+        y_min = float(positions[:, 1].min() - self.sphere_diameter)
+        z_max = max(bed.box_top, float(positions[:, 2].max() + self.sphere_diameter))
+        return positions, y_min, z_max
+
+    def prepare(self, workdir: Path, start_y: float, scene: Scene, bed: BedSummary) -> list[Path]:
+        positions, y_min, z_max = self._placed(start_y, bed)
+        path = Path(workdir) / BLADE_DATA
+        atom_type = bed.n_types + 1
+        density = scene.density * BLADE_DENSITY_FACTOR
+        write_data_file(
+            path,
+            "spreader spheres",
+            "sphere",
+            atom_type,
+            np.array([[0.0, self.width], [y_min, 0.0], [0.0, z_max]]),
+            [
+                f"{k + 1} {atom_type} {fmt(self.sphere_diameter)} {fmt(density)} "
+                f"{fmt(x)} {fmt(y)} {fmt(z)}"
+                for k, (x, y, z) in enumerate(positions)
+            ],
+        )
+        return [path]
+
+    def commands(
+        self, scene: Scene, start_y: float, bed: BedSummary, first_segment: bool
+    ) -> list[str]:
+        blade_type = bed.n_types + 1
+        lines = []
+        if first_segment:
+            _, y_min, z_max = self._placed(start_y, bed)
+            lines += [
+                "",
+                "# the blade: a lattice of heavy spheres moved rigidly, never integrated;",
+                "# `run 0` claims the contact histories of the restart (change_box needs that)",
+                "run 0 post no",
+                f"change_box all y final {fmt(y_min)} $(yhi) z final $(zlo) {fmt(z_max)} units box",
+                f"read_data {BLADE_DATA} add append group blade",
+                f"velocity blade set 0 {fmt(self.velocity)} 0 units box",
+            ]
+        return lines + [
+            f"neigh_modify exclude molecule/intra {PARTICLES} exclude type {blade_type} {blade_type}",
+            # a checkpoint holds where the motion started: it carries on from there
+            f"fix push blade move linear 0 {fmt(self.velocity)} 0",
+        ]
+
+
+def blade_of(sections: dict, row: dict) -> SuperEllipseBlade:
+    """The blade of one sweep row (n_s, a_s, b_s, velocity) with the config's `blade`."""
+    return SuperEllipseBlade.from_config(
+        *(float(row[k]) for k in SWEEP_COLUMNS),
+        blade=sections["blade"],
+        gap=sections["spreading"]["gap"],
+        domain=sections["domain"],
+        diameter=sections["material"]["sphere_diameter"],
+    )
+
+
+def blade_run(
+    sections: dict,
+    row: dict,
+    bed: Path | str,
+    out: Path | str,
+    ranks: int = 1,
+    launcher: str = LOCAL_LAUNCHER,
+    bare: bool = False,
+) -> RunSummary:
+    """One blade run of a sweep `row` (`spread_run`, the blade of `blade_of`)."""
+    return spread_run(sections, blade_of(sections, row), bed, out, ranks, launcher, bare)

@@ -15,21 +15,43 @@ its front face moves up, lifting the heap, and its lowest point moves forward
 at V + omega R, faster than the roller itself.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from powderbed.dem.contact import ContactModel
+from powderbed.dem.engine import last_thermo_value
+from powderbed.dem.scene import Scene, fmt
+from powderbed.dem.spreading import PARTICLES, Spreader
+from powderbed.dem.summaries import BedSummary
 
 # the LAMMPS variable holding the roller's displacement along y (m)
 ROLLER_DISPLACEMENT = "roller_dy"
 
 
 @dataclass(frozen=True)
-class Roller:
+class Roller(Spreader):
     radius: float  # m
     angular_velocity: float  # rad/s about +x; > 0 counter-rotates when moving along +y
     gap: float  # m, lowest point above the bottom wall (delta)
+    velocity: float = 0.0  # m/s along +y
+    recorded: dict = field(default_factory=dict)  # its config values, for the run's summary
+
+    kind = "roller"
+
+    @classmethod
+    def from_config(
+        cls, velocity: float, roller: dict, gap: float, diameter: float
+    ) -> "Roller":
+        """The config's `roller` (radius in sphere diameters) at `gap` [D]."""
+        return cls(
+            radius=roller["radius"] * diameter,
+            angular_velocity=roller["angular_velocity"],
+            gap=gap * diameter,
+            velocity=velocity,
+            recorded={"velocity": velocity, **{f"roller.{k}": v for k, v in roller.items()}},
+        )
 
     def __post_init__(self):
         if self.radius < self.gap:
@@ -47,21 +69,54 @@ class Roller:
         """Height of the axis: the lowest point is `gap` above the wall."""
         return self.gap + self.radius
 
-    def surface_velocity(self, point: np.ndarray, axis_y: float, velocity: float) -> np.ndarray:
+    # behind its lowest point the roller rises off the layer: that point must clear the bed
+    @property
+    def ahead(self) -> float:
+        return self.radius
+
+    @property
+    def behind(self) -> float:
+        return 0.0
+
+    def fastest_motion(self) -> tuple[float, str]:
+        return self.velocity + self.angular_velocity * self.radius, "the roller's surface"
+
+    def run_name(self) -> str:
+        return f"roller/velocity~{float(self.velocity)}"
+
+    def fields(self) -> dict:
+        return {"spreader": self.kind, **self.recorded}
+
+    def surface_velocity(self, point: np.ndarray, axis_y: float) -> np.ndarray:
         """Velocity (m/s) of the roller's surface at `point` (x, y, z) when its
-        axis is at y = `axis_y` and it translates at `velocity` along +y."""
+        axis is at y = `axis_y`."""
         r = np.asarray(point, float) - [0.0, axis_y, self.axis_z]
         spin = np.cross([self.angular_velocity, 0.0, 0.0], r)
-        return spin + [0.0, velocity, 0.0]
+        return spin + [0.0, self.velocity, 0.0]
 
-    def lammps_commands(
-        self, contact: ContactModel, group: str, axis_y: float, velocity: float
+    def commands(
+        self, scene: Scene, start_y: float, bed: BedSummary, first_segment: bool
     ) -> list[str]:
+        return [
+            f"neigh_modify exclude molecule/intra {PARTICLES}",
+            "",
+            "# the roller: a moving, turning cylinder region as a granular wall",
+            *self.lammps_commands(scene.contact, PARTICLES, start_y),
+        ]
+
+    def thermo_columns(self) -> list[str]:
+        return [f"v_{ROLLER_DISPLACEMENT}"]
+
+    def measured(self, log: Path) -> dict:
+        # where LAMMPS moved the roller, to check against V t
+        return {"spreader_travel": last_thermo_value(log, f"v_{ROLLER_DISPLACEMENT}")}
+
+    def lammps_commands(self, contact: ContactModel, group: str, axis_y: float) -> list[str]:
         """The region and the wall fix, starting with the axis at y = `axis_y`."""
         return [
             # vdisplace counts from the step a run command names as its start
             # (`run N start $(step)`), not from the restart's first step
-            f"variable {ROLLER_DISPLACEMENT} equal vdisplace(0.0,{velocity:.10g})",
+            f"variable {ROLLER_DISPLACEMENT} equal vdisplace(0.0,{fmt(self.velocity)})",
             f"variable roller_angle equal vdisplace(0.0,{self.angular_velocity:.10g})",
             # rotate's point moves with the region's displacement
             f"region roller cylinder x {axis_y:.10g} {self.axis_z:.10g} {self.radius:.10g} "
@@ -69,3 +124,13 @@ class Roller:
             f"rotate v_roller_angle 0.0 {axis_y:.10g} {self.axis_z:.10g} 1 0 0 units box",
             contact.region_wall_command("roller", group, "roller"),
         ]
+
+
+def roller_of(sections: dict, velocity: float) -> Roller:
+    """The config's `roller` at `velocity`."""
+    return Roller.from_config(
+        float(velocity),
+        sections["roller"],
+        gap=sections["spreading"]["gap"],
+        diameter=sections["material"]["sphere_diameter"],
+    )

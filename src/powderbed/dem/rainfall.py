@@ -1,0 +1,240 @@
+"""The rainfall bed: a random cloud of a particle mix falls as rigid bodies
+onto the bottom wall and settles (Section 2.2, Fig. 2b)."""
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from powderbed.dem.engine import (
+    LOCAL_LAUNCHER,
+    check_molecule_file,
+    last_thermo_value,
+    loop_stats,
+    run_lammps,
+)
+from powderbed.dem.guard import Guard, collision_steps, fall_speed
+from powderbed.dem.packing import bodies_for_thickness, random_cloud, write_cloud
+from powderbed.dem.scene import (
+    RIGID_FIX,
+    Scene,
+    body_energy_commands,
+    common_commands,
+    dump_command,
+    fmt,
+    ghost_cutoff,
+    gravity_commands,
+)
+from powderbed.dem.summaries import BedSummary
+from powderbed.grains.grain import check_molecule_against_stl
+from powderbed.grains.molecule import read_molecule
+
+# the rainfall cloud starts this loose (solid fraction), a few bed-heights tall
+CLOUD_FRACTION = 0.3
+
+
+@dataclass(frozen=True)
+class Pour:
+    """How a bed is poured and when it counts as settled (config `bed`)."""
+
+    thickness: float  # m, delta_init: sets the number of bodies
+    packing_guess: float  # solid fraction that turns the thickness into bodies
+    pour_velocity: float  # m/s, downward, at the start
+    ke_per_body: float  # J: settled below this mean kinetic energy per body
+    check_interval: float  # s between checks of the criterion
+    max_settle_time: float  # s: the rainfall fails if not settled by then
+    seed: int
+
+    @classmethod
+    def from_config(cls, bed: dict, diameter: float) -> "Pour":
+        return cls(
+            thickness=bed["thickness"] * diameter,
+            packing_guess=bed["packing_guess"],
+            pour_velocity=bed["pour_velocity"],
+            ke_per_body=bed["ke_per_body"],
+            check_interval=bed["check_interval"],
+            max_settle_time=bed["max_settle_time"],
+            seed=int(bed["seed"]),
+        )
+
+
+@dataclass(frozen=True)
+class BedFiles:
+    """Where a bed lands: its restart (LAMMPS writes `.rigid` beside it), a
+    text dump, its summary and LAMMPS's log; the deck goes beside the restart."""
+
+    restart: Path
+    dump: Path
+    summary: Path
+    log: Path
+
+    @classmethod
+    def in_folder(cls, folder: Path | str) -> "BedFiles":
+        folder = Path(folder)
+        return cls(
+            folder / "bed.restart", folder / "bed.dump", folder / "bed.json", folder / "log.lammps"
+        )
+
+
+def rainfall_bed(
+    scene: Scene,
+    pour: Pour,
+    template_files: list[Path],
+    fractions: list[float],
+    out: BedFiles,
+    reference_stls: list[Path] | None = None,
+) -> BedSummary:
+    """Rain a random cloud of the mix onto the wall and let it settle. Every
+    template must be a molecule file LAMMPS reads, and, with `reference_stls`
+    (one per template), agree with its STL's mass properties: both are
+    checked before anything is poured."""
+    restart, log = Path(out.restart), Path(out.log)
+    workdir = restart.parent
+    templates = [read_molecule(f, scene.density) for f in template_files]
+    for path, template, stl in zip(
+        template_files, templates, reference_stls or [None] * len(templates)
+    ):
+        check_molecule_file(path)
+        if stl is not None:
+            check_molecule_against_stl(template, stl, scene.density)
+    mean_volume = float(np.dot(fractions, [t.props.volume for t in templates]))
+    n_bodies = bodies_for_thickness(
+        pour.thickness, scene.width, scene.bed_length, pour.packing_guess, mean_volume
+    )
+    cloud = random_cloud(
+        templates, fractions, n_bodies, scene.width, scene.bed_length, 0.0, CLOUD_FRACTION, pour.seed
+    )
+    reach = max(t.reach for t in templates)
+    top = cloud.com[:, 2].max() + reach
+    box = np.array([[0.0, scene.width], [0.0, scene.bed_length], [0.0, top + reach]])
+    write_cloud(
+        cloud,
+        templates,
+        scene.width,
+        box,
+        np.array([0.0, 0.0, -pour.pour_velocity]),
+        scene.density,
+        workdir / "cloud.data",
+        workdir / "cloud.rigid",
+    )
+    dt = scene.timestep(templates)
+    cutoff = ghost_cutoff(templates, scene.skin)
+    guard = Guard(
+        scene_speed=pour.pour_velocity + fall_speed(scene.gravity, float(box[2, 1])),
+        source="the pour and a fall from the top of the box",
+        mean_body_mass=mean_volume * scene.density,
+        n_bodies=n_bodies,
+        check_every=collision_steps(scene.timestep_fraction),
+    )
+    deck = rainfall_deck(
+        scene,
+        pour,
+        n_bodies=n_bodies,
+        timestep=dt,
+        comm_cutoff=cutoff,
+        guard=guard,
+        out=out,
+    )
+    deck_path = workdir / "in.rainfall"
+    deck_path.write_text(deck)
+    with guard.explaining():
+        run_lammps(deck_path, log, ranks=scene.ranks, cwd=workdir, launcher=scene.launcher)
+    stats = loop_stats(log)
+    summary = BedSummary(
+        n_bodies=n_bodies,
+        n_types=len(templates),
+        timestep=dt,
+        collision_time=dt / scene.timestep_fraction,
+        mean_body_volume=mean_volume,
+        type_volumes={k + 1: t.props.volume for k, t in enumerate(templates)},
+        templates=[t.name for t in templates],
+        box_top=float(box[2, 1]),
+        ghost_cutoff=cutoff,
+        settled_ke_per_body=last_thermo_value(log, "v_ke_per_body"),
+        settle_time=stats["steps"] * dt,
+        # the rainfall is one run from step 0: the restart is of its last step
+        restart_step=stats["steps"],
+        **stats,
+    )
+    summary.write(out.summary)
+    return summary
+
+
+def rainfall_deck(
+    scene: Scene,
+    pour: Pour,
+    n_bodies: int,
+    timestep: float,
+    comm_cutoff: float,
+    guard: Guard,
+    out: BedFiles,
+) -> str:
+    """Let the cloud (`cloud.data`, `cloud.rigid`) fall onto the bottom wall,
+    between end walls at y = 0 and the bed's length, and settle until the
+    kinetic energy per body is below `pour.ke_per_body`; write the bed as a
+    restart file (LAMMPS writes the bodies' `.rigid` file beside it)."""
+    check_every = max(1, int(round(pour.check_interval / timestep)))
+    max_steps = int(math.ceil(pour.max_settle_time / timestep))
+    ke = fmt(pour.ke_per_body)
+    lines = [
+        f"# powderbed rainfall bed: {n_bodies} rigid bodies fall onto the bottom wall",
+        "units si",
+        "atom_style sphere",
+        "atom_modify map array",
+        # periodic in x; neutral in y and at the top: the box follows the bodies
+        "boundary p m m",
+        "newton off",
+        "fix mol all property/atom mol ghost yes",
+        "read_data cloud.data fix mol NULL Molecules",
+        *scene.contact.pair_commands(),
+        *common_commands(scene, timestep, comm_cutoff),
+        "neigh_modify exclude molecule/intra all",
+        *gravity_commands(scene.gravity),
+        f"fix {RIGID_FIX} all rigid/small molecule infile cloud.rigid gravity gravity",
+        scene.contact.bottom_wall_command("floor", "all"),
+        # the rain falls between end walls, which the spreading run does not
+        # have: without them bodies roll off the bed's ends on the floor,
+        # where only mu_r slows them, and the bed takes ages to settle
+        scene.contact.wall_command("ends", "all", f"yplane 0.0 {fmt(scene.bed_length)}"),
+        *body_energy_commands(n_bodies),
+        "thermo_style custom step atoms v_ke_per_body cpu",
+        "thermo_modify lost error flush yes",
+        f"thermo {check_every}",
+        *guard.commands(),
+        "",
+        "# fall and settle: stop once the kinetic energy per body is below the threshold",
+        f"fix settled all halt {check_every} v_ke_per_body < {ke} error continue",
+        f"run {max_steps}",
+        f'if "${{ke_per_body}} > {ke}" then &',
+        f"  \"print 'ERROR: the bed did not settle within {max_steps} steps: kinetic energy "
+        f"per body ${{ke_per_body}} J > {ke} J'\" \"quit 3\"",
+        f"write_restart {Path(out.restart).name}",
+        dump_command("all", Path(out.dump).name),
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def pour_bed(
+    sections: dict,
+    template_files: list[Path],
+    fractions: list[float],
+    out: Path | str,
+    reference_stls: list[Path] | None = None,
+    ranks: int = 1,
+    launcher: str = LOCAL_LAUNCHER,
+) -> BedSummary:
+    """The rainfall bed of the config's `sections` (material, contact,
+    domain, bed) in folder `out`."""
+    scene = Scene.from_config(
+        sections["material"], sections["contact"], sections["domain"], ranks=ranks, launcher=launcher
+    )
+    Path(out).mkdir(parents=True, exist_ok=True)
+    return rainfall_bed(
+        scene,
+        Pour.from_config(sections["bed"], scene.diameter),
+        [Path(f) for f in template_files],
+        fractions,
+        BedFiles.in_folder(out),
+        reference_stls=[Path(s) for s in reference_stls] if reference_stls else None,
+    )

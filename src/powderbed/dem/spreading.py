@@ -1,0 +1,336 @@
+"""A spreading run: a spreader crosses a settled bed at its speed (Section
+2.2, Fig. 2b), continuing the bed's restart in checkpointed segments.
+
+What a spreader is to a run is the `Spreader` interface; the kinds live in
+`powderbed.spreaders` (the super-ellipse blade, the roller). Adding one is a
+subclass there, its config section and its rule (docs/extending.md).
+"""
+
+from abc import ABC, abstractmethod
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments
+from powderbed.dem.dump import read_dump
+from powderbed.dem.engine import loop_stats
+from powderbed.dem.guard import Guard, collision_steps, fall_speed
+from powderbed.dem.scene import (
+    RIGID_FIX,
+    Scene,
+    body_energy_commands,
+    common_commands,
+    dump_command,
+    gravity_commands,
+)
+from powderbed.dem.summaries import BedSummary, RunSummary
+
+# the group of the bed's particle atoms (a spreader's own atoms are not in it)
+PARTICLES = "particles"
+
+
+@dataclass(frozen=True)
+class Pass:
+    """Where a spreader starts and ends over a bed (config `spreading`, m)."""
+
+    start_clearance: float  # the front edge starts this far behind the bed's rear slope
+    end: float  # the last point touching the layer ends here (bed end + travel beyond it)
+
+    @classmethod
+    def from_config(cls, spreading: dict, domain: dict, diameter: float) -> "Pass":
+        return cls(
+            start_clearance=spreading["start_clearance"] * diameter,
+            end=(domain["bed_length"] + spreading["travel_beyond_bed"]) * diameter,
+        )
+
+
+class Spreader(ABC):
+    """A spreader as a spreading run sees it. It translates along +y at
+    `velocity` with its lowest point `gap` above the wall."""
+
+    kind: str  # the run's `spreader` column: "blade", "roller"
+    velocity: float  # m/s
+    gap: float  # m
+
+    @property
+    @abstractmethod
+    def ahead(self) -> float:
+        """How far (m) its front edge lies ahead of its lowest point."""
+
+    @property
+    @abstractmethod
+    def behind(self) -> float:
+        """How far (m) behind its lowest point it last touches the layer."""
+
+    @abstractmethod
+    def fastest_motion(self) -> tuple[float, str]:
+        """The fastest speed (m/s) it drives, which the blow-up guard bounds, and what moves so."""
+
+    @abstractmethod
+    def commands(
+        self, scene: Scene, start_y: float, bed: BedSummary, first_segment: bool
+    ) -> list[str]:
+        """Its LAMMPS commands, its lowest point starting at y = `start_y`;
+        the first segment creates what a checkpoint then holds. They include
+        the neighbour exclusions of the particles' own bodies (PARTICLES)."""
+
+    @abstractmethod
+    def run_name(self) -> str:
+        """Its run's folder under `results/spreading/{mix}/seed{seed}/`, as its rule names it."""
+
+    @abstractmethod
+    def fields(self) -> dict:
+        """Its parameters, as the run's summary records them (`spreader` first)."""
+
+    def ghost_reach(self, particle_diameter: float) -> float:
+        """The ghost cutoff (m) its own atoms need; 0 for a wall without atoms."""
+        return 0.0
+
+    def atom_count(self, width: float) -> int:
+        """Atoms it adds to a run of this periodic `width` (m)."""
+        return 0
+
+    def prepare(self, workdir: Path, start_y: float, scene: Scene, bed: BedSummary) -> list[Path]:
+        """Write the files its commands read; returns them (a checkpoint's key covers them)."""
+        return []
+
+    def thermo_columns(self) -> list[str]:
+        """Thermo columns it adds, to check its motion against."""
+        return []
+
+    def measured(self, log: Path) -> dict:
+        """What LAMMPS measured of it in the run's log."""
+        return {}
+
+    def start_y(self, bed_rear: float, travel: Pass) -> float:
+        """Where its lowest point starts: the front edge `start_clearance`
+        behind the rearmost bed sphere reaching above the gap."""
+        return bed_rear - travel.start_clearance - self.ahead
+
+    def end_y(self, travel: Pass) -> float:
+        return travel.end + self.behind
+
+
+def bed_rear(bed_dump: Path | str, gap: float) -> float:
+    """The rearmost y of the bed's spheres reaching above `gap` (the poured
+    bed's ends slope); 0 when none does."""
+    spheres = read_dump(bed_dump).spheres
+    tall = spheres[spheres["z"] + spheres["radius"] > gap]
+    return float((tall["y"] - tall["radius"]).min()) if len(tall) else 0.0
+
+
+@dataclass(frozen=True)
+class BedInput:
+    """A settled bed a run continues: its restart (and `.rigid`), dump and summary."""
+
+    restart: Path
+    dump: Path
+    summary: BedSummary
+
+    @classmethod
+    def in_folder(cls, folder: Path | str) -> "BedInput":
+        folder = Path(folder)
+        return cls(
+            folder / "bed.restart", folder / "bed.dump", BedSummary.read(folder / "bed.json")
+        )
+
+
+@dataclass(frozen=True)
+class RunFiles:
+    """Where a spreading run lands: its final dump, LAMMPS's log, its summary;
+    the deck and the spreader's files go beside the dump."""
+
+    dump: Path
+    log: Path
+    summary: Path
+
+    @classmethod
+    def in_folder(cls, folder: Path | str) -> "RunFiles":
+        folder = Path(folder)
+        return cls(folder / "final.dump", folder / "log.lammps", folder / "run.json")
+
+
+@dataclass(frozen=True)
+class SpreadPlan:
+    """A spreading run ready to go: where the spreader starts, how long it
+    travels, the guard, and each segment's deck."""
+
+    start_y: float  # m, the spreader's lowest point at the start
+    duration: float  # s
+    first: int  # step the bed's restart holds
+    last: int
+    guard: Guard
+    inputs: list[Path]  # files the first deck reads (a checkpoint's key)
+    deck_of: Callable[[Segment], str]
+
+
+def plan_spread(
+    scene: Scene, spreader: Spreader, bed: BedInput, travel: Pass, out: RunFiles, bare: bool
+) -> SpreadPlan:
+    """Place the spreader over the bed and write the files it needs."""
+    summary = bed.summary
+    y_start = spreader.start_y(bed_rear(bed.dump, spreader.gap), travel)
+    duration = (spreader.end_y(travel) - y_start) / spreader.velocity
+    dt = summary.timestep
+    files = [] if bare else spreader.prepare(Path(out.dump).parent, y_start, scene, summary)
+    speed, source = _fastest_motion(None if bare else spreader, scene.gravity, summary.box_top)
+    guard = Guard(
+        scene_speed=speed,
+        source=source,
+        mean_body_mass=summary.mean_body_volume * scene.density,
+        n_bodies=summary.n_bodies,
+        check_every=collision_steps(scene.timestep_fraction),
+        group=PARTICLES,
+    )
+    thermo_every = max(1, int(round(scene.thermo_interval / dt)))
+    # the bare run keeps the spreader's ghost cutoff: the same communication
+    comm_cutoff = max(summary.ghost_cutoff, spreader.ghost_reach(scene.diameter) + scene.skin)
+
+    def deck_of(segment: Segment) -> str:
+        return spreading_deck(
+            scene,
+            None if bare else spreader,
+            y_start,
+            summary,
+            restart=str(Path(bed.restart).resolve()),
+            segment=segment,
+            comm_cutoff=comm_cutoff,
+            thermo_every=thermo_every,
+            guard=guard,
+            dump_name=None if bare else Path(out.dump).name,
+        )
+
+    first = summary.restart_step
+    return SpreadPlan(
+        start_y=y_start,
+        duration=duration,
+        first=first,
+        last=first + int(np.ceil(duration / dt)),
+        guard=guard,
+        inputs=[Path(bed.restart), Path(f"{bed.restart}.rigid"), *files],
+        deck_of=deck_of,
+    )
+
+
+def spread(
+    scene: Scene,
+    spreader: Spreader,
+    bed: BedInput,
+    travel: Pass,
+    out: RunFiles,
+    inputs: dict,
+    bare: bool = False,
+) -> RunSummary:
+    """Spread `bed` with `spreader` from its start to its end at its velocity;
+    or, `bare`, run the bed as long with no spreader and no output (the
+    throughput baseline, `benchmarks/bench_spreading.py`). `inputs` are the
+    config values the summary records besides the spreader's own (`section.key`)."""
+    plan = plan_spread(scene, spreader, bed, travel, out, bare)
+    workdir = Path(out.dump).parent
+    with plan.guard.explaining():
+        resumed = run_in_segments(
+            plan.deck_of,
+            first=plan.first,
+            last=plan.last,
+            every=scene.checkpoint_steps,
+            workdir=workdir,
+            deck_name="in.bare" if bare else "in.spread",
+            log=Path(out.log),
+            inputs=plan.inputs,
+            ranks=scene.ranks,
+            launcher=scene.launcher,
+        )
+    discard_checkpoints(workdir)
+    result = RunSummary(
+        # a bare run names the spreader whose travel it took
+        spreader={**spreader.fields(), "spreader_start_y": plan.start_y},
+        inputs=inputs,
+        bed_bodies_poured=bed.summary.n_bodies,
+        mean_body_volume=bed.summary.mean_body_volume,
+        type_volumes=bed.summary.type_volumes,
+        duration=plan.duration,
+        timestep=bed.summary.timestep,
+        resumed_from_step=resumed,
+        extra={} if bare else spreader.measured(Path(out.log)),
+        **loop_stats(Path(out.log)),
+    )
+    result.write(out.summary)
+    return result
+
+
+def spreading_deck(
+    scene: Scene,
+    spreader: Spreader | None,
+    start_y: float,
+    bed: BedSummary,
+    restart: str,
+    segment: Segment,
+    comm_cutoff: float,
+    thermo_every: int,
+    guard: Guard,
+    dump_name: str | None,
+) -> str:
+    """One segment of a run continuing a settled bed (`restart`, at step
+    `segment.first`): with a spreader and, at the end, a dump when given, or
+    bare (the throughput baseline) when not. A segment after the first starts
+    from its checkpoint, which already holds what the spreader created."""
+    thermo = ["step", "atoms", "v_ke_per_body", "cpu"]
+    restart = str(segment.restart or restart)
+    lines = [
+        "# powderbed spreading run" if spreader else "# powderbed bare bed run (throughput baseline)",
+        f"read_restart {restart}",
+        "fix mol all property/atom mol ghost yes",
+        *scene.contact.pair_commands(),
+        *common_commands(scene, bed.timestep, comm_cutoff),
+        f"group {PARTICLES} type 1:{bed.n_types}",
+        # the wall's per-atom contact history is restored from the restart
+        scene.contact.bottom_wall_command("floor", PARTICLES),
+    ]
+    if spreader is None:
+        lines.append(f"neigh_modify exclude molecule/intra {PARTICLES}")
+    else:
+        lines += spreader.commands(scene, start_y, bed, first_segment=segment.restart is None)
+        thermo += spreader.thermo_columns()
+    lines += [
+        "",
+        *gravity_commands(scene.gravity),
+        f"fix {RIGID_FIX} {PARTICLES} rigid/small molecule infile {restart}.rigid gravity gravity",
+        *body_energy_commands(bed.n_bodies),
+        f"thermo_style custom {' '.join(thermo)}",
+        "thermo_modify lost error flush yes",
+        f"thermo {thermo_every}",
+        *guard.commands(),
+    ]
+    if scene.ranks > 1:
+        # cut the box where the atoms are, not in its middle: the bed fills only
+        # part of it (the blade starts behind it, the box reaches above it), and
+        # again as the spreader pushes the heap along (on one rank rebalancing
+        # would only reorder the atoms, which changes a chaotic run's digits)
+        lines += [
+            "balance 1.05 shift yz 20 1.02",
+            f"fix rebalance all balance {thermo_every} 1.05 shift yz 20 1.02",
+        ]
+    lines.append(
+        # time-dependent variables (the roller's) count from the run's first step
+        f"run {segment.end} upto start {segment.first} stop {segment.last}"
+    )
+    if dump_name and segment.is_last:
+        lines.append(dump_command(PARTICLES, dump_name))
+    return "\n".join(lines) + "\n"
+
+
+def _fastest_motion(spreader: Spreader | None, gravity: float, top: float) -> tuple[float, str]:
+    """The fastest motion a spreading scene drives, and which it is."""
+    speeds = {"a fall from the top of the box": fall_speed(gravity, top)}
+    if spreader is not None:
+        speed, source = spreader.fastest_motion()
+        speeds[source] = speed
+    source = max(speeds, key=speeds.get)
+    return speeds[source], source
+
+
+def run_inputs(sections: dict[str, dict]) -> dict:
+    """Every other input of a run as `section.key`, so each table row is self-contained."""
+    return {f"{name}.{k}": v for name, values in sections.items() for k, v in values.items()}

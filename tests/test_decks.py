@@ -1,0 +1,116 @@
+"""Golden decks: the LAMMPS input a fixed small scene generates (a blade run,
+a roller run, a shear run; every checkpoint segment), compared with the files
+under tests/data/decks, so that a change to a deck is seen in review. After a
+deliberate change, rewrite them with `POWDERBED_WRITE_DECKS=1 pytest
+tests/test_decks.py` and say in the commit why the deck changed."""
+
+import os
+from pathlib import Path
+
+import pytest
+
+from powderbed.config import shear_templates
+from powderbed.dem.checkpoint import CHECKPOINT_DIR, segment_text, segments
+from powderbed.dem.scene import Scene
+from powderbed.dem.shear import ShearSettings
+from powderbed.dem.shear.bonds import BondModel
+from powderbed.dem.shear.deck import shear_deck
+from powderbed.dem.shear.lattice import write_assembly_data
+from powderbed.dem.shear.run import shear_guard, shear_plan, shear_stress_part
+from powderbed.dem.spreading import BedInput, Pass, RunFiles, plan_spread
+from powderbed.spreaders.blade import SuperEllipseBlade
+from powderbed.spreaders.roller import Roller
+from tests.conftest import ROOT, TEST_CONFIG
+
+DATA = ROOT / "tests/data/decks"
+BED = DATA / "bed"
+DOMAIN = {"width": 6.0, "bed_length": 14.0}
+SPREADING = {**TEST_CONFIG["spreading"], "gap": 4.0}
+
+
+def _scene(checkpoint_steps: int) -> Scene:
+    return Scene.from_config(
+        TEST_CONFIG["material"],
+        TEST_CONFIG["contact"],
+        DOMAIN,
+        thermo_interval=TEST_CONFIG["run"]["thermo_interval"],
+        checkpoint_steps=checkpoint_steps,
+    )
+
+
+def _normalised(text: str, run: Path) -> str:
+    return text.replace(str(run.resolve()), "<RUN>").replace(str(BED.resolve()), "<BED>")
+
+
+def _spreading_decks(tmp: Path, kind: str) -> dict[str, str]:
+    scene = _scene(checkpoint_steps=60000)
+    d = scene.diameter
+    if kind == "blade":
+        spreader = SuperEllipseBlade.from_config(
+            5.0, 4.0, 4.0, 0.25, TEST_CONFIG["blade"], SPREADING["gap"], DOMAIN, d
+        )
+    else:
+        spreader = Roller.from_config(0.25, TEST_CONFIG["roller"], SPREADING["gap"], d)
+    run = tmp / kind
+    run.mkdir()
+    out = RunFiles.in_folder(run)
+    plan = plan_spread(
+        scene,
+        spreader,
+        BedInput.in_folder(BED),
+        Pass.from_config(SPREADING, DOMAIN, d),
+        out,
+        bare=False,
+    )
+    folder, log = run / CHECKPOINT_DIR, out.log.resolve()
+    decks = {}
+    for segment in segments(plan.first, plan.last, scene.checkpoint_steps, folder):
+        name = "in.spread" + (f".from{segment.start}" if segment.restart else "")
+        text = segment_text(segment, plan.deck_of(segment), folder, log)
+        decks[f"{kind}.{name}"] = _normalised(text, run)
+    if kind == "blade":
+        decks["blade.data"] = (run / "blade.data").read_text()
+    return decks
+
+
+def _shear_decks(tmp: Path) -> dict[str, str]:
+    scene = _scene(checkpoint_steps=3000)
+    templates, fractions = shear_templates(TEST_CONFIG)
+    settings = ShearSettings.from_config(TEST_CONFIG["shear"])
+    plan, assembly = shear_plan(scene, templates, fractions, settings, 0.4, 2000.0)
+    run = tmp / "shear"
+    run.mkdir()
+    write_assembly_data(run / "assembly.data", assembly, templates)
+    guard = shear_guard(scene, templates, assembly, 2000.0)
+    folder, log = run / CHECKPOINT_DIR, (run / "log.lammps").resolve()
+    decks = {"assembly.data": (run / "assembly.data").read_text()}
+    bonds = BondModel(settings.bond_stiffness)
+    for segment in segments(0, plan.last, scene.checkpoint_steps, folder):
+        name = "in.shear" + (f".from{segment.start}" if segment.restart else "")
+        deck = shear_deck(scene, bonds, plan, segment, str(shear_stress_part(run, segment.start)), guard)
+        decks[f"shear.{name}"] = _normalised(segment_text(segment, deck, folder, log), run)
+    return decks
+
+
+def test_generated_decks_are_the_golden_ones(tmp_path):
+    decks = {
+        **_spreading_decks(tmp_path, "blade"),
+        **_spreading_decks(tmp_path, "roller"),
+        **_shear_decks(tmp_path),
+    }
+    if os.environ.get("POWDERBED_WRITE_DECKS"):
+        for old in DATA.glob("*.*"):
+            old.unlink()
+        for name, text in decks.items():
+            (DATA / name).write_text(text)
+    golden = {p.name: p.read_text() for p in DATA.glob("*.*")}
+    assert sorted(decks) == sorted(golden)
+    for name, text in decks.items():
+        assert text == golden[name], f"{name} differs from tests/data/decks/{name}"
+
+
+@pytest.mark.parametrize("kind", ["blade", "roller"])
+def test_a_later_segment_starts_from_its_checkpoint(tmp_path, kind):
+    decks = _spreading_decks(tmp_path, kind)
+    later = [text for name, text in decks.items() if ".from" in name]
+    assert later and all("read_restart <RUN>/checkpoint/step" in text for text in later)
