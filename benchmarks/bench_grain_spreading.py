@@ -19,7 +19,7 @@ from powderbed.dem.rainfall import pour_bed
 from powderbed.fidelity import load_config
 from powderbed.grains.grain import msa_report
 from powderbed.grains.molecule import read_molecule, write_molecule
-from powderbed.grains.rods import rod_template
+from powderbed.grains.rods import write_rod_molecules
 from powderbed.grains.sem import reconstruct
 from powderbed.spreaders.blade import blade_run
 
@@ -36,16 +36,6 @@ def grain_molecules(config: dict, folder: Path) -> list[Path]:
             mesh = reconstruct(ROOT / "resources/sem" / f"{name}.png", size)
             template, _ = msa_report(mesh, g["cells"], g["smoothing"], density, f"grain_{name}")
             write_molecule(path, template)
-        paths.append(path)
-    return paths
-
-
-def rod_molecules(config: dict, folder: Path) -> list[Path]:
-    m, rods = config["material"], config["rods"]
-    paths = []
-    for ar in rods["aspect_ratios"]:
-        path = folder / f"rod_Ar{float(ar)}.mol"
-        write_molecule(path, rod_template(ar, m["sphere_diameter"], rods["overlap"], m["density"]))
         paths.append(path)
     return paths
 
@@ -90,7 +80,10 @@ def main() -> None:
         config, "grains", grains, [1 / n] * n, study["bed"]["thickness"], workdir
     )
     # the rod bed's thickness that pours as many bodies as the grain bed
-    rods = rod_molecules(config, workdir)
+    m, r = config["material"], config["rods"]
+    rods = write_rod_molecules(
+        workdir, r["aspect_ratios"], m["sphere_diameter"], r["overlap"], m["density"]
+    )
     fractions = config["rods"]["fractions"]
     rod_volume = sum(f * read_molecule(p, density).props.volume for f, p in zip(fractions, rods))
     grain_volume = json.loads((workdir / "grains/bed.json").read_text())["mean_body_volume"]

@@ -20,13 +20,12 @@ Usage: python benchmarks/bench_parallel.py [--workdir DIR] [--velocity V]
 import argparse
 import json
 import resource
-import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+from workflow_run import run_workflow
 
 from powderbed.config import sweep_table
 from powderbed.dem.rainfall import pour_bed
@@ -79,25 +78,7 @@ def main() -> None:
 def sweep_cores(runs: list[str], workdir: Path) -> dict:
     """Wall and CPU time of the sweep from scratch, and their ratio."""
     cpu0, wall0 = children_cpu(), time.perf_counter()
-    subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "snakemake",
-            *runs,
-            "--cores",
-            "2",
-            "--quiet",
-            "--snakefile",
-            str(ROOT / "Snakefile"),
-            "--directory",
-            str(workdir),
-            "--configfile",
-            str(ROOT / "config/config.yaml"),
-        ],
-        check=True,
-        cwd=ROOT,
-    )
+    run_workflow(workdir, *runs)
     wall, cpu = time.perf_counter() - wall0, children_cpu() - cpu0
     print(f"rod sweep ({len(runs)} blade runs and their bed), snakemake --cores 2:")
     print(f"  wall {wall:.0f} s, CPU {cpu:.0f} s, mean cores in use {cpu / wall:.2f}")

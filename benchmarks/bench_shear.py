@@ -20,7 +20,7 @@ from powderbed.analysis.jamming import dimensionless_pressure
 from powderbed.analysis.rheology import read_stress_series, steady_stress
 from powderbed.config import shear_templates, shear_timestep_of
 from powderbed.dem.scene import Scene
-from powderbed.dem.shear import ShearFiles, ShearSettings, shear_flow
+from powderbed.dem.shear import ShearSettings, shear_flow
 from powderbed.fidelity import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -35,7 +35,7 @@ def run(config: dict, phi: float, rate: float, workdir: Path) -> dict:
         ShearSettings.from_config(config["shear"]),
         phi,
         rate,
-        ShearFiles.in_folder(workdir),
+        workdir,
     ).to_dict()
     s = steady_stress(read_stress_series(workdir / "stress.txt"))
     k_n = config["contact"]["k_n"]

@@ -13,11 +13,11 @@ Usage: python benchmarks/bench_spreading.py [--workdir DIR] [--reuse]
 
 import argparse
 import json
-import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
+
+from workflow_run import run_workflow
 
 from powderbed.fidelity import load_config
 from powderbed.spreaders.blade import blade_run
@@ -39,24 +39,7 @@ def main() -> None:
     config = load_config(ROOT / "config/config.yaml")
 
     start = time.perf_counter()
-    subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "snakemake",
-            "--cores",
-            "2",
-            "--snakefile",
-            str(ROOT / "Snakefile"),
-            "--directory",
-            str(workdir),
-            "--configfile",
-            str(ROOT / "config/config.yaml"),
-            "--quiet",
-        ],
-        check=True,
-        cwd=ROOT,
-    )
+    run_workflow(workdir)
     main_job = time.perf_counter() - start
     print(
         f"main job (default config, --cores 2): {main_job:.0f} s wall"

@@ -49,17 +49,16 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 @pytest.fixture(scope="session")
 def rods(tmp_path_factory):
     """The test config's rod templates as molecule files."""
-    from powderbed.grains.molecule import write_molecule
-    from powderbed.grains.rods import rod_template
+    from powderbed.grains.rods import write_rod_molecules
 
-    folder = tmp_path_factory.mktemp("rods")
     m, r = TEST_CONFIG["material"], TEST_CONFIG["rods"]
-    paths = []
-    for ar in r["aspect_ratios"]:
-        path = folder / f"rod_Ar{ar}.mol"
-        write_molecule(path, rod_template(ar, m["sphere_diameter"], r["overlap"], m["density"]))
-        paths.append(path)
-    return paths
+    return write_rod_molecules(
+        tmp_path_factory.mktemp("rods"),
+        r["aspect_ratios"],
+        m["sphere_diameter"],
+        r["overlap"],
+        m["density"],
+    )
 
 
 def pour_rod_bed(folder: Path, rods: list[Path], seed: int) -> Path:

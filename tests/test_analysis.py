@@ -2,8 +2,10 @@
 
 import json
 import math
+import re
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -38,6 +40,7 @@ def cubic_lattice(nx, ny, nz, a):
     return g.reshape(-1, 3), np.array([[0, nx * a], [0, ny * a], [0, nz * a]])
 
 
+@pytest.mark.slow  # Voronoi cells by LAMMPS
 def test_simple_cubic_lattice_has_pi_over_6(tmp_path):
     xyz, box = cubic_lattice(6, 10, 8, D)
     write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
@@ -48,6 +51,7 @@ def test_simple_cubic_lattice_has_pi_over_6(tmp_path):
     assert result["n_bodies"] == 6 * 6 * 6
 
 
+@pytest.mark.slow  # Voronoi cells by LAMMPS
 def test_a_box_holding_no_whole_body_has_no_solid_fraction(tmp_path):
     xyz, box = cubic_lattice(6, 10, 2, D)
     write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
@@ -57,6 +61,7 @@ def test_a_box_holding_no_whole_body_has_no_solid_fraction(tmp_path):
     assert math.isnan(result["phi_s"]) and result["n_bodies"] == 0
 
 
+@pytest.mark.slow  # Voronoi cells by LAMMPS
 def test_rod_lattice_counts_each_body_once(tmp_path):
     # dimers of two spheres half a diameter apart, one per 1.5 x 1 x 1 cell
     cells, box = cubic_lattice(4, 8, 6, D)
@@ -79,11 +84,12 @@ def test_rod_lattice_counts_each_body_once(tmp_path):
         bed, footprint, (0, 4 * D), type_volumes={1: 0.5 * v_rod}, mean_volume=8.0 * v_rod
     )
     assert given["phi_s"] == pytest.approx(0.5 * result["phi_s"], rel=1e-12)
-    assert given["roughness"] == pytest.approx(result["roughness"] / 2, rel=1e-12)
+    assert given["epsilon"] == pytest.approx(result["epsilon"] / 2, rel=1e-12)
     with pytest.raises(ValueError, match="atom types \\[1\\] have no template volume"):
         analyse_bed(bed, footprint, (0, 4 * D), type_volumes={2: v_rod})
 
 
+@pytest.mark.slow  # Voronoi cells by LAMMPS
 @pytest.mark.parametrize("periodic", [(True, True, True), (True, False, False)])
 def test_voronoi_cells_fill_the_box(periodic):
     rng = np.random.default_rng(3)
@@ -128,16 +134,17 @@ def test_union_volume_exact_and_grid_agree():
     assert two < 2 * 4 / 3 * math.pi * r[0] ** 3
 
 
+@pytest.mark.slow  # Voronoi cells by LAMMPS
 def test_analyse_bed_command_prints_json(tmp_path, capsys):
     xyz, box = cubic_lattice(6, 10, 8, D)
     write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
     lo_hi = [str(v) for v in (0, 6 * D, 2 * D, 8 * D, 0, 6 * D)]
     assert main(["analyse-bed", str(tmp_path / "sc.dump"), "--box", *lo_hi]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert {"phi_s", "roughness", "n_bodies"} <= out.keys()
-    # and as an installed command
+    assert {"phi_s", "epsilon", "n_bodies"} <= out.keys()
+    # and as `python -m powderbed`, the installed command's twin
     proc = subprocess.run(
-        [sys.executable, "-m", "powderbed.cli", "analyse-bed", str(tmp_path / "sc.dump")],
+        [sys.executable, "-m", "powderbed", "analyse-bed", str(tmp_path / "sc.dump")],
         capture_output=True,
         text=True,
         check=True,
@@ -172,3 +179,11 @@ def test_bodies_in_flight_are_not_the_bed():
     # a gap wider than the tolerance parts two bodies
     spheres.loc[1, "z"] = 3 * r + 0.1 * D
     assert sorted(resting_bodies(spheres, period_x=10 * D, tolerance=0.05 * D)) == [1]
+
+
+def test_python_m_powderbed_is_the_command():
+    command = Path(sys.executable).with_name("powderbed")
+    for cmd in ([sys.executable, "-m", "powderbed"], [str(command)]):
+        proc = subprocess.run([*cmd, "--help"], capture_output=True, text=True, check=True)
+        assert proc.stdout.startswith("usage: powderbed")
+        assert {"analyse-bed", "voxelize", "msa"} <= set(re.findall(r"[a-z-]+", proc.stdout))

@@ -183,7 +183,7 @@ def test_a_killed_spreading_run_resumes_and_repeats_the_uninterrupted_run(
 @pytest.mark.slow
 def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_path, recorded):
     from powderbed.dem.scene import Scene
-    from powderbed.dem.shear import ShearFiles, ShearSettings, shear_flow
+    from powderbed.dem.shear import ShearSettings, shear_flow
     from powderbed.grains.rods import rod_template
 
     m, r = TEST_CONFIG["material"], TEST_CONFIG["rods"]
@@ -198,7 +198,7 @@ def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_pa
         ShearSettings.from_config({**TEST_CONFIG["shear"], "strain": 0.5}),
         phi=0.55,
         shear_rate=3000.0,
-        out=ShearFiles.in_folder(tmp_path),
+        out=tmp_path,
     )
     boundaries = range(5000, info.compression_steps + info.shear_steps, 5000)
     assert len(recorded) == len(boundaries) + 1

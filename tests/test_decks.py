@@ -11,13 +11,14 @@ import pytest
 
 from powderbed.config import shear_templates
 from powderbed.dem.checkpoint import CHECKPOINT_DIR, segment_text, segments
+from powderbed.dem.engine import LAMMPS_LOG
 from powderbed.dem.scene import Scene
 from powderbed.dem.shear import ShearSettings
 from powderbed.dem.shear.bonds import BondModel
 from powderbed.dem.shear.deck import shear_deck
 from powderbed.dem.shear.lattice import write_assembly_data
 from powderbed.dem.shear.run import shear_guard, shear_plan, shear_stress_part
-from powderbed.dem.spreading import BedInput, Pass, RunFiles, plan_spread
+from powderbed.dem.spreading import BedInput, Pass, plan_spread
 from powderbed.spreaders.blade import SuperEllipseBlade
 from powderbed.spreaders.roller import Roller
 from tests.conftest import ROOT, TEST_CONFIG
@@ -53,16 +54,15 @@ def _spreading_decks(tmp: Path, kind: str) -> dict[str, str]:
         spreader = Roller.from_config(0.25, TEST_CONFIG["roller"], SPREADING["gap"], d)
     run = tmp / kind
     run.mkdir()
-    out = RunFiles.in_folder(run)
     plan = plan_spread(
         scene,
         spreader,
         BedInput.in_folder(BED),
         Pass.from_config(SPREADING, DOMAIN, d),
-        out,
+        run,
         bare=False,
     )
-    folder, log = run / CHECKPOINT_DIR, out.log.resolve()
+    folder, log = run / CHECKPOINT_DIR, (run / LAMMPS_LOG).resolve()
     decks = {}
     for segment in segments(plan.first, plan.last, scene.checkpoint_steps, folder):
         name = "in.spread" + (f".from{segment.start}" if segment.restart else "")

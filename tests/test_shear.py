@@ -173,7 +173,7 @@ def _run(tmp_path, templates, fractions, phi, rate, lattice=4, strain=2.0):
         shear.ShearSettings.from_config(shear_cfg),
         phi,
         rate,
-        shear.ShearFiles.in_folder(out),
+        out,
     )
     return info, read_stress_series(out / "stress.txt")
 

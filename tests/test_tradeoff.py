@@ -70,7 +70,7 @@ def _summary(setting, seed, wall, phi, eps, atoms=1000):
         "atoms": atoms,
         "steps": 100,
         "phi_s": phi,
-        "roughness": eps,
+        "epsilon": eps,
     }
 
 

@@ -4,7 +4,9 @@ LAMMPS, and that editing the config re-runs only what depends on the edit.
 
 import copy
 import json
+import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -36,7 +38,9 @@ SNAKEMAKE = [
 PAPER_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/paper.yaml")
 
 
-def snakemake(workdir: Path, config: dict, *args: str) -> subprocess.CompletedProcess:
+def snakemake(
+    workdir: Path, config: dict, *args: str, env: dict | None = None
+) -> subprocess.CompletedProcess:
     path = workdir / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     return subprocess.run(
@@ -44,12 +48,13 @@ def snakemake(workdir: Path, config: dict, *args: str) -> subprocess.CompletedPr
         capture_output=True,
         text=True,
         cwd=ROOT,
+        env=env,
     )
 
 
-def planned_jobs(workdir: Path, config: dict) -> dict[str, int]:
-    """Job counts by rule of a dry run."""
-    proc = snakemake(workdir, config, "--dry-run", "--cores", "2")
+def planned_jobs(workdir: Path, config: dict, env: dict | None = None) -> dict[str, int]:
+    """Job counts by rule of a dry run (`env`: of another environment)."""
+    proc = snakemake(workdir, config, "--dry-run", "--cores", "2", env=env)
     assert proc.returncode == 0, proc.stderr + proc.stdout
     text = proc.stdout + proc.stderr
     if "Nothing to be done" in text:
@@ -79,7 +84,7 @@ def test_tiny_pipeline_runs_end_to_end(finished):
     # every poured body is in the final dump, resting or in flight
     assert (table["n_bodies"] <= table["n_bodies_total"]).all()
     assert (table["n_bodies_total"] + table["n_airborne"] == table["bed_bodies_poured"]).all()
-    assert (table["roughness"] > 0).all()
+    assert (table["epsilon"] > 0).all()
     assert (finished / "results/tables/spreading.csv").exists()
     assert (finished / "results/figures/fig06_blade_sweep.png").stat().st_size > 10_000
     for run_dir in table["run_dir"]:
@@ -237,6 +242,50 @@ def test_new_contact_stiffness_rebuilds_the_bed(finished):
     assert jobs.get("spread_roller") == replicates
 
 
+def test_more_shear_ranks_plan_no_spreading_job(finished):
+    """A rule receives the values it uses, not whole sections: the shear
+    ranks are no spreading run's input (nor, being resources, the shear's)."""
+    config = copy.deepcopy(TEST_CONFIG)
+    config["run"]["ranks_shear"] = 2
+    assert planned_jobs(finished, config) == {}
+
+
+def _edited_package(tmp_path: Path, module: str, line: str) -> dict:
+    """A copy of the package with `line` (code, not a comment) added to
+    `module`, and the environment that imports it instead of the installed one."""
+    src = tmp_path / "src"
+    shutil.copytree(ROOT / "src/powderbed", src / "powderbed")
+    path = src / "powderbed" / module
+    path.write_text(path.read_text() + f"\n{line}\n")
+    return {**os.environ, "PYTHONPATH": str(src)}
+
+
+def test_a_comment_in_the_package_re_runs_nothing(finished, tmp_path):
+    env = _edited_package(tmp_path, "dem/contact.py", "# a comment only")
+    assert planned_jobs(finished, TEST_CONFIG, env) == {}
+
+
+def test_an_edit_of_the_roughness_re_runs_the_analyses_and_no_dem_run(finished, tmp_path):
+    env = _edited_package(tmp_path, "analysis/roughness.py", "EDITED = True")
+    jobs = planned_jobs(finished, TEST_CONFIG, env)
+    runs = len(TEST_CONFIG["sweep"]) + 2 * len(TEST_CONFIG["grain_study"]["seeds"]) * len(
+        TEST_CONFIG["grain_study"]["velocities"]
+    )
+    assert jobs["analyse_run"] == runs
+    assert {"spreading_table", "fig06_blade_sweep", "fig11_roller_vs_blade"} <= set(jobs)
+    assert not {"rainfall_bed", "spread_blade", "spread_roller", "shear_flow"} & set(jobs)
+
+
+def test_an_edit_of_the_blade_re_runs_the_blade_runs_and_no_bed(finished, tmp_path):
+    env = _edited_package(tmp_path, "spreaders/blade.py", "EDITED = True")
+    jobs = planned_jobs(finished, TEST_CONFIG, env)
+    study = TEST_CONFIG["grain_study"]
+    blade_runs = len(TEST_CONFIG["sweep"]) + len(study["seeds"]) * len(study["velocities"])
+    assert jobs["spread_blade"] == blade_runs
+    assert jobs["analyse_run"] == blade_runs
+    assert not {"rainfall_bed", "spread_roller", "shear_flow", "rod_template"} & set(jobs)
+
+
 @pytest.mark.parametrize(
     "dotted, value, named",
     [
@@ -278,7 +327,7 @@ def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
 def test_fig11_is_drawn_from_the_table_alone(tmp_path):
     rng = np.random.default_rng(1)
     rows = [
-        {"mix": "grains", "spreader": s, "velocity": v, "seed": seed, "phi_s": p, "roughness": e}
+        {"mix": "grains", "spreader": s, "velocity": v, "seed": seed, "phi_s": p, "epsilon": e}
         for s in ("blade", "roller")
         for v in (0.03, 0.06, 0.09)
         for seed in (1, 2)
@@ -322,7 +371,7 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
                     "a_s": a,
                     "b_s": b,
                     "velocity": 0.03,
-                    "roughness": 0.5,
+                    "epsilon": 0.5,
                     "phi_s": peak + 0.002 * rng.standard_normal(),
                 }
             )

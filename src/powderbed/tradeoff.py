@@ -131,8 +131,7 @@ def tradeoff_table(
         for column in ("core_seconds", "atom_steps"):
             row[column] = cost(s.name, column)
             row[f"{column}_ratio"] = row[column] / cost(REFERENCE, column)
-        # epsilon of Eq. 11 is the analysis's `roughness`
-        for quantity, column in (("phi_s", "phi_s"), ("epsilon", "roughness")):
+        for quantity, column in (("phi_s", "phi_s"), ("epsilon", "epsilon")):
             a, b = mine[column].to_numpy(float), reference[column].to_numpy(float)
             noise = float(np.sqrt(_se(a) ** 2 + _se(b) ** 2))
             change = float(a.mean() - b.mean())

@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 from powderbed.dem.scene import Scene
-from powderbed.dem.shear import ShearFiles, ShearSettings, shear_flow
+from powderbed.dem.shear import ShearSettings, shear_flow
 from powderbed.grains.molecule import read_molecule
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
@@ -25,6 +25,6 @@ summary = shear_flow(
     ShearSettings.from_config(p.shear),
     phi=float(sm.wildcards.phi),
     shear_rate=float(sm.wildcards.rate),
-    out=ShearFiles(Path(sm.output.stress), Path(sm.log.lammps), Path(sm.output.summary)),
+    out=Path(sm.output.summary).parent,
 )
 print(json.dumps(summary.to_dict(), indent=2), file=sys.stderr)

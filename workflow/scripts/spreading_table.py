@@ -17,4 +17,4 @@ for path in sm.input:
 table = pd.DataFrame(rows).sort_values(["mix", "spreader", "a_s", "b_s", "velocity", "n_s", "seed"])
 table.to_parquet(sm.output.parquet, index=False)
 table.to_csv(sm.output.csv, index=False)
-print(table[["mix", "spreader", "seed", "n_s", "velocity", "phi_s", "roughness"]], file=sys.stderr)
+print(table[["mix", "spreader", "seed", "n_s", "velocity", "phi_s", "epsilon"]], file=sys.stderr)

@@ -84,7 +84,8 @@ def analyse_bed(
     phi = solid_fraction(by_body["cell"].sum(), volumes.loc[chosen]) if len(chosen) else np.nan
     return {
         "phi_s": phi,
-        "roughness": roughness(h, mean_volume),
+        # the roughness of Eq. 11
+        "epsilon": roughness(h, mean_volume),
         "n_bodies": int(len(chosen)),
         "n_bodies_total": int(len(volumes)),  # resting ones
         "n_airborne": int(everything["body"].nunique() - len(resting)),

@@ -14,7 +14,7 @@ SHAPE = ["n_s", "a_s", "b_s", "velocity"]
 def sweep_means(table: pd.DataFrame) -> pd.DataFrame:
     """phi_s and epsilon of each blade of the sweep: mean and standard
     deviation over its replicates (seeds), and their count."""
-    stats = table.groupby(SHAPE)[["phi_s", "roughness"]].agg(["mean", "std", "count"])
+    stats = table.groupby(SHAPE)[["phi_s", "epsilon"]].agg(["mean", "std", "count"])
     stats.columns = [f"{col}_{stat}" for col, stat in stats.columns]
     return stats.reset_index()
 
@@ -29,7 +29,7 @@ def optimum(table: pd.DataFrame) -> dict:
         **{k: float(best[k]) for k in SHAPE},
         "phi_s": float(best["phi_s_mean"]),
         "phi_s_std": None if np.isnan(best["phi_s_std"]) else float(best["phi_s_std"]),
-        "roughness": float(best["roughness_mean"]),
+        "epsilon": float(best["epsilon_mean"]),
         "replicates": int(best["phi_s_count"]),
         "blades_compared": len(means),
         "straight_edge_phi_s": STRAIGHT_EDGE_PHI,
@@ -43,6 +43,6 @@ def replicate_stats(table: pd.DataFrame) -> pd.DataFrame:
     grains = table[table["mix"] == "grains"]
     if grains.empty:
         raise ValueError("the spreading table holds no grain-study run (mix == 'grains')")
-    return grains.groupby(["spreader", "velocity"])[["phi_s", "roughness"]].agg(
+    return grains.groupby(["spreader", "velocity"])[["phi_s", "epsilon"]].agg(
         ["mean", "std", "count"]
     )

@@ -67,6 +67,9 @@ def _child_env() -> dict[str, str]:
     return env
 
 
+# every run's LAMMPS log, beside its outputs
+LAMMPS_LOG = "log.lammps"
+
 # the launcher of MPI runs on a workstation: MPICH's, from the wheel
 LOCAL_LAUNCHER = "mpiexec"
 

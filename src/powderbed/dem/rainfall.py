@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.dem.engine import (
+    LAMMPS_LOG,
     LOCAL_LAUNCHER,
     check_molecule_file,
     last_thermo_value,
@@ -26,7 +27,7 @@ from powderbed.dem.scene import (
     ghost_cutoff,
     gravity_commands,
 )
-from powderbed.dem.summaries import BedSummary
+from powderbed.dem.summaries import BED_DUMP, BED_RESTART, BED_SUMMARY, BedSummary
 from powderbed.grains.grain import check_molecule_against_stl
 from powderbed.grains.molecule import read_molecule
 
@@ -59,38 +60,22 @@ class Pour:
         )
 
 
-@dataclass(frozen=True)
-class BedFiles:
-    """Where a bed lands: its restart (LAMMPS writes `.rigid` beside it), a
-    text dump, its summary and LAMMPS's log; the deck goes beside the restart."""
-
-    restart: Path
-    dump: Path
-    summary: Path
-    log: Path
-
-    @classmethod
-    def in_folder(cls, folder: Path | str) -> "BedFiles":
-        folder = Path(folder)
-        return cls(
-            folder / "bed.restart", folder / "bed.dump", folder / "bed.json", folder / "log.lammps"
-        )
-
-
 def rainfall_bed(
     scene: Scene,
     pour: Pour,
     template_files: list[Path],
     fractions: list[float],
-    out: BedFiles,
+    out: Path,
     reference_stls: list[Path] | None = None,
 ) -> BedSummary:
-    """Rain a random cloud of the mix onto the wall and let it settle. Every
+    """Rain a random cloud of the mix onto the wall and let it settle, in
+    folder `out` (BED_RESTART, BED_DUMP, BED_SUMMARY, the deck and LAMMPS's
+    log). Every
     template must be a molecule file LAMMPS reads, and, with `reference_stls`
     (one per template), agree with its STL's mass properties: both are
     checked before anything is poured."""
-    restart, log = Path(out.restart), Path(out.log)
-    workdir = restart.parent
+    workdir = Path(out)
+    log = workdir / LAMMPS_LOG
     templates = [read_molecule(f, scene.density) for f in template_files]
     for path, template, stl in zip(
         template_files, templates, reference_stls or [None] * len(templates)
@@ -134,7 +119,6 @@ def rainfall_bed(
         timestep=dt,
         comm_cutoff=cutoff,
         guard=guard,
-        out=out,
     )
     deck_path = workdir / "in.rainfall"
     deck_path.write_text(deck)
@@ -157,7 +141,7 @@ def rainfall_bed(
         restart_step=stats["steps"],
         **stats,
     )
-    summary.write(out.summary)
+    summary.write(workdir / BED_SUMMARY)
     return summary
 
 
@@ -168,7 +152,6 @@ def rainfall_deck(
     timestep: float,
     comm_cutoff: float,
     guard: Guard,
-    out: BedFiles,
 ) -> str:
     """Let the cloud (`cloud.data`, `cloud.rigid`) fall onto the bottom wall,
     between end walls at y = 0 and the bed's length, and settle until the
@@ -209,8 +192,8 @@ def rainfall_deck(
         f'if "${{ke_per_body}} > {ke}" then &',
         f"  \"print 'ERROR: the bed did not settle within {max_steps} steps: kinetic energy "
         f"per body ${{ke_per_body}} J > {ke} J'\" \"quit 3\"",
-        f"write_restart {Path(out.restart).name}",
-        dump_command("all", Path(out.dump).name),
+        f"write_restart {BED_RESTART}",
+        dump_command("all", BED_DUMP),
     ]
     return "\n".join(lines) + "\n"
 
@@ -235,6 +218,6 @@ def pour_bed(
         Pour.from_config(sections["bed"], scene.diameter),
         [Path(f) for f in template_files],
         fractions,
-        BedFiles.in_folder(out),
+        Path(out),
         reference_stls=[Path(s) for s in reference_stls] if reference_stls else None,
     )

@@ -15,7 +15,7 @@ import numpy as np
 
 from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments
 from powderbed.dem.dump import read_dump
-from powderbed.dem.engine import loop_stats
+from powderbed.dem.engine import LAMMPS_LOG, loop_stats
 from powderbed.dem.guard import Guard, collision_steps, fall_speed
 from powderbed.dem.scene import (
     RIGID_FIX,
@@ -25,7 +25,7 @@ from powderbed.dem.scene import (
     dump_command,
     gravity_commands,
 )
-from powderbed.dem.summaries import BedSummary, RunSummary
+from powderbed.dem.summaries import BED_DUMP, BED_RESTART, BED_SUMMARY, BedSummary, RunSummary
 
 # the group of the bed's particle atoms (a spreader's own atoms are not in it)
 PARTICLES = "particles"
@@ -123,33 +123,23 @@ def bed_rear(bed_dump: Path | str, gap: float) -> float:
 
 @dataclass(frozen=True)
 class BedInput:
-    """A settled bed a run continues: its restart (and `.rigid`), dump and summary."""
+    """A settled bed a run continues: its folder (`rainfall_bed`'s) and summary."""
 
-    restart: Path
-    dump: Path
+    folder: Path
     summary: BedSummary
 
     @classmethod
     def in_folder(cls, folder: Path | str) -> "BedInput":
-        folder = Path(folder)
-        return cls(
-            folder / "bed.restart", folder / "bed.dump", BedSummary.read(folder / "bed.json")
-        )
+        return cls(Path(folder), BedSummary.read(Path(folder) / BED_SUMMARY))
+
+    @property
+    def restart(self) -> Path:
+        return self.folder / BED_RESTART
 
 
-@dataclass(frozen=True)
-class RunFiles:
-    """Where a spreading run lands: its final dump, LAMMPS's log, its summary;
-    the deck and the spreader's files go beside the dump."""
-
-    dump: Path
-    log: Path
-    summary: Path
-
-    @classmethod
-    def in_folder(cls, folder: Path | str) -> "RunFiles":
-        folder = Path(folder)
-        return cls(folder / "final.dump", folder / "log.lammps", folder / "run.json")
+# a spreading run's files in its folder, beside its deck and LAMMPS's log
+FINAL_DUMP = "final.dump"
+RUN_SUMMARY = "run.json"
 
 
 @dataclass(frozen=True)
@@ -167,14 +157,14 @@ class SpreadPlan:
 
 
 def plan_spread(
-    scene: Scene, spreader: Spreader, bed: BedInput, travel: Pass, out: RunFiles, bare: bool
+    scene: Scene, spreader: Spreader, bed: BedInput, travel: Pass, out: Path, bare: bool
 ) -> SpreadPlan:
     """Place the spreader over the bed and write the files it needs."""
     summary = bed.summary
-    y_start = spreader.start_y(bed_rear(bed.dump, spreader.gap), travel)
+    y_start = spreader.start_y(bed_rear(bed.folder / BED_DUMP, spreader.gap), travel)
     duration = (spreader.end_y(travel) - y_start) / spreader.velocity
     dt = summary.timestep
-    files = [] if bare else spreader.prepare(Path(out.dump).parent, y_start, scene, summary)
+    files = [] if bare else spreader.prepare(Path(out), y_start, scene, summary)
     speed, source = _fastest_motion(None if bare else spreader, scene.gravity, summary.box_top)
     guard = Guard(
         scene_speed=speed,
@@ -199,7 +189,7 @@ def plan_spread(
             comm_cutoff=comm_cutoff,
             thermo_every=thermo_every,
             guard=guard,
-            dump_name=None if bare else Path(out.dump).name,
+            dump_name=None if bare else FINAL_DUMP,
         )
 
     first = summary.restart_step
@@ -219,16 +209,18 @@ def spread(
     spreader: Spreader,
     bed: BedInput,
     travel: Pass,
-    out: RunFiles,
+    out: Path,
     inputs: dict,
     bare: bool = False,
 ) -> RunSummary:
-    """Spread `bed` with `spreader` from its start to its end at its velocity;
+    """Spread `bed` with `spreader` from its start to its end at its velocity,
+    in folder `out` (FINAL_DUMP, RUN_SUMMARY, the deck and LAMMPS's log);
     or, `bare`, run the bed as long with no spreader and no output (the
     throughput baseline, `benchmarks/bench_spreading.py`). `inputs` are the
     config values the summary records besides the spreader's own (`section.key`)."""
     plan = plan_spread(scene, spreader, bed, travel, out, bare)
-    workdir = Path(out.dump).parent
+    workdir = Path(out)
+    log = workdir / LAMMPS_LOG
     with plan.guard.explaining():
         resumed = run_in_segments(
             plan.deck_of,
@@ -237,7 +229,7 @@ def spread(
             every=scene.checkpoint_steps,
             workdir=workdir,
             deck_name="in.bare" if bare else "in.spread",
-            log=Path(out.log),
+            log=log,
             inputs=plan.inputs,
             ranks=scene.ranks,
             launcher=scene.launcher,
@@ -253,10 +245,10 @@ def spread(
         duration=plan.duration,
         timestep=bed.summary.timestep,
         resumed_from_step=resumed,
-        extra={} if bare else spreader.measured(Path(out.log)),
-        **loop_stats(Path(out.log)),
+        extra={} if bare else spreader.measured(log),
+        **loop_stats(log),
     )
-    result.write(out.summary)
+    result.write(workdir / RUN_SUMMARY)
     return result
 
 

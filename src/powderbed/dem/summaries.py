@@ -13,17 +13,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 
-@dataclass(frozen=True)
-class LoopCost:
-    """Wall time and work of the LAMMPS runs in one log (`engine.loop_stats`)."""
-
-    wall_seconds: float
-    ranks: int
-    steps: int
-    atoms: int
-    atom_steps_per_second: float
-
-
 class _Summary:
     """JSON in and out for a flat dataclass of JSON values."""
 
@@ -43,7 +32,25 @@ class _Summary:
 
 
 @dataclass(frozen=True)
-class BedSummary(_Summary):
+class LoopCost(_Summary):
+    """Wall time and work of the LAMMPS runs in one log (`engine.loop_stats`);
+    every summary starts with them."""
+
+    wall_seconds: float
+    ranks: int
+    steps: int
+    atoms: int
+    atom_steps_per_second: float
+
+
+# a bed's files in its folder (LAMMPS writes the restart's `.rigid` beside it)
+BED_RESTART = "bed.restart"
+BED_DUMP = "bed.dump"
+BED_SUMMARY = "bed.json"
+
+
+@dataclass(frozen=True)
+class BedSummary(LoopCost):
     """A poured and settled bed (`bed.json`)."""
 
     n_bodies: int
@@ -58,11 +65,6 @@ class BedSummary(_Summary):
     settled_ke_per_body: float  # J
     settle_time: float  # s
     restart_step: int  # the step the restart file holds
-    wall_seconds: float
-    ranks: int
-    steps: int
-    atoms: int
-    atom_steps_per_second: float
 
     @classmethod
     def from_dict(cls, values: dict) -> "BedSummary":
@@ -84,7 +86,7 @@ _RUN_FIELDS = (
 
 
 @dataclass(frozen=True)
-class RunSummary(_Summary):
+class RunSummary(LoopCost):
     """A spreading run (`run.json`): the spreader's own fields (`spreader`
     first: its kind), every other input as `section.key`, then the bed's and
     LAMMPS's figures. Written flat, one row of the spreading table."""
@@ -97,11 +99,6 @@ class RunSummary(_Summary):
     duration: float  # s of simulated spreading
     timestep: float
     resumed_from_step: int | None
-    wall_seconds: float
-    ranks: int
-    steps: int
-    atoms: int
-    atom_steps_per_second: float
     extra: dict = field(default_factory=dict)  # what LAMMPS measured of the spreader
 
     def to_dict(self) -> dict:
@@ -126,7 +123,7 @@ EXTRA_FIELDS = ("spreader_travel",)
 
 
 @dataclass(frozen=True)
-class ShearSummary(_Summary):
+class ShearSummary(LoopCost):
     """A shear-flow run of the jamming study (`run.json` beside its stress)."""
 
     phi: float
@@ -141,8 +138,3 @@ class ShearSummary(_Summary):
     sample_every: int
     strain: float
     resumed_from_step: int | None
-    wall_seconds: float
-    ranks: int
-    steps: int
-    atoms: int
-    atom_steps_per_second: float

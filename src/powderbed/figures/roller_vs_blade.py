@@ -20,7 +20,7 @@ def plot_roller_vs_blade(table: pd.DataFrame, path: Path | str) -> None:
         v = group.index.get_level_values("velocity")
         n = int(group[("phi_s", "count")].min())
         label = f"{'optimised blade' if spreader == 'blade' else 'roller'} ({n} seeds)"
-        for ax, col in ((ax_phi, "phi_s"), (ax_eps, "roughness")):
+        for ax, col in ((ax_phi, "phi_s"), (ax_eps, "epsilon")):
             ax.errorbar(
                 v,
                 group[(col, "mean")],

@@ -7,10 +7,12 @@ the union is a solid of revolution about the rod axis, which makes its volume
 and inertia exact one-dimensional integrals.
 """
 
+from pathlib import Path
+
 import numpy as np
 from scipy.integrate import quad
 
-from powderbed.grains.molecule import MassProperties, Template
+from powderbed.grains.molecule import MassProperties, Template, write_molecule
 
 
 def spheres_for_aspect_ratio(aspect_ratio: float, overlap: float) -> int:
@@ -79,3 +81,17 @@ def rod_template(aspect_ratio: float, diameter: float, overlap: float, density: 
         diameters=np.full(n, diameter),
         props=rod_mass_properties(n, diameter, overlap, density),
     )
+
+
+def write_rod_molecules(
+    folder: Path, aspect_ratios: list[float], diameter: float, overlap: float, density: float
+) -> list[Path]:
+    """A molecule file `rod_Ar{A_r}.mol` in `folder` for each aspect ratio, as
+    the workflow names them."""
+    paths = []
+    for ar in aspect_ratios:
+        template = rod_template(ar, diameter, overlap, density)
+        path = Path(folder) / f"{template.name}.mol"
+        write_molecule(path, template)
+        paths.append(path)
+    return paths

@@ -17,7 +17,6 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from powderbed.dem.engine import LOCAL_LAUNCHER
 from powderbed.dem.scene import Scene, fmt, write_data_file
 from powderbed.dem.spreading import PARTICLES, Spreader
 from powderbed.dem.summaries import BedSummary, RunSummary
@@ -350,14 +349,7 @@ def blade_of(sections: dict, row: dict) -> SuperEllipseBlade:
     )
 
 
-def blade_run(
-    sections: dict,
-    row: dict,
-    bed: Path | str,
-    out: Path | str,
-    ranks: int = 1,
-    launcher: str = LOCAL_LAUNCHER,
-    bare: bool = False,
-) -> RunSummary:
-    """One blade run of a sweep `row` (`spread_run`, the blade of `blade_of`)."""
-    return spread_run(sections, blade_of(sections, row), bed, out, ranks, launcher, bare)
+def blade_run(sections: dict, row: dict, bed: Path | str, out: Path | str, **job) -> RunSummary:
+    """One blade run of a sweep `row`: `spread_run` (`job`: ranks, launcher,
+    bare) with the blade of `blade_of`."""
+    return spread_run(sections, blade_of(sections, row), bed, out, **job)

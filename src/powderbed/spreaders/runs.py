@@ -6,7 +6,7 @@ from pathlib import Path
 
 from powderbed.dem.engine import LOCAL_LAUNCHER
 from powderbed.dem.scene import Scene
-from powderbed.dem.spreading import BedInput, Pass, RunFiles, Spreader, run_inputs, spread
+from powderbed.dem.spreading import BedInput, Pass, Spreader, run_inputs, spread
 from powderbed.dem.summaries import RunSummary
 
 # the sweep row of one blade run
@@ -51,7 +51,7 @@ def spread_run(
         spreader,
         BedInput.in_folder(bed),
         Pass.from_config(sections["spreading"], sections["domain"], d),
-        RunFiles.in_folder(out),
+        Path(out),
         inputs=run_inputs({k: sections[k] for k in ("contact", "material", "domain", "spreading")}),
         bare=bare,
     )

@@ -16,11 +16,10 @@ that of its spheres' masses (M / n each); its compliance is the bonds'.
 
 from powderbed.dem.shear.bonds import BondModel, check_shear_rate, shear_timestep
 from powderbed.dem.shear.lattice import check_volume_fraction, lattice_assembly
-from powderbed.dem.shear.run import ShearFiles, ShearSettings, shear_flow
+from powderbed.dem.shear.run import ShearSettings, shear_flow
 
 __all__ = [
     "BondModel",
-    "ShearFiles",
     "ShearSettings",
     "check_shear_rate",
     "check_volume_fraction",

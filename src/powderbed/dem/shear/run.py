@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.dem.checkpoint import CHECKPOINT_DIR, Segment, discard_checkpoints, run_in_segments
-from powderbed.dem.engine import loop_stats
+from powderbed.dem.engine import LAMMPS_LOG, loop_stats
 from powderbed.dem.guard import Guard, collision_steps
 from powderbed.dem.scene import Scene
 from powderbed.dem.shear.bonds import BondModel, check_shear_rate, shear_timestep
@@ -45,18 +45,9 @@ class ShearSettings:
         )
 
 
-@dataclass(frozen=True)
-class ShearFiles:
-    """Where a shear-flow run lands; its deck and data file go beside `stress`."""
-
-    stress: Path
-    log: Path
-    summary: Path
-
-    @classmethod
-    def in_folder(cls, folder: Path | str) -> "ShearFiles":
-        folder = Path(folder)
-        return cls(folder / "stress.txt", folder / "log.lammps", folder / "run.json")
+# a shear-flow run's files in its folder, beside its deck, data file and LAMMPS's log
+STRESS = "stress.txt"
+SHEAR_SUMMARY = "run.json"
 
 
 def shear_plan(
@@ -112,15 +103,17 @@ def shear_flow(
     settings: ShearSettings,
     phi: float,
     shear_rate: float,
-    out: ShearFiles,
+    out: Path,
 ) -> ShearSummary:
     """One run of the jamming study: the lattice of `settings.lattice`^3 rods
     compressed to `phi` at a strain rate equal to `shear_rate`, then sheared
-    at `shear_rate` for `settings.strain`."""
+    at `shear_rate` for `settings.strain`, in folder `out` (STRESS,
+    SHEAR_SUMMARY, the deck, the assembly and LAMMPS's log)."""
     check_volume_fraction(phi)
     bonds = BondModel(settings.bond_stiffness)
     plan, assembly = shear_plan(scene, templates, fractions, settings, phi, shear_rate)
-    workdir = Path(out.stress).parent
+    workdir = Path(out)
+    log = workdir / LAMMPS_LOG
     workdir.mkdir(parents=True, exist_ok=True)
     write_assembly_data(workdir / ASSEMBLY_DATA, assembly, templates)
     guard = shear_guard(scene, templates, assembly, shear_rate)
@@ -137,12 +130,12 @@ def shear_flow(
             every=scene.checkpoint_steps,
             workdir=workdir,
             deck_name="in.shear",
-            log=out.log,
+            log=log,
             inputs=[workdir / ASSEMBLY_DATA],
             ranks=scene.ranks,
             launcher=scene.launcher,
         )
-    _join_stress_parts(workdir, Path(out.stress))
+    _join_stress_parts(workdir, workdir / STRESS)
     discard_checkpoints(workdir)
     summary = ShearSummary(
         phi=phi,
@@ -157,9 +150,9 @@ def shear_flow(
         sample_every=plan.sample_every,
         strain=settings.strain,
         resumed_from_step=resumed,
-        **loop_stats(out.log),
+        **loop_stats(log),
     )
-    summary.write(out.summary)
+    summary.write(workdir / SHEAR_SUMMARY)
     return summary
 
 
