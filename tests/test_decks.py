@@ -47,8 +47,9 @@ def _spreading_decks(tmp: Path, kind: str) -> dict[str, str]:
     scene = _scene(checkpoint_steps=60000)
     d = scene.diameter
     if kind == "blade":
+        row = {"n_s": 5.0, "a_s": 4.0, "b_s": 4.0, "velocity": 0.25}
         spreader = SuperEllipseBlade.from_config(
-            5.0, 4.0, 4.0, 0.25, TEST_CONFIG["blade"], SPREADING["gap"], DOMAIN, d
+            row, TEST_CONFIG["blade"], SPREADING["gap"], DOMAIN, d
         )
     else:
         spreader = Roller.from_config(0.25, TEST_CONFIG["roller"], SPREADING["gap"], d)
@@ -66,7 +67,7 @@ def _spreading_decks(tmp: Path, kind: str) -> dict[str, str]:
     decks = {}
     for segment in segments(plan.first, plan.last, scene.checkpoint_steps, folder):
         name = "in.spread" + (f".from{segment.start}" if segment.restart else "")
-        text = segment_text(segment, plan.deck_of(segment), folder, log)
+        text = segment_text(segment, plan.deck(segment), folder, log)
         decks[f"{kind}.{name}"] = _normalised(text, run)
     if kind == "blade":
         decks["blade.data"] = (run / "blade.data").read_text()

@@ -76,17 +76,10 @@ def _spreader_steps(config: dict, mix: str, spreader: Spreader, timestep: float)
     return (spreader.end_y(travel) - spreader.start_y(0.0, travel)) / spreader.velocity / timestep
 
 
-def _blade(config: dict, mix: str, n_s: float, a_s: float, b_s: float, v: float) -> SuperEllipseBlade:
+def _blade(config: dict, mix: str, row: dict) -> SuperEllipseBlade:
     s = scene(config, mix)
     return SuperEllipseBlade.from_config(
-        n_s,
-        a_s,
-        b_s,
-        v,
-        config["blade"],
-        s["spreading"]["gap"],
-        s["domain"],
-        config["material"]["sphere_diameter"],
+        row, config["blade"], s["spreading"]["gap"], s["domain"], config["material"]["sphere_diameter"]
     )
 
 
@@ -126,13 +119,13 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
 
     spreader_width = {mix: scene(config, mix)["domain"]["width"] * d for mix in seeds}
     for r in sweep_table(config).itertuples(index=False):
-        add_spread("rods", config["bed"]["seed"], _blade(config, "rods", *r))
+        add_spread("rods", config["bed"]["seed"], _blade(config, "rods", r._asdict()))
     blade = grain_study_blade(config)
     study = config["grain_study"]
     for seed in seeds["grains"]:
         for v in study["velocities"]:
             v = float(v)
-            grain_blade = _blade(config, "grains", blade["n_s"], blade["a_s"], blade["b_s"], v)
+            grain_blade = _blade(config, "grains", {**blade, "velocity": v})
             add_spread("grains", seed, grain_blade)
             roller = Roller.from_config(v, config["roller"], study["gap"], d)
             add_spread("grains", seed, roller)

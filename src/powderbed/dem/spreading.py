@@ -7,7 +7,6 @@ subclass there, its config section and its rule (docs/extending.md).
 """
 
 from abc import ABC, abstractmethod
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -144,16 +143,86 @@ RUN_SUMMARY = "run.json"
 
 @dataclass(frozen=True)
 class SpreadPlan:
-    """A spreading run ready to go: where the spreader starts, how long it
-    travels, the guard, and each segment's deck."""
+    """A spreading run ready to go: the spreader placed over the bed (None:
+    the bare run), how long it travels, the guard, and each segment's deck."""
 
+    scene: Scene
+    spreader: Spreader | None
+    bed: BedSummary
+    restart: Path  # the bed's
     start_y: float  # m, the spreader's lowest point at the start
     duration: float  # s
-    first: int  # step the bed's restart holds
-    last: int
+    comm_cutoff: float  # m
     guard: Guard
     inputs: list[Path]  # files the first deck reads (a checkpoint's key)
-    deck_of: Callable[[Segment], str]
+
+    @property
+    def first(self) -> int:
+        """The step the bed's restart holds."""
+        return self.bed.restart_step
+
+    @property
+    def last(self) -> int:
+        return self.first + int(np.ceil(self.duration / self.bed.timestep))
+
+    @property
+    def thermo_every(self) -> int:
+        return max(1, int(round(self.scene.thermo_interval / self.bed.timestep)))
+
+    def deck(self, segment: Segment) -> str:
+        """One segment of the run, continuing the bed's restart (at step
+        `segment.first`): with the spreader and, at the end, a dump, or bare.
+        A segment after the first starts from its checkpoint, which already
+        holds what the spreader created."""
+        scene, spreader, bed = self.scene, self.spreader, self.bed
+        thermo = ["step", "atoms", "v_ke_per_body", "cpu"]
+        restart = str(segment.restart or self.restart)
+        lines = [
+            "# powderbed spreading run"
+            if spreader
+            else "# powderbed bare bed run (throughput baseline)",
+            f"read_restart {restart}",
+            "fix mol all property/atom mol ghost yes",
+            *scene.contact.pair_commands(),
+            *common_commands(scene, bed.timestep, self.comm_cutoff),
+            f"group {PARTICLES} type 1:{bed.n_types}",
+            # the wall's per-atom contact history is restored from the restart
+            scene.contact.bottom_wall_command("floor", PARTICLES),
+        ]
+        if spreader is None:
+            lines.append(f"neigh_modify exclude molecule/intra {PARTICLES}")
+        else:
+            first_segment = segment.restart is None
+            lines += spreader.commands(scene, self.start_y, bed, first_segment)
+            thermo += spreader.thermo_columns()
+        lines += [
+            "",
+            *gravity_commands(scene.gravity),
+            f"fix {RIGID_FIX} {PARTICLES} rigid/small molecule infile {restart}.rigid "
+            "gravity gravity",
+            *body_energy_commands(bed.n_bodies),
+            f"thermo_style custom {' '.join(thermo)}",
+            "thermo_modify lost error flush yes",
+            f"thermo {self.thermo_every}",
+            *self.guard.commands(),
+        ]
+        if scene.ranks > 1:
+            # cut the box where the atoms are, not in its middle: the bed fills
+            # only part of it (the blade starts behind it, the box reaches above
+            # it), and again as the spreader pushes the heap along (on one rank
+            # rebalancing would only reorder the atoms, which changes a chaotic
+            # run's digits)
+            lines += [
+                "balance 1.05 shift yz 20 1.02",
+                f"fix rebalance all balance {self.thermo_every} 1.05 shift yz 20 1.02",
+            ]
+        lines.append(
+            # time-dependent variables (the roller's) count from the run's first step
+            f"run {segment.end} upto start {segment.first} stop {segment.last}"
+        )
+        if spreader and segment.is_last:
+            lines.append(dump_command(PARTICLES, FINAL_DUMP))
+        return "\n".join(lines) + "\n"
 
 
 def plan_spread(
@@ -162,45 +231,26 @@ def plan_spread(
     """Place the spreader over the bed and write the files it needs."""
     summary = bed.summary
     y_start = spreader.start_y(bed_rear(bed.folder / BED_DUMP, spreader.gap), travel)
-    duration = (spreader.end_y(travel) - y_start) / spreader.velocity
-    dt = summary.timestep
     files = [] if bare else spreader.prepare(Path(out), y_start, scene, summary)
     speed, source = _fastest_motion(None if bare else spreader, scene.gravity, summary.box_top)
-    guard = Guard(
-        scene_speed=speed,
-        source=source,
-        mean_body_mass=summary.mean_body_volume * scene.density,
-        n_bodies=summary.n_bodies,
-        check_every=collision_steps(scene.timestep_fraction),
-        group=PARTICLES,
-    )
-    thermo_every = max(1, int(round(scene.thermo_interval / dt)))
-    # the bare run keeps the spreader's ghost cutoff: the same communication
-    comm_cutoff = max(summary.ghost_cutoff, spreader.ghost_reach(scene.diameter) + scene.skin)
-
-    def deck_of(segment: Segment) -> str:
-        return spreading_deck(
-            scene,
-            None if bare else spreader,
-            y_start,
-            summary,
-            restart=str(Path(bed.restart).resolve()),
-            segment=segment,
-            comm_cutoff=comm_cutoff,
-            thermo_every=thermo_every,
-            guard=guard,
-            dump_name=None if bare else FINAL_DUMP,
-        )
-
-    first = summary.restart_step
     return SpreadPlan(
+        scene=scene,
+        spreader=None if bare else spreader,
+        bed=summary,
+        restart=Path(bed.restart).resolve(),
         start_y=y_start,
-        duration=duration,
-        first=first,
-        last=first + int(np.ceil(duration / dt)),
-        guard=guard,
+        duration=(spreader.end_y(travel) - y_start) / spreader.velocity,
+        # the bare run keeps the spreader's ghost cutoff: the same communication
+        comm_cutoff=max(summary.ghost_cutoff, spreader.ghost_reach(scene.diameter) + scene.skin),
+        guard=Guard(
+            scene_speed=speed,
+            source=source,
+            mean_body_mass=summary.mean_body_volume * scene.density,
+            n_bodies=summary.n_bodies,
+            check_every=collision_steps(scene.timestep_fraction),
+            group=PARTICLES,
+        ),
         inputs=[Path(bed.restart), Path(f"{bed.restart}.rigid"), *files],
-        deck_of=deck_of,
     )
 
 
@@ -223,7 +273,7 @@ def spread(
     log = workdir / LAMMPS_LOG
     with plan.guard.explaining():
         resumed = run_in_segments(
-            plan.deck_of,
+            plan.deck,
             first=plan.first,
             last=plan.last,
             every=scene.checkpoint_steps,
@@ -250,67 +300,6 @@ def spread(
     )
     result.write(workdir / RUN_SUMMARY)
     return result
-
-
-def spreading_deck(
-    scene: Scene,
-    spreader: Spreader | None,
-    start_y: float,
-    bed: BedSummary,
-    restart: str,
-    segment: Segment,
-    comm_cutoff: float,
-    thermo_every: int,
-    guard: Guard,
-    dump_name: str | None,
-) -> str:
-    """One segment of a run continuing a settled bed (`restart`, at step
-    `segment.first`): with a spreader and, at the end, a dump when given, or
-    bare (the throughput baseline) when not. A segment after the first starts
-    from its checkpoint, which already holds what the spreader created."""
-    thermo = ["step", "atoms", "v_ke_per_body", "cpu"]
-    restart = str(segment.restart or restart)
-    lines = [
-        "# powderbed spreading run" if spreader else "# powderbed bare bed run (throughput baseline)",
-        f"read_restart {restart}",
-        "fix mol all property/atom mol ghost yes",
-        *scene.contact.pair_commands(),
-        *common_commands(scene, bed.timestep, comm_cutoff),
-        f"group {PARTICLES} type 1:{bed.n_types}",
-        # the wall's per-atom contact history is restored from the restart
-        scene.contact.bottom_wall_command("floor", PARTICLES),
-    ]
-    if spreader is None:
-        lines.append(f"neigh_modify exclude molecule/intra {PARTICLES}")
-    else:
-        lines += spreader.commands(scene, start_y, bed, first_segment=segment.restart is None)
-        thermo += spreader.thermo_columns()
-    lines += [
-        "",
-        *gravity_commands(scene.gravity),
-        f"fix {RIGID_FIX} {PARTICLES} rigid/small molecule infile {restart}.rigid gravity gravity",
-        *body_energy_commands(bed.n_bodies),
-        f"thermo_style custom {' '.join(thermo)}",
-        "thermo_modify lost error flush yes",
-        f"thermo {thermo_every}",
-        *guard.commands(),
-    ]
-    if scene.ranks > 1:
-        # cut the box where the atoms are, not in its middle: the bed fills only
-        # part of it (the blade starts behind it, the box reaches above it), and
-        # again as the spreader pushes the heap along (on one rank rebalancing
-        # would only reorder the atoms, which changes a chaotic run's digits)
-        lines += [
-            "balance 1.05 shift yz 20 1.02",
-            f"fix rebalance all balance {thermo_every} 1.05 shift yz 20 1.02",
-        ]
-    lines.append(
-        # time-dependent variables (the roller's) count from the run's first step
-        f"run {segment.end} upto start {segment.first} stop {segment.last}"
-    )
-    if dump_name and segment.is_last:
-        lines.append(dump_command(PARTICLES, dump_name))
-    return "\n".join(lines) + "\n"
 
 
 def _fastest_motion(spreader: Spreader | None, gravity: float, top: float) -> tuple[float, str]:

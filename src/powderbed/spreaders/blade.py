@@ -220,18 +220,12 @@ class SuperEllipseBlade(Spreader):
 
     @classmethod
     def from_config(
-        cls,
-        n_s: float,
-        a_s: float,
-        b_s: float,
-        velocity: float,
-        blade: dict,
-        gap: float,
-        domain: dict,
-        diameter: float,
+        cls, row: dict, blade: dict, gap: float, domain: dict, diameter: float
     ) -> "SuperEllipseBlade":
-        """A blade of the sweep: a_s, b_s, the gap, the config's `blade`
-        section and the domain in sphere diameters."""
+        """The blade of a sweep `row` (n_s, a_s, b_s, velocity) with the
+        config's `blade` section; a_s, b_s, the gap and the domain in sphere
+        diameters."""
+        n_s, a_s, b_s, velocity = (float(row[k]) for k in SWEEP_COLUMNS)
         d = diameter
         profile = BladeProfile(
             a_s=a_s * d, b_s=b_s * d, n_s=n_s, gap=gap * d, height=(blade["top"] - gap - b_s) * d
@@ -341,7 +335,7 @@ class SuperEllipseBlade(Spreader):
 def blade_of(sections: dict, row: dict) -> SuperEllipseBlade:
     """The blade of one sweep row (n_s, a_s, b_s, velocity) with the config's `blade`."""
     return SuperEllipseBlade.from_config(
-        *(float(row[k]) for k in SWEEP_COLUMNS),
+        row,
         blade=sections["blade"],
         gap=sections["spreading"]["gap"],
         domain=sections["domain"],
