@@ -4,13 +4,11 @@ from pathlib import Path
 import pandas as pd
 from snakemake.utils import Paramspace
 
-from powderbed.config import check_config, grain_study_blade, scene, sweep_table
+from powderbed.config import grain_study_blade, scene, sweep_table
 from powderbed.fidelity import load_config
 from powderbed.fingerprint import fingerprint
 from powderbed.tradeoff import bed_of, run_of, setting_config
 from powderbed.tradeoff import settings as tradeoff_settings
-
-check_config(config)
 
 
 def as_float(value):

@@ -29,7 +29,8 @@ rule shear_flow:
             "gravity": 0.0,
         },
         fractions=config["rods"]["fractions"],
-        contact=config["contact"],
+        # nor a wall: no rolling resistance
+        contact={**config["contact"], "rolling_friction": 0.0},
         shear=SHEAR_RUN_SETTINGS,
         checkpoint_steps=config["run"]["checkpoint_steps"],
     script:

@@ -9,7 +9,8 @@ rule rod_template:
         "../envs/powderbed.yaml"
     params:
         code=code("rod_template"),
-        material=config["material"],
+        diameter=config["material"]["sphere_diameter"],
+        density=config["material"]["density"],
         overlap=config["rods"]["overlap"],
     script:
         "../scripts/rod_template.py"

@@ -7,9 +7,8 @@ from powderbed.grains.rods import rod_template
 
 sys.stderr = open(snakemake.log[0], "w")  # noqa: F821 (snakemake is injected)
 sm = snakemake  # noqa: F821
-m = sm.params.material
 template = rod_template(
-    float(sm.wildcards.ar), m["sphere_diameter"], sm.params.overlap, m["density"]
+    float(sm.wildcards.ar), sm.params.diameter, sm.params.overlap, sm.params.density
 )
 write_molecule(sm.output[0], template)
 print(f"{template.name}: mass {template.props.mass:.6e} kg", file=sys.stderr)
