@@ -14,7 +14,6 @@ from powderbed.dem.checkpoint import CHECKPOINT_DIR, segment_text, segments
 from powderbed.dem.engine import LAMMPS_LOG
 from powderbed.dem.scene import Scene
 from powderbed.dem.shear import ShearSettings
-from powderbed.dem.shear.bonds import BondModel
 from powderbed.dem.shear.deck import shear_deck
 from powderbed.dem.shear.lattice import write_assembly_data
 from powderbed.dem.shear.run import shear_guard, shear_plan, shear_stress_part
@@ -85,10 +84,9 @@ def _shear_decks(tmp: Path) -> dict[str, str]:
     guard = shear_guard(scene, templates, assembly, 2000.0)
     folder, log = run / CHECKPOINT_DIR, (run / "log.lammps").resolve()
     decks = {"assembly.data": (run / "assembly.data").read_text()}
-    bonds = BondModel(settings.bond_stiffness)
     for segment in segments(0, plan.last, scene.checkpoint_steps, folder):
         name = "in.shear" + (f".from{segment.start}" if segment.restart else "")
-        deck = shear_deck(scene, bonds, plan, segment, str(shear_stress_part(run, segment.start)), guard)
+        deck = shear_deck(scene, plan, segment, str(shear_stress_part(run, segment.start)), guard)
         decks[f"shear.{name}"] = _normalised(segment_text(segment, deck, folder, log), run)
     return decks
 

@@ -52,6 +52,7 @@ def _rod_crossing_top(lmp, paper_contact, bonded: bool):
         bonds = shear.BondModel(3.0)
         dt = shear.shear_timestep([rod], paper_contact, bonds, 0.05)
         plan = ShearPlan(
+            bonds=bonds,
             body_masses=[rod.props.mass],
             sphere_counts=[3],
             timestep=dt,
@@ -63,7 +64,6 @@ def _rod_crossing_top(lmp, paper_contact, bonded: bool):
         )
         deck = shear_deck(
             SCENE,
-            bonds,
             plan,
             # the shear set up, no step run: the test steps it itself
             Segment(first=0, start=0, end=0, last=0, restart=None),

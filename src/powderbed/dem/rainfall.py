@@ -115,7 +115,6 @@ def rainfall_bed(
     deck = rainfall_deck(
         scene,
         pour,
-        n_bodies=n_bodies,
         timestep=dt,
         comm_cutoff=cutoff,
         guard=guard,
@@ -148,7 +147,6 @@ def rainfall_bed(
 def rainfall_deck(
     scene: Scene,
     pour: Pour,
-    n_bodies: int,
     timestep: float,
     comm_cutoff: float,
     guard: Guard,
@@ -157,6 +155,7 @@ def rainfall_deck(
     between end walls at y = 0 and the bed's length, and settle until the
     kinetic energy per body is below `pour.ke_per_body`; write the bed as a
     restart file (LAMMPS writes the bodies' `.rigid` file beside it)."""
+    n_bodies = guard.n_bodies
     check_every = max(1, int(round(pour.check_interval / timestep)))
     max_steps = int(math.ceil(pour.max_settle_time / timestep))
     ke = fmt(pour.ke_per_body)

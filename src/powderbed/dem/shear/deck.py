@@ -86,6 +86,7 @@ ASSEMBLY_DATA = "assembly.data"
 class ShearPlan:
     """The numbers of one shear-flow run, from its phi, rate and lattice."""
 
+    bonds: BondModel
     body_masses: list[float]  # kg, of a rod of each type
     sphere_counts: list[int]  # spheres of a rod of each type
     timestep: float  # s
@@ -102,7 +103,6 @@ class ShearPlan:
 
 def shear_deck(
     scene: Scene,
-    bonds: BondModel,
     plan: ShearPlan,
     segment: Segment,
     stress_file: str,
@@ -142,7 +142,7 @@ def shear_deck(
     # bodies of one sphere have no bonds, nor a bond style
     if segment.restart is None and max(plan.sphere_counts) > 1:
         lines += ["bond_style bpm/rotational break no smooth no"] + [
-            f"bond_coeff {k + 1} {bonds.coefficients(contact.k_n, m / n, scene.diameter)}"
+            f"bond_coeff {k + 1} {plan.bonds.coefficients(contact.k_n, m / n, scene.diameter)}"
             for k, (m, n) in enumerate(zip(plan.body_masses, plan.sphere_counts))
         ]
     lines += [

@@ -71,6 +71,7 @@ def shear_plan(
     box = (assembly.volume_solid / phi) ** (1.0 / 3.0)
     steps_per_strain = 1.0 / (shear_rate * dt)
     plan = ShearPlan(
+        bonds=bonds,
         body_masses=[t.props.mass for t in templates],
         sphere_counts=[len(t.centres) for t in templates],
         timestep=dt,
@@ -110,7 +111,6 @@ def shear_flow(
     at `shear_rate` for `settings.strain`, in folder `out` (STRESS,
     SHEAR_SUMMARY, the deck, the assembly and LAMMPS's log)."""
     check_volume_fraction(phi)
-    bonds = BondModel(settings.bond_stiffness)
     plan, assembly = shear_plan(scene, templates, fractions, settings, phi, shear_rate)
     workdir = Path(out)
     log = workdir / LAMMPS_LOG
@@ -120,7 +120,7 @@ def shear_flow(
 
     def deck_of(segment: Segment) -> str:
         stress_part = str(shear_stress_part(workdir, segment.start))
-        return shear_deck(scene, bonds, plan, segment, stress_part, guard)
+        return shear_deck(scene, plan, segment, stress_part, guard)
 
     with guard.explaining():
         resumed = run_in_segments(
