@@ -112,12 +112,11 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
         add(
             f"spread_{spreader.kind}",
             f"{mix}/seed{seed}/{spreader.run_name()}",
-            beds[mix]["atoms"] + spreader.atom_count(spreader_width[mix]),
+            beds[mix]["atoms"] + spreader.atom_count(),
             _spreader_steps(config, mix, spreader, dt[mix]),
             f"spread_{mix}_{spreader.kind}",
         )
 
-    spreader_width = {mix: scene(config, mix)["domain"]["width"] * d for mix in seeds}
     for r in sweep_table(config).itertuples(index=False):
         add_spread("rods", config["bed"]["seed"], _blade(config, "rods", r._asdict()))
     blade = grain_study_blade(config)

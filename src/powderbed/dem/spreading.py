@@ -87,8 +87,8 @@ class Spreader(ABC):
         """The ghost cutoff (m) its own atoms need; 0 for a wall without atoms."""
         return 0.0
 
-    def atom_count(self, width: float) -> int:
-        """Atoms it adds to a run of this periodic `width` (m)."""
+    def atom_count(self) -> int:
+        """Atoms it adds to a run."""
         return 0
 
     def prepare(self, workdir: Path, start_y: float, scene: Scene, bed: BedSummary) -> list[Path]:

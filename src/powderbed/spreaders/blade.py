@@ -269,7 +269,7 @@ class SuperEllipseBlade(Spreader):
         # a particle's contact with a blade sphere
         return (max(particle_diameter, self.sphere_diameter) + self.sphere_diameter) / 2
 
-    def atom_count(self, width: float) -> int:
+    def atom_count(self) -> int:
         return len(self.spheres.positions)
 
     def run_name(self) -> str:
@@ -280,7 +280,7 @@ class SuperEllipseBlade(Spreader):
         )
 
     def fields(self) -> dict:
-        return {"spreader": self.kind, **self.recorded, "n_blade_spheres": self.atom_count(self.width)}
+        return {"spreader": self.kind, **self.recorded, "n_blade_spheres": self.atom_count()}
 
     def _placed(self, start_y: float, bed: BedSummary) -> tuple[np.ndarray, float, float]:
         """Its spheres with the lowest point at y = `start_y`, and how far back
