@@ -36,6 +36,22 @@ def main(argv: list[str] | None = None) -> int:
         "the mean surface height (default: two sphere diameters)",
     )
     ab.add_argument("--samples", type=int, default=5000, help="surface height samples")
+    ab.add_argument(
+        "--floor",
+        type=float,
+        default=None,
+        help="height of the floor the bed rests on, in the dump's units (default: the "
+        "lowest sphere's bottom)",
+    )
+    ab.add_argument(
+        "--all-bodies",
+        action="store_true",
+        help="measure every body, also those in flight (not resting on the floor through "
+        "contacts)",
+    )
+    ab.add_argument(
+        "--step", type=int, default=None, help="the snapshot of this timestep (default: the last)"
+    )
     vx = sub.add_parser(
         "voxelize",
         help="stair-step discretisation of a closed STL: volume (Eq. 8, 10), inertia (Eq. 9)",
@@ -53,21 +69,22 @@ def main(argv: list[str] | None = None) -> int:
     if args.command in ("voxelize", "msa"):
         return _grain_command(args)
     try:
-        bed = read_dump(args.dump)
+        bed = read_dump(args.dump, step=args.step)
+        options = {"floor": args.floor, "all_bodies": args.all_bodies, "n_samples": args.samples}
         if args.box is None:
-            result = analyse_bed(bed, depth=args.depth, n_samples=args.samples)
+            result = analyse_bed(bed, depth=args.depth, **options)
         else:
             box = np.array(args.box).reshape(3, 2)
             if not np.all(box[:, 0] < box[:, 1]):
                 raise ValueError(f"--box {args.box}: each lower bound must be below its upper")
             top = None if args.depth is not None else box[2, 1]
-            result = analyse_bed(
-                bed, box[:2], (box[2, 0], top), depth=args.depth, n_samples=args.samples
-            )
+            result = analyse_bed(bed, box[:2], (box[2, 0], top), depth=args.depth, **options)
     except (OSError, ValueError) as err:
         print(f"powderbed analyse-bed: {err}", file=sys.stderr)
         return 2
-    print(json.dumps(result, indent=2))
+    for warning in result["warnings"]:
+        print(f"powderbed analyse-bed: warning: {warning}", file=sys.stderr)
+    print(json.dumps({**result, "step": bed.step}, indent=2))
     return 0
 
 

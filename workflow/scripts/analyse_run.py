@@ -22,7 +22,13 @@ metrics = analyse_bed(
     # bodies have their templates' volumes; Eq. 11's V_p is the mean over the mix
     type_volumes={int(t): v for t, v in run["type_volumes"].items()},
     mean_volume=run["mean_body_volume"],
+    # the scenes' bottom wall
+    floor=0.0,
 )
+for warning in metrics["warnings"]:
+    print(f"warning: {warning}", file=sys.stderr)
+# one text column in the tables
+metrics["warnings"] = "; ".join(metrics["warnings"])
 with open(sm.output[0], "w") as f:
     json.dump({**run, **sm.params.labels, **metrics}, f, indent=2)
 print(json.dumps(metrics, indent=2), file=sys.stderr)

@@ -3,9 +3,9 @@
 import numpy as np
 import pandas as pd
 
-from powderbed.analysis.bodies import resting_bodies, union_volume
+from powderbed.analysis.bodies import resting_bodies, union_volume, unwrapped
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
-from powderbed.analysis.voronoi import laguerre_volumes, solid_fraction
+from powderbed.analysis.voronoi import GHOST_RADII, laguerre_volumes, solid_fraction
 from powderbed.dem.dump import Bed
 
 # two bodies touch when their surfaces are closer than this fraction of the
@@ -25,6 +25,8 @@ def analyse_bed(
     n_samples: int = 5000,
     type_volumes: dict[int, float] | None = None,
     mean_volume: float | None = None,
+    floor: float | None = None,
+    all_bodies: bool = False,
 ) -> dict:
     """phi_s of the bodies lying wholly (every sphere centre) inside the
     measurement box, and epsilon (Eq. 11) from `n_samples` surface heights
@@ -36,9 +38,12 @@ def analyse_bed(
     (default: two sphere diameters), since Voronoi cells next to free space
     stretch into it and would count it as void.
 
-    Only bodies resting on the wall through a chain of contacts are the bed:
-    bodies in flight at the end of a run (thrown by the spreader) are left
-    out of both measures and counted as `n_airborne`.
+    Only bodies resting on the floor (at z = `floor`; by default the lowest
+    sphere's bottom) through a chain of contacts are the bed: bodies in flight
+    at the end of a run (thrown by the spreader) are left out of both measures
+    and counted as `n_airborne`; `all_bodies` measures every body. A bed
+    where no body rests is refused, and one where most bodies are airborne
+    (a packing without contacts) is measured with a warning.
 
     A body's volume is its template's (`type_volumes`, by atom type: the
     stair-step volume of a grain, the exact union of a rod), else the union of
@@ -46,7 +51,26 @@ def analyse_bed(
     by default the mean body volume of the bed.
     """
     everything = bed.spheres
-    resting = resting_bodies(everything, _period(bed), CONTACT_GAP * everything["radius"].mean())
+    if floor is None:
+        floor = float((everything["z"] - everything["radius"]).min())
+    if all_bodies:
+        resting = everything["body"].unique()
+    else:
+        tolerance = CONTACT_GAP * everything["radius"].mean()
+        resting = resting_bodies(everything, _period(bed), tolerance, floor)
+    if len(resting) == 0:
+        raise ValueError(
+            f"no body rests on the floor at z = {floor:g} (none touches it, nor a body that "
+            "does): set the floor (--floor Z) or measure every body (--all-bodies)"
+        )
+    n_bodies_dumped = everything["body"].nunique()
+    warnings = []
+    if len(resting) < 0.5 * n_bodies_dumped:
+        warnings.append(
+            f"{n_bodies_dumped - len(resting)} of {n_bodies_dumped} bodies are airborne (no "
+            f"chain of contacts to the floor at z = {floor:g}) and left out; a packing "
+            "without contacts is measured whole with --all-bodies"
+        )
     s = everything[everything["body"].isin(resting)]
     xyz = s[["x", "y", "z"]].to_numpy()
     r = s["radius"].to_numpy()
@@ -61,23 +85,12 @@ def analyse_bed(
         z_top = h.mean() - (4.0 * r.max() if depth is None else depth)
     box = np.array([*np.asarray(footprint, float), [z_range[0], z_top]])
 
-    cells = laguerre_volumes(xyz, r, bed.box, bed.periodic, ghost_cutoff=6.0 * r.max())
+    cells = laguerre_volumes(xyz, r, bed.box, bed.periodic, ghost_cutoff=GHOST_RADII * r.max())
     inside = np.all((xyz >= box[:, 0]) & (xyz <= box[:, 1]), axis=1)
     by_body = pd.DataFrame({"body": s["body"], "cell": cells, "inside": inside}).groupby("body")
     wholly_inside = by_body["inside"].all()
     chosen = wholly_inside.index[wholly_inside.to_numpy()]
-    if type_volumes is None:
-        volumes = pd.Series(
-            {
-                b: union_volume(g[["x", "y", "z"]].to_numpy(), g["radius"].to_numpy())
-                for b, g in s.groupby("body")
-            }
-        )
-    else:
-        volumes = s.groupby("body")["type"].first().map(type_volumes)
-        if volumes.isna().any():
-            unknown = sorted(set(s["type"]) - set(type_volumes))
-            raise ValueError(f"atom types {unknown} have no template volume")
+    volumes = body_volumes(s, _period(bed), type_volumes)
     if mean_volume is None:
         mean_volume = float(volumes.mean())
     # a layer too thin to hold a body below its surface has no phi_s: NaN, not a crash
@@ -88,8 +101,30 @@ def analyse_bed(
         "epsilon": roughness(h, mean_volume),
         "n_bodies": int(len(chosen)),
         "n_bodies_total": int(len(volumes)),  # resting ones
-        "n_airborne": int(everything["body"].nunique() - len(resting)),
+        "n_airborne": int(n_bodies_dumped - len(resting)),
+        "floor": floor,
         "mean_height": float(h.mean()),
         "n_height_samples": int(len(h)),
         "box": box.tolist(),
+        "warnings": warnings,
     }
+
+
+def body_volumes(
+    spheres: pd.DataFrame, period_x: float | None, type_volumes: dict[int, float] | None
+) -> pd.Series:
+    """Each body's volume, by body: its template's (`type_volumes`, by atom
+    type), else the union of its spheres, the body taken in one piece across
+    the periodic boundary."""
+    if type_volumes is None:
+        return pd.Series(
+            {
+                b: union_volume(unwrapped(g[["x", "y", "z"]].to_numpy(), period_x), g["radius"])
+                for b, g in spheres.groupby("body")
+            }
+        )
+    volumes = spheres.groupby("body")["type"].first().map(type_volumes)
+    if volumes.isna().any():
+        unknown = sorted(set(spheres["type"]) - set(type_volumes))
+        raise ValueError(f"atom types {unknown} have no template volume")
+    return volumes

@@ -53,11 +53,26 @@ def union_volume(centres: np.ndarray, radii: np.ndarray, cells_per_radius: int =
     return inside * h**3
 
 
-def resting_bodies(spheres: pd.DataFrame, period_x: float | None, tolerance: float) -> np.ndarray:
-    """Bodies held up by the bottom wall through a chain of contacts: those
-    touching the wall (z - r < tolerance) and every body touching one of
-    them (surface gap < tolerance), repeatedly. The rest are in flight (thrown
-    by the spreader) and not part of the bed. Returns their body ids."""
+def unwrapped(centres: np.ndarray, period_x: float | None) -> np.ndarray:
+    """A body's sphere centres in one piece: each x the minimum image of the
+    first sphere's (a body straddling the periodic boundary is written in
+    two pieces, which would make two unions)."""
+    if not period_x:
+        return centres
+    out = np.array(centres, float)
+    dx = out[:, 0] - out[0, 0]
+    out[:, 0] = out[0, 0] + dx - period_x * np.round(dx / period_x)
+    return out
+
+
+def resting_bodies(
+    spheres: pd.DataFrame, period_x: float | None, tolerance: float, floor: float = 0.0
+) -> np.ndarray:
+    """Bodies held up by the floor (at z = `floor`) through a chain of
+    contacts: those touching it (z - r < floor + tolerance) and every body
+    touching one of them (surface gap < tolerance), repeatedly. The rest are
+    in flight (thrown by the spreader) and not part of the bed. Returns their
+    body ids."""
     xyz = spheres[["x", "y", "z"]].to_numpy()
     r = spheres["radius"].to_numpy()
     body_codes, bodies = pd.factorize(spheres["body"])
@@ -81,5 +96,5 @@ def resting_bodies(spheres: pd.DataFrame, period_x: float | None, tolerance: flo
     n = len(bodies)
     graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n))
     _, component = connected_components(graph, directed=False)
-    on_wall = np.unique(component[body_codes[xyz[:, 2] - r < tolerance]])
+    on_wall = np.unique(component[body_codes[xyz[:, 2] - r < floor + tolerance]])
     return np.asarray(bodies[np.isin(component, on_wall)])

@@ -11,6 +11,10 @@ import pandas as pd
 
 from powderbed.dem.engine import lammps_instance
 
+# the ghost cutoff, in sphere radii, at which the cells of a bed with a free
+# surface sum to the box (tests/test_analysis.py): at 6 they miss 7e-5 of it
+GHOST_RADII = 12.0
+
 
 def laguerre_volumes(
     positions: np.ndarray,
@@ -21,11 +25,20 @@ def laguerre_volumes(
 ) -> np.ndarray:
     """Volume of each sphere's radical Voronoi cell inside `box` (3 x 2).
 
-    `ghost_cutoff` must span a few sphere diameters: voro++ in LAMMPS sees only
-    the ghost atoms within it, and cells next to free space are cut there.
+    `ghost_cutoff` must span many sphere radii (GHOST_RADII): voro++ in LAMMPS
+    sees only the ghost atoms within it, and cells next to free space are cut
+    there. voro++ works in the units it is given and loses accuracy with
+    lengths of 1e-4: the cells are computed in units of the largest diameter.
     """
     n = len(radii)
+    unit = 2.0 * float(np.max(radii))
     positions, box = _inside(np.asarray(positions, float), np.asarray(box, float), periodic)
+    positions, box, radii, ghost_cutoff = (
+        positions / unit,
+        box / unit,
+        np.asarray(radii, float) / unit,
+        ghost_cutoff / unit,
+    )
     lmp = lammps_instance()
     try:
         bflags = " ".join("p" if p else "f" for p in periodic)
@@ -60,7 +73,7 @@ def laguerre_volumes(
         ids = np.array(lmp.numpy.extract_atom("id")[:n])
         out = np.empty(n)
         out[ids - 1] = volumes
-        return out
+        return out * unit**3
     finally:
         lmp.close()
 

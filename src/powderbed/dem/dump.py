@@ -1,10 +1,22 @@
-"""Reading LAMMPS text dumps of sphere beds."""
+"""Reading LAMMPS text dumps of sphere beds: the columns and formats people
+have (radius or diameter; wrapped, unwrapped or scaled coordinates; gzipped;
+one snapshot of several)."""
 
+import gzip
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+# coordinate columns LAMMPS writes, by kind: wrapped, unwrapped, scaled (box
+# fractions), scaled and unwrapped
+COORDINATES = {
+    "x": ("x", "y", "z"),
+    "xu": ("xu", "yu", "zu"),
+    "xs": ("xs", "ys", "zs"),
+    "xsu": ("xsu", "ysu", "zsu"),
+}
 
 
 @dataclass(frozen=True)
@@ -15,17 +27,44 @@ class Bed:
     spheres: pd.DataFrame
     box: np.ndarray  # 3 x 2, lo/hi per axis
     periodic: tuple[bool, bool, bool]
+    step: int  # the snapshot's timestep
 
 
-def read_dump(path: Path | str) -> Bed:
-    """Read the last snapshot of a LAMMPS text dump with columns
-    `id [mol] x y z radius` (in any order, others ignored)."""
+def _lines(path: Path) -> list[str]:
+    """The dump's lines, gunzipped if it is compressed (by content, not name)."""
+    raw = path.read_bytes()
+    if raw[:2] == b"\x1f\x8b":
+        try:
+            raw = gzip.decompress(raw)
+        except (OSError, EOFError) as err:
+            raise ValueError(f"{path}: a damaged or truncated gzip file ({err})") from err
+    try:
+        return raw.decode("utf-8").splitlines()
+    except UnicodeDecodeError as err:
+        raise ValueError(
+            f"{path}: not a LAMMPS text dump (binary content; a binary or compressed dump "
+            "other than gzip cannot be read: write it with `dump custom` as text)"
+        ) from err
+
+
+def read_dump(path: Path | str, step: int | None = None) -> Bed:
+    """Read one snapshot (the last, or that of timestep `step`) of a LAMMPS
+    text dump with columns `id [mol] [type]`, a position (`x y z`, `xu yu zu`,
+    `xs ys zs` or `xsu ysu zsu`) and `radius` or `diameter`, in any order
+    (others ignored); gzipped or not."""
     path = Path(path)
-    lines = path.read_text().splitlines()
+    lines = _lines(path)
     starts = [i for i, ln in enumerate(lines) if ln.startswith("ITEM: TIMESTEP")]
     if not starts:
         raise ValueError(f"{path}: not a LAMMPS text dump (no 'ITEM: TIMESTEP')")
-    snap = lines[starts[-1] :]
+    steps = [_int(lines, i + 1, path) for i in starts]
+    if step is None:
+        at = starts[-1]
+    elif step in steps:
+        at = starts[steps.index(step)]
+    else:
+        raise ValueError(f"{path}: no snapshot of timestep {step} (it holds {steps})")
+    snap = lines[at:]
     try:
         n = int(snap[3])
         bounds_header = snap[4].split()
@@ -37,15 +76,33 @@ def read_dump(path: Path | str) -> Bed:
         raise ValueError(f"{path}: triclinic boxes are not supported for bed analysis")
     flags = bounds_header[-3:]
     periodic = tuple(f == "pp" for f in flags)
-    missing = [c for c in ("id", "x", "y", "z", "radius") if c not in columns]
+    kind = next((k for k, names in COORDINATES.items() if set(names) <= set(columns)), None)
+    size = "radius" if "radius" in columns else "diameter" if "diameter" in columns else None
+    missing = [c for c in ("id",) if c not in columns]
+    if kind is None:
+        missing.append("x y z (or xu yu zu, xs ys zs, xsu ysu zsu)")
+    if size is None:
+        missing.append("radius (or diameter)")
     if missing:
         raise ValueError(f"{path}: dump lacks the column(s) {', '.join(missing)}")
     rows = snap[9 : 9 + n]
-    if len(rows) != n:
-        raise ValueError(f"{path}: dump promises {n} atoms but holds {len(rows)}")
-    data = np.array([r.split() for r in rows], dtype=float).reshape(n, len(columns))
+    if len(rows) != n or any(r.startswith("ITEM:") for r in rows):
+        raise ValueError(f"{path}: dump promises {n} atoms but its snapshot holds fewer")
+    try:
+        data = np.array([r.split() for r in rows], dtype=float).reshape(n, len(columns))
+    except ValueError as err:
+        raise ValueError(f"{path}: a row that is not {len(columns)} numbers ({err})") from err
     table = pd.DataFrame(data, columns=columns)
-    if not np.isfinite(table[["x", "y", "z", "radius"]].to_numpy()).all():
+    xyz = table[list(COORDINATES[kind])].to_numpy().copy()
+    if kind in ("xs", "xsu"):
+        xyz = box[:, 0] + xyz * (box[:, 1] - box[:, 0])
+    for k in np.flatnonzero(periodic):
+        # unwrapped coordinates back into the periodic box (the rest as written)
+        lo, hi = box[k]
+        outside = (xyz[:, k] < lo) | (xyz[:, k] >= hi)
+        xyz[outside, k] = lo + np.mod(xyz[outside, k] - lo, hi - lo)
+    radius = table[size].to_numpy() / (2.0 if size == "diameter" else 1.0)
+    if not (np.isfinite(xyz).all() and np.isfinite(radius).all()):
         raise ValueError(f"{path}: non-numeric or infinite coordinates or radii")
     ids = table["id"].astype(np.int64)
     if "mol" in table and (table["mol"] > 0).any():
@@ -57,11 +114,18 @@ def read_dump(path: Path | str) -> Bed:
     spheres = pd.DataFrame(
         {
             "body": body,
-            "x": table["x"],
-            "y": table["y"],
-            "z": table["z"],
-            "radius": table["radius"],
+            "x": xyz[:, 0],
+            "y": xyz[:, 1],
+            "z": xyz[:, 2],
+            "radius": radius,
             "type": table["type"].astype(np.int64) if "type" in table else 1,
         }
     )
-    return Bed(spheres=spheres, box=box, periodic=periodic)
+    return Bed(spheres=spheres, box=box, periodic=periodic, step=steps[starts.index(at)])
+
+
+def _int(lines: list[str], k: int, path: Path) -> int:
+    try:
+        return int(lines[k])
+    except (IndexError, ValueError) as err:
+        raise ValueError(f"{path}: malformed dump header ({err})") from err

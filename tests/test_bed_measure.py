@@ -1,0 +1,189 @@
+"""The bed measurement on dumps a user brings (built here, not from a run):
+bodies across the periodic boundary, floors that are not at z = 0, packings
+without contacts, cells in scaled units with a free surface, and the dump
+flavours LAMMPS writes."""
+
+import gzip
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from powderbed.analysis.bed import analyse_bed, body_volumes
+from powderbed.analysis.bodies import resting_bodies
+from powderbed.analysis.voronoi import GHOST_RADII, laguerre_volumes
+from powderbed.dem.dump import read_dump
+from powderbed.grains.rods import rod_mass_properties
+from tests.conftest import RHO, D
+
+WIDTH = 6 * D
+
+
+def _dump(path, columns: list[str], rows: np.ndarray, box=None, bounds="pp ff ff", steps=(0,)):
+    box = box if box is not None else np.array([[0, WIDTH], [0, 10 * D], [0, 10 * D]])
+    lines = []
+    for step in steps:
+        lines += ["ITEM: TIMESTEP", str(step), "ITEM: NUMBER OF ATOMS", str(len(rows))]
+        lines += [f"ITEM: BOX BOUNDS {bounds}", *(f"{lo:.12g} {hi:.12g}" for lo, hi in box)]
+        lines.append("ITEM: ATOMS " + " ".join(columns))
+        lines += [" ".join(f"{v:.12g}" for v in row) for row in rows]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def _rod(x0: float, y: float, z: float) -> np.ndarray:
+    """A 3-sphere rod (A_r = 2, overlap D/2) along x from x0."""
+    return np.array([[x0 + k * D / 2, y, z] for k in range(3)])
+
+
+def test_a_rod_across_the_periodic_boundary_has_its_true_volume(tmp_path):
+    # centres at 5.75, 6.25 -> 0.25 and 6.75 -> 0.75 D: written in two pieces
+    xyz = _rod(5.75 * D, 3 * D, D / 2)
+    xyz[:, 0] %= WIDTH
+    rows = np.column_stack([np.arange(1, 4), np.ones(3), xyz, np.full(3, D / 2)])
+    bed = read_dump(_dump(tmp_path / "rod.dump", ["id", "mol", "x", "y", "z", "radius"], rows))
+    volume = body_volumes(bed.spheres, WIDTH, None).iloc[0]
+    exact = rod_mass_properties(3, D, 0.5, RHO).volume
+    assert volume == pytest.approx(exact, rel=1e-12)
+    # without the periodic image the two pieces would be counted apart
+    assert body_volumes(bed.spheres, None, None).iloc[0] > 1.1 * exact
+
+
+def _stack(z0: float, n: int) -> pd.DataFrame:
+    """`n` spheres in a column from z0 up, touching."""
+    z = z0 + D / 2 + D * np.arange(n)
+    return pd.DataFrame(
+        {"body": np.arange(1, n + 1), "x": D, "y": D, "z": z, "radius": np.full(n, D / 2)}
+    )
+
+
+def test_a_bed_on_a_floor_at_five_diameters_rests_on_it():
+    column = _stack(5 * D, 4)
+    assert len(resting_bodies(column, WIDTH, 0.1 * D / 2, floor=5 * D)) == 4
+    # measured from z = 0 every body would be airborne
+    assert len(resting_bodies(column, WIDTH, 0.1 * D / 2, floor=0.0)) == 0
+
+
+def _contact_free(tmp_path, floor: float):
+    """Spheres far apart (random sequential addition), one of them on the floor."""
+    rng = np.random.default_rng(4)
+    xyz = [[D, D, floor + D / 2]]
+    while len(xyz) < 30:
+        p = rng.uniform([0, 0, floor + 2 * D], [WIDTH, 10 * D, floor + 9 * D])
+        if min(np.linalg.norm(p - q) for q in xyz) > 1.5 * D:
+            xyz.append(p)
+    xyz = np.array(xyz)
+    rows = np.column_stack([np.arange(1, 31), xyz, np.full(30, D / 2)])
+    box = np.array([[0, WIDTH], [0, 10 * D], [floor, floor + 10 * D]])
+    return read_dump(_dump(tmp_path / "rsa.dump", ["id", "x", "y", "z", "radius"], rows, box))
+
+
+@pytest.mark.slow  # Voronoi cells by LAMMPS
+def test_a_packing_without_contacts_is_said_and_measured_whole_on_request(tmp_path):
+    bed = _contact_free(tmp_path, floor=5 * D)
+    box = (np.array([[0, WIDTH], [0, 10 * D]]), (5 * D, 15 * D))
+    alone = analyse_bed(bed, *box, n_samples=500)
+    assert alone["floor"] == pytest.approx(5 * D) and alone["n_airborne"] == 29
+    assert "29 of 30 bodies are airborne" in alone["warnings"][0]
+    whole = analyse_bed(bed, *box, n_samples=500, all_bodies=True)
+    assert whole["n_airborne"] == 0 and whole["n_bodies"] == 30 and not whole["warnings"]
+    with pytest.raises(ValueError, match="no body rests on the floor at z = 0"):
+        analyse_bed(bed, *box, n_samples=500, floor=0.0)
+
+
+def _free_surface_bed(diameter: float):
+    """100 spheres in the bottom third of a box periodic in x and y, free space above."""
+    rng = np.random.default_rng(1)
+    size = np.array([6.0, 6.0, 12.0])
+    pts = []
+    while len(pts) < 100:
+        p = rng.uniform([0, 0, 0.5], [6.0, 6.0, 4.0])
+        d = p - np.array(pts).reshape(-1, 3)
+        d[:, :2] -= size[:2] * np.round(d[:, :2] / size[:2])
+        if not len(pts) or np.linalg.norm(d, axis=1).min() > 0.9:
+            pts.append(p)
+    radii = 0.5 * rng.uniform(0.8, 1.0, len(pts))
+    box = np.column_stack([np.zeros(3), size])
+    return np.array(pts) * diameter, radii * diameter, box * diameter
+
+
+@pytest.mark.slow  # Voronoi cells by LAMMPS
+def test_cells_of_a_bed_with_a_free_surface_sum_to_the_box():
+    xyz, r, box = _free_surface_bed(D)
+    volume = np.prod(box[:, 1] - box[:, 0])
+    cells = laguerre_volumes(xyz, r, box, (True, True, False), GHOST_RADII * r.max())
+    assert cells.sum() / volume - 1 == pytest.approx(0.0, abs=1e-12)
+    # the former cutoff misses part of the space above the surface
+    short = laguerre_volumes(xyz, r, box, (True, True, False), 6.0 * r.max())
+    assert abs(short.sum() / volume - 1) > 1e-5
+
+
+@pytest.mark.slow  # Voronoi cells by LAMMPS
+def test_cells_in_metres_are_the_cells_in_diameters():
+    """voro++ in SI units loses digits; the cells are computed scaled."""
+    cells = {}
+    for d in (D, 1.0):
+        xyz, r, box = _free_surface_bed(d)
+        cells[d] = laguerre_volumes(xyz, r, box, (True, True, False), GHOST_RADII * r.max()) / d**3
+    assert cells[D] == pytest.approx(cells[1.0], rel=1e-12)
+
+
+ROWS = np.array([[1, 1, 1.0 * D, 2 * D, D / 2, D / 2], [2, 1, 1.5 * D, 2 * D, D / 2, D / 2]])
+
+
+def test_every_dump_flavour_reads_as_the_plain_one(tmp_path):
+    plain = read_dump(_dump(tmp_path / "plain.dump", ["id", "mol", "x", "y", "z", "radius"], ROWS))
+    diameter = ROWS.copy()
+    diameter[:, 5] *= 2
+    unwrapped = ROWS.copy()
+    unwrapped[:, 2] += 2 * WIDTH  # two periods on
+    scaled = ROWS.copy()
+    scaled[:, 2:5] /= [WIDTH, 10 * D, 10 * D]
+    flavours = {
+        "diameter": (["id", "mol", "x", "y", "z", "diameter"], diameter),
+        "unwrapped": (["id", "mol", "xu", "yu", "zu", "radius"], unwrapped),
+        "scaled": (["id", "mol", "xs", "ys", "zs", "radius"], scaled),
+        "reordered": (["radius", "z", "y", "x", "mol", "id"], ROWS[:, ::-1]),
+    }
+    for name, (columns, rows) in flavours.items():
+        bed = read_dump(_dump(tmp_path / f"{name}.dump", columns, rows))
+        pd.testing.assert_frame_equal(bed.spheres, plain.spheres, rtol=1e-12, obj=name)
+    text = (tmp_path / "plain.dump").read_bytes()
+    (tmp_path / "plain.dump.gz").write_bytes(gzip.compress(text))
+    (tmp_path / "no_suffix").write_bytes(gzip.compress(text))
+    for gz in ("plain.dump.gz", "no_suffix"):
+        pd.testing.assert_frame_equal(read_dump(tmp_path / gz).spheres, plain.spheres)
+
+
+def test_a_snapshot_is_picked_by_its_step(tmp_path):
+    path = _dump(
+        tmp_path / "steps.dump",
+        ["id", "x", "y", "z", "radius"],
+        ROWS[:, [0, 2, 3, 4, 5]],
+        steps=(0, 500, 1000),
+    )
+    assert read_dump(path).step == 1000
+    assert read_dump(path, step=500).step == 500
+    with pytest.raises(
+        ValueError, match=r"no snapshot of timestep 7 \(it holds \[0, 500, 1000\]\)"
+    ):
+        read_dump(path, step=7)
+
+
+@pytest.mark.parametrize(
+    "columns, content, match",
+    [
+        (["id", "x", "y", "z"], None, "lacks the column.*radius \\(or diameter\\)"),
+        (["id", "q1", "q2", "q3", "radius"], None, "lacks the column.*x y z \\(or xu yu zu"),
+        (None, gzip.compress(b"ITEM: TIMESTEP\n0\n")[:-6], "damaged or truncated gzip"),
+        (None, b"\x00\xff\xfe binary", "not a LAMMPS text dump \\(binary content"),
+    ],
+)
+def test_a_dump_that_cannot_be_read_is_refused_naming_why(tmp_path, columns, content, match):
+    path = tmp_path / "bad.dump"
+    if columns:
+        _dump(path, columns, np.ones((2, len(columns))))
+    else:
+        path.write_bytes(content)
+    with pytest.raises(ValueError, match=match):
+        read_dump(path)
