@@ -4,6 +4,7 @@ without contacts, cells in scaled units with a free surface, and the dump
 flavours LAMMPS writes."""
 
 import gzip
+import json
 
 import numpy as np
 import pandas as pd
@@ -187,3 +188,39 @@ def test_a_dump_that_cannot_be_read_is_refused_naming_why(tmp_path, columns, con
         path.write_bytes(content)
     with pytest.raises(ValueError, match=match):
         read_dump(path)
+
+
+@pytest.mark.slow  # Voronoi cells by LAMMPS
+def test_templates_give_each_body_its_type_s_volume(tmp_path, capsys):
+    """Rods of two types on a grid: a rod's template volume is the exact
+    union of its spheres, so the command gives the same phi_s with its
+    templates as without, and says which volume it used; swapped templates
+    would not."""
+    from powderbed.cli import main
+    from powderbed.grains.rods import write_rod_molecules
+
+    long, short = write_rod_molecules(tmp_path, [2.0, 1.5], D, 0.5, RHO)
+    rows, body = [], 0
+    for i in range(3):
+        for j in range(5):
+            for k in range(3):
+                body += 1
+                kind = 1 if body % 3 else 2  # twice as many long rods
+                n = 3 if kind == 1 else 2
+                for c in _rod(i * 2 * D + D / 2, j * 2 * D + D, k * D + D / 2)[:n]:
+                    rows.append([len(rows) + 1, body, kind, *c, D / 2])
+    box = np.array([[0, WIDTH], [0, 10 * D], [0, 3 * D]])
+    columns = ["id", "mol", "type", "x", "y", "z", "radius"]
+    dump = _dump(tmp_path / "rods.dump", columns, np.array(rows), box=box)
+    base = [str(dump), "--box", "0", str(WIDTH), str(2 * D), str(8 * D), "0", str(2 * D)]
+
+    def measure(*extra):
+        assert main(["analyse-bed", *base, *extra]) == 0
+        return json.loads(capsys.readouterr().out)
+
+    union = measure()
+    templated = measure("--templates", str(long), str(short))
+    swapped = measure("--templates", str(short), str(long))
+    assert union["body_volumes"] == "sphere union" and templated["body_volumes"] == "templates"
+    assert templated["phi_s"] == pytest.approx(union["phi_s"], rel=1e-9)
+    assert abs(swapped["phi_s"] - union["phi_s"]) > 0.01

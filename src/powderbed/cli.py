@@ -52,6 +52,17 @@ def main(argv: list[str] | None = None) -> int:
     ab.add_argument(
         "--step", type=int, default=None, help="the snapshot of this timestep (default: the last)"
     )
+    ab.add_argument(
+        "--templates",
+        nargs="+",
+        metavar="FILE.mol",
+        help="the bodies' molecule files, in atom-type order (type k is the k-th file), as "
+        "the workflow gives them: each body gets its template's volume (mass over --density) "
+        "instead of the union of its spheres",
+    )
+    ab.add_argument(
+        "--density", type=float, default=1300.0, help="with --templates: kg/m3 (default 1300)"
+    )
     vx = sub.add_parser(
         "voxelize",
         help="stair-step discretisation of a closed STL: volume (Eq. 8, 10), inertia (Eq. 9)",
@@ -70,7 +81,12 @@ def main(argv: list[str] | None = None) -> int:
         return _grain_command(args)
     try:
         bed = read_dump(args.dump, step=args.step)
-        options = {"floor": args.floor, "all_bodies": args.all_bodies, "n_samples": args.samples}
+        options = {
+            "floor": args.floor,
+            "all_bodies": args.all_bodies,
+            "n_samples": args.samples,
+            "type_volumes": _template_volumes(args.templates, args.density),
+        }
         if args.box is None:
             result = analyse_bed(bed, depth=args.depth, **options)
         else:
@@ -86,6 +102,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"powderbed analyse-bed: warning: {warning}", file=sys.stderr)
     print(json.dumps({**result, "step": bed.step}, indent=2))
     return 0
+
+
+def _template_volumes(paths: list[str] | None, density: float) -> dict[int, float] | None:
+    """Volumes by atom type (type k + 1: the k-th file), as the workflow gives them."""
+    if not paths:
+        return None
+    from powderbed.grains.molecule import read_molecule
+
+    return {k + 1: read_molecule(p, density).props.volume for k, p in enumerate(paths)}
 
 
 def _grain_command(args) -> int:

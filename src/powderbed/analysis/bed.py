@@ -106,6 +106,8 @@ def analyse_bed(
         "mean_height": float(h.mean()),
         "n_height_samples": int(len(h)),
         "box": box.tolist(),
+        # which volume each body got
+        "body_volumes": "templates" if type_volumes is not None else "sphere union",
         "warnings": warnings,
     }
 

@@ -33,7 +33,9 @@ def union_volume(centres: np.ndarray, radii: np.ndarray, cells_per_radius: int =
     radii = np.asarray(radii, float).ravel()
     n = len(radii)
     d = np.linalg.norm(centres[:, None, :] - centres[None, :, :], axis=2)
-    overlaps = (d < radii[:, None] + radii[None, :]) & ~np.eye(n, dtype=bool)
+    # spheres that only touch (a rod's ends with overlap D/2, to the digits of
+    # a text dump) share no volume: not an overlap, or the union is grid-counted
+    overlaps = (d < (radii[:, None] + radii[None, :]) * (1.0 - 1e-9)) & ~np.eye(n, dtype=bool)
     triple = n >= 3 and bool(np.any((overlaps.astype(int) @ overlaps.astype(int)) * overlaps))
     if not triple:
         volume = float(np.sum(4.0 / 3.0 * np.pi * radii**3))
