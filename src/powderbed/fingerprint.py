@@ -10,6 +10,7 @@ or layout re-runs nothing.
 
 import ast
 import hashlib
+from functools import cache
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parent
@@ -24,10 +25,23 @@ def _module_file(name: str) -> Path | None:
     return None
 
 
+@cache
+def _tree(path: Path) -> ast.Module:
+    """A module parsed once per process: the Snakefile fingerprints every
+    rule's script, and their imports overlap."""
+    return ast.parse(path.read_text(), filename=str(path))
+
+
+@cache
+def _syntax(path: Path) -> bytes:
+    """The module's syntax tree as text: comments and layout left out."""
+    return ast.dump(_tree(path)).encode()
+
+
 def _imported(path: Path) -> set[str]:
     """The powderbed modules a file imports, anywhere in it, with their packages."""
     names = set()
-    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+    for node in ast.walk(_tree(path)):
         if isinstance(node, ast.Import):
             names |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
@@ -56,5 +70,5 @@ def fingerprint(script: Path | str) -> str:
     digest = hashlib.sha256()
     for module in modules_of(Path(script)):
         digest.update(module.relative_to(PACKAGE).as_posix().encode())
-        digest.update(ast.dump(ast.parse(module.read_text())).encode())
+        digest.update(_syntax(module))
     return digest.hexdigest()[:16]

@@ -7,12 +7,13 @@ import numpy as np
 
 from powderbed.analysis.bed import analyse_bed
 from powderbed.dem.dump import read_dump
+from powderbed.dem.summaries import RunSummary
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
 d = sm.params.diameter
 box = sm.params.analysis["box"]
-run = json.loads(open(sm.input.summary).read())
+run = RunSummary.read(sm.input.summary)
 bed = read_dump(sm.input.dump)
 metrics = analyse_bed(
     bed,
@@ -20,8 +21,8 @@ metrics = analyse_bed(
     depth=box["depth_below_surface"] * d,
     n_samples=sm.params.analysis["height_samples"],
     # bodies have their templates' volumes; Eq. 11's V_p is the mean over the mix
-    type_volumes={int(t): v for t, v in run["type_volumes"].items()},
-    mean_volume=run["mean_body_volume"],
+    type_volumes=run.type_volumes,
+    mean_volume=run.mean_body_volume,
     # the scenes' bottom wall
     floor=0.0,
 )
@@ -30,5 +31,5 @@ for warning in metrics["warnings"]:
 # one text column in the tables
 metrics["warnings"] = "; ".join(metrics["warnings"])
 with open(sm.output[0], "w") as f:
-    json.dump({**run, **sm.params.labels, **metrics}, f, indent=2)
+    json.dump({**run.to_dict(), **sm.params.labels, **metrics}, f, indent=2)
 print(json.dumps(metrics, indent=2), file=sys.stderr)

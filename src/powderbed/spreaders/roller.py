@@ -117,11 +117,11 @@ class Roller(Spreader):
             # vdisplace counts from the step a run command names as its start
             # (`run N start $(step)`), not from the restart's first step
             f"variable {ROLLER_DISPLACEMENT} equal vdisplace(0.0,{fmt(self.velocity)})",
-            f"variable roller_angle equal vdisplace(0.0,{self.angular_velocity:.10g})",
+            f"variable roller_angle equal vdisplace(0.0,{fmt(self.angular_velocity)})",
             # rotate's point moves with the region's displacement
-            f"region roller cylinder x {axis_y:.10g} {self.axis_z:.10g} {self.radius:.10g} "
+            f"region roller cylinder x {fmt(axis_y)} {fmt(self.axis_z)} {fmt(self.radius)} "
             f"INF INF side out move NULL v_{ROLLER_DISPLACEMENT} NULL "
-            f"rotate v_roller_angle 0.0 {axis_y:.10g} {self.axis_z:.10g} 1 0 0 units box",
+            f"rotate v_roller_angle 0.0 {fmt(axis_y)} {fmt(self.axis_z)} 1 0 0 units box",
             contact.region_wall_command("roller", group, "roller"),
         ]
 

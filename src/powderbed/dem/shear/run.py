@@ -58,8 +58,9 @@ def shear_plan(
     phi: float,
     shear_rate: float,
 ) -> tuple[ShearPlan, Assembly]:
-    """The numbers and the starting lattice of one run; refuses a shear rate
-    its timestep cannot follow."""
+    """The numbers and the starting lattice of one run; refuses a volume
+    fraction it cannot compress to and a shear rate its timestep cannot follow."""
+    check_volume_fraction(phi)
     bonds = BondModel(settings.bond_stiffness)
     dt = shear_timestep(templates, scene.contact, bonds, scene.timestep_fraction)
     check_shear_rate(shear_rate, dt)
@@ -110,7 +111,6 @@ def shear_flow(
     compressed to `phi` at a strain rate equal to `shear_rate`, then sheared
     at `shear_rate` for `settings.strain`, in folder `out` (STRESS,
     SHEAR_SUMMARY, the deck, the assembly and LAMMPS's log)."""
-    check_volume_fraction(phi)
     plan, assembly = shear_plan(scene, templates, fractions, settings, phi, shear_rate)
     workdir = Path(out)
     log = workdir / LAMMPS_LOG
