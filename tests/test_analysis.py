@@ -119,16 +119,16 @@ def test_heights_of_a_square_monolayer_match_the_analytic_mean():
     assert h.mean() == pytest.approx(5 / 12 * math.pi * D / 2, rel=5e-3)
 
 
-def test_union_volume_exact_and_grid_agree():
-    # three mutually overlapping spheres force the grid count
+def test_union_volume_of_three_overlapping_spheres_matches_monte_carlo():
+    # three mutually overlapping spheres are integrated over sections
     c = np.array([[0, 0, 0], [0.6, 0, 0], [0.3, 0.5, 0]]) * D
     r = np.full(3, 0.5 * D)
-    grid = union_volume(c, r, cells_per_radius=40)
+    sections = union_volume(c, r)
     rng = np.random.default_rng(0)
     p = rng.uniform(c.min(0) - r[0], c.max(0) + r[0], size=(400_000, 3))
     inside = (((p[:, None, :] - c[None]) ** 2).sum(-1) <= r[0] ** 2).any(1)
     mc = inside.mean() * np.prod(c.max(0) - c.min(0) + 2 * r[0])
-    assert grid == pytest.approx(mc, rel=5e-3)
+    assert sections == pytest.approx(mc, rel=5e-3)
     # two spheres: exact lens formula
     two = union_volume(c[:2], r[:2])
     assert two < 2 * 4 / 3 * math.pi * r[0] ** 3

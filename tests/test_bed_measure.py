@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 from powderbed.analysis.bed import analyse_bed, body_volumes
-from powderbed.analysis.bodies import resting_bodies
+from powderbed.analysis.bodies import resting_bodies, union_volume
 from powderbed.analysis.voronoi import GHOST_RADII, laguerre_volumes
 from powderbed.dem.dump import read_dump
 from powderbed.grains.rods import rod_mass_properties
@@ -48,6 +48,76 @@ def test_a_rod_across_the_periodic_boundary_has_its_true_volume(tmp_path):
     assert volume == pytest.approx(exact, rel=1e-12)
     # without the periodic image the two pieces would be counted apart
     assert body_volumes(bed.spheres, None, None).iloc[0] > 1.1 * exact
+
+
+def _chain_union(t: np.ndarray, r: np.ndarray) -> float:
+    """Exact union of spheres with centres at `t` on a line: each sphere's
+    power cell is a slab, and its ball's part in that slab a solid of
+    revolution."""
+    volume = 0.0
+    for i in range(len(t)):
+        lo, hi = -r[i], r[i]
+        for j in np.flatnonzero(np.arange(len(t)) != i):
+            d = t[j] - t[i]
+            plane = (d**2 + r[i] ** 2 - r[j] ** 2) / (2 * d)  # from centre i
+            lo, hi = (lo, min(hi, plane)) if d > 0 else (max(lo, plane), hi)
+        if hi > lo:
+            volume += np.pi * (r[i] ** 2 * (hi - lo) - (hi**3 - lo**3) / 3)
+    return volume
+
+
+def test_the_union_of_spheres_on_a_line_is_exact_to_1e_4():
+    """Chains of 3-11 spheres of radii 0.5-1.5 within 4 length units, along a
+    random direction: every one has spheres overlapping in threes."""
+    rng = np.random.default_rng(7)
+    errors = []
+    for _ in range(60):
+        n = rng.integers(3, 12)
+        t, r = np.sort(rng.uniform(0, 4, n)), rng.uniform(0.5, 1.5, n)
+        axis = rng.normal(size=3)
+        centres = t[:, None] * axis / np.linalg.norm(axis) + rng.normal(size=3)
+        exact = _chain_union(t * D, r * D)
+        errors.append(union_volume(centres * D, r * D) / exact - 1)
+    assert np.max(np.abs(errors)) < 1e-4
+    # the sections are not exact: the test measures an error, not a rounding
+    assert np.max(np.abs(errors)) > 1e-9
+
+
+def _clump(seed: int, n: int = 20) -> tuple[np.ndarray, np.ndarray]:
+    """A grain-like clump: spheres of radii 0.2-0.5 D, each overlapping the last."""
+    rng = np.random.default_rng(seed)
+    centres, radii = [np.zeros(3)], [0.5 * D]
+    while len(radii) < n:
+        r = rng.uniform(0.2, 0.5) * D
+        step = rng.normal(size=3)
+        centres.append(centres[-1] + step / np.linalg.norm(step) * 0.6 * (r + radii[-1]))
+        radii.append(r)
+    return np.array(centres), np.array(radii)
+
+
+def test_the_union_of_a_clump_does_not_depend_on_its_orientation():
+    centres, radii = _clump(3)
+    volumes = []
+    for seed in range(5):
+        turn, _ = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))
+        volumes.append(union_volume(centres @ turn.T, radii))
+    assert np.ptp(volumes) / np.mean(volumes) < 1e-4
+    assert np.mean(volumes) < 0.8 * np.sum(4 / 3 * np.pi * radii**3)  # they do overlap
+
+
+def test_a_sphere_inside_the_union_of_others_adds_nothing():
+    centres, radii = _clump(5, n=8)
+    alone = union_volume(centres, radii)
+    # inside one sphere, and inside the union of three (in none of them alone)
+    inside_one = centres[2] + 0.1 * radii[2]
+    triangle = np.array([[0, 0, 0], [0.7, 0, 0], [0.35, 0.6, 0]]) * D + 5 * D
+    three = union_volume(triangle, np.full(3, 0.5 * D))
+    small = triangle.mean(axis=0)  # 0.40 D from each centre
+    assert union_volume([*centres, inside_one], [*radii, 0.3 * radii[2]]) == pytest.approx(
+        alone, rel=1e-12
+    )
+    joined = union_volume([*triangle, small], [0.5 * D] * 3 + [0.15 * D])
+    assert joined == pytest.approx(three, rel=1e-4)
 
 
 def _stack(z0: float, n: int) -> pd.DataFrame:
@@ -224,3 +294,39 @@ def test_templates_give_each_body_its_type_s_volume(tmp_path, capsys):
     assert union["body_volumes"] == "sphere union" and templated["body_volumes"] == "templates"
     assert templated["phi_s"] == pytest.approx(union["phi_s"], rel=1e-9)
     assert abs(swapped["phi_s"] - union["phi_s"]) > 0.01
+
+
+@pytest.mark.slow  # Voronoi cells by LAMMPS
+def test_a_template_smaller_than_its_spheres_union_is_reported_beside_it(tmp_path):
+    """Clumps whose template volume is 3/4 of their spheres' union, as the
+    MSA's stair-step volume is: phi_s divides by the template's, and the
+    union's phi_s, the union volume and a warning naming the type stand
+    beside it; a template equal to its union (type 2) gives no warning."""
+    centres, radii = _clump(11, n=10)
+    centres -= centres.mean(axis=0)
+    reach = np.linalg.norm(centres, axis=1).max() + radii.max()
+    union = union_volume(centres, radii)
+    rows, body = [], 0
+    for i in range(3):
+        for j in range(4):
+            body += 1
+            kind = 1 if body % 4 else 2
+            offset = np.array([(i + 0.5) * 2 * reach, (j + 0.5) * 2 * reach, reach])
+            for c, r in zip(centres + offset, radii):
+                rows.append([len(rows) + 1, body, kind, *c, r])
+    box = np.array([[0, 6 * reach], [0, 8 * reach], [0, 2 * reach]])
+    columns = ["id", "mol", "type", "x", "y", "z", "radius"]
+    bed = read_dump(_dump(tmp_path / "clumps.dump", columns, np.array(rows), box=box))
+    measure_box = (box[:2], (0.0, 2 * reach))
+    result = analyse_bed(bed, *measure_box, all_bodies=True, type_volumes={1: 0.75 * union, 2: union})
+    assert result["body_volumes"] == "templates" and result["n_bodies"] == 12
+    assert result["type_union_volumes"][1] == pytest.approx(union, rel=1e-9)
+    # 9 bodies of 3/4 volume and 3 whole ones
+    assert result["phi_s"] / result["phi_s_sphere_union"] == pytest.approx(
+        (9 * 0.75 + 3) / 12, rel=1e-9
+    )
+    (warning,) = result["warnings"]
+    assert "atom types 1 (+33.3 %, 9 bodies);" in warning
+    exact = analyse_bed(bed, *measure_box, all_bodies=True, type_volumes={1: union, 2: union})
+    assert not exact["warnings"]
+    assert exact["phi_s"] == pytest.approx(exact["phi_s_sphere_union"], rel=1e-9)

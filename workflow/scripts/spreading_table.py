@@ -10,7 +10,7 @@ sys.stderr = open(sm.log[0], "w")
 rows = []
 for path in sm.input:
     row = json.loads(open(path).read())
-    for nested in ("box", "type_volumes"):
+    for nested in ("box", "type_volumes", "type_union_volumes"):
         row[nested] = json.dumps(row[nested])
     row["run_dir"] = str(path).rsplit("/", 1)[0]
     rows.append(row)

@@ -47,8 +47,11 @@ def analyse_bed(
 
     A body's volume is its template's (`type_volumes`, by atom type: the
     stair-step volume of a grain, the exact union of a rod), else the union of
-    its spheres. Eq. 11 divides by the cube root of `mean_volume` (V_p),
-    by default the mean body volume of the bed.
+    its spheres. Given templates, phi_s by the spheres' union is reported
+    beside it (`phi_s_sphere_union`, and each type's union volume), with a
+    warning for each type whose union and template volume differ by more
+    than UNION_TOLERANCE. Eq. 11 divides by the cube root of `mean_volume`
+    (V_p), by default the mean body volume of the bed.
     """
     everything = bed.spheres
     if floor is None:
@@ -91,12 +94,29 @@ def analyse_bed(
     wholly_inside = by_body["inside"].all()
     chosen = wholly_inside.index[wholly_inside.to_numpy()]
     volumes = body_volumes(s, _period(bed), type_volumes)
+    unions = volumes if type_volumes is None else body_volumes(s, _period(bed), None)
     if mean_volume is None:
         mean_volume = float(volumes.mean())
-    # a layer too thin to hold a body below its surface has no phi_s: NaN, not a crash
-    phi = solid_fraction(by_body["cell"].sum(), volumes.loc[chosen]) if len(chosen) else np.nan
+
+    def phi(body_volume: pd.Series) -> float:
+        # a layer too thin to hold a body below its surface has no phi_s: NaN, not a crash
+        return (
+            solid_fraction(by_body["cell"].sum(), body_volume.loc[chosen])
+            if len(chosen)
+            else np.nan
+        )
+
+    by_union = {}
+    if type_volumes is not None:
+        body_type = s.groupby("body")["type"].first()
+        union_of_type = unions.groupby(body_type).mean()
+        by_union = {
+            "phi_s_sphere_union": phi(unions),
+            "type_union_volumes": {int(t): float(v) for t, v in union_of_type.items()},
+        }
+        warnings += volume_warnings(union_of_type, type_volumes, body_type.value_counts())
     return {
-        "phi_s": phi,
+        "phi_s": phi(volumes),
         # the roughness of Eq. 11
         "epsilon": roughness(h, mean_volume),
         "n_bodies": int(len(chosen)),
@@ -108,6 +128,7 @@ def analyse_bed(
         "box": box.tolist(),
         # which volume each body got
         "body_volumes": "templates" if type_volumes is not None else "sphere union",
+        **by_union,
         "warnings": warnings,
     }
 
@@ -119,14 +140,43 @@ def body_volumes(
     type), else the union of its spheres, the body taken in one piece across
     the periodic boundary."""
     if type_volumes is None:
-        return pd.Series(
-            {
-                b: union_volume(unwrapped(g[["x", "y", "z"]].to_numpy(), period_x), g["radius"])
-                for b, g in spheres.groupby("body")
-            }
-        )
+        size = spheres.groupby("body")["radius"].transform("size")
+        single = spheres[size == 1]
+        several = {
+            b: union_volume(unwrapped(g[["x", "y", "z"]].to_numpy(), period_x), g["radius"])
+            for b, g in spheres[size > 1].groupby("body")
+        }
+        spheres_alone = 4.0 / 3.0 * np.pi * single["radius"].to_numpy() ** 3
+        return pd.concat(
+            [pd.Series(spheres_alone, single["body"].to_numpy()), pd.Series(several, dtype=float)]
+        ).sort_index()
     volumes = spheres.groupby("body")["type"].first().map(type_volumes)
     if volumes.isna().any():
         unknown = sorted(set(spheres["type"]) - set(type_volumes))
         raise ValueError(f"atom types {unknown} have no template volume")
     return volumes
+
+
+# a template whose volume is this far from its spheres' union gives phi_s a
+# body volume the contacts do not see (the MSA's covering radii: 23-33 % for
+# the paper's grains)
+UNION_TOLERANCE = 0.02
+
+
+def volume_warnings(
+    union_of_type: pd.Series, type_volumes: dict[int, float], bodies_of_type: pd.Series
+) -> list[str]:
+    """A warning naming the atom types whose spheres' union differs from
+    their template volume by more than UNION_TOLERANCE (none if none do)."""
+    off = {t: union / type_volumes[t] - 1.0 for t, union in union_of_type.items()}
+    off = {t: x for t, x in off.items() if abs(x) > UNION_TOLERANCE}
+    if not off:
+        return []
+    listed = ", ".join(
+        f"{t} ({100 * x:+.1f} %, {bodies_of_type[t]} bodies)" for t, x in off.items()
+    )
+    return [
+        f"the union of a body's spheres is more than {100 * UNION_TOLERANCE:g} % off its "
+        f"template volume for atom types {listed}; phi_s divides by the template volumes, "
+        "phi_s_sphere_union by the unions"
+    ]

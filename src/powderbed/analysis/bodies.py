@@ -22,19 +22,21 @@ def lens_volume(r1: float, r2: float, d: float) -> float:
     )
 
 
-def union_volume(centres: np.ndarray, radii: np.ndarray, cells_per_radius: int = 24) -> float:
+def union_volume(centres: np.ndarray, radii: np.ndarray) -> float:
     """Volume of a union of spheres.
 
     Exact by inclusion-exclusion when no three spheres overlap pairwise (rods,
-    single spheres); otherwise by counting the centres of a fine grid of cells
-    (`cells_per_radius` across the smallest radius) inside any sphere.
+    single spheres); otherwise integrated over sections (`section_nodes`),
+    each section's area exact: relative error below 1e-4 (tests: chains of
+    spheres on a line, whose union is exact by power cells; grains against a
+    refinement).
     """
     centres = np.asarray(centres, float).reshape(-1, 3)
     radii = np.asarray(radii, float).ravel()
     n = len(radii)
     d = np.linalg.norm(centres[:, None, :] - centres[None, :, :], axis=2)
     # spheres that only touch (a rod's ends with overlap D/2, to the digits of
-    # a text dump) share no volume: not an overlap, or the union is grid-counted
+    # a text dump) share no volume: not an overlap
     overlaps = (d < (radii[:, None] + radii[None, :]) * (1.0 - 1e-9)) & ~np.eye(n, dtype=bool)
     triple = n >= 3 and bool(np.any((overlaps.astype(int) @ overlaps.astype(int)) * overlaps))
     if not triple:
@@ -42,17 +44,83 @@ def union_volume(centres: np.ndarray, radii: np.ndarray, cells_per_radius: int =
         for i, j in zip(*np.nonzero(np.triu(overlaps))):
             volume -= lens_volume(radii[i], radii[j], d[i, j])
         return volume
-    h = radii.min() / cells_per_radius
-    lo = (centres - radii[:, None]).min(axis=0)
-    hi = (centres + radii[:, None]).max(axis=0)
-    axes = [np.arange(lo[k] + h / 2, hi[k], h) for k in range(3)]
-    inside = 0
-    for x in axes[0]:  # one slab at a time keeps memory flat
-        gy, gz = np.meshgrid(axes[1], axes[2], indexing="ij")
-        p = np.column_stack([np.full(gy.size, x), gy.ravel(), gz.ravel()])
-        dist2 = ((p[:, None, :] - centres[None, :, :]) ** 2).sum(axis=2)
-        inside += int(np.any(dist2 <= radii**2, axis=1).sum())
-    return inside * h**3
+    # in units of the largest radius about the centroid, so no length is tiny
+    scale = radii.max()
+    c, r = (centres - centres.mean(axis=0)) / scale, radii / scale
+    # a sphere inside another adds nothing (of two equal ones, keep the first)
+    index = np.arange(n)
+    bigger = (r[None, :] > r[:, None]) | (index[None, :] < index[:, None])
+    keep = ~np.any((d / scale + r[:, None] <= r[None, :]) & bigger, axis=1)
+    z, weights = section_nodes(c[keep, 2], r[keep])
+    return float(weights @ section_areas(c[keep], r[keep], z)) * scale**3
+
+
+# Gauss-Legendre points per panel, and the longest panel (in largest radii):
+# 4 and 0.25 keep the error below 1e-4 (6e-5 worst over 200 chains, 1e-5 on
+# the paper's grains) at ~8 ms for a grain of 30 spheres
+SECTION_POINTS = 4
+SECTION_PANEL = 0.25
+
+
+def section_nodes(z: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Heights and weights of the sections that integrate a union of spheres
+    (centre heights `z`, radii `r`): Gauss-Legendre points on panels between
+    the spheres' poles, where a section's area is smooth, none longer than
+    SECTION_PANEL."""
+    poles = np.unique(np.concatenate([z - r, z + r]))
+    pieces = np.ceil(np.diff(poles) / SECTION_PANEL).astype(int)
+    edges = np.concatenate(
+        [np.linspace(a, b, m, endpoint=False) for a, b, m in zip(poles[:-1], poles[1:], pieces)]
+        + [poles[-1:]]
+    )
+    x, w = np.polynomial.legendre.leggauss(SECTION_POINTS)
+    half = np.diff(edges)[:, None] / 2.0
+    return (edges[:-1, None] + half * (x + 1.0)).ravel(), (half * w).ravel()
+
+
+def section_areas(c: np.ndarray, r: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """Area of the union of the discs in which the spheres (centres `c`, radii
+    `r`, none inside another) cut each plane at height `z`.
+
+    By Green's theorem the area is half the integral of x dy - y dx over the
+    discs' boundary arcs that no other disc covers. Each disc is either
+    covered whole by a disc of a sphere it overlaps, or loses to each such
+    disc that crosses it an arc; the arcs' union is found by sorting them.
+    """
+    rho = np.sqrt(np.maximum(r**2 - (z[:, None] - c[:, 2]) ** 2, 0.0))  # section x sphere
+    n = len(r)
+    d = np.linalg.norm(c[:, None, :] - c[None, :, :], axis=2)
+    i, j = np.nonzero((d < r[:, None] + r[None, :]) & ~np.eye(n, dtype=bool))
+    gap = np.linalg.norm(c[i, :2] - c[j, :2], axis=1)
+    ri, rj = rho[:, i], rho[:, j]  # section x pair
+    both = (ri > 0) & (rj > 0)
+    covered = np.zeros(rho.shape, dtype=bool)
+    k, p = np.nonzero(both & (gap <= rj - ri))
+    covered[k, i[p]] = True
+    k, p = np.nonzero(both & (gap < ri + rj) & (gap > np.abs(ri - rj)))
+    a, b, g = ri[k, p], rj[k, p], gap[p]
+    half = np.arccos(np.clip((a**2 + g**2 - b**2) / (2.0 * a * g), -1.0, 1.0))
+    toward = np.arctan2(c[j[p], 1] - c[i[p], 1], c[j[p], 0] - c[i[p], 0])
+    start = np.mod(toward - half, 2 * np.pi)
+    end = start + 2.0 * half
+    # an arc past 2 pi goes on from 0
+    start = np.concatenate([start, np.zeros_like(start)])
+    end = np.concatenate([np.minimum(end, 2 * np.pi), np.maximum(end - 2 * np.pi, 0.0)])
+    disc = np.tile(k * n + i[p], 2)
+    # sorted by disc, then start, each arc adds what lies beyond the furthest
+    # end before it; discs are set 8 (> 2 pi) apart so one pass serves all
+    order = np.lexsort((start, disc))
+    disc, offset = disc[order], 8.0 * disc[order]
+    reach = np.maximum.accumulate(end[order] + offset)
+    before = np.maximum(np.concatenate([[0.0], reach[:-1]]), offset)
+    lo = np.maximum(start[order] + offset, before) - offset
+    hi = np.maximum(end[order] + offset, before) - offset
+    lost = np.bincount(disc, hi - lo, rho.size).reshape(rho.shape)
+    lost_cos = np.bincount(disc, np.sin(hi) - np.sin(lo), rho.size).reshape(rho.shape)
+    lost_sin = np.bincount(disc, np.cos(lo) - np.cos(hi), rho.size).reshape(rho.shape)
+    # the free arcs' integrals are the full circle's (2 pi, 0, 0) less the lost
+    area = 0.5 * (rho**2 * (2 * np.pi - lost) - rho * (c[:, 0] * lost_cos + c[:, 1] * lost_sin))
+    return np.where((rho > 0) & ~covered, area, 0.0).sum(axis=1)
 
 
 def unwrapped(centres: np.ndarray, period_x: float | None) -> np.ndarray:
