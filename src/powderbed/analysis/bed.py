@@ -140,16 +140,16 @@ def body_volumes(
     type), else the union of its spheres, the body taken in one piece across
     the periodic boundary."""
     if type_volumes is None:
-        size = spheres.groupby("body")["radius"].transform("size")
-        single = spheres[size == 1]
-        several = {
-            b: union_volume(unwrapped(g[["x", "y", "z"]].to_numpy(), period_x), g["radius"])
-            for b, g in spheres[size > 1].groupby("body")
-        }
-        spheres_alone = 4.0 / 3.0 * np.pi * single["radius"].to_numpy() ** 3
-        return pd.concat(
-            [pd.Series(spheres_alone, single["body"].to_numpy()), pd.Series(several, dtype=float)]
-        ).sort_index()
+        ordered = spheres.sort_values("body", kind="stable")
+        body = ordered["body"].to_numpy()
+        xyz, r = ordered[["x", "y", "z"]].to_numpy(), ordered["radius"].to_numpy()
+        first = np.flatnonzero(np.r_[True, body[1:] != body[:-1]])
+        last = np.r_[first[1:], len(body)]
+        volumes = 4.0 / 3.0 * np.pi * r[first] ** 3  # a body of one sphere
+        for k in np.flatnonzero(last - first > 1):
+            a, b = first[k], last[k]
+            volumes[k] = union_volume(unwrapped(xyz[a:b], period_x), r[a:b])
+        return pd.Series(volumes, body[first])
     volumes = spheres.groupby("body")["type"].first().map(type_volumes)
     if volumes.isna().any():
         unknown = sorted(set(spheres["type"]) - set(type_volumes))

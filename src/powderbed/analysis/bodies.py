@@ -36,8 +36,9 @@ def union_volume(centres: np.ndarray, radii: np.ndarray) -> float:
     n = len(radii)
     d = np.linalg.norm(centres[:, None, :] - centres[None, :, :], axis=2)
     # spheres that only touch (a rod's ends with overlap D/2, to the digits of
-    # a text dump) share no volume: not an overlap
-    overlaps = (d < (radii[:, None] + radii[None, :]) * (1.0 - 1e-9)) & ~np.eye(n, dtype=bool)
+    # a text dump: 6 by LAMMPS's default) share no volume: not an overlap (one
+    # of depth 1e-6 (r1 + r2) would share ~1e-12 of a sphere)
+    overlaps = (d < (radii[:, None] + radii[None, :]) * (1.0 - 1e-6)) & ~np.eye(n, dtype=bool)
     triple = n >= 3 and bool(np.any((overlaps.astype(int) @ overlaps.astype(int)) * overlaps))
     if not triple:
         volume = float(np.sum(4.0 / 3.0 * np.pi * radii**3))
