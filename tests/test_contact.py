@@ -6,13 +6,16 @@ import numpy as np
 import pytest
 
 from powderbed.dem.contact import MAX_TIMESTEP_FRACTION
-from tests.conftest import RHO, D
+from powderbed.fidelity import load_config
+from tests.conftest import ROOT, RHO, D
 
 SPHERE_MASS = RHO * math.pi / 6 * D**3
+# the collisions hold at a fine timestep and at the default config's
+FRACTIONS = [0.02, load_config(ROOT / "config/config.yaml")["contact"]["timestep_fraction"]]
 
 
-def _scene(lmp, contact, gravity, box_z=20 * D):
-    dt = contact.timestep(SPHERE_MASS, 0.02)
+def _scene(lmp, contact, gravity, fraction, box_z=20 * D):
+    dt = contact.timestep(SPHERE_MASS, fraction)
     lmp.commands_list(
         [
             "units si",
@@ -48,8 +51,9 @@ def test_eq5_damping_gives_the_restitution(paper_contact):
 
 
 @pytest.mark.slow
-def test_sphere_dropped_on_wall_rebounds_with_restitution(lmp, paper_contact):
-    dt = _scene(lmp, paper_contact, gravity=0.0)
+@pytest.mark.parametrize("fraction", FRACTIONS)
+def test_sphere_dropped_on_wall_rebounds_with_restitution(lmp, paper_contact, fraction):
+    dt = _scene(lmp, paper_contact, gravity=0.0, fraction=fraction)
     v_in = 0.2
     _add_sphere(lmp, (10 * D, 10 * D, 0.501 * D), (0.0, 0.0, -v_in), 1)
     lmp.command(f"run {int(5 * paper_contact.collision_time(SPHERE_MASS) / dt)}")
@@ -58,8 +62,9 @@ def test_sphere_dropped_on_wall_rebounds_with_restitution(lmp, paper_contact):
 
 
 @pytest.mark.slow
-def test_two_spheres_collide_with_restitution(lmp, paper_contact):
-    dt = _scene(lmp, paper_contact, gravity=0.0)
+@pytest.mark.parametrize("fraction", FRACTIONS)
+def test_two_spheres_collide_with_restitution(lmp, paper_contact, fraction):
+    dt = _scene(lmp, paper_contact, gravity=0.0, fraction=fraction)
     lmp.commands_list(
         [
             f"create_atoms 1 single {8 * D} {10 * D} {10 * D} units box",
@@ -79,9 +84,10 @@ def test_two_spheres_collide_with_restitution(lmp, paper_contact):
 
 
 @pytest.mark.slow
-def test_sphere_sliding_on_wall_decelerates_at_mu_g(lmp, paper_contact):
+@pytest.mark.parametrize("fraction", FRACTIONS)
+def test_sphere_sliding_on_wall_decelerates_at_mu_g(lmp, paper_contact, fraction):
     g = 9.81
-    dt = _scene(lmp, paper_contact, gravity=g)
+    dt = _scene(lmp, paper_contact, gravity=g, fraction=fraction)
     _add_sphere(lmp, (10 * D, 2 * D, D / 2), (0.0, 0.05, 0.0), 1)
     lmp.command("run 2000")  # settle the normal contact under gravity
     times, speeds = [], []

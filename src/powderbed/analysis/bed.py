@@ -1,12 +1,16 @@
 """Bed quality: phi_s over a measurement box and epsilon over the surface."""
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
 from powderbed.analysis.bodies import resting_bodies, union_volume, unwrapped
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import GHOST_RADII, laguerre_volumes, solid_fraction
-from powderbed.dem.dump import Bed
+from powderbed.dem.dump import Bed, read_dump
+from powderbed.dem.spreading import FINAL_DUMP, RUN_SUMMARY
+from powderbed.dem.summaries import RunSummary
 
 # two bodies touch when their surfaces are closer than this fraction of the
 # mean sphere radius (a settled contact overlaps; a flowing one may just part)
@@ -131,6 +135,25 @@ def analyse_bed(
         **by_union,
         "warnings": warnings,
     }
+
+
+def measure_spread(run_folder: Path | str, analysis: dict, diameter: float) -> dict:
+    """phi_s and epsilon of a spreading run's final bed, as the workflow
+    measures it: over the config's `analysis` box (y and depth in
+    `diameter`s), bodies with their templates' volumes, Eq. 11's V_p the mean
+    over the mix, the floor the scene's wall at z = 0."""
+    run = RunSummary.read(Path(run_folder) / RUN_SUMMARY)
+    bed = read_dump(Path(run_folder) / FINAL_DUMP)
+    box = analysis["box"]
+    return analyse_bed(
+        bed,
+        footprint=np.array([bed.box[0], np.array(box["y"]) * diameter]),
+        depth=box["depth_below_surface"] * diameter,
+        n_samples=analysis["height_samples"],
+        type_volumes=run.type_volumes,
+        mean_volume=run.mean_body_volume,
+        floor=0.0,
+    )
 
 
 def body_volumes(

@@ -152,6 +152,7 @@ class SpreadPlan:
     restart: Path  # the bed's
     start_y: float  # m, the spreader's lowest point at the start
     duration: float  # s
+    timestep: float  # s, the scene's fraction of the bed's collision time
     comm_cutoff: float  # m
     guard: Guard
     inputs: list[Path]  # files the first deck reads (a checkpoint's key)
@@ -163,11 +164,11 @@ class SpreadPlan:
 
     @property
     def last(self) -> int:
-        return self.first + int(np.ceil(self.duration / self.bed.timestep))
+        return self.first + int(np.ceil(self.duration / self.timestep))
 
     @property
     def thermo_every(self) -> int:
-        return max(1, int(round(self.scene.thermo_interval / self.bed.timestep)))
+        return max(1, int(round(self.scene.thermo_interval / self.timestep)))
 
     def deck(self, segment: Segment) -> str:
         """One segment of the run, continuing the bed's restart (at step
@@ -184,7 +185,7 @@ class SpreadPlan:
             f"read_restart {restart}",
             "fix mol all property/atom mol ghost yes",
             *scene.contact.pair_commands(),
-            *common_commands(scene, bed.timestep, self.comm_cutoff),
+            *common_commands(scene, self.timestep, self.comm_cutoff),
             f"group {PARTICLES} type 1:{bed.n_types}",
             # the wall's per-atom contact history is restored from the restart
             scene.contact.bottom_wall_command("floor", PARTICLES),
@@ -240,6 +241,8 @@ def plan_spread(
         restart=Path(bed.restart).resolve(),
         start_y=y_start,
         duration=(spreader.end_y(travel) - y_start) / spreader.velocity,
+        # the same as the pour's when the scene's contact is the bed's
+        timestep=scene.timestep_fraction * summary.collision_time,
         # the bare run keeps the spreader's ghost cutoff: the same communication
         comm_cutoff=max(summary.ghost_cutoff, spreader.ghost_reach(scene.diameter) + scene.skin),
         guard=Guard(
@@ -293,7 +296,7 @@ def spread(
         mean_body_volume=bed.summary.mean_body_volume,
         type_volumes=bed.summary.type_volumes,
         duration=plan.duration,
-        timestep=bed.summary.timestep,
+        timestep=plan.timestep,
         resumed_from_step=resumed,
         extra={} if bare else spreader.measured(log),
         **loop_stats(log),
