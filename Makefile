@@ -6,7 +6,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 
-.PHONY: setup run test test-fast lint config-docs benchmark clean
+.PHONY: setup run test test-fast lint config-docs benchmark benchmark-throughput clean
 
 $(BIN)/powderbed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -36,6 +36,10 @@ config-docs: setup
 
 benchmark: setup
 	$(BIN)/python benchmarks/bench_spreading.py
+
+# a spreading run's throughput: the reference, before and after each speed-up (about 30 min, alone)
+benchmark-throughput: setup
+	$(BIN)/python benchmarks/bench_throughput.py
 
 clean:
 	rm -rf results .snakemake

@@ -8,8 +8,9 @@ of the default n_s = 5 blade run:
   rigid bodies, the guard), as today's code runs it: the reference;
 - a: the run as it was before the speed-ups (the code of BASE_COMMIT, checked
   out beside the runs, with TODAY's config values);
-- each speed-up alone (`CANDIDATES`: a config value, or this code);
-- c: this code with its defaults: every speed-up kept.
+- each candidate speed-up alone that is not this code's (a config value on
+  the base code);
+- c: this code with today's config values: every speed-up kept.
 
 For each it prints particle atom-steps per core-second (blade spheres not
 counted), simulated body-seconds per core-second (bodies x simulated time:
@@ -42,16 +43,18 @@ from powderbed.grains.rods import write_rod_molecules
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = (101, 102, 103)
 # the code before the speed-ups (its spreading run takes its own timestep)
-BASE_COMMIT = "BASE"
-# the config values the speed-ups replaced
+BASE_COMMIT = "4536427a957d6c98ea3333cdcf9498eec43e547a"
+# the config values the speed-ups replaced (none is kept: see VARIANTS)
 TODAY = {("contact", "timestep_fraction"): 0.05}
-# variant: (code: "base" or "this", config values, bare)
+# variant: (code: "base" or "this", config values, bare). Measured and not
+# kept: dt = 0.1 t_c (a contact's restitution off by up to 0.04,
+# benchmarks/restitution_timestep.py). c: this code's one kept speed-up, `fix
+# rigid` on one rank (powderbed.dem.scene.Scene.rigid_style).
 VARIANTS = {
     "r": ("base", TODAY, True),
     "a": ("base", TODAY, False),
     "dt 0.1 t_c": ("base", {("contact", "timestep_fraction"): 0.1}, False),
-    "fix rigid": ("this", TODAY, False),
-    "c": ("this", {}, False),
+    "c": ("this", TODAY, False),
 }
 CHILD = """
 import json, sys
@@ -72,6 +75,7 @@ def pour(config: dict, folder: Path, seed: int) -> Path:
     out = folder / f"bed{seed}"
     if not (out / BED_SUMMARY).exists():
         m, r = config["material"], config["rods"]
+        (folder / "templates").mkdir(parents=True, exist_ok=True)
         templates = write_rod_molecules(
             folder / "templates", r["aspect_ratios"], m["sphere_diameter"], r["overlap"], m["density"]
         )

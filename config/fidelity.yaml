@@ -16,7 +16,7 @@ quick:
   grains.smoothing: 8.0             # S_F of the grains' molecule files
   shear.lattice: 4                  # rods per side of the shear study's lattice
 standard:                           # this config's results in the README
-  contact.timestep_fraction: 0.05
+  contact.timestep_fraction: 0.05   # at 0.06 and above a contact's restitution is off by > 0.02 (restitution_timestep.py)
   domain.width: 6.0
   domain.bed_length: 24.0
   analysis.box.y: [5.0, 20.0]

@@ -88,9 +88,11 @@ def test_blow_up_guard_stops_a_run_far_beyond_the_collision_time(tmp_path, rod_b
     for name in ("bed.restart", "bed.restart.rigid", "bed.dump"):
         (bed / name).write_bytes((rod_bed / name).read_bytes())
     summary = json.loads((rod_bed / "bed.json").read_text())
-    # the test-only override: the spreading run takes its timestep from the bed
-    summary["timestep"] *= 10.0
+    # the test-only override: the spreading run takes its fraction of the
+    # bed's collision time
+    summary["collision_time"] *= 10.0
     (bed / "bed.json").write_text(json.dumps(summary))
+    timestep = TEST_CONFIG["contact"]["timestep_fraction"] * summary["collision_time"]
     run = TEST_CONFIG["run"]
     (tmp_path / "run").mkdir()
     with pytest.raises(LammpsError, match="blow-up guard, step") as caught:
@@ -98,7 +100,7 @@ def test_blow_up_guard_stops_a_run_far_beyond_the_collision_time(tmp_path, rod_b
     message = str(caught.value)
     assert "timestep too long" in message and "Fix halt condition" in message
     step = int(re.search(r"blow-up guard, step (\d+)", message).group(1))
-    thermo_every = round(run["thermo_interval"] / summary["timestep"])
+    thermo_every = round(run["thermo_interval"] / timestep)
     assert step - summary["restart_step"] <= 3 * thermo_every, message
     assert not (tmp_path / "run" / "final.dump").exists()
 

@@ -64,7 +64,7 @@ def _marker(folder: Path, step: int) -> Path:
 
 
 def checkpoint_restart(folder: Path, step: int) -> Path:
-    """The restart file of step `step` (rigid/small writes its `.rigid` beside)."""
+    """The restart file of step `step` (the rigid fix writes its `.rigid` beside)."""
     return (folder / f"step{step}.restart").resolve()
 
 

@@ -107,8 +107,8 @@ def write_cloud(
     rigid_path: Path | str,
 ) -> int:
     """Write the cloud as a LAMMPS data file (atom style sphere with molecule
-    IDs, template k's spheres of atom type k + 1) and a `fix rigid/small
-    infile` with each body's true mass, centre of mass and inertia in the
+    IDs, template k's spheres of atom type k + 1) and a rigid fix's
+    `infile` with each body's true mass, centre of mass and inertia in the
     space frame (LAMMPS would otherwise assume its spheres do not overlap).
     Returns the number of atoms."""
     atoms, mols, vels, body_lines = [], [], [], []

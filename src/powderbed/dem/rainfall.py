@@ -18,7 +18,6 @@ from powderbed.dem.engine import (
 from powderbed.dem.guard import Guard, collision_steps, fall_speed
 from powderbed.dem.packing import bodies_for_thickness, random_cloud, write_cloud
 from powderbed.dem.scene import (
-    RIGID_FIX,
     Scene,
     body_energy_commands,
     common_commands,
@@ -116,7 +115,7 @@ def rainfall_bed(
         scene,
         pour,
         timestep=dt,
-        comm_cutoff=cutoff,
+        comm_cutoff=scene.comm_cutoff(cutoff, None),
         guard=guard,
     )
     deck_path = workdir / "in.rainfall"
@@ -173,7 +172,7 @@ def rainfall_deck(
         *common_commands(scene, timestep, comm_cutoff),
         "neigh_modify exclude molecule/intra all",
         *gravity_commands(scene.gravity),
-        f"fix {RIGID_FIX} all rigid/small molecule infile cloud.rigid gravity gravity",
+        scene.rigid_command("all", "cloud.rigid"),
         scene.contact.bottom_wall_command("floor", "all"),
         # the rain falls between end walls, which the spreading run does not
         # have: without them bodies roll off the bed's ends on the floor,

@@ -16,8 +16,8 @@ from powderbed.dem.contact import ContactModel, contact_model
 from powderbed.dem.engine import LOCAL_LAUNCHER
 from powderbed.grains.molecule import Template
 
-# Bodies are rigid/small fixes over molecules; the fix ID is shared by every
-# scene that continues a bed.
+# Bodies are rigid fixes over molecules; the fix ID is shared by every scene
+# that continues a bed.
 RIGID_FIX = "bodies"
 # neighbour-list skin of every scene, in sphere diameters
 SKIN = 0.2
@@ -78,6 +78,29 @@ class Scene:
     def skin(self) -> float:
         return SKIN * self.diameter
 
+    @property
+    def rigid_style(self) -> str:
+        """On one rank `fix rigid`: its bodies are global, so ghost atoms need
+        reach only as far as a contact, and a spreading run is 12 % faster
+        than with rigid/small (benchmarks/bench_throughput.py). On several
+        ranks rigid/small: each rank integrates its own bodies, where
+        rigid's per-step sums over every body would not scale."""
+        return "rigid" if self.ranks == 1 else "rigid/small"
+
+    def rigid_command(self, group: str, infile: Path | str) -> str:
+        """The bodies' fix: the molecules of `group`, their mass properties
+        (and, continuing a run, their velocities) from `infile`."""
+        style = self.rigid_style
+        return f"fix {RIGID_FIX} {group} {style} molecule infile {infile} gravity gravity"
+
+    def comm_cutoff(self, body_reach: float, contact_reach: float | None) -> float | None:
+        """How far ghost atoms reach: a contact (None: the pair style's own
+        reach), and with rigid/small across a body (`body_reach`,
+        `ghost_cutoff`)."""
+        if self.rigid_style == "rigid":
+            return contact_reach
+        return max(body_reach, contact_reach or 0.0)
+
     def timestep(self, templates: list[Template]) -> float:
         """The configured fraction of the collision time of the two lightest bodies."""
         lightest = min(t.props.mass for t in templates)
@@ -85,7 +108,7 @@ class Scene:
 
 
 def ghost_cutoff(templates: list[Template], skin: float) -> float:
-    """Ghost atoms must reach from a body's owning atom (rigid/small picks the
+    """Under rigid/small ghost atoms must reach from a body's owning atom (the
     one nearest the centre of mass) to its farthest atom, plus one contact."""
     extent = 0.0
     for t in templates:

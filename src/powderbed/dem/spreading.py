@@ -17,7 +17,6 @@ from powderbed.dem.dump import read_dump
 from powderbed.dem.engine import LAMMPS_LOG, loop_stats
 from powderbed.dem.guard import Guard, collision_steps, fall_speed
 from powderbed.dem.scene import (
-    RIGID_FIX,
     Scene,
     body_energy_commands,
     common_commands,
@@ -199,8 +198,7 @@ class SpreadPlan:
         lines += [
             "",
             *gravity_commands(scene.gravity),
-            f"fix {RIGID_FIX} {PARTICLES} rigid/small molecule infile {restart}.rigid "
-            "gravity gravity",
+            scene.rigid_command(PARTICLES, f"{restart}.rigid"),
             *body_energy_commands(bed.n_bodies),
             f"thermo_style custom {' '.join(thermo)}",
             "thermo_modify lost error flush yes",
@@ -244,7 +242,9 @@ def plan_spread(
         # the same as the pour's when the scene's contact is the bed's
         timestep=scene.timestep_fraction * summary.collision_time,
         # the bare run keeps the spreader's ghost cutoff: the same communication
-        comm_cutoff=max(summary.ghost_cutoff, spreader.ghost_reach(scene.diameter) + scene.skin),
+        comm_cutoff=scene.comm_cutoff(
+            summary.ghost_cutoff, spreader.ghost_reach(scene.diameter) + scene.skin
+        ),
         guard=Guard(
             scene_speed=speed,
             source=source,
