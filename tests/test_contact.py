@@ -7,7 +7,7 @@ import pytest
 
 from powderbed.dem.contact import MAX_TIMESTEP_FRACTION
 from powderbed.fidelity import load_config
-from tests.conftest import ROOT, RHO, D
+from tests.conftest import RHO, ROOT, D
 
 SPHERE_MASS = RHO * math.pi / 6 * D**3
 # the collisions hold at a fine timestep and at the default config's
