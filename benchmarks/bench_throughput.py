@@ -20,6 +20,7 @@ beds. Every figure is measured in this one invocation; run it alone on the
 machine.
 
 Usage: python benchmarks/bench_throughput.py [--workdir DIR] [--beds N] [--only r,a,...]
+(the base code is a git worktree in DIR/base: `git worktree prune` once DIR is gone)
 """
 
 import argparse
