@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from powderbed.dem.collision import add_sphere, collision_scene, pair_restitution, wall_restitution
 from powderbed.dem.contact import MAX_TIMESTEP_FRACTION
 from powderbed.fidelity import load_config
 from tests.conftest import RHO, ROOT, D
@@ -12,35 +13,6 @@ from tests.conftest import RHO, ROOT, D
 SPHERE_MASS = RHO * math.pi / 6 * D**3
 # the collisions hold at a fine timestep and at the default config's
 FRACTIONS = [0.02, load_config(ROOT / "config/config.yaml")["contact"]["timestep_fraction"]]
-
-
-def _scene(lmp, contact, gravity, fraction, box_z=20 * D):
-    dt = contact.timestep(SPHERE_MASS, fraction)
-    lmp.commands_list(
-        [
-            "units si",
-            "atom_style sphere",
-            "atom_modify map array",
-            "boundary p p f",
-            f"region box block 0 {20 * D} 0 {20 * D} 0 {box_z} units box",
-            "create_box 1 box",
-            "comm_modify vel yes",
-            *contact.pair_commands(),
-            f"neighbor {0.2 * D} bin",
-            f"timestep {dt}",
-            "fix integrate all nve/sphere",
-            contact.bottom_wall_command("floor", "all"),
-        ]
-    )
-    if gravity:
-        lmp.command(f"fix g all gravity {gravity} vector 0 0 -1")
-    return dt
-
-
-def _add_sphere(lmp, xyz, v, atom_id):
-    lmp.command(f"create_atoms 1 single {xyz[0]} {xyz[1]} {xyz[2]} units box")
-    lmp.command(f"set atom {atom_id} diameter {D} density {RHO}")
-    lmp.command(f"velocity all set {v[0]} {v[1]} {v[2]} units box")
 
 
 def test_eq5_damping_gives_the_restitution(paper_contact):
@@ -52,43 +24,25 @@ def test_eq5_damping_gives_the_restitution(paper_contact):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("fraction", FRACTIONS)
-def test_sphere_dropped_on_wall_rebounds_with_restitution(lmp, paper_contact, fraction):
-    dt = _scene(lmp, paper_contact, gravity=0.0, fraction=fraction)
-    v_in = 0.2
-    _add_sphere(lmp, (10 * D, 10 * D, 0.501 * D), (0.0, 0.0, -v_in), 1)
-    lmp.command(f"run {int(5 * paper_contact.collision_time(SPHERE_MASS) / dt)}")
-    vz = lmp.numpy.extract_atom("v")[0, 2]
-    assert vz / v_in == pytest.approx(0.5, abs=0.02)
+def test_sphere_dropped_on_wall_rebounds_with_restitution(paper_contact, fraction):
+    e = wall_restitution(paper_contact, fraction, gap=0.001, diameter=D, density=RHO)
+    assert e == pytest.approx(0.5, abs=0.02)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("fraction", FRACTIONS)
-def test_two_spheres_collide_with_restitution(lmp, paper_contact, fraction):
-    dt = _scene(lmp, paper_contact, gravity=0.0, fraction=fraction)
-    lmp.commands_list(
-        [
-            f"create_atoms 1 single {8 * D} {10 * D} {10 * D} units box",
-            f"create_atoms 1 single {9.001 * D} {10 * D} {10 * D} units box",
-            f"set type 1 diameter {D} density {RHO}",
-            "group a id 1",
-            "group b id 2",
-            "velocity a set 0.1 0 0 units box",
-            "velocity b set -0.1 0 0 units box",
-            f"run {int(5 * paper_contact.collision_time(SPHERE_MASS / 2) / dt) + 100}",
-        ]
-    )
-    v = lmp.numpy.extract_atom("v")[:2, 0]
-    ids = lmp.numpy.extract_atom("id")[:2]
-    v = v[np.argsort(ids)]
-    assert (v[1] - v[0]) / 0.2 == pytest.approx(0.5, abs=0.02)
+def test_two_spheres_collide_with_restitution(paper_contact, fraction):
+    e = pair_restitution(paper_contact, fraction, gap=0.001, diameter=D, density=RHO)
+    assert e == pytest.approx(0.5, abs=0.02)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("fraction", FRACTIONS)
 def test_sphere_sliding_on_wall_decelerates_at_mu_g(lmp, paper_contact, fraction):
     g = 9.81
-    dt = _scene(lmp, paper_contact, gravity=g, fraction=fraction)
-    _add_sphere(lmp, (10 * D, 2 * D, D / 2), (0.0, 0.05, 0.0), 1)
+    dt = paper_contact.timestep(SPHERE_MASS, fraction)
+    collision_scene(lmp, paper_contact, D, dt, gravity=g)
+    add_sphere(lmp, (10 * D, 2 * D, D / 2), (0.0, 0.05, 0.0), D, RHO)
     lmp.command("run 2000")  # settle the normal contact under gravity
     times, speeds = [], []
     for k in range(10):

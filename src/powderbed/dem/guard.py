@@ -10,8 +10,8 @@ kinetic energy per body against bounds derived from the fastest motion the
 scene itself drives (the spreader, a fall from the top of the box, the shear
 flow), and LAMMPS stops the run as soon as one is exceeded. Lost bodies stop
 it too (`thermo_modify lost error`, and rigid/small's own check, on several
-ranks, that a body's spheres are all in reach). The error then says which quantity, its value, the
-bound, the step and the likely cause.
+ranks, that a body's spheres are all in reach). The error then says which
+quantity, its value, the bound, the step and the likely cause.
 """
 
 import math
