@@ -44,6 +44,7 @@ rule all:
         "results/figures/fig03_profiles.png",
         "results/figures/fig06_blade_sweep.png",
         "results/tables/optimum.json",
+        "results/tables/blade_summary.csv",
         "results/tables/cost_model.csv",
         "results/figures/fig11_roller_vs_blade.png",
         "results/figures/fig05_flow_curves.png",

@@ -50,7 +50,7 @@ def main() -> None:
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="bench_parallel_"))
     config = load_config(ROOT / "config/config.yaml")
-    seed = config["bed"]["seed"]
+    seed = config["bed"]["seeds"][0]
     runs = [
         f"results/spreading/rods/seed{seed}/blade/n_s~{r.n_s}/a_s~{r.a_s}/b_s~{r.b_s}/"
         f"velocity~{r.velocity}/metrics.json"

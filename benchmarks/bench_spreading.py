@@ -46,7 +46,7 @@ def main() -> None:
         + (" (reused results)" if args.reuse else "")
     )
 
-    seed = config["bed"]["seed"]
+    seed = config["bed"]["seeds"][0]
     runs = sorted((workdir / f"results/spreading/rods/seed{seed}/blade").rglob("run.json"))
     blade_run_info = json.loads(runs[-1].read_text())
     bare_dir = workdir / "bench_bare"

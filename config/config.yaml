@@ -32,7 +32,7 @@ bed:
   pour_velocity: 0.1        # m/s, downward speed of the bodies as they start to fall
   check_interval: 2.0e-4    # s, how often the settling criterion is checked
   max_settle_time: 0.1      # s, the rule fails if the bed has not settled by then
-  seed: 4242
+  seeds: [4242, 4243, 4244]  # one poured bed per seed: every sweep blade runs on each
 
 spreading:                  # both spreaders
   gap: 5.0                  # [D], delta: lowest point above the bottom wall
@@ -41,6 +41,7 @@ spreading:                  # both spreaders
 
 blade:
   top: 21.0                 # [D], top edge above the wall: the heap must not spill over it
+  straight_edge_thickness: 2.0  # [D], the baseline plate (n_s = inf), run at every sweep V
 
 roller:                     # counter-rotating roller (grain study)
   radius: 6.0               # [D], at least the gap

@@ -14,6 +14,10 @@
 fidelity: paper             # Table 1's domain, S_F 5, 20^3 rods: config/fidelity.yaml's paper level
 bed:
   max_settle_time: 0.5      # s
+  # one bed: a 400 D run measures ~70 times the default's bodies, and every
+  # further seed adds the sweep's cost again (docs/performance.md); with one
+  # bed the blade summary says it has no interval
+  seeds: [4242]
 blade:
   top: 100.0                # [D]
 roller: {radius: 100.0, angular_velocity: 10.0}

@@ -18,7 +18,7 @@ def test_profile_satisfies_eq6():
     assert np.allclose(np.abs(y / (10 * D)) ** 2.5 + np.abs(z / (4 * D)) ** 2.5, 1.0)
 
 
-@pytest.mark.parametrize("n_s", [0.5, 1.0, 2.0, 5.0])
+@pytest.mark.parametrize("n_s", [0.5, 1.0, 2.0, 5.0, np.inf])
 def test_lowest_point_sits_at_the_gap(n_s):
     _, s = _blade(n_s)
     assert (s.positions[:, 2] - s.diameter / 2).min() == pytest.approx(5 * D, abs=1e-3 * D)
@@ -34,6 +34,27 @@ def test_smooth_heads_follow_the_profile(n_s):
     assert e["normal_error_max_deg"] < 20.0
 
 
+def test_the_straight_edge_is_a_square_edged_plate():
+    """n_s = inf: a plate 2 a_s thick whose flat bottom lies at the gap: the
+    envelope's faces at y = +/- a_s, its bottom at z = gap from face to face."""
+    a = 1.5 * D
+    p, s = _blade(np.inf, spacing=0.25 * D, a=a, b=a)
+    r = s.diameter / 2
+    y, z = s.positions[:, 1], s.positions[:, 2]
+    assert (y - r).min() == pytest.approx(-a, abs=1e-3 * D)
+    assert (y + r).max() == pytest.approx(a, abs=1e-3 * D)
+    bottom = np.abs(z - (5 * D + r)) < 1e-3 * D
+    # the bottom row of spheres reaches both square corners (to within a radius)
+    assert y[bottom].min() <= -a + r + 0.25 * D and y[bottom].max() >= a - r - 0.25 * D
+    e = geometric_error(p, s, probe_radius=D / 2, width=6 * D)
+    assert e["surface_error_max"] < 0.07 * D and e["normal_error_max_deg"] < 20.0
+    # Eq. 6's limit: a large n_s is nearly the same flat bottom
+    y = np.linspace(-0.9 * a, 0.9 * a, 19)
+    assert np.allclose(
+        superellipse_z(y, a, a, 200.0), superellipse_z(y, a, a, np.inf), atol=0.01 * a
+    )
+
+
 def test_error_shrinks_with_spacing():
     coarse = geometric_error(*_blade(5.0, spacing=0.5 * D), probe_radius=D / 2, width=6 * D)
     fine = geometric_error(*_blade(5.0, spacing=0.25 * D), probe_radius=D / 2, width=6 * D)
@@ -42,7 +63,7 @@ def test_error_shrinks_with_spacing():
 
 
 def test_spheres_stay_inside_the_blade():
-    for n_s in (0.5, 1.0, 2.0, 5.0):
+    for n_s in (0.5, 1.0, 2.0, 5.0, np.inf):
         p, s = _blade(n_s)
         assert p.contains(s.positions[:, 1:]).all()
 

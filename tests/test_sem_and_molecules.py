@@ -172,6 +172,7 @@ def test_the_bed_rule_checks_grains_before_pouring(tmp_path, grain_files):
     wrong = tmp_path / "wrong.mol"
     write_molecule(wrong, replace(template, props=replace(p, inertia=2.0 * p.inertia)))
     config = load_config(ROOT / "config/config.yaml")
+    sections = {**config, "bed": {**config["bed"], "seed": config["bed"]["seeds"][0]}}
     with pytest.raises(ValueError, match="inertia off"):
-        pour_bed(config, [wrong], [1.0], tmp_path, reference_stls=[stl])
+        pour_bed(sections, [wrong], [1.0], tmp_path, reference_stls=[stl])
     assert sorted(f.name for f in tmp_path.iterdir()) == ["wrong.mol"]

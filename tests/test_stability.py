@@ -158,6 +158,7 @@ def test_grains_at_the_finest_smoothing_pour_and_settle(tmp_path):
         # settled at the loosest covered threshold: stability, not packing, is tested
         "bed": {
             **TEST_CONFIG["bed"],
+            "seed": TEST_CONFIG["bed"]["seeds"][0],
             "thickness": 1.0,
             "ke_per_body": KNOB_RANGES["bed.ke_per_body"][1],
         },

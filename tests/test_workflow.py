@@ -17,6 +17,7 @@ import pytest
 import yaml
 
 from powderbed.analysis.sweep import replicate_stats
+from powderbed.config import blade_runs
 from powderbed.cost import predicted_runs, throughputs
 from powderbed.fidelity import load_config
 from tests.conftest import ROOT, TEST_CONFIG
@@ -36,6 +37,10 @@ SNAKEMAKE = [
 ]
 # the paper's scale as Snakemake builds it: its overlay over the default
 PAPER_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/paper.yaml")
+# the rod sweep's runs: every blade (the sweep's rows, the straight edge at
+# each V) on every rod bed
+ROD_SEEDS = TEST_CONFIG["bed"]["seeds"]
+ROD_RUNS = len(blade_runs(TEST_CONFIG)) * len(ROD_SEEDS)
 
 
 def snakemake(
@@ -75,10 +80,22 @@ def finished(tmp_path_factory):
 def test_tiny_pipeline_runs_end_to_end(finished):
     table = pd.read_parquet(finished / "results/tables/spreading.parquet")
     rods = table[table["mix"] == "rods"]
-    assert sorted(rods["n_s"]) == sorted(row["n_s"] for row in TEST_CONFIG["sweep"])
-    # a physical solid fraction (the tiny layers are thin, so low); a grain
-    # layer too thin to hold a whole body below its surface has none (NaN)
-    assert ((rods["phi_s"] > 0) & (rods["phi_s"] < 0.74)).all()
+    assert sorted(rods["n_s"]) == sorted(list(blade_runs(TEST_CONFIG)["n_s"]) * len(ROD_SEEDS))
+    # every blade, the straight edge too, on every bed
+    beds = rods.groupby(["n_s", "a_s", "b_s", "velocity"])["seed"].apply(sorted)
+    assert all(seeds == sorted(ROD_SEEDS) for seeds in beds)
+    assert np.isinf(rods["n_s"]).sum() == len(ROD_SEEDS)
+    summary = pd.read_csv(finished / "results/tables/blade_summary.csv")
+    assert (
+        len(summary) == len(blade_runs(TEST_CONFIG)) and (summary["runs"] == len(ROD_SEEDS)).all()
+    )
+    best = json.loads((finished / "results/tables/optimum.json").read_text())
+    assert best["replicates"] == len(ROD_SEEDS) and "distinguishable_from_runner_up" in best
+    assert best["straight_edge"]["thickness"] == TEST_CONFIG["blade"]["straight_edge_thickness"]
+    # a physical solid fraction (the tiny layers are thin, so low); a layer
+    # too thin to hold a whole body below its surface has none (NaN): the
+    # tiny scene's 3 D gap measures 0-4 rods a run
+    assert rods["phi_s"].notna().any()
     phi = table["phi_s"].dropna()
     assert ((phi > 0) & (phi < 0.74)).all()
     # every poured body is in the final dump, resting or in flight
@@ -160,6 +177,7 @@ def test_report_holds_every_figure_with_captions_from_the_config(finished):
         "flow_curves.csv",
         "phi_c.json",
         "optimum.json",
+        "blade_summary.csv",
         "table2_discretisation.csv",
     ):
         assert table in html, table
@@ -171,7 +189,9 @@ def test_report_holds_every_figure_with_captions_from_the_config(finished):
 def test_cost_model_predicts_the_paper_config_and_its_own_run(finished):
     cost = pd.read_csv(finished / "results/tables/cost_model.csv")
     counts = cost["kind"].value_counts()
-    assert counts["bed"] == 4 and counts["spread_blade"] == 57 and counts["spread_roller"] == 9
+    # the paper config: one rod bed; 48 sweep blades and the straight edge at
+    # its one V, and 9 grain-study blade runs
+    assert counts["bed"] == 4 and counts["spread_blade"] == 58 and counts["spread_roller"] == 9
     assert counts["shear_flow"] == 60 and counts["total"] == 1
     runs = cost[cost["kind"] != "total"]
     assert (runs["core_hours"] > 0).all()
@@ -183,7 +203,10 @@ def test_cost_model_predicts_the_paper_config_and_its_own_run(finished):
     spreading = pd.read_parquet(finished / "results/tables/spreading.parquet")
     curves = pd.read_parquet(finished / "results/tables/flow_curves.parquet")
     beds = {
-        "rods": [json.loads((finished / "results/beds/rods/seed4242/bed.json").read_text())],
+        "rods": [
+            json.loads((finished / f"results/beds/rods/seed{s}/bed.json").read_text())
+            for s in ROD_SEEDS
+        ],
         "grains": [
             json.loads((finished / f"results/beds/grains/seed{s}/bed.json").read_text())
             for s in TEST_CONFIG["grain_study"]["seeds"]
@@ -212,10 +235,11 @@ def test_new_n_s_adds_one_run_and_keeps_the_bed(finished):
     config["sweep"].append({"n_s": 3.0, "a_s": 4.0, "b_s": 4.0, "velocity": 0.25})
     assert planned_jobs(finished, config) == {
         "all": 1,
-        "spread_blade": 1,
-        "analyse_run": 1,
+        "spread_blade": len(ROD_SEEDS),
+        "analyse_run": len(ROD_SEEDS),
         "spreading_table": 1,
         "fig03_profiles": 1,
+        "blade_summary": 1,
         "optimum": 1,
         "fig06_blade_sweep": 1,
         "fig11_roller_vs_blade": 1,
@@ -227,7 +251,7 @@ def test_new_measurement_box_reanalyses_without_rerunning_lammps(finished):
     config = copy.deepcopy(TEST_CONFIG)
     config["analysis"]["box"]["y"] = [3.0, 7.0]
     jobs = planned_jobs(finished, config)
-    assert jobs.get("analyse_run") == len(TEST_CONFIG["sweep"])
+    assert jobs.get("analyse_run") == ROD_RUNS
     assert "spread_blade" not in jobs and "rainfall_bed" not in jobs
 
 
@@ -237,8 +261,8 @@ def test_new_contact_stiffness_rebuilds_the_bed(finished):
     jobs = planned_jobs(finished, config)
     study = TEST_CONFIG["grain_study"]
     replicates = len(study["seeds"]) * len(study["velocities"])
-    assert jobs.get("rainfall_bed") == 1 + len(study["seeds"])
-    assert jobs.get("spread_blade") == len(TEST_CONFIG["sweep"]) + replicates
+    assert jobs.get("rainfall_bed") == len(ROD_SEEDS) + len(study["seeds"])
+    assert jobs.get("spread_blade") == ROD_RUNS + replicates
     assert jobs.get("spread_roller") == replicates
 
 
@@ -268,7 +292,7 @@ def test_a_comment_in_the_package_re_runs_nothing(finished, tmp_path):
 def test_an_edit_of_the_roughness_re_runs_the_analyses_and_no_dem_run(finished, tmp_path):
     env = _edited_package(tmp_path, "analysis/roughness.py", "EDITED = True")
     jobs = planned_jobs(finished, TEST_CONFIG, env)
-    runs = len(TEST_CONFIG["sweep"]) + 2 * len(TEST_CONFIG["grain_study"]["seeds"]) * len(
+    runs = ROD_RUNS + 2 * len(TEST_CONFIG["grain_study"]["seeds"]) * len(
         TEST_CONFIG["grain_study"]["velocities"]
     )
     assert jobs["analyse_run"] == runs
@@ -280,9 +304,9 @@ def test_an_edit_of_the_blade_re_runs_the_blade_runs_and_no_bed(finished, tmp_pa
     env = _edited_package(tmp_path, "spreaders/blade.py", "EDITED = True")
     jobs = planned_jobs(finished, TEST_CONFIG, env)
     study = TEST_CONFIG["grain_study"]
-    blade_runs = len(TEST_CONFIG["sweep"]) + len(study["seeds"]) * len(study["velocities"])
-    assert jobs["spread_blade"] == blade_runs
-    assert jobs["analyse_run"] == blade_runs
+    runs = ROD_RUNS + len(study["seeds"]) * len(study["velocities"])
+    assert jobs["spread_blade"] == runs
+    assert jobs["analyse_run"] == runs
     assert not {"rainfall_bed", "spread_roller", "shear_flow", "rod_template"} & set(jobs)
 
 
@@ -306,7 +330,8 @@ def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
     jobs = planned_jobs(tmp_path, PAPER_CONFIG)
     seeds, speeds = 3, 3
     assert jobs["rainfall_bed"] == 1 + seeds
-    assert jobs["spread_blade"] == 48 + seeds * speeds
+    # the 48 of Fig. 6 and the straight edge at their one V, on one rod bed
+    assert jobs["spread_blade"] == 48 + 1 + seeds * speeds
     assert jobs["spread_roller"] == seeds * speeds
     assert jobs["shear_flow"] == 60
 
@@ -315,12 +340,16 @@ def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
     """On a machine without SLURM the profile still plans; every DEM job asks
     for its MPI ranks and srun."""
     proc = snakemake(
-        tmp_path, PAPER_CONFIG, "--dry-run", "--workflow-profile", str(ROOT / "workflow/profiles/slurm")
+        tmp_path,
+        PAPER_CONFIG,
+        "--dry-run",
+        "--workflow-profile",
+        str(ROOT / "workflow/profiles/slurm"),
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = proc.stdout.split("\nrule ")[1:]
     dem = [j for j in jobs if j.split(":")[0] in ("rainfall_bed", "spread_blade", "shear_flow")]
-    assert len(dem) == 4 + 57 + 60
+    assert len(dem) == 4 + 58 + 60
     assert all("mpi=srun" in j and "tasks=" in j and "runtime=" in j for j in dem)
 
 
@@ -359,8 +388,11 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
         for b in (10.0, 20.0, 50.0)
         for n in (0.5, 1.0, 1.5, 2.0, 5.0)
     ]
-    for n, a, b in grid + [(n, 100.0, 50.0) for n in (7.5, 10.0, 15.0)]:
+    straight_edge = (np.inf, 1.0, 1.0)
+    for n, a, b in grid + [(n, 100.0, 50.0) for n in (7.5, 10.0, 15.0)] + [straight_edge]:
         peak = 0.58 - 0.02 * abs(np.log(n / 5.0)) - 0.0005 * (100 - a) - 0.001 * (50 - b)
+        if np.isinf(n):
+            peak = 0.41
         for seed in (1, 2):
             rows.append(
                 {
@@ -393,6 +425,8 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
     best = json.loads((tmp_path / targets[1]).read_text())
     assert (best["n_s"], best["a_s"], best["b_s"]) == (5.0, 100.0, 50.0)
     assert best["replicates"] == 2 and best["blades_compared"] == 48
+    assert best["straight_edge"]["phi_s"] == pytest.approx(0.41, abs=0.01)
+    assert best["straight_edge"]["difference"]["pairing"] == "paired by bed"
     assert (tmp_path / targets[0]).stat().st_size > 20_000
 
 

@@ -12,6 +12,7 @@ bed:
   thickness: 6.0
   ke_per_body: 1.0e-13
   max_settle_time: 0.05
+  seeds: [4242, 4243]
 spreading:
   gap: 3.0
   travel_beyond_bed: 1.0
@@ -19,6 +20,7 @@ blade:
   top: 12.0
   sphere_diameter: 1.0
   sphere_spacing: 0.5
+  straight_edge_thickness: 1.0
 roller:
   radius: 5.0
   angular_velocity: 100.0

@@ -107,6 +107,26 @@ def sweep_table(config: dict) -> pd.DataFrame:
     return table
 
 
+# Eq. 6 with n_s -> infinity is a rectangle: the straight-edge blade, a flat
+# plate with a square bottom edge (a_s = b_s = half its thickness)
+STRAIGHT_EDGE_N_S = math.inf
+
+
+def blade_runs(config: dict) -> pd.DataFrame:
+    """Every blade run of the rod sweep: the sweep's rows, then the straight
+    edge (`blade.straight_edge_thickness`) at each of the sweep's velocities."""
+    sweep = sweep_table(config)
+    half = config["blade"]["straight_edge_thickness"] / 2.0
+    edges = pd.DataFrame(
+        [
+            {"n_s": STRAIGHT_EDGE_N_S, "a_s": half, "b_s": half, "velocity": v}
+            for v in sorted(sweep["velocity"].unique())
+        ],
+        columns=SWEEP_COLUMNS,
+    )
+    return pd.concat([sweep, edges], ignore_index=True).drop_duplicates(ignore_index=True)
+
+
 def shear_templates(config: dict) -> tuple[list, list[float]]:
     """The rod templates of the mix and their number fractions."""
     material, overlap = config["material"], config["rods"]["overlap"]
@@ -158,6 +178,9 @@ def scene(config: dict, mix: str, seed: int | None = None) -> dict:
             "y": study["analysis_y"],
             "depth_below_surface": study["depth_below_surface"],
         }
+    # a bed's parameters are its own seed's, not the list's (adding a seed
+    # must not re-pour the others)
+    bed.pop("seeds", None)
     if seed is not None:
         bed["seed"] = int(seed)
     return {"domain": domain, "bed": bed, "spreading": spreading, "analysis": analysis}

@@ -159,7 +159,7 @@ properties:
     type: object
     additionalProperties: false
     required: [thickness, packing_guess, pour_velocity, ke_per_body, check_interval,
-               max_settle_time, seed]
+               max_settle_time, seeds]
     properties:
       thickness:
         description: delta_init, target thickness of the poured bed (10); sets the number of bodies
@@ -193,11 +193,16 @@ properties:
         description: the rainfall fails (with the reason in its log) if not settled by then
         x-unit: s
         $ref: "#/definitions/positive"
-      seed:
-        description: seed of the random cloud the rain starts from
+      seeds:
+        description: >-
+          one poured bed per seed (the seed of the random cloud its rain starts from): every
+          blade of the rod sweep, the straight edge included, runs on every bed, and the
+          spread over the beds is the interval of each phi_s and of each difference
         x-unit: "-"
-        type: integer
-        minimum: 1
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
 
   spreading:
     description: what both spreaders share
@@ -230,7 +235,7 @@ properties:
     description: the blade, made of spheres on its super-ellipse profile (Eq. 6)
     type: object
     additionalProperties: false
-    required: [top, sphere_diameter, sphere_spacing]
+    required: [top, sphere_diameter, sphere_spacing, straight_edge_thickness]
     properties:
       top:
         description: >-
@@ -252,6 +257,13 @@ properties:
         $ref: "#/definitions/positive"
         # the coarsest and the finest blade a test builds
         x-covered: [0.25, 1.0]
+      straight_edge_thickness:
+        description: >-
+          thickness of the straight-edge blade, the baseline every sweep blade is compared
+          with: a flat vertical plate with a square bottom edge at the gap (Eq. 6's
+          n_s -> infinity, a_s = b_s = half this); it runs at every velocity of the sweep
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
 
   roller:
     description: the counter-rotating roller of the grain study (Fig. 11)

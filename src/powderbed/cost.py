@@ -17,11 +17,11 @@ import numpy as np
 import pandas as pd
 
 from powderbed.config import (
+    blade_runs,
     grain_study_blade,
     scene,
     shear_templates,
     shear_timestep_of,
-    sweep_table,
 )
 from powderbed.dem.packing import bodies_for_thickness
 from powderbed.dem.shear import lattice_assembly
@@ -101,7 +101,7 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
             }
         )
 
-    seeds = {"rods": [config["bed"]["seed"]], "grains": config["grain_study"]["seeds"]}
+    seeds = {"rods": config["bed"]["seeds"], "grains": config["grain_study"]["seeds"]}
     beds = {mix: _bed(config, mix, measured_beds[mix][0]) for mix in seeds}
     for mix, mix_seeds in seeds.items():
         for seed in mix_seeds:
@@ -117,8 +117,9 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
             f"spread_{mix}_{spreader.kind}",
         )
 
-    for r in sweep_table(config).itertuples(index=False):
-        add_spread("rods", config["bed"]["seed"], _blade(config, "rods", r._asdict()))
+    for seed in seeds["rods"]:
+        for r in blade_runs(config).itertuples(index=False):
+            add_spread("rods", seed, _blade(config, "rods", r._asdict()))
     blade = grain_study_blade(config)
     study = config["grain_study"]
     for seed in seeds["grains"]:

@@ -4,7 +4,7 @@ from pathlib import Path
 import pandas as pd
 from snakemake.utils import Paramspace
 
-from powderbed.config import grain_study_blade, scene, sweep_table
+from powderbed.config import blade_runs, grain_study_blade, scene
 from powderbed.fidelity import load_config
 from powderbed.fingerprint import fingerprint
 from powderbed.tradeoff import bed_of, run_of, setting_config
@@ -31,8 +31,9 @@ ROD_RATIOS = [as_float(a) for a in config["rods"]["aspect_ratios"]]
 # what a spreading run uses of `run` (its ranks come from the rule's resources)
 RUN_SETTINGS = {k: config["run"][k] for k in ("thermo_interval", "checkpoint_steps")}
 
-# every row of the sweep table is one blade run
-BLADE_RUNS = Paramspace(sweep_table(config).astype(float))
+# every row of the sweep table, and the straight edge at each of its V, is one
+# blade run on every rod bed
+BLADE_RUNS = Paramspace(blade_runs(config).astype(float))
 
 # every (phi, gamma-dot) of the jamming study is one shear-flow run
 SHEAR_RUNS = Paramspace(
@@ -60,7 +61,7 @@ wildcard_constraints:
     ar=r"\d+\.\d+",
     mix=r"rods|grains",
     seed=r"\d+",
-    n_s=r"[0-9.eE+-]+",
+    n_s=r"[0-9.eE+-]+|inf",
     a_s=r"[0-9.eE+-]+",
     b_s=r"[0-9.eE+-]+",
     velocity=r"[0-9.eE+-]+",
@@ -74,7 +75,7 @@ def rod_template_files(wildcards=None):
 
 
 GRAINS = list(config["grains"]["sizes"])
-ROD_SEED = config["bed"]["seed"]
+ROD_SEEDS = config["bed"]["seeds"]
 GRAIN_SEEDS = config["grain_study"]["seeds"]
 GRAIN_BLADE = grain_study_blade(config)
 GRAIN_VELOCITIES = [as_float(v) for v in config["grain_study"]["velocities"]]
@@ -108,7 +109,8 @@ def scene_of(key):
 def spreading_metrics():
     """Every run of the rod sweep and of the grain study."""
     rods = expand(
-        f"results/spreading/rods/seed{ROD_SEED}/blade/{{params}}/metrics.json",
+        "results/spreading/rods/seed{seed}/blade/{params}/metrics.json",
+        seed=ROD_SEEDS,
         params=BLADE_RUNS.instance_patterns,
     )
     blade = "n_s~{n_s}/a_s~{a_s}/b_s~{b_s}".format(**GRAIN_BLADE)

@@ -20,8 +20,30 @@ rule fig03_profiles:
         "../scripts/fig03_profiles.py"
 
 
+rule blade_summary:
+    """Each blade of the rod sweep over its beds: phi_s and epsilon with 95 %
+    intervals, and its difference to the straight edge and to the best blade."""
+    input:
+        "results/tables/spreading.parquet",
+    output:
+        report(
+            "results/tables/blade_summary.csv",
+            caption="../report/blade_summary.rst",
+            category="Blade sweep",
+        ),
+    log:
+        "results/logs/blade_summary.log",
+    conda:
+        "../envs/powderbed.yaml"
+    params:
+        code=code("blade_summary"),
+    script:
+        "../scripts/blade_summary.py"
+
+
 rule optimum:
-    """The blade of the sweep with the highest mean phi_s."""
+    """The blade of the sweep with the highest mean phi_s, whether it is
+    distinguishable from the runner-up, and the straight edge at its V."""
     input:
         "results/tables/spreading.parquet",
     output:
@@ -88,7 +110,7 @@ rule cost_model:
     input:
         spreading="results/tables/spreading.parquet",
         flow_curves="results/tables/flow_curves.parquet",
-        rod_bed=f"results/beds/rods/seed{ROD_SEED}/bed.json",
+        rod_bed=f"results/beds/rods/seed{ROD_SEEDS[0]}/bed.json",
         grain_beds=expand("results/beds/grains/seed{seed}/bed.json", seed=GRAIN_SEEDS),
     output:
         report(

@@ -1,48 +1,194 @@
-"""Spreading runs summed up over their replicates (seeds): each blade of the
-rod sweep and its optimum (Fig. 6), each (spreader, V) of the grain study (Fig. 11)."""
+"""Spreading runs summed up over their replicate beds (seeds), with the
+intervals every comparison carries: each blade of the rod sweep against the
+straight edge and against the best blade, and the optimum (Fig. 6); each
+(spreader, V) of the grain study (Fig. 11).
+
+A phi_s from one bed over a few dozen bodies carries about +/- 0.02, as much
+as the differences between blades; so a difference is reported with its 95 %
+interval (Student's t over the beds), and a blade is "distinguishable" from
+another only when that interval excludes zero. Two blades run on the same
+beds are compared paired by bed: the mean and interval of the per-bed
+differences, which leave out what the two runs on one bed share (how many
+bodies were poured, how high the bed lies). Blades without a common bed are
+compared unpaired (Welch's interval).
+"""
+
+import math
 
 import numpy as np
 import pandas as pd
+from scipy import stats
 
-# phi_s of a straight-edge blade for this rod mix: the number-weighted mean of
-# the mono-sized beds of the paper's ref. [1] (Section 3.2)
-STRAIGHT_EDGE_PHI = 0.4
+# phi_s of a straight-edge blade for this rod mix in the paper: the
+# number-weighted mean of the mono-sized beds of its ref. [1] (Section 3.2)
+PAPER_STRAIGHT_EDGE_PHI = 0.4
+CONFIDENCE = 0.95
 
 SHAPE = ["n_s", "a_s", "b_s", "velocity"]
 
 
-def sweep_means(table: pd.DataFrame) -> pd.DataFrame:
-    """phi_s and epsilon of each blade of the sweep: mean and standard
-    deviation over its replicates (seeds), and their count."""
-    stats = table.groupby(SHAPE)[["phi_s", "epsilon"]].agg(["mean", "std", "count"])
-    stats.columns = [f"{col}_{stat}" for col, stat in stats.columns]
-    return stats.reset_index()
+def mean_interval(values) -> dict:
+    """Mean, standard error, count and the half-width of the 95 % interval
+    of the mean of `values` (NaNs dropped); no interval (NaN) below two."""
+    x = np.asarray(values, dtype=float)
+    x = x[np.isfinite(x)]
+    n = len(x)
+    mean = float(x.mean()) if n else math.nan
+    if n < 2:
+        return {"mean": mean, "se": math.nan, "n": n, "ci95": math.nan}
+    se = float(x.std(ddof=1) / math.sqrt(n))
+    return {"mean": mean, "se": se, "n": n, "ci95": float(stats.t.ppf(0.975, n - 1) * se)}
+
+
+def difference(a: pd.Series, b: pd.Series) -> dict:
+    """a - b of two runs' measure, each indexed by seed: paired by bed when
+    they share two beds or more (module docstring), else Welch's interval;
+    `lo`, `hi` the 95 % interval (NaN when there is none), `pairing` which."""
+    a, b = a.dropna(), b.dropna()
+    shared = a.index.intersection(b.index)
+    if len(shared) >= 2:
+        d = mean_interval(a[shared] - b[shared])
+        mean, half, n, pairing = d["mean"], d["ci95"], d["n"], "paired by bed"
+    else:
+        mean = float(a.mean() - b.mean()) if len(a) and len(b) else math.nan
+        half, n, pairing = _welch_half_width(a, b), min(len(a), len(b)), "unpaired (Welch)"
+    return {"difference": mean, "lo": mean - half, "hi": mean + half, "n": n, "pairing": pairing}
+
+
+def _welch_half_width(a: pd.Series, b: pd.Series) -> float:
+    if len(a) < 2 or len(b) < 2:
+        return math.nan
+    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
+    if va + vb == 0:
+        return 0.0
+    dof = (va + vb) ** 2 / (va**2 / (len(a) - 1) + vb**2 / (len(b) - 1))
+    return float(stats.t.ppf(0.975, dof) * math.sqrt(va + vb))
+
+
+def distinguishable(d: dict) -> bool:
+    """Whether a difference's 95 % interval excludes zero (False without one)."""
+    return bool(np.isfinite(d["lo"]) and (d["lo"] > 0 or d["hi"] < 0))
+
+
+def _by_seed(table: pd.DataFrame, blade: tuple, column: str = "phi_s") -> pd.Series:
+    rows = table[(table[SHAPE] == list(blade)).all(axis=1)]
+    return rows.set_index("seed")[column]
+
+
+def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
+    """One row per blade of the rod sweep (the rods' rows of the spreading
+    table): phi_s and epsilon as mean, standard error and 95 % half-width
+    over its beds, the runs and the beds measured, the bodies measured; and, for each sweep
+    blade, its phi_s minus the straight edge's at the same V and minus the
+    best blade's, with their 95 % intervals and pairing."""
+    rows = []
+    for blade, runs in table.groupby(SHAPE):
+        # the straight edge is Eq. 6's n_s -> infinity (powderbed.config.blade_runs)
+        row = {**dict(zip(SHAPE, blade)), "straight_edge": bool(np.isinf(blade[0]))}
+        # runs: the beds it ran on; beds: those whose layer held a measured phi_s
+        row["runs"] = len(runs)
+        row["beds"] = int(runs["phi_s"].notna().sum())
+        for column in ("phi_s", "epsilon"):
+            m = mean_interval(runs[column])
+            row.update({f"{column}_{k}": m[k] for k in ("mean", "se", "ci95")})
+        row["bodies_measured_mean"] = (
+            float(runs["n_bodies"].mean()) if "n_bodies" in runs else np.nan
+        )
+        rows.append(row)
+    summary = pd.DataFrame(rows)
+    sweep = summary[~summary["straight_edge"]]
+    best = sweep.loc[sweep["phi_s_mean"].idxmax()] if sweep["phi_s_mean"].notna().any() else None
+    for k, row in summary.iterrows():
+        if row["straight_edge"]:
+            continue
+        blade = tuple(row[SHAPE])
+        edge = summary[summary["straight_edge"] & (summary["velocity"] == row["velocity"])]
+        if len(edge):
+            d = difference(_by_seed(table, blade), _by_seed(table, tuple(edge.iloc[0][SHAPE])))
+            _put(summary, k, "vs_straight_edge", d)
+        if best is not None and tuple(best[SHAPE]) != blade:
+            _put(
+                summary,
+                k,
+                "vs_best",
+                difference(_by_seed(table, blade), _by_seed(table, tuple(best[SHAPE]))),
+            )
+    return summary
+
+
+def _put(summary: pd.DataFrame, k, name: str, d: dict) -> None:
+    for key in ("difference", "lo", "hi"):
+        summary.loc[k, f"phi_s_{name}" if key == "difference" else f"phi_s_{name}_{key}"] = d[key]
+    summary.loc[k, f"{name}_pairing"] = d["pairing"]
 
 
 def optimum(table: pd.DataFrame) -> dict:
-    """The blade of the highest mean phi_s, with its epsilon and replicates."""
-    means = sweep_means(table).dropna(subset=["phi_s_mean"])
-    if means.empty:
+    """The sweep blade of the highest mean phi_s (the straight edge is the
+    baseline, not a candidate): its phi_s with its interval; whether it is
+    distinguishable from the runner-up; the straight edge measured at its V,
+    and the difference to it."""
+    summary = blade_summary(table)
+    sweep = summary[~summary["straight_edge"]].dropna(subset=["phi_s_mean"])
+    if sweep.empty:
         raise ValueError("the sweep has no run with a measured phi_s")
-    best = means.loc[means["phi_s_mean"].idxmax()]
-    return {
+    ranked = sweep.sort_values("phi_s_mean", ascending=False)
+    best = ranked.iloc[0]
+    blade = tuple(best[SHAPE])
+    result = {
         **{k: float(best[k]) for k in SHAPE},
         "phi_s": float(best["phi_s_mean"]),
-        "phi_s_std": None if np.isnan(best["phi_s_std"]) else float(best["phi_s_std"]),
+        "phi_s_ci95": _number(best["phi_s_ci95"]),
         "epsilon": float(best["epsilon_mean"]),
-        "replicates": int(best["phi_s_count"]),
-        "blades_compared": len(means),
-        "straight_edge_phi_s": STRAIGHT_EDGE_PHI,
+        "replicates": int(best["beds"]),
+        "blades_compared": len(sweep),
+        "paper_straight_edge_phi_s": PAPER_STRAIGHT_EDGE_PHI,
+    }
+    if len(ranked) > 1:
+        second = ranked.iloc[1]
+        d = difference(_by_seed(table, blade), _by_seed(table, tuple(second[SHAPE])))
+        result["runner_up"] = {k: float(second[k]) for k in SHAPE} | {
+            "phi_s": float(second["phi_s_mean"]),
+            "difference": _interval(d),
+            "distinguishable": distinguishable(d),
+        }
+        result["distinguishable_from_runner_up"] = distinguishable(d)
+    edge = summary[summary["straight_edge"] & (summary["velocity"] == best["velocity"])]
+    if len(edge):
+        e = edge.iloc[0]
+        d = difference(_by_seed(table, blade), _by_seed(table, tuple(e[SHAPE])))
+        result["straight_edge"] = {
+            "thickness": 2.0 * float(e["a_s"]),
+            "phi_s": _number(e["phi_s_mean"]),
+            "phi_s_ci95": _number(e["phi_s_ci95"]),
+            "difference": _interval(d),
+            "distinguishable": distinguishable(d),
+        }
+    return result
+
+
+def _interval(d: dict) -> dict:
+    return {
+        "mean": _number(d["difference"]),
+        "ci95": [_number(d["lo"]), _number(d["hi"])],
+        "pairing": d["pairing"],
+        "beds": int(d["n"]),
     }
 
 
+def _number(x) -> float | None:
+    """JSON has no NaN: a missing interval is null."""
+    return None if x is None or not np.isfinite(x) else float(x)
+
 
 def replicate_stats(table: pd.DataFrame) -> pd.DataFrame:
-    """Mean, standard deviation and count of phi_s and epsilon over the
-    replicates (seeds) of each (spreader, V) point of the grain study."""
+    """Mean, standard deviation, count and 95 % half-width of phi_s and
+    epsilon over the replicates (seeds) of each (spreader, V) point of the
+    grain study."""
     grains = table[table["mix"] == "grains"]
     if grains.empty:
         raise ValueError("the spreading table holds no grain-study run (mix == 'grains')")
-    return grains.groupby(["spreader", "velocity"])[["phi_s", "epsilon"]].agg(
-        ["mean", "std", "count"]
-    )
+    groups = grains.groupby(["spreader", "velocity"])
+    out = groups[["phi_s", "epsilon"]].agg(["mean", "std", "count"])
+    for column in ("phi_s", "epsilon"):
+        out[(column, "ci95")] = groups[column].apply(lambda x: mean_interval(x)["ci95"])
+    return out.sort_index(axis=1)

@@ -7,19 +7,25 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from powderbed.analysis.sweep import STRAIGHT_EDGE_PHI, optimum, sweep_means  # noqa: E402
+from powderbed.analysis.sweep import PAPER_STRAIGHT_EDGE_PHI, blade_summary, optimum  # noqa: E402
 from powderbed.spreaders.blade import BladeProfile  # noqa: E402
+
+LETTERS = "abcdefghijklmnop"
 
 
 def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
     """Fig. 6: one panel per n_s of the grid with phi_s against b_s, a line
     per (a_s, V) (the paper's (a)-(e)); a last panel with phi_s against n_s at the best
-    (a_s, b_s, V) (the paper's (f)); the straight-edge blade's phi_s drawn on
-    each. Error bars: the replicates' standard deviation."""
-    means = sweep_means(table)
+    (a_s, b_s, V) (the paper's (f)). Error bars: the 95 % interval of the
+    mean over the beds. On each panel the straight edge measured on the same
+    beds (mean and 95 % band, per V) and the paper's straight-edge value."""
+    summary = blade_summary(table)
     best = optimum(table)
+    means = summary[~summary["straight_edge"]]
+    edges = summary[summary["straight_edge"]]
     # n_s run at one (a_s, b_s) only (the paper's extra 7.5-15) are in the last panel
     pairs = means.groupby("n_s")[["a_s", "b_s"]].apply(lambda g: len(g.drop_duplicates()))
     shapes = sorted(pairs[pairs > 1].index) or sorted(pairs.index)
@@ -30,13 +36,13 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
         sharey=True,
         constrained_layout=True,
     )
-    for ax, n_s, letter in zip(axes, shapes, "abcdefghijklmnop"):
+    for ax, n_s, letter in zip(axes, shapes, LETTERS):
         for (a_s, v), g in means[means["n_s"] == n_s].groupby(["a_s", "velocity"]):
             g = g.sort_values("b_s")
             ax.errorbar(
                 g["b_s"],
                 g["phi_s_mean"],
-                yerr=g["phi_s_std"].fillna(0.0),
+                yerr=g["phi_s_ci95"].fillna(0.0),
                 marker="o",
                 capsize=3,
                 label=f"$a_s$={a_s:g}D, V={v:g}",
@@ -51,17 +57,28 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
     last.errorbar(
         at_best["n_s"],
         at_best["phi_s_mean"],
-        yerr=at_best["phi_s_std"].fillna(0.0),
+        yerr=at_best["phi_s_ci95"].fillna(0.0),
         marker="s",
         color="k",
         capsize=3,
     )
     last.set(
-        title=f"({'abcdefghijklmnop'[len(shapes)]}) $a_s$={best['a_s']:g}D, $b_s$={best['b_s']:g}D",
+        title=f"({LETTERS[len(shapes)]}) $a_s$={best['a_s']:g}D, $b_s$={best['b_s']:g}D",
         xlabel="$n_s$",
     )
     for ax in axes:
-        ax.axhline(STRAIGHT_EDGE_PHI, color="grey", ls="--", lw=1, label="straight edge")
+        for e in edges.dropna(subset=["phi_s_mean"]).itertuples():
+            half = 0.0 if np.isnan(e.phi_s_ci95) else e.phi_s_ci95
+            ax.axhspan(e.phi_s_mean - half, e.phi_s_mean + half, color="tab:red", alpha=0.12, lw=0)
+            ax.axhline(
+                e.phi_s_mean,
+                color="tab:red",
+                lw=1,
+                label=f"straight edge {2 * e.a_s:g}D, V={e.velocity:g} (measured)",
+            )
+        ax.axhline(
+            PAPER_STRAIGHT_EDGE_PHI, color="grey", ls="--", lw=1, label="straight edge (paper)"
+        )
     axes[0].set_ylabel(r"$\phi_s$")
     axes[0].legend(fontsize=6)
     fig.savefig(path, dpi=150)

@@ -12,8 +12,8 @@ from powderbed.analysis.sweep import replicate_stats  # noqa: E402
 
 
 def plot_roller_vs_blade(table: pd.DataFrame, path: Path | str) -> None:
-    """(a) phi_s and (b) epsilon against V, one line per spreader, the
-    replicates' standard deviation as error bars."""
+    """(a) phi_s and (b) epsilon against V, one line per spreader, the 95 %
+    interval of the mean over the replicates as error bars."""
     stats = replicate_stats(table)
     fig, (ax_phi, ax_eps) = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
     for (spreader, group), marker in zip(stats.groupby(level="spreader"), "os"):
@@ -24,7 +24,7 @@ def plot_roller_vs_blade(table: pd.DataFrame, path: Path | str) -> None:
             ax.errorbar(
                 v,
                 group[(col, "mean")],
-                yerr=group[(col, "std")].fillna(0.0),
+                yerr=group[(col, "ci95")].fillna(0.0),
                 marker=marker,
                 capsize=3,
                 label=label,

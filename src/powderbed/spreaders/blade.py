@@ -78,6 +78,11 @@ class BladeProfile:
                 self.b_s * np.sign(s) * np.abs(s) ** (2.0 / self.n_s),
             ]
         )
+        if np.isinf(self.n_s):
+            # the limit is the rectangle's bottom: its two square corners
+            head = np.array(
+                [[-self.a_s, 0.0], [-self.a_s, -self.b_s], [self.a_s, -self.b_s], [self.a_s, 0.0]]
+            )
         back = np.column_stack([np.full(200, -self.a_s), np.linspace(self.height, 0.0, 200)])
         front = np.column_stack([np.full(200, self.a_s), np.linspace(0.0, self.height, 200)])
         dense = np.vstack([back[:-1], head, front[1:]])
@@ -174,10 +179,12 @@ def geometric_error(
     """
     r = spheres.diameter / 2.0
     pts, normals = profile.outline(r / 4.0)
-    corner_y = np.array([-profile.a_s, profile.a_s] + ([0.0] if profile.n_s <= 1.0 else []))
-    corner_z = np.array(
-        [profile.centre_z, profile.centre_z] + ([profile.gap] if profile.n_s <= 1.0 else [])
-    )
+    corners = [(-profile.a_s, profile.centre_z), (profile.a_s, profile.centre_z)]
+    if profile.n_s <= 1.0:
+        corners.append((0.0, profile.gap))
+    if np.isinf(profile.n_s):  # the straight edge's square bottom corners
+        corners += [(-profile.a_s, profile.gap), (profile.a_s, profile.gap)]
+    corner_y, corner_z = np.array(corners).T
     dist_to_corner = np.min(
         np.hypot(pts[:, 0, None] - corner_y[None, :], pts[:, 1, None] - corner_z[None, :]), axis=1
     )

@@ -1,0 +1,128 @@
+"""The intervals every comparison of the rod sweep carries (powderbed.analysis.sweep),
+on synthetic tables whose answer is known; and the straight edge in the sweep."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from powderbed.analysis.sweep import (
+    blade_summary,
+    difference,
+    distinguishable,
+    mean_interval,
+    optimum,
+)
+from powderbed.config import blade_runs
+from tests.conftest import TEST_CONFIG
+
+
+def test_mean_interval_is_students_t():
+    m = mean_interval([0.50, 0.52, 0.54])
+    assert m["mean"] == pytest.approx(0.52)
+    assert m["se"] == pytest.approx(0.02 / math.sqrt(3))
+    # t_{0.975, 2} = 4.303
+    assert m["ci95"] == pytest.approx(4.3027 * 0.02 / math.sqrt(3), rel=1e-4)
+    assert math.isnan(mean_interval([0.5])["ci95"]) and mean_interval([0.5])["n"] == 1
+
+
+def test_the_interval_covers_the_true_mean_95_percent_of_the_time():
+    rng = np.random.default_rng(0)
+    covered = [
+        abs(m["mean"] - 0.5) <= m["ci95"]
+        for m in (mean_interval(0.5 + 0.02 * rng.standard_normal(3)) for _ in range(4000))
+    ]
+    # 4000 trials: the binomial standard error of 95 % is 0.35 %
+    assert np.mean(covered) == pytest.approx(0.95, abs=0.012)
+
+
+def _beds(values: dict) -> pd.Series:
+    return pd.Series(values, dtype=float)
+
+
+def test_pairing_by_bed_resolves_what_the_beds_hide():
+    """Two blades on three beds that differ by 0.03 from bed to bed: blade a
+    is 0.01 above b on every bed. Paired, the difference is resolved;
+    unpaired, the beds' spread hides it."""
+    b = _beds({1: 0.50, 2: 0.53, 3: 0.56})
+    a = b + _beds({1: 0.011, 2: 0.009, 3: 0.010})
+    paired = difference(a, b)
+    assert paired["pairing"] == "paired by bed" and paired["difference"] == pytest.approx(0.01)
+    assert distinguishable(paired)
+    unpaired = difference(a.set_axis([4, 5, 6]), b)
+    assert unpaired["pairing"] == "unpaired (Welch)"
+    assert unpaired["difference"] == pytest.approx(0.01) and not distinguishable(unpaired)
+
+
+def test_one_bed_gives_no_interval_and_resolves_nothing():
+    d = difference(_beds({1: 0.55}), _beds({1: 0.40}))
+    assert math.isnan(d["lo"]) and not distinguishable(d)
+
+
+def _sweep_table(best_margin: float, noise: float, seeds=(1, 2, 3)) -> pd.DataFrame:
+    """Three blades and the straight edge on the same beds: n_s = 5 above
+    n_s = 2 by `best_margin`, the straight edge 0.12 below; a bed effect of
+    0.02 and run noise `noise`."""
+    rng = np.random.default_rng(3)
+    rows = []
+    blades = {
+        (0.5, 10.0): 0.50,
+        (2.0, 10.0): 0.54,
+        (5.0, 10.0): 0.54 + best_margin,
+        (np.inf, 1.0): 0.42,
+    }
+    for seed in seeds:
+        bed = 0.02 * rng.standard_normal()
+        for (n_s, a_s), phi in blades.items():
+            rows.append(
+                {
+                    "mix": "rods",
+                    "seed": seed,
+                    "n_s": n_s,
+                    "a_s": a_s,
+                    "b_s": a_s,
+                    "velocity": 0.1,
+                    "phi_s": phi + bed + noise * rng.standard_normal(),
+                    "epsilon": 0.7,
+                    "n_bodies": 50,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def test_summary_compares_each_blade_with_the_straight_edge_and_the_best():
+    summary = blade_summary(_sweep_table(best_margin=0.02, noise=0.002))
+    assert summary["straight_edge"].sum() == 1 and (summary["beds"] == 3).all() and (summary["runs"] == 3).all()
+    sweep = summary[~summary["straight_edge"]].set_index("n_s")
+    assert sweep.loc[5.0, "phi_s_vs_straight_edge"] == pytest.approx(0.14, abs=0.01)
+    assert (sweep["vs_straight_edge_pairing"] == "paired by bed").all()
+    assert math.isnan(sweep.loc[5.0, "phi_s_vs_best"])  # the best itself
+    assert sweep.loc[2.0, "phi_s_vs_best"] == pytest.approx(-0.02, abs=0.01)
+    assert sweep.loc[2.0, "phi_s_vs_best_hi"] < 0
+
+
+def test_optimum_says_whether_it_beats_the_runner_up():
+    clear = optimum(_sweep_table(best_margin=0.02, noise=0.002))
+    assert clear["n_s"] == 5.0 and clear["runner_up"]["n_s"] == 2.0
+    assert clear["distinguishable_from_runner_up"]
+    assert clear["straight_edge"]["distinguishable"] and clear["straight_edge"]["thickness"] == 2.0
+    assert clear["paper_straight_edge_phi_s"] == 0.4
+    # a margin well inside the run noise is not resolved
+    tied = optimum(_sweep_table(best_margin=0.001, noise=0.02))
+    assert not tied["distinguishable_from_runner_up"]
+    one_bed = optimum(_sweep_table(best_margin=0.02, noise=0.002, seeds=(1,)))
+    assert one_bed["phi_s_ci95"] is None and not one_bed["distinguishable_from_runner_up"]
+
+
+def test_the_straight_edge_runs_at_every_sweep_velocity():
+    config = {
+        **TEST_CONFIG,
+        "sweep": [*TEST_CONFIG["sweep"], {**TEST_CONFIG["sweep"][0], "velocity": 0.5}],
+    }
+    runs = blade_runs(config)
+    edges = runs[np.isinf(runs["n_s"])]
+    assert sorted(edges["velocity"]) == [0.25, 0.5]
+    half = TEST_CONFIG["blade"]["straight_edge_thickness"] / 2
+    assert (edges["a_s"] == half).all() and (edges["b_s"] == half).all()
+    assert len(runs) == len(config["sweep"]) + 2
