@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from powderbed.analysis.bed import analyse_bed
+from powderbed.analysis.bed import analyse_bed, layer_packing
 from powderbed.analysis.bodies import resting_bodies, union_volume
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import laguerre_volumes
@@ -46,9 +46,18 @@ def test_simple_cubic_lattice_has_pi_over_6(tmp_path):
     write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
     bed = read_dump(tmp_path / "sc.dump")
     footprint = np.array([box[0], [2 * D, 8 * D]])
-    result = analyse_bed(bed, footprint, (0, 6 * D), n_samples=500)
+    result = analyse_bed(bed, footprint, (0, 6 * D), n_samples=500, gap=8 * D)
     assert result["phi_s"] == pytest.approx(math.pi / 6, rel=5e-3)
     assert result["n_bodies"] == 6 * 6 * 6
+    # the layer measure: every sphere over the footprint, 8 layers of them in a gap of 8 D
+    assert result["n_bodies_layer"] == 6 * 6 * 8
+    assert result["phi_layer_gap"] == pytest.approx(math.pi / 6, rel=1e-9)
+    # the mean surface lies below 8 D (between the top spheres it drops to
+    # the floor), so by the mean surface the layer is denser
+    assert result["phi_layer_surface"] == pytest.approx(
+        result["layer_solid_height"] / result["mean_height"], rel=1e-12
+    )
+    assert result["phi_layer_surface"] > math.pi / 6
 
 
 @pytest.mark.slow  # Voronoi cells by LAMMPS
@@ -101,6 +110,26 @@ def test_voronoi_cells_fill_the_box(periodic):
     assert (cells > 0).all()
 
 
+def test_the_layer_measure_counts_bodies_cut_by_the_footprint_edge_right_on_average():
+    """Bodies every 0.37 D along y, the footprint's edges anywhere among them:
+    counted whole by their centres, their solid height is right on average
+    over the edges' positions (the count errs by at most one body each time)."""
+    rng = np.random.default_rng(4)
+    spacing, volume, width = 0.37 * D, 0.1 * D**3, 2 * D
+    y = np.arange(200) * spacing
+    spheres = pd.DataFrame({"body": np.arange(200), "y": y})
+    volumes = pd.Series(volume, index=spheres["body"])
+    heights = []
+    for start in rng.uniform(10 * D, 20 * D, 400):
+        footprint = np.array([[0, width], [start, start + 30 * D]])
+        layer = layer_packing(spheres, volumes, footprint, surface=D, gap=2 * D)
+        assert abs(layer["n_bodies_layer"] - 30 * D / spacing) <= 1
+        heights.append(layer["layer_solid_height"])
+    exact = volume / (spacing * width)
+    assert np.mean(heights) == pytest.approx(exact, rel=2e-3)
+    assert layer["phi_layer_gap"] == pytest.approx(layer["layer_solid_height"] / (2 * D))
+
+
 def test_flat_surface_has_zero_roughness():
     assert roughness(np.full(5000, 3.2 * D), D**3) == 0.0
 
@@ -139,9 +168,12 @@ def test_analyse_bed_command_prints_json(tmp_path, capsys):
     xyz, box = cubic_lattice(6, 10, 8, D)
     write_dump(tmp_path / "sc.dump", xyz, np.full(len(xyz), D / 2), box=box)
     lo_hi = [str(v) for v in (0, 6 * D, 2 * D, 8 * D, 0, 6 * D)]
-    assert main(["analyse-bed", str(tmp_path / "sc.dump"), "--box", *lo_hi]) == 0
+    assert (
+        main(["analyse-bed", str(tmp_path / "sc.dump"), "--box", *lo_hi, "--gap", str(8 * D)]) == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert {"phi_s", "epsilon", "n_bodies"} <= out.keys()
+    assert out["phi_layer_gap"] == pytest.approx(math.pi / 6)
     # and as `python -m powderbed`, the installed command's twin
     proc = subprocess.run(
         [sys.executable, "-m", "powderbed", "analyse-bed", str(tmp_path / "sc.dump")],

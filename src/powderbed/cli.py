@@ -63,6 +63,13 @@ def main(argv: list[str] | None = None) -> int:
     ab.add_argument(
         "--density", type=float, default=1300.0, help="with --templates: kg/m3 (default 1300)"
     )
+    ab.add_argument(
+        "--gap",
+        type=float,
+        default=None,
+        help="the spreader's gap above the floor, in the dump's units: the layer packing "
+        "fraction by the gap (phi_layer_gap; without it only by the mean surface height)",
+    )
     vx = sub.add_parser(
         "voxelize",
         help="stair-step discretisation of a closed STL: volume (Eq. 8, 10), inertia (Eq. 9)",
@@ -86,6 +93,7 @@ def main(argv: list[str] | None = None) -> int:
             "all_bodies": args.all_bodies,
             "n_samples": args.samples,
             "type_volumes": _template_volumes(args.templates, args.density),
+            "gap": args.gap,
         }
         if args.box is None:
             result = analyse_bed(bed, depth=args.depth, **options)

@@ -31,6 +31,7 @@ def analyse_bed(
     mean_volume: float | None = None,
     floor: float | None = None,
     all_bodies: bool = False,
+    gap: float | None = None,
 ) -> dict:
     """phi_s of the bodies lying wholly (every sphere centre) inside the
     measurement box, and epsilon (Eq. 11) from `n_samples` surface heights
@@ -56,6 +57,9 @@ def analyse_bed(
     warning for each type whose union and template volume differ by more
     than UNION_TOLERANCE. Eq. 11 divides by the cube root of `mean_volume`
     (V_p), by default the mean body volume of the bed.
+
+    Beside the box's phi_s, the layer packing fraction powder-bed experiments
+    report (`layer_packing`): every resting body over the whole footprint.
     """
     everything = bed.spheres
     if floor is None:
@@ -119,8 +123,10 @@ def analyse_bed(
             "type_union_volumes": {int(t): float(v) for t, v in union_of_type.items()},
         }
         warnings += volume_warnings(union_of_type, type_volumes, body_type.value_counts())
+    layer = layer_packing(s, volumes, footprint, float(h.mean()) - floor, gap)
     return {
         "phi_s": phi(volumes),
+        **layer,
         # the roughness of Eq. 11
         "epsilon": roughness(h, mean_volume),
         "n_bodies": int(len(chosen)),
@@ -137,11 +143,38 @@ def analyse_bed(
     }
 
 
+def layer_packing(
+    spheres: pd.DataFrame,
+    volumes: pd.Series,
+    footprint: np.ndarray,
+    surface: float,
+    gap: float | None,
+) -> dict:
+    """The layer's packing fraction as powder-bed experiments measure it:
+    the solid volume per unit area of the footprint (every body whose centre,
+    the mean of its sphere centres, lies over it: bodies cut by its edges
+    count whole or not at all, which cancels on average) divided by the
+    layer's height: the spreader's `gap` (`phi_layer_gap`; NaN without one)
+    and the mean surface height above the floor, `surface`
+    (`phi_layer_surface`)."""
+    centres = spheres.groupby("body")[["y"]].mean()["y"]
+    over = centres[(centres >= footprint[1][0]) & (centres <= footprint[1][1])].index
+    area = float(np.prod(np.diff(footprint, axis=1)))
+    solid_height = float(volumes.loc[over].sum()) / area
+    return {
+        "layer_solid_height": solid_height,
+        "phi_layer_gap": solid_height / gap if gap else np.nan,
+        "phi_layer_surface": solid_height / surface,
+        "n_bodies_layer": int(len(over)),
+    }
+
+
 def measure_spread(run_folder: Path | str, analysis: dict, diameter: float) -> dict:
     """phi_s and epsilon of a spreading run's final bed, as the workflow
     measures it: over the config's `analysis` box (y and depth in
     `diameter`s), bodies with their templates' volumes, Eq. 11's V_p the mean
-    over the mix, the floor the scene's wall at z = 0."""
+    over the mix, the floor the scene's wall at z = 0, the layer packing over
+    the run's gap."""
     run = RunSummary.read(Path(run_folder) / RUN_SUMMARY)
     bed = read_dump(Path(run_folder) / FINAL_DUMP)
     box = analysis["box"]
@@ -153,6 +186,7 @@ def measure_spread(run_folder: Path | str, analysis: dict, diameter: float) -> d
         type_volumes=run.type_volumes,
         mean_volume=run.mean_body_volume,
         floor=0.0,
+        gap=run.inputs["spreading.gap"] * diameter,
     )
 
 

@@ -25,6 +25,9 @@ PAPER_STRAIGHT_EDGE_PHI = 0.4
 CONFIDENCE = 0.95
 
 SHAPE = ["n_s", "a_s", "b_s", "velocity"]
+# what the summary gives each blade over its beds: the box's phi_s, the
+# roughness, the layer packing by the gap and by the mean surface height
+MEASURES = ("phi_s", "epsilon", "phi_layer_gap", "phi_layer_surface")
 
 
 def mean_interval(values) -> dict:
@@ -77,8 +80,9 @@ def _by_seed(table: pd.DataFrame, blade: tuple, column: str = "phi_s") -> pd.Ser
 
 def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
     """One row per blade of the rod sweep (the rods' rows of the spreading
-    table): phi_s and epsilon as mean, standard error and 95 % half-width
-    over its beds, the runs and the beds measured, the bodies measured; and, for each sweep
+    table): each of MEASURES as mean, standard error and 95 % half-width
+    over its beds, the runs and the beds measured, the bodies measured (in
+    the box, in the layer); and, for each sweep
     blade, its phi_s minus the straight edge's at the same V and minus the
     best blade's, with their 95 % intervals and pairing."""
     rows = []
@@ -88,12 +92,12 @@ def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
         # runs: the beds it ran on; beds: those whose layer held a measured phi_s
         row["runs"] = len(runs)
         row["beds"] = int(runs["phi_s"].notna().sum())
-        for column in ("phi_s", "epsilon"):
-            m = mean_interval(runs[column])
-            row.update({f"{column}_{k}": m[k] for k in ("mean", "se", "ci95")})
-        row["bodies_measured_mean"] = (
-            float(runs["n_bodies"].mean()) if "n_bodies" in runs else np.nan
-        )
+        for column in MEASURES:
+            if column in runs:
+                m = mean_interval(runs[column])
+                row.update({f"{column}_{k}": m[k] for k in ("mean", "se", "ci95")})
+        for column in ("n_bodies", "n_bodies_layer"):
+            row[f"{column}_mean"] = float(runs[column].mean()) if column in runs else np.nan
         rows.append(row)
     summary = pd.DataFrame(rows)
     sweep = summary[~summary["straight_edge"]]
