@@ -38,6 +38,12 @@ if "tradeoff" in config:
     include: "workflow/rules/tradeoff.smk"
 
 
+# the blade contrasts against the bed's size: the same, for configs that define it
+if "finite_size" in config:
+
+    include: "workflow/rules/finite_size.smk"
+
+
 rule all:
     input:
         "results/tables/spreading.parquet",

@@ -15,6 +15,7 @@ from powderbed.analysis.sweep import (
     optimum,
 )
 from powderbed.config import blade_runs
+from powderbed.finite_size import finite_size_table, scaled_scene, study_blades
 from tests.conftest import TEST_CONFIG
 
 
@@ -93,7 +94,11 @@ def _sweep_table(best_margin: float, noise: float, seeds=(1, 2, 3)) -> pd.DataFr
 
 def test_summary_compares_each_blade_with_the_straight_edge_and_the_best():
     summary = blade_summary(_sweep_table(best_margin=0.02, noise=0.002))
-    assert summary["straight_edge"].sum() == 1 and (summary["beds"] == 3).all() and (summary["runs"] == 3).all()
+    assert (
+        summary["straight_edge"].sum() == 1
+        and (summary["beds"] == 3).all()
+        and (summary["runs"] == 3).all()
+    )
     sweep = summary[~summary["straight_edge"]].set_index("n_s")
     assert sweep.loc[5.0, "phi_s_vs_straight_edge"] == pytest.approx(0.14, abs=0.01)
     assert (sweep["vs_straight_edge_pairing"] == "paired by bed").all()
@@ -126,3 +131,35 @@ def test_the_straight_edge_runs_at_every_sweep_velocity():
     half = TEST_CONFIG["blade"]["straight_edge_thickness"] / 2
     assert (edges["a_s"] == half).all() and (edges["b_s"] == half).all()
     assert len(runs) == len(config["sweep"]) + 2
+
+
+def test_the_finite_size_study_scales_the_domain_and_the_box_and_keeps_the_rest():
+    scene = scaled_scene(TEST_CONFIG, 2.0, seed=7)
+    assert scene["domain"]["bed_length"] == 2 * TEST_CONFIG["domain"]["bed_length"]
+    assert scene["domain"]["width"] == 2 * TEST_CONFIG["domain"]["width"]
+    assert scene["analysis"]["box"]["y"] == [2 * y for y in TEST_CONFIG["analysis"]["box"]["y"]]
+    assert scene["bed"]["thickness"] == TEST_CONFIG["bed"]["thickness"]
+    assert scene["bed"]["seed"] == 7 and "seeds" not in scene["bed"]
+    assert scene["spreading"]["gap"] == TEST_CONFIG["spreading"]["gap"]
+    blades = study_blades(TEST_CONFIG)
+    study = TEST_CONFIG["finite_size"]
+    assert len(blades) == (len(study["blades"]) + 1) * len(study["velocities"])
+    assert np.isinf(blades["n_s"]).sum() == len(study["velocities"])
+
+
+def test_the_finite_size_table_contrasts_each_scale_on_its_own_beds():
+    """At scale 1 the blade beats the straight edge by 0.14 on every bed, at
+    scale 2 by 0.05: each scale's difference comes from its own runs."""
+    parts = []
+    for scale, margin in ((1.0, 0.14), (2.0, 0.05)):
+        runs = _sweep_table(best_margin=0.02, noise=0.002)
+        edge = np.isinf(runs["n_s"])
+        runs.loc[edge, "phi_s"] = runs.loc[runs["n_s"] == 5.0, "phi_s"].to_numpy() - margin
+        parts.append(runs.assign(scale=scale))
+    table = finite_size_table(pd.concat(parts), TEST_CONFIG)
+    blade = table[table["n_s"] == 5.0].set_index("scale")
+    assert blade.loc[1.0, "phi_s_vs_straight_edge"] == pytest.approx(0.14)
+    assert blade.loc[2.0, "phi_s_vs_straight_edge"] == pytest.approx(0.05)
+    assert list(table["bed_length"].unique()) == [
+        TEST_CONFIG["domain"]["bed_length"] * s for s in (1.0, 2.0)
+    ]

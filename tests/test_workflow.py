@@ -57,9 +57,11 @@ def snakemake(
     )
 
 
-def planned_jobs(workdir: Path, config: dict, env: dict | None = None) -> dict[str, int]:
-    """Job counts by rule of a dry run (`env`: of another environment)."""
-    proc = snakemake(workdir, config, "--dry-run", "--cores", "2", env=env)
+def planned_jobs(
+    workdir: Path, config: dict, env: dict | None = None, targets: tuple[str, ...] = ()
+) -> dict[str, int]:
+    """Job counts by rule of a dry run (`env`: of another environment) of `targets` (all)."""
+    proc = snakemake(workdir, config, "--dry-run", "--cores", "2", *targets, env=env)
     assert proc.returncode == 0, proc.stderr + proc.stdout
     text = proc.stdout + proc.stderr
     if "Nothing to be done" in text:
@@ -428,6 +430,65 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
     assert best["straight_edge"]["phi_s"] == pytest.approx(0.41, abs=0.01)
     assert best["straight_edge"]["difference"]["pairing"] == "paired by bed"
     assert (tmp_path / targets[0]).stat().st_size > 20_000
+
+
+def test_the_finite_size_study_plans_every_blade_on_every_scaled_bed(tmp_path):
+    study = TEST_CONFIG["finite_size"]
+    beds = len(study["scales"]) * len(study["seeds"])
+    runs = beds * (len(study["blades"]) + 1) * len(study["velocities"])
+    jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("finite_size",))
+    assert jobs["finite_size_bed"] == beds and jobs["finite_size_spread"] == runs
+    assert jobs["finite_size_analyse"] == runs and jobs["finite_size_table"] == 1
+    assert not {"rainfall_bed", "spread_blade", "shear_flow"} & set(jobs)
+    assert not any(rule.startswith("finite_size") for rule in planned_jobs(tmp_path, TEST_CONFIG))
+
+
+def test_the_finite_size_table_and_figure_come_from_the_runs_alone(tmp_path):
+    """Synthetic analysed runs in every folder the study plans: the blade's
+    lead over the straight edge shrinks from 0.1 at scale 1 to 0.04 at 2."""
+    study = TEST_CONFIG["finite_size"]
+    rng = np.random.default_rng(5)
+    blades = [*study["blades"], {"n_s": "inf", "a_s": 0.5, "b_s": 0.5}]
+    for scale, lead in zip(study["scales"], (0.1, 0.04)):
+        for seed in study["seeds"]:
+            bed = 0.02 * rng.standard_normal()
+            for blade in blades:
+                for v in study["velocities"]:
+                    edge = blade["n_s"] == "inf"
+                    shape = {k: float(blade[k]) for k in ("n_s", "a_s", "b_s")}
+                    folder = tmp_path / (
+                        f"results/finite_size/x{float(scale)}/seed{seed}/blade/"
+                        f"n_s~{shape['n_s']}/a_s~{shape['a_s']}/b_s~{shape['b_s']}/velocity~{float(v)}"
+                    )
+                    folder.mkdir(parents=True)
+                    phi = 0.45 + bed + (0.0 if edge else lead) + 0.001 * rng.standard_normal()
+                    metrics = {
+                        "mix": "rods",
+                        "scale": float(scale),
+                        "seed": seed,
+                        **shape,
+                        "velocity": float(v),
+                        "phi_s": phi,
+                        "epsilon": 0.7,
+                        "phi_layer_gap": 0.8 * phi,
+                        "phi_layer_surface": phi,
+                        "n_bodies": 40,
+                        "n_bodies_layer": 120,
+                        "box": [],
+                        "type_volumes": {},
+                        "type_union_volumes": {},
+                    }
+                    (folder / "metrics.json").write_text(json.dumps(metrics))
+    rules = ("finite_size_table", "finite_size_figure", "finite_size")
+    proc = snakemake(
+        tmp_path, TEST_CONFIG, "--cores", "1", "finite_size", "--allowed-rules", *rules
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    table = pd.read_csv(tmp_path / "results/tables/finite_size.csv")
+    blade = table[table["n_s"] == study["blades"][0]["n_s"]].set_index("scale")
+    assert blade["phi_s_vs_straight_edge"].to_numpy() == pytest.approx([0.1, 0.04], abs=0.005)
+    assert (blade["vs_straight_edge_pairing"] == "paired by bed").all()
+    assert (tmp_path / "results/figures/finite_size.png").stat().st_size > 10_000
 
 
 def test_sweep_paths_are_stable_for_float_values(tmp_path):

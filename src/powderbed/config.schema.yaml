@@ -618,3 +618,50 @@ properties:
           reference
         x-unit: "-"
         $ref: "#/definitions/positive_list"
+
+  finite_size:
+    description: >-
+      the `finite_size` target: the blade contrasts against the bed's size (optional
+      section: without it there is no `finite_size` target)
+    type: object
+    additionalProperties: false
+    required: [scales, velocities, blades, seeds]
+    properties:
+      scales:
+        description: >-
+          the default domain's width and bed length (and `analysis.box.y`) times each of
+          these; the bed's thickness, the gap and the blades stay
+        x-unit: "-"
+        $ref: "#/definitions/positive_list"
+      velocities:
+        description: V of every blade at every scale
+        x-unit: m/s
+        $ref: "#/definitions/positive_list"
+      blades:
+        description: the blades compared at every scale and V, besides the straight edge
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [n_s, a_s, b_s]
+          properties:
+            n_s:
+              description: its super-ellipse exponent n_s (Eq. 6)
+              x-unit: "-"
+              $ref: "#/definitions/positive"
+            a_s:
+              description: its half thickness a_s (Eq. 6)
+              x-unit: "[D]"
+              $ref: "#/definitions/positive"
+            b_s:
+              description: its head height b_s (Eq. 6)
+              x-unit: "[D]"
+              $ref: "#/definitions/positive"
+      seeds:
+        description: replicate beds at every scale; every blade runs on each
+        x-unit: "-"
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}

@@ -6,6 +6,7 @@ from snakemake.utils import Paramspace
 
 from powderbed.config import blade_runs, grain_study_blade, scene
 from powderbed.fidelity import load_config
+from powderbed.finite_size import scaled_scene, study_blades
 from powderbed.fingerprint import fingerprint
 from powderbed.tradeoff import bed_of, run_of, setting_config
 from powderbed.tradeoff import settings as tradeoff_settings
@@ -65,6 +66,7 @@ wildcard_constraints:
     a_s=r"[0-9.eE+-]+",
     b_s=r"[0-9.eE+-]+",
     velocity=r"[0-9.eE+-]+",
+    scale=r"[0-9.eE+-]+",
     phi=r"[0-9.eE+-]+",
     rate=r"[0-9.eE+-]+",
     grain=r"[A-Za-z0-9]+",
@@ -181,3 +183,19 @@ def tradeoff_bed(w):
 def tradeoff_spread(w):
     run = TRADEOFF_RUN.format(setting=run_of(TRADEOFF, w.setting), seed=w.seed)
     return {"dump": f"{run}/run/final.dump", "summary": f"{run}/run/run.json"}
+
+
+# the finite-size study (workflow/rules/finite_size.smk), for configs that
+# define it: the rod sweep's scripts on beds scaled by `finite_size.scales`
+FINITE_SIZE_RUN = "results/finite_size/x{scale}/seed{seed}"
+FINITE_SIZE_BLADE = (
+    f"{FINITE_SIZE_RUN}/blade/n_s~{{n_s}}/a_s~{{a_s}}/b_s~{{b_s}}/velocity~{{velocity}}"
+)
+FINITE_SIZE_BLADES = (
+    Paramspace(study_blades(config)) if config.get("finite_size") else None
+)
+
+
+def finite_size_scene(part):
+    """A param function: one section of a scale's scene."""
+    return lambda w: scaled_scene(config, float(w.scale), int(w.seed))[part]
