@@ -639,6 +639,7 @@ properties:
         $ref: "#/definitions/positive_list"
       blades:
         description: the blades compared at every scale and V, besides the straight edge
+        x-unit: table
         type: array
         minItems: 1
         items:
