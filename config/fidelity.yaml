@@ -9,7 +9,7 @@ quick:
   domain.width: 4.0                 # [D], L_x, periodic
   domain.bed_length: 16.0           # [D], length of the poured bed along y
   analysis.box.y: [3.0, 13.0]       # [D], the Voronoi measurement box along the bed
-  analysis.box.depth_below_surface: 1.5   # [D], its top below the mean surface (its bottom: the wall)
+  analysis.box.depth_below_surface: 1.0   # [D], its top below the mean surface (its bottom: the wall); bias < 0.005 from 0.75 D on (box_depth_bias.py)
   blade.sphere_diameter: 1.0        # [D], the spheres that make up the blade
   blade.sphere_spacing: 0.75        # [D], their spacing along the profile and across x
   bed.ke_per_body: 1.0e-13          # J, settled once the mean kinetic energy per body is below it
@@ -20,7 +20,7 @@ standard:                           # this config's results in the README
   domain.width: 6.0
   domain.bed_length: 24.0
   analysis.box.y: [5.0, 20.0]
-  analysis.box.depth_below_surface: 1.5
+  analysis.box.depth_below_surface: 1.0
   blade.sphere_diameter: 1.0
   blade.sphere_spacing: 0.5
   bed.ke_per_body: 1.0e-14
@@ -31,7 +31,7 @@ paper:                              # Table 1's domain, the paper's S_F and N_p 
   domain.width: 24.6
   domain.bed_length: 400.0
   analysis.box.y: [50.0, 350.0]
-  analysis.box.depth_below_surface: 1.5
+  analysis.box.depth_below_surface: 1.0
   blade.sphere_diameter: 1.0
   blade.sphere_spacing: 0.5
   bed.ke_per_body: 1.0e-15

@@ -51,7 +51,7 @@ def test_pairing_by_bed_resolves_what_the_beds_hide():
     paired = difference(a, b)
     assert paired["pairing"] == "paired by bed" and paired["difference"] == pytest.approx(0.01)
     assert distinguishable(paired)
-    unpaired = difference(a.set_axis([4, 5, 6]), b)
+    unpaired = difference(a, b, paired=False)
     assert unpaired["pairing"] == "unpaired (Welch)"
     assert unpaired["difference"] == pytest.approx(0.01) and not distinguishable(unpaired)
 
@@ -64,7 +64,7 @@ def test_one_bed_gives_no_interval_and_resolves_nothing():
 def _sweep_table(best_margin: float, noise: float, seeds=(1, 2, 3)) -> pd.DataFrame:
     """Three blades and the straight edge on the same beds: n_s = 5 above
     n_s = 2 by `best_margin`, the straight edge 0.12 below; a bed effect of
-    0.02 and run noise `noise`."""
+    0.1 `noise` and run noise `noise`."""
     rng = np.random.default_rng(3)
     rows = []
     blades = {
@@ -74,7 +74,7 @@ def _sweep_table(best_margin: float, noise: float, seeds=(1, 2, 3)) -> pd.DataFr
         (np.inf, 1.0): 0.42,
     }
     for seed in seeds:
-        bed = 0.02 * rng.standard_normal()
+        bed = 0.1 * noise * rng.standard_normal()
         for (n_s, a_s), phi in blades.items():
             rows.append(
                 {

@@ -24,7 +24,7 @@ rule tradeoff_bed:
         material=config["material"],
         contact=tradeoff_scene("contact"),
         domain=tradeoff_scene("domain"),
-        bed=lambda w: {**setting_config(config, w.setting)["bed"], "seed": int(w.seed)},
+        bed=lambda w: scene(setting_config(config, w.setting), "rods", w.seed)["bed"],
     script:
         "../scripts/rainfall_bed.py"
 

@@ -5,12 +5,19 @@ straight edge and against the best blade, and the optimum (Fig. 6); each
 
 A phi_s from one bed over a few dozen bodies carries about +/- 0.02, as much
 as the differences between blades; so a difference is reported with its 95 %
-interval (Student's t over the beds), and a blade is "distinguishable" from
-another only when that interval excludes zero. Two blades run on the same
-beds are compared paired by bed: the mean and interval of the per-bed
-differences, which leave out what the two runs on one bed share (how many
-bodies were poured, how high the bed lies). Blades without a common bed are
-compared unpaired (Welch's interval).
+interval (Student's t over the beds; Welch's for a difference of two means),
+and a blade is "distinguishable" from another only when that interval
+excludes zero.
+
+Every blade runs on the same beds, so differences are paired by bed (the
+interval of the per-bed differences), the analysis the design calls for: it is
+valid whatever the runs on one bed share (how many bodies were poured, how high
+the bed lies), and narrower than Welch's interval when they share enough to
+outweigh the degrees of freedom pairing costs (two to Welch's four, with three
+beds). On the main job it was the narrower one in 5 of 7 comparisons (the box
+1.0 D below the surface) and the wider in 4 of 5 (the box at 1.5 D): three beds
+cannot tell how much a bed's runs share (docs/results.md). `difference(...,
+paired=False)` gives Welch's interval; blades without two common beds get it.
 """
 
 import math
@@ -43,13 +50,14 @@ def mean_interval(values) -> dict:
     return {"mean": mean, "se": se, "n": n, "ci95": float(stats.t.ppf(0.975, n - 1) * se)}
 
 
-def difference(a: pd.Series, b: pd.Series) -> dict:
+def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
     """a - b of two runs' measure, each indexed by seed: paired by bed when
-    they share two beds or more (module docstring), else Welch's interval;
-    `lo`, `hi` the 95 % interval (NaN when there is none), `pairing` which."""
+    they share two beds or more (module docstring), else (or not `paired`)
+    Welch's interval; `lo`, `hi` the 95 % interval (NaN when there is none),
+    `pairing` which."""
     a, b = a.dropna(), b.dropna()
     shared = a.index.intersection(b.index)
-    if len(shared) >= 2:
+    if paired and len(shared) >= 2:
         d = mean_interval(a[shared] - b[shared])
         mean, half, n, pairing = d["mean"], d["ci95"], d["n"], "paired by bed"
     else:
