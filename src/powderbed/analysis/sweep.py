@@ -30,6 +30,8 @@ from scipy import stats
 # number-weighted mean of the mono-sized beds of its ref. [1] (Section 3.2)
 PAPER_STRAIGHT_EDGE_PHI = 0.4
 CONFIDENCE = 0.95
+# the two-sided interval's quantile of Student's t
+QUANTILE = 0.5 + CONFIDENCE / 2
 
 SHAPE = ["n_s", "a_s", "b_s", "velocity"]
 # what the summary gives each blade over its beds: the box's phi_s, the
@@ -47,7 +49,7 @@ def mean_interval(values) -> dict:
     if n < 2:
         return {"mean": mean, "se": math.nan, "n": n, "ci95": math.nan}
     se = float(x.std(ddof=1) / math.sqrt(n))
-    return {"mean": mean, "se": se, "n": n, "ci95": float(stats.t.ppf(0.975, n - 1) * se)}
+    return {"mean": mean, "se": se, "n": n, "ci95": float(stats.t.ppf(QUANTILE, n - 1) * se)}
 
 
 def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
@@ -73,7 +75,7 @@ def _welch_half_width(a: pd.Series, b: pd.Series) -> float:
     if va + vb == 0:
         return 0.0
     dof = (va + vb) ** 2 / (va**2 / (len(a) - 1) + vb**2 / (len(b) - 1))
-    return float(stats.t.ppf(0.975, dof) * math.sqrt(va + vb))
+    return float(stats.t.ppf(QUANTILE, dof) * math.sqrt(va + vb))
 
 
 def distinguishable(d: dict) -> bool:
@@ -90,9 +92,9 @@ def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
     """One row per blade of the rod sweep (the rods' rows of the spreading
     table): each of MEASURES as mean, standard error and 95 % half-width
     over its beds, the runs and the beds measured, the bodies measured (in
-    the box, in the layer); and, for each sweep
-    blade, its phi_s minus the straight edge's at the same V and minus the
-    best blade's, with their 95 % intervals and pairing."""
+    the box, in the layer); and, for each sweep blade, its phi_s minus the
+    straight edge's at the same V and minus the best blade's, with their
+    95 % intervals and pairing."""
     rows = []
     for blade, runs in table.groupby(SHAPE):
         # the straight edge is Eq. 6's n_s -> infinity (powderbed.config.blade_runs)
@@ -129,8 +131,10 @@ def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def _put(summary: pd.DataFrame, k, name: str, d: dict) -> None:
-    for key in ("difference", "lo", "hi"):
-        summary.loc[k, f"phi_s_{name}" if key == "difference" else f"phi_s_{name}_{key}"] = d[key]
+    """Row k's columns phi_s_{name}, phi_s_{name}_lo, _hi and {name}_pairing."""
+    summary.loc[k, f"phi_s_{name}"] = d["difference"]
+    summary.loc[k, f"phi_s_{name}_lo"] = d["lo"]
+    summary.loc[k, f"phi_s_{name}_hi"] = d["hi"]
     summary.loc[k, f"{name}_pairing"] = d["pairing"]
 
 
