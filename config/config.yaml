@@ -97,7 +97,7 @@ grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, g
     a_s: 100.0              # [D]
     b_s: 50.0               # [D]
   velocities: [0.1, 0.15, 0.2]  # m/s, V of both spreaders (the paper's 0.03-0.09: config/paper.yaml)
-  seeds: [4242, 4243]       # one poured bed per seed: the replicates
+  seeds: [4242, 4243, 4244] # one poured bed per seed: the replicates
 
 tradeoff:                   # `snakemake tradeoff`: what each fidelity knob costs in accuracy (not in `all`)
   seeds: [101, 102, 103]    # replicate beds of every setting: their spread is the noise
