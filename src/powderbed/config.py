@@ -112,16 +112,18 @@ def sweep_table(config: dict) -> pd.DataFrame:
 STRAIGHT_EDGE_N_S = math.inf
 
 
+def straight_edge(config: dict) -> dict:
+    """The straight-edge blade's n_s, a_s and b_s (`blade.straight_edge_thickness`)."""
+    half = config["blade"]["straight_edge_thickness"] / 2.0
+    return {"n_s": STRAIGHT_EDGE_N_S, "a_s": half, "b_s": half}
+
+
 def blade_runs(config: dict) -> pd.DataFrame:
     """Every blade run of the rod sweep: the sweep's rows, then the straight
-    edge (`blade.straight_edge_thickness`) at each of the sweep's velocities."""
+    edge at each of the sweep's velocities."""
     sweep = sweep_table(config)
-    half = config["blade"]["straight_edge_thickness"] / 2.0
     edges = pd.DataFrame(
-        [
-            {"n_s": STRAIGHT_EDGE_N_S, "a_s": half, "b_s": half, "velocity": v}
-            for v in sorted(sweep["velocity"].unique())
-        ],
+        [{**straight_edge(config), "velocity": v} for v in sorted(sweep["velocity"].unique())],
         columns=SWEEP_COLUMNS,
     )
     return pd.concat([sweep, edges], ignore_index=True).drop_duplicates(ignore_index=True)

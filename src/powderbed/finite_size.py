@@ -8,7 +8,7 @@ import copy
 import pandas as pd
 
 from powderbed.analysis.sweep import blade_summary
-from powderbed.config import STRAIGHT_EDGE_N_S, scene
+from powderbed.config import scene, straight_edge
 from powderbed.spreaders.runs import SWEEP_COLUMNS
 
 
@@ -24,10 +24,9 @@ def scaled_scene(config: dict, scale: float, seed: int | None = None) -> dict:
 
 def study_blades(config: dict) -> pd.DataFrame:
     """Every blade run at each scale: the study's blades and the straight
-    edge (powderbed.config.blade_runs), each at every velocity of the study."""
+    edge (powderbed.config.straight_edge), each at every velocity of the study."""
     study = config["finite_size"]
-    half = config["blade"]["straight_edge_thickness"] / 2.0
-    shapes = [*study["blades"], {"n_s": STRAIGHT_EDGE_N_S, "a_s": half, "b_s": half}]
+    shapes = [*study["blades"], straight_edge(config)]
     rows = [{**shape, "velocity": v} for v in study["velocities"] for shape in shapes]
     return pd.DataFrame(rows, columns=SWEEP_COLUMNS).astype(float)
 
