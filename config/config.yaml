@@ -38,6 +38,7 @@ spreading:                  # both spreaders
   gap: 5.0                  # [D], delta: lowest point above the bottom wall
   start_clearance: 1.0      # [D], front edge behind the rearmost sphere above the gap
   travel_beyond_bed: 2.0    # [D], last point touching the layer ends this far past the bed
+  settle_time: 0.01         # s, then the spreader stands still while the layer comes to rest
 
 blade:
   top: 21.0                 # [D], top edge above the wall: the heap must not spill over it
@@ -92,6 +93,7 @@ grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, g
   gap: 5.0                  # [D], both spreaders
   analysis_y: [1.5, 7.5]    # [D], measurement box along the bed
   depth_below_surface: 0.5  # [D], box top below the mean surface (the grains lie flat: ~0.8 D thick)
+  settle_time: 0.015        # s, the spreaders stand still after the pass (the grains' layer settles slower)
   blade:                    # the paper's optimum; a_s, b_s scaled by bed_length / 400 D (here 2, 1)
     n_s: 5.0
     a_s: 100.0              # [D]

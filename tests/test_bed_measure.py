@@ -330,3 +330,32 @@ def test_a_template_smaller_than_its_spheres_union_is_reported_beside_it(tmp_pat
     exact = analyse_bed(bed, *measure_box, all_bodies=True, type_volumes={1: union, 2: union})
     assert not exact["warnings"]
     assert exact["phi_s"] == pytest.approx(exact["phi_s_sphere_union"], rel=1e-9)
+
+
+def _layer_with_flight(tmp_path, in_flight: int):
+    """A floor layer of spheres up to y = 8 D, `in_flight` spheres above it,
+    and past y = 8 D the overflow: 6 spheres on the floor, 3 in flight."""
+    grid = [[(i + 0.5) * D, (j + 0.5) * D, D / 2] for i in range(6) for j in range(8)]
+    flying = [[(i + 0.5) * D, 3 * D, 5 * D] for i in range(in_flight)]
+    overflow = [[(i + 0.5) * D, 9 * D, D / 2] for i in range(6)]
+    overflow += [[(i + 0.5) * D, 9.5 * D, 5 * D] for i in range(3)]
+    xyz = np.array(grid + flying + overflow)
+    rows = np.column_stack([np.arange(1, len(xyz) + 1), xyz, np.full(len(xyz), D / 2)])
+    return read_dump(_dump(tmp_path / f"flight{in_flight}.dump", ["id", "x", "y", "z", "radius"], rows))
+
+
+@pytest.mark.slow  # Voronoi cells by LAMMPS
+@pytest.mark.parametrize("in_flight, warned", [(2, False), (8, True)])
+def test_bodies_in_flight_over_the_layer_are_told_from_the_overflow(tmp_path, in_flight, warned):
+    bed = _layer_with_flight(tmp_path, in_flight)
+    m = analyse_bed(
+        bed, np.array([[0, WIDTH], [1 * D, 7 * D]]), (0.0, None), n_samples=500, floor=0.0,
+        bed_end=8 * D,
+    )
+    assert m["n_overflow"] == 9
+    assert m["n_airborne_layer"] == in_flight
+    assert m["n_airborne"] == in_flight + 3
+    said = [w for w in m["warnings"] if "over the layer are in flight" in w]
+    assert bool(said) == warned
+    if warned:
+        assert said[0].startswith(f"{in_flight} of the {48 + in_flight} bodies over the layer")

@@ -24,7 +24,7 @@ from tests.test_workflow import SNAKEMAKE, snakemake
 
 # twice the test config's blade speed: a ~48,000-step run on the small rod bed
 ROW = {**TEST_CONFIG["sweep"][-1], "velocity": 0.5}
-# three segments of it
+# three segments of it, then one of the test config's settle after the pass
 SPREAD_EVERY = 17_500
 # a few hundred steps are too few for the chaos of the flow to matter, and
 # enough for a lost motion or a re-applied velocity to show
@@ -155,10 +155,15 @@ def test_a_killed_spreading_run_resumes_and_repeats_the_uninterrupted_run(
     whole = tmp_path / "whole"
     whole.mkdir()
     uninterrupted = blade_run(**_blade_run(rod_bed, whole, SPREAD_EVERY))
-    assert uninterrupted.resumed_from_step is None and len(recorded) == 3
+    assert uninterrupted.resumed_from_step is None and len(recorded) == 4
     # the blade keeps moving from where the checkpoint had it, the bed too
     d = TEST_CONFIG["material"]["sphere_diameter"]
     _assert_the_checkpoint_carries_on(recorded[0], recorded[1], whole, d)
+    # the settle holds the blade where the pass left it: it travelled V t of the pass only
+    assert "fix push" not in recorded[3] and "velocity blade set 0 0 0" in recorded[3]
+    assert uninterrupted.extra["spreader_travel"] == pytest.approx(
+        ROW["velocity"] * uninterrupted.duration, rel=1e-3
+    )
 
     killed = tmp_path / "killed"
     killed.mkdir()

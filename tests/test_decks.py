@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from powderbed.config import shear_templates
-from powderbed.dem.checkpoint import CHECKPOINT_DIR, segment_text, segments
+from powderbed.dem.checkpoint import CHECKPOINT_DIR, segment_ends, segment_text, segments
 from powderbed.dem.engine import LAMMPS_LOG
 from powderbed.dem.scene import Scene
 from powderbed.dem.shear import ShearSettings
@@ -64,7 +64,7 @@ def _spreading_decks(tmp: Path, kind: str) -> dict[str, str]:
     )
     folder, log = run / CHECKPOINT_DIR, (run / LAMMPS_LOG).resolve()
     decks = {}
-    for segment in segments(plan.first, plan.last, scene.checkpoint_steps, folder):
+    for segment in segments(plan.first, plan.segment_ends(scene.checkpoint_steps), folder):
         name = "in.spread" + (f".from{segment.start}" if segment.restart else "")
         text = segment_text(segment, plan.deck(segment), folder, log)
         decks[f"{kind}.{name}"] = _normalised(text, run)
@@ -84,7 +84,7 @@ def _shear_decks(tmp: Path) -> dict[str, str]:
     guard = shear_guard(scene, templates, assembly, 2000.0)
     folder, log = run / CHECKPOINT_DIR, (run / "log.lammps").resolve()
     decks = {"assembly.data": (run / "assembly.data").read_text()}
-    for segment in segments(0, plan.last, scene.checkpoint_steps, folder):
+    for segment in segments(0, segment_ends(0, plan.last, scene.checkpoint_steps), folder):
         name = "in.shear" + (f".from{segment.start}" if segment.restart else "")
         deck = shear_deck(scene, plan, segment, str(shear_stress_part(run, segment.start)), guard)
         decks[f"shear.{name}"] = _normalised(segment_text(segment, deck, folder, log), run)

@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from powderbed.analysis.sweep import (
+    beds_needed,
     blade_summary,
     difference,
     distinguishable,
@@ -92,6 +93,14 @@ def _sweep_table(best_margin: float, noise: float, seeds=(1, 2, 3)) -> pd.DataFr
     return pd.DataFrame(rows)
 
 
+def test_beds_needed_for_a_half_width_follow_students_t():
+    # t(0.975, 5) / sqrt(6) = 1.050 > 1 >= t(0.975, 6) / sqrt(7) = 0.925
+    assert beds_needed(0.01, 0.01) == 7
+    # for many beds the normal limit, (1.96 sd / half-width)^2 = 61.5 here
+    assert 61.5 < beds_needed(0.04, 0.01) < 1.1 * 61.5
+    assert math.isnan(beds_needed(float("nan"))) and math.isnan(beds_needed(1.0, 0.01, most=50))
+
+
 def test_summary_compares_each_blade_with_the_straight_edge_and_the_best():
     summary = blade_summary(_sweep_table(best_margin=0.02, noise=0.002))
     assert (
@@ -105,6 +114,10 @@ def test_summary_compares_each_blade_with_the_straight_edge_and_the_best():
     assert math.isnan(sweep.loc[5.0, "phi_s_vs_best"])  # the best itself
     assert sweep.loc[2.0, "phi_s_vs_best"] == pytest.approx(-0.02, abs=0.01)
     assert sweep.loc[2.0, "phi_s_vs_best_hi"] < 0
+    # the same draws ten times as noisy: every blade needs more beds for 0.01
+    noisy = blade_summary(_sweep_table(best_margin=0.02, noise=0.02))
+    assert (noisy["phi_s_beds_needed"] > summary["phi_s_beds_needed"]).all()
+    assert (summary["phi_s_beds_needed"] <= 5).all()
 
 
 def test_optimum_says_whether_it_beats_the_runner_up():

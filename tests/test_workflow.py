@@ -123,10 +123,13 @@ def test_grain_study_keeps_every_replicate_of_both_spreaders(finished):
     blade = grains[grains["spreader"] == "blade"]
     scale = study["domain"]["bed_length"] / 400.0
     assert blade["a_s"].eq(study["blade"]["a_s"] * scale).all()
-    # LAMMPS moved the roller by V t from where it was put
-    roller = grains[grains["spreader"] == "roller"]
-    expected = roller["velocity"] * roller["steps"] * roller["timestep"]
-    assert (roller["spreader_travel"] / expected).between(0.999, 1.001).all()
+    # LAMMPS moved each spreader by V t over its pass, then held it still
+    # through the settle that the run's steps include
+    settle = study["settle_time"]
+    assert settle > 0
+    assert (grains["steps"] * grains["timestep"] - grains["duration"] - settle).abs().max() < 2 * grains["timestep"].max()
+    expected = grains["velocity"] * grains["duration"]
+    assert (grains["spreader_travel"] / expected).between(0.999, 1.001).all()
 
 
 def test_jamming_study_tabulates_every_run_and_brackets_phi_c(finished):

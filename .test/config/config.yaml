@@ -16,6 +16,7 @@ bed:
 spreading:
   gap: 3.0
   travel_beyond_bed: 1.0
+  settle_time: 0.001       # short: the hold decks run, the tests stay fast
 blade:
   top: 12.0
   sphere_diameter: 1.0
@@ -55,6 +56,7 @@ grain_study:
   gap: 4.0
   analysis_y: [1.0, 7.0]
   depth_below_surface: 0.0
+  settle_time: 0.001
   velocities: [0.2, 0.4]
   seeds: [1, 2]
 

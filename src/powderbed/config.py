@@ -176,6 +176,7 @@ def scene(config: dict, mix: str, seed: int | None = None) -> dict:
         domain = dict(study["domain"])
         bed["thickness"] = study["bed_thickness"]
         spreading["gap"] = study["gap"]
+        spreading["settle_time"] = study["settle_time"]
         analysis["box"] = {
             "y": study["analysis_y"],
             "depth_below_surface": study["depth_below_surface"],

@@ -208,7 +208,7 @@ properties:
     description: what both spreaders share
     type: object
     additionalProperties: false
-    required: [gap, start_clearance, travel_beyond_bed]
+    required: [gap, start_clearance, travel_beyond_bed, settle_time]
     properties:
       gap:
         description: >-
@@ -228,6 +228,13 @@ properties:
           a spreader stops when the last of it that touches the layer (the blade's back edge,
           the roller's lowest point) is this far past the bed's end
         x-unit: "[D]"
+        type: number
+        minimum: 0
+      settle_time:
+        description: >-
+          then it stands still this long before the bed is dumped: the layer it has just left
+          is still moving when it stops (benchmarks/settle_after_pass.py; 0: dump at once)
+        x-unit: s
         type: number
         minimum: 0
 
@@ -485,7 +492,7 @@ properties:
       sweep
     type: object
     additionalProperties: false
-    required: [domain, bed_thickness, gap, analysis_y, depth_below_surface, blade, velocities,
+    required: [domain, bed_thickness, gap, analysis_y, depth_below_surface, settle_time, blade, velocities,
                seeds]
     properties:
       domain:
@@ -522,6 +529,13 @@ properties:
           its box top below the mean surface (as `analysis.box.depth_below_surface`; the
           synthetic grains lie flat, about 0.8 D thick, so less than for rods)
         x-unit: "[D]"
+        type: number
+        minimum: 0
+      settle_time:
+        description: >-
+          its spreaders stand still this long after the pass (as `spreading.settle_time`; the
+          grains' layer comes to rest later than the rods')
+        x-unit: s
         type: number
         minimum: 0
       blade:

@@ -70,10 +70,12 @@ def _bed(config: dict, mix: str, measured_bed: dict) -> dict:
 
 
 def _spreader_steps(config: dict, mix: str, spreader: Spreader, timestep: float) -> float:
-    """Steps of the spreader's pass over a bed of `mix` (its rear taken at y = 0)."""
+    """Steps of the spreader's pass over a bed of `mix` (its rear taken at y = 0)
+    and of the settle after it."""
     s = scene(config, mix)
     travel = Pass.from_config(s["spreading"], s["domain"], config["material"]["sphere_diameter"])
-    return (spreader.end_y(travel) - spreader.start_y(0.0, travel)) / spreader.velocity / timestep
+    duration = (spreader.end_y(travel) - spreader.start_y(0.0, travel)) / spreader.velocity
+    return (duration + travel.settle) / timestep
 
 
 def _blade(config: dict, mix: str, row: dict) -> SuperEllipseBlade:

@@ -15,6 +15,9 @@ from powderbed.dem.summaries import RunSummary
 # two bodies touch when their surfaces are closer than this fraction of the
 # mean sphere radius (a settled contact overlaps; a flowing one may just part)
 CONTACT_GAP = 0.1
+# more of the bodies over the layer than this in flight when the bed is
+# measured: the layer has not come to rest (spreading.settle_time)
+IN_FLIGHT_LIMIT = 0.1
 
 
 def _period(bed: Bed) -> float | None:
@@ -32,6 +35,7 @@ def analyse_bed(
     floor: float | None = None,
     all_bodies: bool = False,
     gap: float | None = None,
+    bed_end: float = np.inf,
 ) -> dict:
     """phi_s of the bodies lying wholly (every sphere centre) inside the
     measurement box, and epsilon (Eq. 11) from `n_samples` surface heights
@@ -48,7 +52,11 @@ def analyse_bed(
     at the end of a run (thrown by the spreader) are left out of both measures
     and counted as `n_airborne`; `all_bodies` measures every body. A bed
     where no body rests is refused, and one where most bodies are airborne
-    (a packing without contacts) is measured with a warning.
+    (a packing without contacts) is measured with a warning. Bodies whose
+    centre lies beyond `bed_end` (y, m; where the spreader's pass ended) were
+    pushed off the bed, as a machine pushes the heap into its overflow, and
+    counted as `n_overflow`; the rest are over the layer, and those of them in
+    flight are `n_airborne_layer`, with a warning above IN_FLIGHT_LIMIT.
 
     A body's volume is its template's (`type_volumes`, by atom type: the
     stair-step volume of a grain, the exact union of a rod), else the union of
@@ -81,6 +89,14 @@ def analyse_bed(
             f"{n_bodies_dumped - len(resting)} of {n_bodies_dumped} bodies are airborne (no "
             f"chain of contacts to the floor at z = {floor:g}) and left out; a packing "
             "without contacts is measured whole with --all-bodies"
+        )
+    centre_y = everything.groupby("body")["y"].mean()
+    over_layer = centre_y.index[centre_y.to_numpy() <= bed_end]
+    airborne_layer = int((~over_layer.isin(resting)).sum())
+    if airborne_layer > IN_FLIGHT_LIMIT * len(over_layer):
+        warnings.append(
+            f"{airborne_layer} of the {len(over_layer)} bodies over the layer are in flight: "
+            "the layer has not come to rest (lengthen spreading.settle_time)"
         )
     s = everything[everything["body"].isin(resting)]
     xyz = s[["x", "y", "z"]].to_numpy()
@@ -132,6 +148,8 @@ def analyse_bed(
         "n_bodies": int(len(chosen)),
         "n_bodies_total": int(len(volumes)),  # resting ones
         "n_airborne": int(n_bodies_dumped - len(resting)),
+        "n_airborne_layer": airborne_layer,
+        "n_overflow": int(n_bodies_dumped - len(over_layer)),
         "floor": floor,
         "mean_height": float(h.mean()),
         "n_height_samples": int(len(h)),
@@ -174,10 +192,11 @@ def measure_spread(run_folder: Path | str, analysis: dict, diameter: float) -> d
     measures it: over the config's `analysis` box (y and depth in
     `diameter`s), bodies with their templates' volumes, Eq. 11's V_p the mean
     over the mix, the floor the scene's wall at z = 0, the layer packing over
-    the run's gap."""
+    the run's gap, the overflow beyond where the pass ended."""
     run = RunSummary.read(Path(run_folder) / RUN_SUMMARY)
     bed = read_dump(Path(run_folder) / FINAL_DUMP)
     box = analysis["box"]
+    pass_end = run.inputs["domain.bed_length"] + run.inputs["spreading.travel_beyond_bed"]
     return analyse_bed(
         bed,
         footprint=np.array([bed.box[0], np.array(box["y"]) * diameter]),
@@ -187,6 +206,7 @@ def measure_spread(run_folder: Path | str, analysis: dict, diameter: float) -> d
         mean_volume=run.mean_body_volume,
         floor=0.0,
         gap=run.inputs["spreading.gap"] * diameter,
+        bed_end=pass_end * diameter,
     )
 
 

@@ -37,6 +37,9 @@ SHAPE = ["n_s", "a_s", "b_s", "velocity"]
 # what the summary gives each blade over its beds: the box's phi_s, the
 # roughness, the layer packing by the gap and by the mean surface height
 MEASURES = ("phi_s", "epsilon", "phi_layer_gap", "phi_layer_surface")
+# the 95 % half-width of phi_s a blade should be known to (issue 16's target):
+# the summary says how many beds its measured spread needs for it
+TARGET_HALF_WIDTH = 0.01
 
 
 def mean_interval(values) -> dict:
@@ -50,6 +53,18 @@ def mean_interval(values) -> dict:
         return {"mean": mean, "se": math.nan, "n": n, "ci95": math.nan}
     se = float(x.std(ddof=1) / math.sqrt(n))
     return {"mean": mean, "se": se, "n": n, "ci95": float(stats.t.ppf(QUANTILE, n - 1) * se)}
+
+
+def beds_needed(sd: float, half_width: float = TARGET_HALF_WIDTH, most: int = 1000) -> float:
+    """The fewest beds whose 95 % interval of the mean has at most
+    `half_width` for replicates of standard deviation `sd` (Student t);
+    NaN when `sd` is unknown or more than `most` would be needed."""
+    if not np.isfinite(sd):
+        return math.nan
+    for n in range(2, most + 1):
+        if stats.t.ppf(QUANTILE, n - 1) * sd / math.sqrt(n) <= half_width:
+            return float(n)
+    return math.nan
 
 
 def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
@@ -91,8 +106,9 @@ def _by_seed(table: pd.DataFrame, blade: tuple, column: str = "phi_s") -> pd.Ser
 def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
     """One row per blade of the rod sweep (the rods' rows of the spreading
     table): each of MEASURES as mean, standard error and 95 % half-width
-    over its beds, the runs and the beds measured, the bodies measured (in
-    the box, in the layer); and, for each sweep blade, its phi_s minus the
+    over its beds, the runs and the beds measured, the beds its spread of
+    phi_s needs for a half-width of TARGET_HALF_WIDTH, the bodies measured
+    (in the box, in the layer); and, for each sweep blade, its phi_s minus the
     straight edge's at the same V and minus the best blade's, with their
     95 % intervals and pairing."""
     rows = []
@@ -106,6 +122,7 @@ def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
             if column in runs:
                 m = mean_interval(runs[column])
                 row.update({f"{column}_{k}": m[k] for k in ("mean", "se", "ci95")})
+        row["phi_s_beds_needed"] = beds_needed(row["phi_s_se"] * math.sqrt(row["beds"]))
         for column in ("n_bodies", "n_bodies_layer"):
             row[f"{column}_mean"] = float(runs[column].mean()) if column in runs else np.nan
         rows.append(row)

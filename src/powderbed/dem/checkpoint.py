@@ -87,8 +87,7 @@ def resume_point(folder: Path, key: str) -> int | None:
 def run_in_segments(
     deck_of: Callable[[Segment], str],
     first: int,
-    last: int,
-    every: int,
+    ends: list[int],
     workdir: Path,
     deck_name: str,
     log: Path,
@@ -96,14 +95,14 @@ def run_in_segments(
     ranks: int = 1,
     launcher: str = LOCAL_LAUNCHER,
 ) -> int | None:
-    """Run steps `first` to `last` in segments of `every` steps (module
-    docstring); `deck_of(segment)` gives a segment's LAMMPS deck, to which
+    """Run from step `first` in segments ending at `ends` (the last is the
+    run's end; `segment_ends`, module docstring); `deck_of(segment)` gives a segment's LAMMPS deck, to which
     this adds the writing of its checkpoint. Returns the step it resumed
     from, None for a run from its start. The checkpoint folder stays for the
     caller to collect per-segment files from (`discard_checkpoints`)."""
     workdir, log = Path(workdir), Path(log).resolve()
     folder = workdir / CHECKPOINT_DIR
-    planned = segments(first, last, every, folder)
+    planned = segments(first, ends, folder)
     first_deck = deck_of(planned[0])
     key = run_key(first_deck, inputs, [s.end for s in planned])
     resumed = resume_point(folder, key)
@@ -127,13 +126,12 @@ def run_in_segments(
     return resumed
 
 
-def segments(first: int, last: int, every: int, folder: Path) -> list[Segment]:
+def segments(first: int, ends: list[int], folder: Path) -> list[Segment]:
     """Every segment of a run from its start, each after the first from the
     checkpoint its predecessor writes in `folder`."""
-    ends = segment_ends(first, last, every)
     starts = [first, *ends[:-1]]
     return [
-        Segment(first, s, e, last, None if s == first else checkpoint_restart(folder, s))
+        Segment(first, s, e, ends[-1], None if s == first else checkpoint_restart(folder, s))
         for s, e in zip(starts, ends)
     ]
 

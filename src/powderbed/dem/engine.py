@@ -142,23 +142,28 @@ def loop_stats(log: Path) -> dict:
     }
 
 
-def last_thermo_value(log: Path, column: str) -> float:
-    """The last value of a thermo column in a LAMMPS log."""
-    header, value = None, None
+def thermo_values(log: Path, column: str) -> list[float]:
+    """Every value of a thermo column in a LAMMPS log, in order."""
+    header, values = None, []
     for line in Path(log).read_text().splitlines():
         words = line.split()
         if line.startswith("Loop time"):  # the run's thermo block ends here
             header = None
-        elif column in words:
+        elif words[:1] == ["Step"] and column in words:  # not the deck's echoed lines
             header = words
         elif header and len(words) == len(header):
             try:
-                value = float(words[header.index(column)])
+                values.append(float(words[header.index(column)]))
             except ValueError:
                 header = None
-    if value is None:
+    if not values:
         raise ValueError(f"{log}: no thermo column {column}")
-    return value
+    return values
+
+
+def last_thermo_value(log: Path, column: str) -> float:
+    """The last value of a thermo column in a LAMMPS log."""
+    return thermo_values(log, column)[-1]
 
 
 def lammps_instance():

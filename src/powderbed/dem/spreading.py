@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments
+from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments, segment_ends
 from powderbed.dem.dump import read_dump
 from powderbed.dem.engine import LAMMPS_LOG, loop_stats
 from powderbed.dem.guard import Guard, collision_steps, fall_speed
@@ -35,12 +35,17 @@ class Pass:
 
     start_clearance: float  # the front edge starts this far behind the bed's rear slope
     end: float  # the last point touching the layer ends here (bed end + travel beyond it)
+    # s: then the spreader stands still this long. The layer it has just left
+    # is still moving when it stops (the box's far end was spread a few ms
+    # before): measured by benchmarks/settle_after_pass.py
+    settle: float = 0.0
 
     @classmethod
     def from_config(cls, spreading: dict, domain: dict, diameter: float) -> "Pass":
         return cls(
             start_clearance=spreading["start_clearance"] * diameter,
             end=(domain["bed_length"] + spreading["travel_beyond_bed"]) * diameter,
+            settle=spreading["settle_time"],
         )
 
 
@@ -73,6 +78,12 @@ class Spreader(ABC):
         """Its LAMMPS commands, its lowest point starting at y = `start_y`;
         the first segment creates what a checkpoint then holds. They include
         the neighbour exclusions of the particles' own bodies (PARTICLES)."""
+
+    @abstractmethod
+    def hold_commands(self, scene: Scene, start_y: float, held_y: float, bed: BedSummary) -> list[str]:
+        """Its LAMMPS commands while it stands still after its pass, its
+        lowest point at y = `held_y` (it started at `start_y`); a segment of
+        the settle always starts from a checkpoint, which holds its atoms."""
 
     @abstractmethod
     def run_name(self) -> str:
@@ -150,7 +161,8 @@ class SpreadPlan:
     bed: BedSummary
     restart: Path  # the bed's
     start_y: float  # m, the spreader's lowest point at the start
-    duration: float  # s
+    duration: float  # s of the pass
+    settle: float  # s the spreader then stands still
     timestep: float  # s, the scene's fraction of the bed's collision time
     comm_cutoff: float  # m
     guard: Guard
@@ -162,8 +174,27 @@ class SpreadPlan:
         return self.bed.restart_step
 
     @property
-    def last(self) -> int:
+    def pass_end(self) -> int:
+        """The step the spreader stops at."""
         return self.first + int(np.ceil(self.duration / self.timestep))
+
+    @property
+    def last(self) -> int:
+        return self.pass_end + int(np.ceil(self.settle / self.timestep))
+
+    @property
+    def held_y(self) -> float:
+        """Where the spreader's lowest point stands during the settle."""
+        assert self.spreader is not None
+        return self.start_y + self.spreader.velocity * (self.pass_end - self.first) * self.timestep
+
+    def segment_ends(self, every: int) -> list[int]:
+        """Checkpoint segments, one ending where the pass does: a segment
+        either moves the spreader or holds it."""
+        ends = segment_ends(self.first, self.pass_end, every)
+        if self.last > self.pass_end:
+            ends += segment_ends(self.pass_end, self.last, every)
+        return ends
 
     @property
     def thermo_every(self) -> int:
@@ -191,6 +222,9 @@ class SpreadPlan:
         ]
         if spreader is None:
             lines.append(f"neigh_modify exclude molecule/intra {PARTICLES}")
+        elif segment.start >= self.pass_end:
+            lines += spreader.hold_commands(scene, self.start_y, self.held_y, bed)
+            thermo += spreader.thermo_columns()
         else:
             first_segment = segment.restart is None
             lines += spreader.commands(scene, self.start_y, bed, first_segment)
@@ -239,6 +273,7 @@ def plan_spread(
         restart=Path(bed.restart).resolve(),
         start_y=y_start,
         duration=(spreader.end_y(travel) - y_start) / spreader.velocity,
+        settle=travel.settle,
         # the same as the pour's when the scene's contact is the bed's
         timestep=scene.timestep_fraction * summary.collision_time,
         # the bare run keeps the spreader's ghost cutoff: the same communication
@@ -278,8 +313,7 @@ def spread(
         resumed = run_in_segments(
             plan.deck,
             first=plan.first,
-            last=plan.last,
-            every=scene.checkpoint_steps,
+            ends=plan.segment_ends(scene.checkpoint_steps),
             workdir=workdir,
             deck_name="in.bare" if bare else "in.spread",
             log=log,

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
+from powderbed.dem.engine import thermo_values
 from powderbed.dem.scene import Scene, fmt, write_data_file
 from powderbed.dem.spreading import PARTICLES, Spreader
 from powderbed.dem.summaries import BedSummary, RunSummary
@@ -27,6 +28,8 @@ from powderbed.spreaders.runs import SWEEP_COLUMNS, spread_run
 BLADE_DENSITY_FACTOR = 1.0e6
 # the blade's spheres, beside the run's deck
 BLADE_DATA = "blade.data"
+# the LAMMPS variable holding the blade's centre of mass along y (m)
+BLADE_POSITION = "blade_y"
 
 
 def superellipse_z(y: np.ndarray, a: float, b: float, n: float) -> np.ndarray:
@@ -319,7 +322,6 @@ class SuperEllipseBlade(Spreader):
     def commands(
         self, scene: Scene, start_y: float, bed: BedSummary, first_segment: bool
     ) -> list[str]:
-        blade_type = bed.n_types + 1
         lines = []
         if first_segment:
             _, y_min, z_max = self._placed(start_y, bed)
@@ -333,10 +335,34 @@ class SuperEllipseBlade(Spreader):
                 f"velocity blade set 0 {fmt(self.velocity)} 0 units box",
             ]
         return lines + [
-            f"neigh_modify exclude molecule/intra {PARTICLES} exclude type {blade_type} {blade_type}",
+            *self._own_commands(bed),
             # a checkpoint holds where the motion started: it carries on from there
             f"fix push blade move linear 0 {fmt(self.velocity)} 0",
         ]
+
+    def hold_commands(
+        self, scene: Scene, start_y: float, held_y: float, bed: BedSummary
+    ) -> list[str]:
+        return [
+            *self._own_commands(bed),
+            # no fix moves it and none integrates it: it stays where it stopped
+            "velocity blade set 0 0 0 units box",
+        ]
+
+    def _own_commands(self, bed: BedSummary) -> list[str]:
+        blade_type = bed.n_types + 1
+        return [
+            f"neigh_modify exclude molecule/intra {PARTICLES} exclude type {blade_type} {blade_type}",
+            f"variable {BLADE_POSITION} equal xcm(blade,y)",
+        ]
+
+    def thermo_columns(self) -> list[str]:
+        return [f"v_{BLADE_POSITION}"]
+
+    def measured(self, log: Path) -> dict:
+        # where LAMMPS moved the blade, to check against V t
+        y = thermo_values(log, f"v_{BLADE_POSITION}")
+        return {"spreader_travel": y[-1] - y[0]}
 
 
 def blade_of(sections: dict, row: dict) -> SuperEllipseBlade:

@@ -28,6 +28,8 @@ from powderbed.dem.summaries import BedSummary
 
 # the LAMMPS variable holding the roller's displacement along y (m)
 ROLLER_DISPLACEMENT = "roller_dy"
+# the particles' own bodies: the roller is a wall, it has no atoms to exclude
+EXCLUSIONS = f"neigh_modify exclude molecule/intra {PARTICLES}"
 
 
 @dataclass(frozen=True)
@@ -98,10 +100,25 @@ class Roller(Spreader):
         self, scene: Scene, start_y: float, bed: BedSummary, first_segment: bool
     ) -> list[str]:
         return [
-            f"neigh_modify exclude molecule/intra {PARTICLES}",
+            EXCLUSIONS,
             "",
             "# the roller: a moving, turning cylinder region as a granular wall",
             *self.lammps_commands(scene.contact, PARTICLES, start_y),
+        ]
+
+    def hold_commands(
+        self, scene: Scene, start_y: float, held_y: float, bed: BedSummary
+    ) -> list[str]:
+        return [
+            EXCLUSIONS,
+            "",
+            "# the roller stands still where its pass ended, no longer turning",
+            # the thermo column keeps the distance it travelled
+            f"variable {ROLLER_DISPLACEMENT} equal {fmt(held_y - start_y)}",
+            f"region roller cylinder x {fmt(held_y)} {fmt(self.axis_z)} {fmt(self.radius)} "
+            "INF INF side out units box",
+            # the same fix ID: the wall's contact histories carry on from the checkpoint
+            scene.contact.region_wall_command("roller", PARTICLES, "roller"),
         ]
 
     def thermo_columns(self) -> list[str]:

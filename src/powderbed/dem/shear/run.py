@@ -6,7 +6,13 @@ from pathlib import Path
 
 import numpy as np
 
-from powderbed.dem.checkpoint import CHECKPOINT_DIR, Segment, discard_checkpoints, run_in_segments
+from powderbed.dem.checkpoint import (
+    CHECKPOINT_DIR,
+    Segment,
+    discard_checkpoints,
+    run_in_segments,
+    segment_ends,
+)
 from powderbed.dem.engine import LAMMPS_LOG, loop_stats
 from powderbed.dem.guard import Guard, collision_steps
 from powderbed.dem.scene import Scene
@@ -126,8 +132,7 @@ def shear_flow(
         resumed = run_in_segments(
             deck_of,
             first=0,
-            last=plan.last,
-            every=scene.checkpoint_steps,
+            ends=segment_ends(0, plan.last, scene.checkpoint_steps),
             workdir=workdir,
             deck_name="in.shear",
             log=log,
