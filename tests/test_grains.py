@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from powderbed.grains.msa import dense_greedy_cover, greedy_cover
+from powderbed.grains.msa import dense_greedy_cover, fit_radii, greedy_cover, union_errors
 from powderbed.grains.voxels import (
     discretise,
     mass_properties,
@@ -138,3 +138,38 @@ def test_lazy_greedy_matches_the_dense_matrix_greedy(capsule_cells):
 def test_smoothing_below_one_is_refused(capsule_cells):
     with pytest.raises(ValueError, match="smoothing"):
         greedy_cover(capsule_cells, 0.5)
+
+
+def test_the_covering_union_holds_every_cell_and_its_volume_is_counted(capsule_cells):
+    c = capsule_cells
+    s = greedy_cover(c, 3.0)
+    errors = union_errors(c, s)
+    assert errors["deficit"] == 0.0 and errors["excess"] > 0.05
+    cells_volume = c.inside.sum() * c.cell_volume
+    assert errors["union_volume"] == pytest.approx(cells_volume * (1 + errors["excess"]), rel=1e-12)
+
+
+@pytest.mark.parametrize("make", [_sphere, _box, _capsule])
+@pytest.mark.parametrize("smoothing", [3.0, 5.0])
+def test_fitted_radii_keep_the_grains_volume_and_shape(make, smoothing):
+    """The covering radii overshoot the surface by S_F w / 2; fitted, the
+    same spheres' union has the cells' volume to within 5 % (measured: at
+    most 4.3 % off, the flat box at S_F 5) and at most half the covering
+    union's wrong cells (measured 0.26-0.47x)."""
+    m = make()
+    cells = discretise(m.vertices, m.faces, 40)
+    covering = greedy_cover(cells, smoothing)
+    fitted = fit_radii(cells, covering)
+    assert np.array_equal(fitted.centres, covering.centres)
+    w = float(cells.width.max())
+    assert (fitted.radii >= covering.core_radii + w / 2 - 1e-12).all()
+    assert (fitted.radii <= covering.radii + 1e-12).all()
+    before, after = union_errors(cells, covering), union_errors(cells, fitted)
+    volume = cells.inside.sum() * cells.cell_volume
+    assert after["union_volume"] == pytest.approx(volume, rel=0.05)
+    assert after["excess"] + after["deficit"] <= 0.5 * (before["excess"] + before["deficit"])
+
+
+def test_at_smoothing_one_there_is_nothing_to_fit(capsule_cells):
+    covering = greedy_cover(capsule_cells, 1.0)
+    assert np.array_equal(fit_radii(capsule_cells, covering).radii, covering.radii)

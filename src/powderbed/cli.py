@@ -9,6 +9,7 @@ import numpy as np
 
 from powderbed.analysis.bed import analyse_bed
 from powderbed.dem.dump import read_dump
+from powderbed.grains.msa import RADII
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -82,6 +83,12 @@ def main(argv: list[str] | None = None) -> int:
     ms.add_argument("--cells", type=int, default=50, help="cells per direction (default 50)")
     ms.add_argument("--sf", type=float, default=5.0, help="smoothing factor S_F (default 5)")
     ms.add_argument("--density", type=float, default=1300.0, help="kg/m3 (default 1300)")
+    ms.add_argument(
+        "--radii",
+        choices=RADII,
+        default="fitted",
+        help="fitted: the union keeps the grain's shape (default); covering: the paper's R_ca + S_F w/2",
+    )
     ms.add_argument("-o", "--output", help="molecule file to write")
     args = parser.parse_args(argv)
     if args.command in ("voxelize", "msa"):
@@ -134,8 +141,8 @@ def _grain_command(args) -> int:
         if args.command == "voxelize":
             _, result = voxel_report(mesh, args.cells, args.density)
         else:
-            template, result = msa_report(
-                mesh, args.cells, args.sf, args.density, Path(args.stl).stem
+            template, result, _ = msa_report(
+                mesh, args.cells, args.sf, args.density, Path(args.stl).stem, args.radii
             )
             if args.output:
                 write_molecule(args.output, template)

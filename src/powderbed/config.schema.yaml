@@ -393,7 +393,7 @@ properties:
     description: realistic grains from SEM images (Section 4.1)
     type: object
     additionalProperties: false
-    required: [sizes, cells, smoothing, smoothing_report, mc_seed]
+    required: [sizes, cells, smoothing, radii, smoothing_report, mc_seed]
     properties:
       sizes:
         description: >-
@@ -419,6 +419,14 @@ properties:
         # S_F of the grains' multi-sphere approximation: 1 is the finest (hundreds of
         # spheres; the stability tests pour grains at it)
         x-covered: [1.0, 10.0]
+      radii:
+        description: >-
+          the molecule files' sphere radii: `fitted` (S_F picks the spheres, then each radius,
+          between R_ca + w/2 and the covering one, leaves the fewest cells wrong, so the union
+          keeps the grain's volume and shape) or `covering` (the paper's R_ca + S_F w/2, a union
+          10-40 % larger than the grain at S_F 3-5)
+        x-unit: "-"
+        enum: [fitted, covering]
       smoothing_report:
         description: S_F values whose MSA sphere counts are reported and drawn in Fig. 9 (1, 3, 5)
         x-unit: "-"

@@ -59,6 +59,7 @@ rule grain_msa:
         density=config["material"]["density"],
         smoothing=config["grains"]["smoothing"],
         report=config["grains"]["smoothing_report"],
+        radii=config["grains"]["radii"],
     script:
         "../scripts/grain_msa.py"
 

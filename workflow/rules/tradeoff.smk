@@ -94,6 +94,7 @@ rule tradeoff_msa:
         cells=config["grains"]["cells"],
         density=config["material"]["density"],
         smoothing=TRADEOFF["smoothing"],
+        radii=config["grains"]["radii"],
     script:
         "../scripts/tradeoff_msa.py"
 

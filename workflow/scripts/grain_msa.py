@@ -14,7 +14,9 @@ mesh = load_mesh(sm.input[0])
 grain = sm.wildcards.grain
 summaries, tables = [], []
 for sf in sorted(set(sm.params.report) | {sm.params.smoothing}):
-    template, summary = msa_report(mesh, sm.params.cells, sf, sm.params.density, f"grain_{grain}")
+    template, summary, covering = msa_report(
+        mesh, sm.params.cells, sf, sm.params.density, f"grain_{grain}", sm.params.radii
+    )
     summaries.append({"grain": grain, **summary})
     c = template.centres
     tables.append(
@@ -25,7 +27,8 @@ for sf in sorted(set(sm.params.report) | {sm.params.smoothing}):
                 "x": c[:, 0],
                 "y": c[:, 1],
                 "z": c[:, 2],
-                "diameter": template.diameters,
+                "diameter": template.diameters,  # the molecule's
+                "covering_diameter": 2.0 * covering.radii,  # the paper's, for Figs. 9-10
             }
         )
     )

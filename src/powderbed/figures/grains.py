@@ -9,6 +9,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+# Figs. 9-10 draw the covering spheres, as the paper does (the molecule files
+# may use fitted radii: the sphere table's `diameter`)
+DRAWN = "covering_diameter"
+
 
 def _equal_axes(ax, xyz: np.ndarray) -> None:
     centre = (xyz.max(axis=0) + xyz.min(axis=0)) / 2
@@ -39,7 +43,7 @@ def _spheres(ax, spheres: pd.DataFrame, norm, extent: float) -> None:
     """Spheres as markers whose size is their diameter on one scale for all
     panels (`extent` in µm spans a panel)."""
     xyz = spheres[["x", "y", "z"]].to_numpy() * 1e6
-    d = spheres["diameter"].to_numpy() * 1e6
+    d = spheres[DRAWN].to_numpy() * 1e6
     ax.scatter(*xyz.T, s=(d / extent * 150) ** 2, c=d, cmap="viridis", norm=norm, alpha=0.8)
     centre = (xyz.max(axis=0) + xyz.min(axis=0)) / 2
     _equal_axes(ax, np.vstack([centre - extent / 2, centre + extent / 2]))
@@ -47,10 +51,10 @@ def _spheres(ax, spheres: pd.DataFrame, norm, extent: float) -> None:
 
 def _panel_figure(groups, title_of, path, ncols) -> None:
     groups = list(groups)
-    all_d = np.concatenate([g["diameter"].to_numpy() for _, g in groups]) * 1e6
+    all_d = np.concatenate([g[DRAWN].to_numpy() for _, g in groups]) * 1e6
     norm = matplotlib.colors.Normalize(all_d.min(), all_d.max())
     extent = max(
-        float(np.ptp(g[["x", "y", "z"]].to_numpy(), axis=0).max() * 1e6 + g["diameter"].max() * 1e6)
+        float(np.ptp(g[["x", "y", "z"]].to_numpy(), axis=0).max() * 1e6 + g[DRAWN].max() * 1e6)
         for _, g in groups
     )
     nrows = int(np.ceil(len(groups) / ncols))

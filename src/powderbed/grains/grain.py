@@ -8,7 +8,7 @@ import numpy as np
 import trimesh
 
 from powderbed.grains.molecule import MassProperties, Template
-from powderbed.grains.msa import SphereSet, greedy_cover
+from powderbed.grains.msa import RADII, SphereSet, fit_radii, greedy_cover, union_errors
 from powderbed.grains.voxels import (
     Cells,
     discretise,
@@ -81,7 +81,7 @@ def table2_row(mesh: trimesh.Trimesh, n: int, density: float, seed: int) -> dict
 
 
 def msa_template(cells: Cells, spheres: SphereSet, density: float, name: str) -> Template:
-    """The rigid-body template: the MSA's spheres (covering radii), mass,
+    """The rigid-body template: the MSA's spheres (as given), mass,
     centre of mass and inertia from the stair-step cells."""
     p = mass_properties(cells, density)
     return Template(
@@ -94,20 +94,45 @@ def msa_template(cells: Cells, spheres: SphereSet, density: float, name: str) ->
     )
 
 
-def msa_report(mesh: trimesh.Trimesh, n: int, smoothing: float, density: float, name: str):
-    """Template and summary of one grain's MSA at smoothing factor `smoothing`."""
+def msa_report(
+    mesh: trimesh.Trimesh,
+    n: int,
+    smoothing: float,
+    density: float,
+    name: str,
+    radii: str = "fitted",
+) -> tuple[Template, dict, SphereSet]:
+    """Template and summary of one grain's MSA at smoothing factor
+    `smoothing`, its spheres' radii `radii` (RADII); and the covering spheres,
+    which Figs. 9-10 draw as the paper does. The summary has the union's
+    volume, excess and deficit against the cells, for both kinds of radii."""
+    if radii not in RADII:
+        raise ValueError(f"radii {radii!r}: expected one of {RADII}")
     cells = discretise(mesh.vertices, mesh.faces, n)
-    spheres = greedy_cover(cells, smoothing)
+    covering = greedy_cover(cells, smoothing)
+    spheres = fit_radii(cells, covering) if radii == "fitted" else covering
     template = msa_template(cells, spheres, density, name)
-    return template, {
-        "n_spheres": len(spheres.radii),
-        "smoothing": smoothing,
-        "volume": template.props.volume,
-        "mass": template.props.mass,
-        "inertia": template.props.inertia.tolist(),
-        "r_min": float(spheres.radii.min()),
-        "r_max": float(spheres.radii.max()),
-    }
+    union = union_errors(cells, spheres)
+    covering_union = union if spheres is covering else union_errors(cells, covering)
+    return (
+        template,
+        {
+            "n_spheres": len(spheres.radii),
+            "smoothing": smoothing,
+            "radii": radii,
+            "volume": template.props.volume,
+            "mass": template.props.mass,
+            "inertia": template.props.inertia.tolist(),
+            "union_volume": union["union_volume"],
+            "union_excess": union["excess"],
+            "union_deficit": union["deficit"],
+            "covering_union_excess": covering_union["excess"],
+            "covering_union_deficit": covering_union["deficit"],
+            "r_min": float(spheres.radii.min()),
+            "r_max": float(spheres.radii.max()),
+        },
+        covering,
+    )
 
 
 # A template's header comes from its stair-step cells, so it differs from the

@@ -1,5 +1,6 @@
 """Multi-sphere approximation by greedy covering (Section 4.1, after Li et
-al. 2015, with Haeri's stair-step cells and smoothing factor).
+al. 2015, with Haeri's stair-step cells and smoothing factor), and radii
+fitted so that the union keeps the grain's shape.
 
 Candidates sit on the internal cells, each with the radius R_ca of its
 distance to the nearest boundary cell, inflated by S_F w_cell / 2. Repeatedly
@@ -22,8 +23,18 @@ from powderbed.grains.voxels import Cells
 @dataclass(frozen=True)
 class SphereSet:
     centres: np.ndarray  # n x 3
-    radii: np.ndarray  # n, the covering radii R_ca + S_F w / 2
+    radii: np.ndarray  # n: the covering radii R_ca + S_F w / 2, or fitted ones (`fit_radii`)
     core_radii: np.ndarray  # n, R_ca
+
+
+# the molecule's radii: fitted so that the union keeps the grain's shape
+# (`fit_radii`, the default), or the paper's covering radii R_ca + S_F w / 2
+RADII = ("fitted", "covering")
+
+# the fit's sweeps over the spheres, and the radii it tries for each, evenly
+# from R_ca + w / 2 to the covering radius (more change the error by < 0.5 %)
+FIT_PASSES = 3
+FIT_STEPS = 12
 
 
 def candidates(cells: Cells, smoothing: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -183,3 +194,81 @@ def _dense_cover(points, left, centres, radii) -> list[int]:
         chosen.append(j)
         left &= ~m[:, j]
     return chosen
+
+
+class _Grid:
+    """The cells' grid padded by `reach` on every side, so that cells a
+    sphere covers outside the grain's bounding box count too."""
+
+    def __init__(self, cells: Cells, reach: float):
+        pad = int(np.ceil(reach / float(cells.width.min()))) + 1
+        self.target = np.pad(cells.inside, pad)
+        origin = cells.origin - pad * cells.width
+        self.axes = [
+            origin[k] + (np.arange(self.target.shape[k]) + 0.5) * cells.width[k] for k in range(3)
+        ]
+
+    def block(self, centre: np.ndarray, radius: float) -> tuple[slice, ...]:
+        lo = [np.searchsorted(self.axes[k], centre[k] - radius) for k in range(3)]
+        hi = [np.searchsorted(self.axes[k], centre[k] + radius, side="right") for k in range(3)]
+        return tuple(slice(a, b) for a, b in zip(lo, hi))
+
+    def ball(self, centre: np.ndarray, radius: float, block: tuple[slice, ...]) -> np.ndarray:
+        """The cells of `block` whose centre the ball holds, as 0/1 counts."""
+        d2 = [(self.axes[k][block[k]] - centre[k]) ** 2 for k in range(3)]
+        inside = d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :] <= radius**2
+        return inside.astype(np.int32)
+
+    def counts(self, spheres: SphereSet) -> np.ndarray:
+        """How many spheres hold each cell."""
+        count = np.zeros(self.target.shape, np.int32)
+        for c, r in zip(spheres.centres, spheres.radii):
+            block = self.block(c, r)
+            count[block] += self.ball(c, r, block)
+        return count
+
+
+def union_errors(cells: Cells, spheres: SphereSet) -> dict:
+    """How the spheres' union differs from the grain, counted on its cells:
+    `excess` (cells outside the grain that a sphere holds) and `deficit`
+    (cells of the grain none holds), both as fractions of the grain's cells,
+    and the union's volume (m3, its cells')."""
+    grid = _Grid(cells, float(spheres.radii.max()))
+    covered = grid.counts(spheres) > 0
+    n = int(grid.target.sum())
+    return {
+        "union_volume": float(np.count_nonzero(covered)) * cells.cell_volume,
+        "excess": np.count_nonzero(covered & ~grid.target) / n,
+        "deficit": np.count_nonzero(~covered & grid.target) / n,
+    }
+
+
+def fit_radii(cells: Cells, spheres: SphereSet) -> SphereSet:
+    """The same centres with radii that make the union match the grain: the
+    covering radii R_ca + S_F w / 2 hold every cell but reach S_F w / 2
+    beyond the surface, which makes a body at S_F = 5 about a third larger
+    than its cells. Each sphere in turn, largest first, FIT_PASSES times,
+    takes the radius between R_ca + w / 2 (it just reaches the boundary
+    cells) and its covering radius that leaves the fewest cells wrong
+    (excess + deficit) given the others."""
+    w = float(cells.width.max())
+    grid = _Grid(cells, float(spheres.radii.max()))
+    count = grid.counts(spheres)
+    low = spheres.core_radii + w / 2.0
+    radii = spheres.radii.copy()
+    for _ in range(FIT_PASSES):
+        for j in np.argsort(-spheres.radii, kind="stable"):
+            if low[j] >= spheres.radii[j]:  # S_F = 1: nothing to choose from
+                continue
+            c = spheres.centres[j]
+            block = grid.block(c, spheres.radii[j])  # holds every trial ball
+            count[block] -= grid.ball(c, radii[j], block)
+            others, target = count[block] > 0, grid.target[block]
+            trials = np.linspace(low[j], spheres.radii[j], FIT_STEPS)
+            wrong = [
+                np.count_nonzero((others | grid.ball(c, r, block).astype(bool)) != target)
+                for r in trials
+            ]
+            radii[j] = trials[int(np.argmin(wrong))]
+            count[block] += grid.ball(c, radii[j], block)
+    return SphereSet(spheres.centres, radii, spheres.core_radii)
