@@ -6,7 +6,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 
-.PHONY: setup run test test-fast lint config-docs benchmark benchmark-throughput clean
+.PHONY: setup run test test-fast lint config-docs benchmark benchmark-throughput benchmark-msa clean
 
 $(BIN)/powderbed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -40,6 +40,10 @@ benchmark: setup
 # a spreading run's throughput: the reference, before and after each speed-up (about 30 min, alone)
 benchmark-throughput: setup
 	$(BIN)/python benchmarks/bench_throughput.py
+
+benchmark-msa: setup
+	$(BIN)/pip install --quiet -e ".[bench]"
+	$(BIN)/python benchmarks/bench_msa_vs_clump.py
 
 clean:
 	rm -rf results .snakemake

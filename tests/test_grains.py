@@ -4,7 +4,13 @@ import numpy as np
 import pytest
 import trimesh
 
-from powderbed.grains.msa import dense_greedy_cover, fit_radii, greedy_cover, union_errors
+from powderbed.grains.msa import (
+    FIT_PASSES,
+    dense_greedy_cover,
+    fit_spheres,
+    greedy_cover,
+    union_errors,
+)
 from powderbed.grains.voxels import (
     discretise,
     mass_properties,
@@ -153,14 +159,16 @@ def test_the_covering_union_holds_every_cell_and_its_volume_is_counted(capsule_c
 @pytest.mark.parametrize("smoothing", [3.0, 5.0])
 def test_fitted_radii_keep_the_grains_volume_and_shape(make, smoothing):
     """The covering radii overshoot the surface by S_F w / 2; fitted, the
-    same spheres' union has the cells' volume to within 5 % (measured: at
-    most 4.3 % off, the flat box at S_F 5) and at most half the covering
-    union's wrong cells (measured 0.26-0.47x)."""
+    spheres' union has the cells' volume to within 5 % (measured: at most
+    3.9 % off, the flat box at S_F 5) and at most half the covering union's
+    wrong cells (measured 0.21-0.47x)."""
     m = make()
     cells = discretise(m.vertices, m.faces, 40)
     covering = greedy_cover(cells, smoothing)
-    fitted = fit_radii(cells, covering)
-    assert np.array_equal(fitted.centres, covering.centres)
+    fitted = fit_spheres(cells, covering)
+    # each sweep moves a centre by at most one cell along one axis
+    moved = np.abs(fitted.centres - covering.centres) / cells.width
+    assert np.allclose(moved, np.round(moved)) and (moved.sum(axis=1) <= FIT_PASSES + 1e-9).all()
     w = float(cells.width.max())
     assert (fitted.radii >= covering.core_radii + w / 2 - 1e-12).all()
     assert (fitted.radii <= covering.radii + 1e-12).all()
@@ -172,4 +180,4 @@ def test_fitted_radii_keep_the_grains_volume_and_shape(make, smoothing):
 
 def test_at_smoothing_one_there_is_nothing_to_fit(capsule_cells):
     covering = greedy_cover(capsule_cells, 1.0)
-    assert np.array_equal(fit_radii(capsule_cells, covering).radii, covering.radii)
+    assert fit_spheres(capsule_cells, covering) is covering

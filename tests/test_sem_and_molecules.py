@@ -94,6 +94,13 @@ def test_voxelize_and_msa_commands(tmp_path, capsys):
     msa = json.loads(capsys.readouterr().out)
     assert msa["n_spheres"] >= 1 and msa["r_min"] <= msa["r_max"]
     assert mol.exists()
+    # fitted by default: the union closer to the cells than the covering one
+    fitted = msa["union_excess"] + msa["union_deficit"]
+    assert msa["radii"] == "fitted" and fitted < msa["covering_union_excess"]
+    assert msa["union_volume"] == pytest.approx(msa["volume"], rel=0.05)
+    assert main(["msa", str(tmp_path / "s.stl"), "--cells", "30", "--sf", "5", "--radii", "covering"]) == 0
+    covering = json.loads(capsys.readouterr().out)
+    assert covering["union_excess"] == covering["covering_union_excess"] > fitted
 
 
 @pytest.mark.slow

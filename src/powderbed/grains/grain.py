@@ -8,7 +8,7 @@ import numpy as np
 import trimesh
 
 from powderbed.grains.molecule import MassProperties, Template
-from powderbed.grains.msa import RADII, SphereSet, fit_radii, greedy_cover, union_errors
+from powderbed.grains.msa import RADII, SphereSet, fit_spheres, greedy_cover, union_errors
 from powderbed.grains.voxels import (
     Cells,
     discretise,
@@ -110,7 +110,7 @@ def msa_report(
         raise ValueError(f"radii {radii!r}: expected one of {RADII}")
     cells = discretise(mesh.vertices, mesh.faces, n)
     covering = greedy_cover(cells, smoothing)
-    spheres = fit_radii(cells, covering) if radii == "fitted" else covering
+    spheres = fit_spheres(cells, covering) if radii == "fitted" else covering
     template = msa_template(cells, spheres, density, name)
     union = union_errors(cells, spheres)
     covering_union = union if spheres is covering else union_errors(cells, covering)
