@@ -2,6 +2,7 @@
 several keys (the schema checks each key on its own)."""
 
 import math
+from pathlib import Path
 
 import pandas as pd
 
@@ -201,3 +202,15 @@ def grain_study_blade(config: dict) -> dict:
         "a_s": round(b["a_s"] * scale, 6),
         "b_s": round(b["b_s"] * scale, 6),
     }
+
+
+def depth_map_settings(config: dict, grain: str, path: Path | str) -> dict:
+    """The pixel size and height scale (m) of `grain`'s height map at `path`,
+    from `grains.depth_maps`; refused, naming the key, when not given."""
+    settings = (config["grains"].get("depth_maps") or {}).get(grain)
+    if not settings:
+        raise ConfigError(
+            f"{path} is a height map: its scale goes in grains.depth_maps.{grain} "
+            "(pixel_size and height_scale, m)"
+        )
+    return {"pixel_size": settings["pixel_size"], "height_scale": settings["height_scale"]}

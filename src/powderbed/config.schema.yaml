@@ -419,6 +419,23 @@ properties:
         # S_F of the grains' multi-sphere approximation: 1 is the finest (hundreds of
         # spheres; the stability tests pour grains at it)
         x-covered: [1.0, 10.0]
+      depth_maps:
+        description: >-
+          the scale of each grain whose measured height map (16-bit TIFF or PNG, .npy or .csv:
+          the height of its top above the substrate per pixel, 0 off the grain) lies in
+          `resources/depth/{name}.*`: `pixel_size` (m between pixels) and `height_scale` (m per
+          unit of the map); its grain is meshed at that scale, so its `sizes` entry must match it
+          within 2 %
+        x-unit: m
+        type: object
+        propertyNames: {pattern: "^[A-Za-z0-9]+$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [pixel_size, height_scale]
+          properties:
+            pixel_size: {$ref: "#/definitions/positive"}
+            height_scale: {$ref: "#/definitions/positive"}
       radii:
         description: >-
           the molecule files' sphere radii: `fitted` (S_F picks the spheres, then each radius,

@@ -4,10 +4,11 @@ from pathlib import Path
 import pandas as pd
 from snakemake.utils import Paramspace
 
-from powderbed.config import blade_runs, grain_study_blade, scene
+from powderbed.config import blade_runs, depth_map_settings, grain_study_blade, scene
 from powderbed.fidelity import load_config
 from powderbed.finite_size import scaled_scene, study_blades
 from powderbed.fingerprint import fingerprint
+from powderbed.grains.depth import DEPTH_SUFFIXES
 from powderbed.tradeoff import bed_of, run_of, setting_config
 from powderbed.tradeoff import settings as tradeoff_settings
 
@@ -138,14 +139,39 @@ PAPER_CONFIG = load_config(
 )
 
 
+def depth_map(grain):
+    """A measured height map of the grain in resources/depth/, or None."""
+    for suffix in DEPTH_SUFFIXES:
+        path = RESOURCES / "depth" / f"{grain}{suffix}"
+        if path.exists():
+            return path
+    return None
+
+
 def grain_image(wildcards):
+    """The grain's height map (resources/depth/) or, else, its SEM image."""
+    measured = depth_map(wildcards.grain)
+    if measured is not None:
+        depth_map_settings(config, wildcards.grain, measured)  # its scale is given
+        return str(measured)
     for ext in ("png", "tif", "tiff"):
         path = RESOURCES / "sem" / f"{wildcards.grain}.{ext}"
         if path.exists():
             return str(path)
     raise ValueError(
         f"grains.sizes lists {wildcards.grain} but resources/sem/ holds no "
-        f"{wildcards.grain}.png, .tif or .tiff (nor resources/stl/ a {wildcards.grain}.stl)"
+        f"{wildcards.grain}.png, .tif or .tiff (nor resources/depth/ a height map, nor "
+        f"resources/stl/ a {wildcards.grain}.stl)"
+    )
+
+
+def depth_settings(wildcards):
+    """The height map's scale, or None for an SEM image."""
+    measured = depth_map(wildcards.grain)
+    return (
+        None
+        if measured is None
+        else depth_map_settings(config, wildcards.grain, measured)
     )
 
 

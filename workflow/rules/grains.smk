@@ -1,6 +1,7 @@
 rule grain_stl:
     """Segment the SEM image, build its depth map, mirror it and mesh the
-    closed grain at its configured size (Fig. 7)."""
+    closed grain at its configured size (Fig. 7); or mesh a measured height
+    map (resources/depth/) at its own scale."""
     input:
         grain_image,
     output:
@@ -12,6 +13,7 @@ rule grain_stl:
     params:
         code=code("grain_stl"),
         size=lambda wildcards: config["grains"]["sizes"][wildcards.grain],
+        depth=depth_settings,
     script:
         "../scripts/grain_stl.py"
 

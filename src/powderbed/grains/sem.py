@@ -95,9 +95,12 @@ def depth_map(image: np.ndarray, mask: np.ndarray, thickness: float = 0.6) -> np
     return thickness * dist.max() * dome * (0.9 + 0.2 * brightness) * corner_mask
 
 
-def mesh_from_depth(mask: np.ndarray, depth: np.ndarray) -> trimesh.Trimesh:
-    """Two quads per grain pixel, z = +d above and z = -d below, sharing the
-    silhouette's vertices (d = 0): a closed, consistently oriented mesh in
+def mesh_from_depth(
+    mask: np.ndarray, depth: np.ndarray, flat_bottom: bool = False
+) -> trimesh.Trimesh:
+    """Two quads per grain pixel, z = +d above and z = -d below (z = 0 with
+    `flat_bottom`: a grain lying on a plane, as a height map sees it), sharing
+    the silhouette's vertices (d = 0): a closed, consistently oriented mesh in
     pixel units. `mask` must be a 2x upsampled one (`np.kron` with a 2x2
     block), in which every edge between two grain pixels has an end off the
     silhouette, so no edge is shared by more than two faces."""
@@ -123,7 +126,7 @@ def mesh_from_depth(mask: np.ndarray, depth: np.ndarray) -> trimesh.Trimesh:
     vertices = np.concatenate(
         [
             np.column_stack([gx.ravel(), gy.ravel(), z]),
-            np.column_stack([gx.ravel(), gy.ravel(), -z]),
+            np.column_stack([gx.ravel(), gy.ravel(), np.zeros_like(z) if flat_bottom else -z]),
         ]
     )
     # bottom vertices on the silhouette are the top ones
