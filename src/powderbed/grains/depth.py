@@ -12,9 +12,8 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
-from scipy import ndimage
 
-from powderbed.grains.sem import ImageError, check_closed, mesh_from_depth
+from powderbed.grains.sem import ImageError, check_closed, largest_grain, mesh_from_depth
 
 # the height-map files a grain may come from, by extension
 DEPTH_SUFFIXES = (".npy", ".csv", ".tif", ".tiff", ".png")
@@ -54,16 +53,7 @@ def grain_mask(heights: np.ndarray, path: Path | str) -> np.ndarray:
             f"{path}: heights below zero (lowest {heights.min():g}): the map's zero is the "
             "substrate the grain lies on"
         )
-    labels, n = ndimage.label(heights > 0)
-    if n == 0:
-        raise ImageError(f"{path}: every height is zero: no grain")
-    largest = 1 + int(np.argmax(ndimage.sum(heights > 0, labels, range(1, n + 1))))
-    mask = ndimage.binary_fill_holes(labels == largest)
-    if mask.sum() < 50:
-        raise ImageError(f"{path}: the grain covers only {int(mask.sum())} pixels")
-    if mask[0].any() or mask[-1].any() or mask[:, 0].any() or mask[:, -1].any():
-        raise ImageError(f"{path}: the grain touches the map's border, so its outline is cut off")
-    return mask
+    return largest_grain(heights > 0, path, "every height is zero: no grain", "map's")
 
 
 def height_map_mesh(

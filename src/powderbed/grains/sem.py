@@ -68,16 +68,26 @@ def otsu_threshold(image: np.ndarray) -> float:
 def segment(image: np.ndarray, path: Path | str = "image") -> np.ndarray:
     """The grain's mask: bright pixels above Otsu's threshold, the largest
     connected component, holes filled; refuses a grain touching the border."""
-    mask = image > otsu_threshold(image)
-    labels, n = ndimage.label(mask)
+    return largest_grain(
+        image > otsu_threshold(image), path, "no grain found above the threshold", "image"
+    )
+
+
+def largest_grain(pixels: np.ndarray, path: Path | str, none: str, source: str) -> np.ndarray:
+    """The largest connected piece of `pixels`, holes filled; refused (the
+    file named) when there is `none`, when it is under 50 pixels, or when it
+    touches the border of the `source`, which cuts its outline off."""
+    labels, n = ndimage.label(pixels)
     if n == 0:
-        raise ImageError(f"{path}: no grain found above the threshold")
-    largest = 1 + int(np.argmax(ndimage.sum(mask, labels, range(1, n + 1))))
+        raise ImageError(f"{path}: {none}")
+    largest = 1 + int(np.argmax(ndimage.sum(pixels, labels, range(1, n + 1))))
     mask = ndimage.binary_fill_holes(labels == largest)
     if mask.sum() < 50:
         raise ImageError(f"{path}: the grain covers only {int(mask.sum())} pixels")
     if mask[0].any() or mask[-1].any() or mask[:, 0].any() or mask[:, -1].any():
-        raise ImageError(f"{path}: the grain touches the image border, so its outline is cut off")
+        raise ImageError(
+            f"{path}: the grain touches the {source} border, so its outline is cut off"
+        )
     return mask
 
 
