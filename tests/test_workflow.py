@@ -528,3 +528,68 @@ def test_tradeoff_target_tabulates_every_setting_against_the_reference(finished)
     assert (msa["n_spheres"].diff().dropna() < 0).all()
     assert (msa["volume_error"] > 0).all()
     assert (finished / "results/figures/tradeoff.png").stat().st_size > 10_000
+
+
+def _scratch_workflow(tmp_path: Path) -> Path:
+    """A copy of the workflow, so a test can put a user's inputs in its resources/."""
+    copy_root = tmp_path / "workflow_copy"
+    copy_root.mkdir()
+    for part in ("Snakefile", "workflow", "config", "resources"):
+        source = ROOT / part
+        if source.is_dir():
+            shutil.copytree(source, copy_root / part)
+        else:
+            shutil.copy(source, copy_root / part)
+    return copy_root
+
+
+def test_a_users_stl_and_height_map_go_through_the_grain_chain(tmp_path):
+    import trimesh
+
+    root = _scratch_workflow(tmp_path)
+    capsule = trimesh.creation.capsule(height=1.0, radius=0.5, count=[32, 32])
+    capsule.apply_scale(1e-4)
+    (root / "resources/stl").mkdir(exist_ok=True)
+    capsule.export(root / "resources/stl/mine.stl")
+    # a hemisphere of radius 50 um on the substrate, pixels 1 um apart
+    y, x = np.mgrid[0:121, 0:121] - 60.0
+    (root / "resources/depth").mkdir()
+    np.save(root / "resources/depth/dome.npy", np.sqrt(np.clip(2500.0 - x**2 - y**2, 0.0, None)))
+    config = copy.deepcopy(TEST_CONFIG)
+    config["grains"]["sizes"] = {"mine": 2e-4, "dome": 1e-4}
+    work = tmp_path / "run"
+    work.mkdir()
+    targets = ["results/templates/grain_mine.mol", "results/templates/grain_dome.mol"]
+    snakefile = ["--snakefile", str(root / "Snakefile")]
+
+    def run(*args):
+        path = work / "config.yaml"
+        path.write_text(yaml.safe_dump(config))
+        return subprocess.run(
+            [*SNAKEMAKE, *snakefile, "--directory", str(work), "--configfile", str(path), *args],
+            capture_output=True,
+            text=True,
+            cwd=root,
+        )
+
+    # the height map's scale is missing: refused before any job, naming the key
+    refused = run("--cores", "1", *targets)
+    assert refused.returncode != 0 and "grains.depth_maps.dome" in refused.stdout + refused.stderr
+    assert not (work / "results/grains").exists()
+    config["grains"]["depth_maps"] = {"dome": {"pixel_size": 1e-6, "height_scale": 1e-6}}
+    done = run("--cores", "1", *targets)
+    assert done.returncode == 0, done.stderr[-3000:]
+    msa = {
+        name: next(
+            s
+            for s in json.loads((work / f"results/grains/{name}/msa.json").read_text())
+            if s["smoothing"] == config["grains"]["smoothing"]
+        )
+        for name in ("mine", "dome")
+    }
+    # each template has its input's volume to the discretisation error (20 cells a side)
+    assert msa["mine"]["volume"] == pytest.approx(capsule.volume, rel=0.05)
+    assert msa["dome"]["volume"] == pytest.approx(2 / 3 * np.pi * (50e-6) ** 3, rel=0.05)
+    # the user's STL entered the chain as it is: no reconstruction of it
+    assert not (work / "results/grains/mine/grain.stl").exists()
+    assert (work / "results/grains/dome/grain.stl").exists()
