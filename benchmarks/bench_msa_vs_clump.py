@@ -92,7 +92,9 @@ def shapes(config: dict) -> dict:
     for mesh in built.values():
         mesh.apply_scale(SCALE)
     for name in list(config["grains"]["sizes"])[:2]:
-        built[name] = reconstruct(ROOT / "resources/sem" / f"{name}.png", config["grains"]["sizes"][name])
+        built[name] = reconstruct(
+            ROOT / "resources/sem" / f"{name}.png", config["grains"]["sizes"][name]
+        )
     for mesh in built.values():
         mesh.apply_translation(-(mesh.bounds[0] + mesh.bounds[1]) / 2.0)
     return built
@@ -151,7 +153,9 @@ def main() -> None:
             n = len(covering.radii)
             cover_err = sum(errors(reference, covering.centres, covering.radii))
             fit_err = sum(errors(reference, fitted.centres, fitted.radii))
-            accuracy = max(accuracy, abs(fit_err - sum(errors(coarse, fitted.centres, fitted.radii))))
+            accuracy = max(
+                accuracy, abs(fit_err - sum(errors(coarse, fitted.centres, fitted.radii)))
+            )
             best = None
             start = time.perf_counter()
             for overlap in OVERLAPS:
@@ -166,7 +170,9 @@ def main() -> None:
                 + ("" if best[2] == n else f"  (CLUMP stopped at {best[2]} spheres)"),
                 flush=True,
             )
-        print(f"{'':20s} grid accuracy of the errors: {accuracy:.4f} ({COARSE_REF}^3 against {REF_CELLS}^3)")
+        print(
+            f"{'':20s} grid accuracy of the errors: {accuracy:.4f} ({COARSE_REF}^3 against {REF_CELLS}^3)"
+        )
 
 
 if __name__ == "__main__":

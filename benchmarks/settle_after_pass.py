@@ -48,7 +48,9 @@ CASES = {
 
 def sections_of(config: dict, mix: str, seed: int, settle: float) -> dict:
     s = scene(config, mix, seed)
-    sections = {k: copy.deepcopy(config[k]) for k in ("material", "contact", "blade", "roller", "run")}
+    sections = {
+        k: copy.deepcopy(config[k]) for k in ("material", "contact", "blade", "roller", "run")
+    }
     sections.update({k: copy.deepcopy(s[k]) for k in ("domain", "bed", "spreading")})
     sections["spreading"]["settle_time"] = settle
     return sections
@@ -83,7 +85,9 @@ def spread_case(config: dict, case: str, bed: Path, out: Path, settle: float, sl
                 else next(r for r in config["sweep"] if r["n_s"] == 5.0),
             }[mix]
             blade_run(sections, {**row, "velocity": velocity}, bed, out)
-    run = measure_spread(out, scene(config, mix, seed)["analysis"], config["material"]["sphere_diameter"])
+    run = measure_spread(
+        out, scene(config, mix, seed)["analysis"], config["material"]["sphere_diameter"]
+    )
     return {**json.loads((out / "run.json").read_text()), **run}
 
 

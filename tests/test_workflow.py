@@ -127,7 +127,9 @@ def test_grain_study_keeps_every_replicate_of_both_spreaders(finished):
     # through the settle that the run's steps include
     settle = study["settle_time"]
     assert settle > 0
-    assert (grains["steps"] * grains["timestep"] - grains["duration"] - settle).abs().max() < 2 * grains["timestep"].max()
+    assert (
+        grains["steps"] * grains["timestep"] - grains["duration"] - settle
+    ).abs().max() < 2 * grains["timestep"].max()
     expected = grains["velocity"] * grains["duration"]
     assert (grains["spreader_travel"] / expected).between(0.999, 1.001).all()
 
