@@ -96,10 +96,11 @@ def run_in_segments(
     launcher: str = LOCAL_LAUNCHER,
 ) -> int | None:
     """Run from step `first` in segments ending at `ends` (the last is the
-    run's end; `segment_ends`, module docstring); `deck_of(segment)` gives a segment's LAMMPS deck, to which
-    this adds the writing of its checkpoint. Returns the step it resumed
-    from, None for a run from its start. The checkpoint folder stays for the
-    caller to collect per-segment files from (`discard_checkpoints`)."""
+    run's end; `segment_ends`, module docstring); `deck_of(segment)` gives a
+    segment's LAMMPS deck, to which this adds the writing of its checkpoint.
+    Returns the step it resumed from, None for a run from its start. The
+    checkpoint folder stays for the caller to collect per-segment files from
+    (`discard_checkpoints`)."""
     workdir, log = Path(workdir), Path(log).resolve()
     folder = workdir / CHECKPOINT_DIR
     planned = segments(first, ends, folder)

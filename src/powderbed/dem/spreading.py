@@ -38,7 +38,7 @@ class Pass:
     # s: then the spreader stands still this long. The layer it has just left
     # is still moving when it stops (the box's far end was spread a few ms
     # before): measured by benchmarks/settle_after_pass.py
-    settle: float = 0.0
+    settle: float
 
     @classmethod
     def from_config(cls, spreading: dict, domain: dict, diameter: float) -> "Pass":
@@ -80,7 +80,9 @@ class Spreader(ABC):
         the neighbour exclusions of the particles' own bodies (PARTICLES)."""
 
     @abstractmethod
-    def hold_commands(self, scene: Scene, start_y: float, held_y: float, bed: BedSummary) -> list[str]:
+    def hold_commands(
+        self, scene: Scene, start_y: float, held_y: float, bed: BedSummary
+    ) -> list[str]:
         """Its LAMMPS commands while it stands still after its pass, its
         lowest point at y = `held_y` (it started at `start_y`); a segment of
         the settle always starts from a checkpoint, which holds its atoms."""

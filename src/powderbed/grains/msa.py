@@ -71,13 +71,13 @@ class _Balls:
         return tuple(slice(a, b) for a, b in zip(self.lo[j], self.hi[j]))
 
     def mask(self, j: int) -> np.ndarray:
-        d2 = [
-            (self.axes[k][self.lo[j, k] : self.hi[j, k]] - self.centres[j, k]) ** 2
-            for k in range(3)
-        ]
-        return (
-            d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :] <= self.radii[j] ** 2
-        )
+        return _squared_distances(self.axes, self.centres[j], self.block(j)) <= self.radii[j] ** 2
+
+
+def _squared_distances(axes: list, centre: np.ndarray, block: tuple[slice, ...]) -> np.ndarray:
+    """Squared distances from `centre` of the cell centres of `block` (of the grid on `axes`)."""
+    d2 = [(axes[k][block[k]] - centre[k]) ** 2 for k in range(3)]
+    return d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :]
 
 
 def _block_sums(a: np.ndarray) -> np.ndarray:
@@ -215,15 +215,10 @@ class _Grid:
         hi = [np.searchsorted(self.axes[k], centre[k] + radius, side="right") for k in range(3)]
         return tuple(slice(a, b) for a, b in zip(lo, hi))
 
-    def distances2(self, centre: np.ndarray, block: tuple[slice, ...]) -> np.ndarray:
-        """Squared distances of the cell centres of `block` from `centre`."""
-        d2 = [(self.axes[k][block[k]] - centre[k]) ** 2 for k in range(3)]
-        return d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :]
-
     def add(self, count: np.ndarray, centre: np.ndarray, radius: float, sign: int = 1) -> None:
         """Add (sign -1: remove) one sphere to the cells' cover counts."""
         block = self.block(centre, radius)
-        count[block] += sign * (self.distances2(centre, block) <= radius**2)
+        count[block] += sign * (_squared_distances(self.axes, centre, block) <= radius**2)
 
     def counts(self, spheres: SphereSet) -> np.ndarray:
         """How many spheres hold each cell."""
@@ -277,7 +272,7 @@ def fit_spheres(cells: Cells, spheres: SphereSet) -> SphereSet:
                 c = centres[j] + shift
                 block = grid.block(c, trials[-1])  # holds every trial ball
                 others, target = count[block] > 0, grid.target[block]
-                d2 = grid.distances2(c, block)
+                d2 = _squared_distances(grid.axes, c, block)
                 # cells outside the block are the same for every trial
                 wrong_without = np.count_nonzero(others != target)
                 for r in trials:

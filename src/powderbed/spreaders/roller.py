@@ -43,9 +43,7 @@ class Roller(Spreader):
     kind = "roller"
 
     @classmethod
-    def from_config(
-        cls, velocity: float, roller: dict, gap: float, diameter: float
-    ) -> "Roller":
+    def from_config(cls, velocity: float, roller: dict, gap: float, diameter: float) -> "Roller":
         """The config's `roller` (radius in sphere diameters) at `gap` [D]."""
         return cls(
             radius=roller["radius"] * diameter,
@@ -115,10 +113,8 @@ class Roller(Spreader):
             "# the roller stands still where its pass ended, no longer turning",
             # the thermo column keeps the distance it travelled
             f"variable {ROLLER_DISPLACEMENT} equal {fmt(held_y - start_y)}",
-            f"region roller cylinder x {fmt(held_y)} {fmt(self.axis_z)} {fmt(self.radius)} "
-            "INF INF side out units box",
             # the same fix ID: the wall's contact histories carry on from the checkpoint
-            scene.contact.region_wall_command("roller", PARTICLES, "roller"),
+            *self._wall(scene.contact, PARTICLES, held_y, motion=""),
         ]
 
     def thermo_columns(self) -> list[str]:
@@ -136,9 +132,21 @@ class Roller(Spreader):
             f"variable {ROLLER_DISPLACEMENT} equal vdisplace(0.0,{fmt(self.velocity)})",
             f"variable roller_angle equal vdisplace(0.0,{fmt(self.angular_velocity)})",
             # rotate's point moves with the region's displacement
+            *self._wall(
+                contact,
+                group,
+                axis_y,
+                motion=f"move NULL v_{ROLLER_DISPLACEMENT} NULL "
+                f"rotate v_roller_angle 0.0 {fmt(axis_y)} {fmt(self.axis_z)} 1 0 0 ",
+            ),
+        ]
+
+    def _wall(self, contact: ContactModel, group: str, axis_y: float, motion: str) -> list[str]:
+        """The cylinder region, its axis at y = `axis_y` (`motion`: its move and
+        rotate keywords, if any), and the granular wall fix on it."""
+        return [
             f"region roller cylinder x {fmt(axis_y)} {fmt(self.axis_z)} {fmt(self.radius)} "
-            f"INF INF side out move NULL v_{ROLLER_DISPLACEMENT} NULL "
-            f"rotate v_roller_angle 0.0 {fmt(axis_y)} {fmt(self.axis_z)} 1 0 0 units box",
+            f"INF INF side out {motion}units box",
             contact.region_wall_command("roller", group, "roller"),
         ]
 
