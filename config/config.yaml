@@ -82,6 +82,7 @@ grains:                     # realistic grains from SEM images (Section 4.1)
     grain5: 1.875e-4
     grain6: 2.125e-4
   cells: 50                 # stair-step cells per direction of each bounding box
+  profile: flat_top         # depth of an SEM image's grain: flat_top (a milled fragment) or dome (rounded)
   radii: fitted             # fitted: the union keeps the grain's shape; covering: the paper's R_ca + S_F w/2
   depth_maps: {}            # {name: {pixel_size: m, height_scale: m per unit}} of measured maps in resources/depth/
   smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported

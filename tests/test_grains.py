@@ -1,6 +1,7 @@
 """Stair-step discretisation (Eq. 8-10), Moller-Trumbore and the greedy MSA."""
 
 import numpy as np
+import pandas as pd
 import pytest
 import trimesh
 
@@ -181,3 +182,30 @@ def test_fitted_radii_keep_the_grains_volume_and_shape(make, smoothing):
 def test_at_smoothing_one_there_is_nothing_to_fit(capsule_cells):
     covering = greedy_cover(capsule_cells, 1.0)
     assert fit_spheres(capsule_cells, covering) is covering
+
+
+def test_fig10_draws_each_grain_across_most_of_its_panel(tmp_path):
+    """Six 200 µm rods of five spheres: in every panel of the 2 x 3 grid the
+    drawn grain spans at least half the panel's width."""
+    from PIL import Image
+
+    from powderbed.figures.grains import plot_grains
+
+    x = np.linspace(-80e-6, 80e-6, 5)
+    spheres = pd.DataFrame(
+        {
+            "grain": np.repeat([f"grain{k}" for k in range(1, 7)], 5),
+            "x": np.tile(x, 6),
+            "y": 0.0,
+            "z": 0.0,
+            "covering_diameter": 40e-6,
+        }
+    )
+    plot_grains(spheres, tmp_path / "fig10.png")
+    image = np.asarray(Image.open(tmp_path / "fig10.png").convert("L"))
+    panels = image[: int(image.shape[0] * 6.4 / 7.4)]  # above the colour bar's inch
+    for row in np.array_split(panels, 2, axis=0):
+        for panel in np.array_split(row, 3, axis=1):
+            # below the panel's title
+            drawn = np.nonzero((panel[panel.shape[0] // 10 :] < 200).any(axis=0))[0]
+            assert np.ptp(drawn) > 0.5 * panel.shape[1]

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import trimesh
 from PIL import Image
+from scipy.spatial import ConvexHull
 
 from powderbed.cli import main
 from powderbed.dem.engine import LammpsError, check_molecule_file
@@ -14,7 +15,7 @@ from powderbed.dem.rainfall import pour_bed
 from powderbed.fidelity import load_config
 from powderbed.grains.grain import MeshError, check_molecule_against_stl, load_mesh, msa_report
 from powderbed.grains.molecule import read_molecule, write_molecule
-from powderbed.grains.sem import ImageError, reconstruct, synthetic_sem
+from powderbed.grains.sem import ImageError, depth_map, reconstruct, segment, synthetic_sem
 from tests.conftest import RHO, ROOT
 
 
@@ -37,6 +38,33 @@ def test_reconstruction_is_closed_and_sized(grain_png):
 def test_generator_is_deterministic():
     assert np.array_equal(synthetic_sem(seed=5), synthetic_sem(seed=5))
     assert not np.array_equal(synthetic_sem(seed=5), synthetic_sem(seed=6))
+
+
+@pytest.mark.parametrize("aspect_ratio", [1.5, 2.0, 2.5])
+def test_a_synthetic_grain_has_its_aspect_ratio_and_a_convex_outline(aspect_ratio):
+    mask = segment(synthetic_sem(seed=4, aspect_ratio=aspect_ratio) / 255.0)
+    pixels = np.argwhere(mask).astype(float)
+    _, axes = np.linalg.eigh(np.cov((pixels - pixels.mean(axis=0)).T))
+    width, length = np.ptp(pixels @ axes, axis=0)
+    assert length / width == pytest.approx(aspect_ratio, rel=0.1)
+    # a fracture fragment: it fills its convex hull (pixel centres' hull,
+    # so the outline's half pixel is left out)
+    assert mask.sum() > 0.98 * ConvexHull(pixels).volume
+
+
+def test_a_flat_top_is_flat_where_a_dome_is_round():
+    """On a disc, the flat top is at full depth over the inner half of the
+    radius (a quarter of the area), the dome only at its centre; both are
+    zero on the silhouette and equally deep."""
+    y, x = np.mgrid[0:120, 0:120] - 59.5
+    mask = np.hypot(x, y) < 40
+    image = np.full(mask.shape, 0.5)
+    flat, dome = (depth_map(image, mask, profile) for profile in ("flat_top", "dome"))
+    assert flat.max() == pytest.approx(dome.max(), rel=1e-9)
+    at_full_depth = [(d > 0.99 * d.max()).sum() / mask.sum() for d in (flat, dome)]
+    assert at_full_depth[0] == pytest.approx(0.25, abs=0.03) and at_full_depth[1] < 0.01
+    with pytest.raises(ValueError, match="profile 'cone'"):
+        depth_map(image, mask, "cone")
 
 
 @pytest.mark.parametrize(
@@ -98,7 +126,10 @@ def test_voxelize_and_msa_commands(tmp_path, capsys):
     fitted = msa["union_excess"] + msa["union_deficit"]
     assert msa["radii"] == "fitted" and fitted < msa["covering_union_excess"]
     assert msa["union_volume"] == pytest.approx(msa["volume"], rel=0.05)
-    assert main(["msa", str(tmp_path / "s.stl"), "--cells", "30", "--sf", "5", "--radii", "covering"]) == 0
+    assert (
+        main(["msa", str(tmp_path / "s.stl"), "--cells", "30", "--sf", "5", "--radii", "covering"])
+        == 0
+    )
     covering = json.loads(capsys.readouterr().out)
     assert covering["union_excess"] == covering["covering_union_excess"] > fitted
 
@@ -167,7 +198,9 @@ def test_a_molecule_file_lammps_refuses_is_named_with_lammps_reason(tmp_path, gr
 def test_mass_properties_that_disagree_with_the_stl_are_refused(tmp_path, grain_files):
     stl, _, template = grain_files
     p = template.props
-    heavier = replace(template, props=replace(p, mass=1.1 * p.mass, inertia=1.1 * p.inertia))
+    # 10 % heavier than the STL's own mass (the cells' differs from it by ~1 %)
+    heavy = 1.1 * RHO * load_mesh(stl).volume / p.mass
+    heavier = replace(template, props=replace(p, mass=heavy * p.mass, inertia=1.1 * p.inertia))
     with pytest.raises(ValueError, match="disagree with .*grain.stl.*mass off by 10 %"):
         check_molecule_against_stl(heavier, stl, RHO)
 

@@ -393,7 +393,7 @@ properties:
     description: realistic grains from SEM images (Section 4.1)
     type: object
     additionalProperties: false
-    required: [sizes, cells, smoothing, radii, smoothing_report, mc_seed]
+    required: [sizes, cells, smoothing, profile, radii, smoothing_report, mc_seed]
     properties:
       sizes:
         description: >-
@@ -436,6 +436,15 @@ properties:
           properties:
             pixel_size: {$ref: "#/definitions/positive"}
             height_scale: {$ref: "#/definitions/positive"}
+      profile:
+        description: >-
+          the depth the single-image reconstruction gives an SEM image's grain, from its
+          silhouette: `flat_top` (a table whose rounded rim rises over the outer half of the
+          way to the deepest point, as an impact-milled fragment lying on a facet) or `dome`
+          (rising all the way, as a rounded grain); both 0.6 times the grain's half width
+          deep, brighter regions up to 20 % higher
+        x-unit: "-"
+        enum: [flat_top, dome]
       radii:
         description: >-
           the molecule files' sphere radii: `fitted` (S_F picks the spheres, then each radius,

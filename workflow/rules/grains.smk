@@ -13,6 +13,7 @@ rule grain_stl:
     params:
         code=code("grain_stl"),
         size=lambda wildcards: config["grains"]["sizes"][wildcards.grain],
+        profile=config["grains"]["profile"],
         depth=depth_settings,
     script:
         "../scripts/grain_stl.py"

@@ -8,7 +8,7 @@ from powderbed.grains.sem import reconstruct
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
 if sm.params.depth is None:
-    mesh = reconstruct(sm.input[0], sm.params.size)
+    mesh = reconstruct(sm.input[0], sm.params.size, sm.params.profile)
 else:
     mesh = height_map_mesh(sm.input[0], size=sm.params.size, **sm.params.depth)
 mesh.export(sm.output[0])

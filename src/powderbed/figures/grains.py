@@ -12,6 +12,8 @@ import pandas as pd  # noqa: E402
 # Figs. 9-10 draw the covering spheres, as the paper does (the molecule files
 # may use fitted radii: the sphere table's `diameter`)
 DRAWN = "covering_diameter"
+# high, so the spheres' colours (their diameters) stay readable in the shade
+LIGHT = matplotlib.colors.LightSource(azdeg=315, altdeg=65)
 
 
 def _equal_axes(ax, xyz: np.ndarray) -> None:
@@ -40,13 +42,20 @@ def plot_cells(cells: pd.DataFrame, path: Path | str) -> None:
 
 
 def _spheres(ax, spheres: pd.DataFrame, norm, extent: float) -> None:
-    """Spheres as markers whose size is their diameter on one scale for all
-    panels (`extent` in µm spans a panel)."""
+    """The spheres as shaded surfaces, coloured by diameter, in a cube
+    `extent` (µm) wide around the grain, one scale for all panels."""
     xyz = spheres[["x", "y", "z"]].to_numpy() * 1e6
     d = spheres[DRAWN].to_numpy() * 1e6
-    ax.scatter(*xyz.T, s=(d / extent * 150) ** 2, c=d, cmap="viridis", norm=norm, alpha=0.8)
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 16), np.linspace(0, np.pi, 9))
+    unit = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
+    colours = matplotlib.colormaps["viridis"](norm(d))
+    for centre, diameter, colour in zip(xyz, d, colours):
+        x, y, z = centre[:, None, None] + diameter / 2 * unit
+        ax.plot_surface(x, y, z, color=colour, linewidth=0, lightsource=LIGHT)
     centre = (xyz.max(axis=0) + xyz.min(axis=0)) / 2
     _equal_axes(ax, np.vstack([centre - extent / 2, centre + extent / 2]))
+    # mplot3d leaves a wide margin round its cube: zoom it to fill the panel
+    ax.set_box_aspect((1, 1, 1), zoom=1.9)
 
 
 def _panel_figure(groups, title_of, path, ncols) -> None:
@@ -58,13 +67,17 @@ def _panel_figure(groups, title_of, path, ncols) -> None:
         for _, g in groups
     )
     nrows = int(np.ceil(len(groups) / ncols))
-    fig = plt.figure(figsize=(3.2 * ncols, 3.2 * nrows + 0.6))
+    height = 3.2 * nrows + 1.0  # inches: the panels, and the colour bar below them
+    fig = plt.figure(figsize=(3.2 * ncols, height))
     for k, (key, g) in enumerate(groups):
         ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d")
         _spheres(ax, g, norm, extent)
         ax.set_title(title_of(key, g), fontsize=9)
+    fig.subplots_adjust(left=0, right=1, top=1 - 0.25 / height, bottom=1.0 / height, wspace=0)
     sm = matplotlib.cm.ScalarMappable(norm=norm, cmap="viridis")
-    fig.colorbar(sm, ax=fig.axes, orientation="horizontal", fraction=0.05, label="D (µm)")
+    bar = fig.add_axes((0.2, 0.55 / height, 0.6, 0.12 / height))
+    label = f"sphere diameter D (µm); each panel is {extent:.0f} µm wide"
+    fig.colorbar(sm, cax=bar, orientation="horizontal", label=label)
     fig.savefig(path, dpi=150)
     plt.close(fig)
 

@@ -2,7 +2,7 @@
 
 The grain is segmented (Otsu threshold, largest component, holes filled), a
 depth map is built from the image (the distance to the silhouette sets the
-dome, the brightness modulates it), and the depth is replicated symmetrically
+profile, a flat top with a rounded rim or a dome; the brightness modulates it), and the depth is replicated symmetrically
 about the image plane: the top surface z = +d and the bottom z = -d meet on the
 silhouette, where d = 0, so the mesh is closed by construction.
 """
@@ -12,32 +12,65 @@ from pathlib import Path
 import numpy as np
 import trimesh
 from scipy import ndimage
+from scipy.spatial import ConvexHull
 
 
 class ImageError(ValueError):
     """An image no grain can be reconstructed from; names the file."""
 
 
-def synthetic_sem(seed: int, size: int = 160) -> np.ndarray:
-    """A deterministic SEM-like image of one impact-milled grain: an irregular
-    rounded silhouette, bright on a dark background, lit from one side, with
-    charging halo and shot noise (uint8)."""
+def synthetic_sem(seed: int, aspect_ratio: float = 1.5, size: int = 160) -> np.ndarray:
+    """A deterministic SEM-like image of one impact-milled grain (uint8): an
+    angular outline `aspect_ratio` times as long as it is wide, flat facets
+    shaded by their tilt towards a light from one side, a charging halo and
+    shot noise."""
     rng = np.random.default_rng(seed)
-    y, x = np.mgrid[0:size, 0:size] - size / 2.0
-    theta = np.arctan2(y, x)
-    radius = 0.28 * size * (1.0 + 0.15 * rng.uniform(-1, 1))
-    shape = np.ones_like(theta)
-    for k in range(2, 7):
-        shape += rng.uniform(0.02, 0.12) / k**0.5 * np.cos(k * theta + rng.uniform(0, 2 * np.pi))
-    stretch = rng.uniform(1.0, 1.6)
-    rho = np.hypot(x / stretch, y) / (radius * shape)
-    grain = ndimage.gaussian_filter((rho < 1.0).astype(float), 2.0)
-    dome = np.sqrt(np.clip(1.0 - rho**2, 0.0, 1.0))
-    light = 0.55 + 0.35 * dome + 0.15 * np.clip(-(x + y) / size, -1, 1)
+    corners = _angular_outline(rng, aspect_ratio, 0.62 * size)
+    y, x = np.mgrid[0:size, 0:size] - size / 2.0 + 0.5
+    top = _faceted_top(rng, corners, x, y)
+    grain = ndimage.gaussian_filter((top > 0).astype(float), 1.0)
+    gy, gx = np.gradient(top)
+    light = np.array([-0.5, -0.5, 0.7]) / np.linalg.norm([-0.5, -0.5, 0.7])
+    facing = np.clip((light[2] - gx * light[0] - gy * light[1]) / np.sqrt(1 + gx**2 + gy**2), 0, 1)
     texture = ndimage.gaussian_filter(rng.normal(0, 1, (size, size)), 1.5)
-    image = 20 + grain * (170 * light + 12 * texture) + 25 * ndimage.gaussian_filter(grain, 6)
-    image += rng.normal(0, 6, (size, size))
+    image = 20 + grain * (100 + 110 * ndimage.gaussian_filter(facing, 0.7) + 10 * texture)
+    image += 25 * ndimage.gaussian_filter(grain, 6) + rng.normal(0, 6, (size, size))
     return np.clip(image, 0, 255).astype(np.uint8)
+
+
+def _angular_outline(rng: np.random.Generator, aspect_ratio: float, length: float) -> np.ndarray:
+    """Corners of a convex polygon (a fracture fragment's outline), centred,
+    `length` long and `aspect_ratio` times as long as wide along its principal
+    axes, turned by a random angle."""
+    angle = np.sort(rng.uniform(0, 2 * np.pi, int(rng.integers(7, 11))))
+    r = rng.uniform(0.75, 1.0, angle.size)
+    points = np.column_stack([r * np.cos(angle), r * np.sin(angle)])
+    points = points[ConvexHull(points).vertices]
+    points -= points.mean(axis=0)
+    _, axes = np.linalg.eigh(np.cov(points.T))
+    along = points @ axes  # minor, major
+    width, long = np.ptp(along, axis=0)
+    along[:, 1] *= aspect_ratio * width / long
+    along *= length / np.ptp(along[:, 1])
+    turn = rng.uniform(0, np.pi)
+    rotation = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
+    return along @ rotation.T
+
+
+def _faceted_top(
+    rng: np.random.Generator, corners: np.ndarray, x: np.ndarray, y: np.ndarray
+) -> np.ndarray:
+    """Height of a faceted top over the polygon `corners` (0 outside): one
+    plane of its own slope rising from each edge, cut flat at a table."""
+    centre = corners.mean(axis=0)
+    heights = []
+    for a, b in zip(corners, np.roll(corners, -1, axis=0)):
+        inward = np.array([b[1] - a[1], a[0] - b[0]]) / np.hypot(*(b - a))
+        if np.dot(centre - a, inward) < 0:
+            inward = -inward
+        heights.append(rng.uniform(0.8, 1.6) * ((x - a[0]) * inward[0] + (y - a[1]) * inward[1]))
+    roof = np.clip(np.min(heights, axis=0), 0, None)
+    return np.minimum(roof, rng.uniform(0.35, 0.5) * roof.max())
 
 
 def read_image(path: Path | str) -> np.ndarray:
@@ -91,18 +124,32 @@ def largest_grain(pixels: np.ndarray, path: Path | str, none: str, source: str) 
     return mask
 
 
-def depth_map(image: np.ndarray, mask: np.ndarray, thickness: float = 0.6) -> np.ndarray:
-    """Half-thickness (in pixels) at each pixel corner: a dome over the
-    silhouette, `thickness` times the grain's half width at its deepest point,
-    brighter regions (facing the detector) raised by up to 20 %, and exactly
-    zero on the silhouette."""
+# the depth profiles across a grain from its silhouette: `flat_top`, a table
+# whose rounded rim rises over the outer RIM_WIDTH of the distance to the
+# deepest point (an impact-milled fragment lying on a facet), or `dome`, rising
+# all the way (a rounded, atomised grain)
+PROFILES = ("flat_top", "dome")
+RIM_WIDTH = 0.5
+
+
+def depth_map(
+    image: np.ndarray, mask: np.ndarray, profile: str = "flat_top", thickness: float = 0.6
+) -> np.ndarray:
+    """Half-thickness (in pixels) at each pixel corner: the `profile` over
+    the silhouette, `thickness` times the grain's half width at its deepest
+    point, brighter regions (facing the detector) raised by up to 20 %, so a
+    facet's brightness shows in its height, and exactly zero on the
+    silhouette."""
+    if profile not in PROFILES:
+        raise ValueError(f"profile {profile!r}: expected one of {PROFILES}")
     corner_mask = np.zeros((mask.shape[0] + 1, mask.shape[1] + 1), bool)
     # a corner is inside when all four pixels around it are
     corner_mask[1:-1, 1:-1] = mask[:-1, :-1] & mask[1:, :-1] & mask[:-1, 1:] & mask[1:, 1:]
     dist = ndimage.distance_transform_edt(corner_mask)
-    dome = np.sqrt(dist / dist.max())
+    rise = dist.max() * (RIM_WIDTH if profile == "flat_top" else 1.0)
+    shape = np.sqrt(np.minimum(dist / rise, 1.0))
     brightness = np.pad(ndimage.gaussian_filter(image, 2.0), ((0, 1), (0, 1)), mode="edge")
-    return thickness * dist.max() * dome * (0.9 + 0.2 * brightness) * corner_mask
+    return thickness * dist.max() * shape * (0.9 + 0.2 * brightness) * corner_mask
 
 
 def mesh_from_depth(
@@ -159,15 +206,15 @@ def check_closed(mesh: trimesh.Trimesh, path: Path | str) -> None:
         raise ImageError(f"{path}: the mesh encloses no volume")
 
 
-def reconstruct(image_path: Path | str, size: float) -> trimesh.Trimesh:
+def reconstruct(image_path: Path | str, size: float, profile: str = "flat_top") -> trimesh.Trimesh:
     """The grain of an SEM image as a closed mesh whose largest extent is
-    `size` (m); built in pixel units and scaled last (trimesh's tolerances
-    are absolute)."""
+    `size` (m), its depth the `profile` (PROFILES); built in pixel units and
+    scaled last (trimesh's tolerances are absolute)."""
     image = read_image(image_path)
     mask = segment(image, image_path)
     fine_image = np.kron(image, np.ones((2, 2)))
     fine_mask = np.kron(mask, np.ones((2, 2), bool))
-    mesh = mesh_from_depth(fine_mask, depth_map(fine_image, fine_mask))
+    mesh = mesh_from_depth(fine_mask, depth_map(fine_image, fine_mask, profile))
     check_closed(mesh, image_path)
     mesh.apply_translation(-mesh.bounds.mean(axis=0))
     mesh.apply_scale(size / float(np.max(mesh.extents)))
