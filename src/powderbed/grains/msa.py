@@ -6,12 +6,12 @@ Candidates sit on the internal cells, each with the radius R_ca of its
 distance to the nearest boundary cell, inflated by S_F w_cell / 2. Repeatedly
 the candidate covering the most still-uncovered cells is accepted, until every
 cell is covered. The paper's N x N_int 0/1 matrix is never built: a
-candidate's cells are a ball query on a k-d tree, made when it is evaluated,
-and the selection is lazy: gains only fall as cells get covered, so a
-candidate whose re-evaluated gain still tops the heap is the best one.
+candidate's cells are one offset table per radius on the cell grid, counted
+when needed, and the selection is lazy: gains only fall as cells get covered,
+and only for balls that reach the accepted one, so a counted gain that tops
+every other's bound is the best one.
 """
 
-import heapq
 from dataclasses import dataclass
 
 import numpy as np
@@ -49,56 +49,62 @@ def candidates(cells: Cells, smoothing: float) -> tuple[np.ndarray, np.ndarray, 
 
 
 class _Balls:
-    """Each candidate's ball as a block of the grid (index ranges, found for
-    all candidates at once) and, on demand, the mask of its cells in the block."""
+    """The candidates' balls on the cell grid, padded by the largest radius so
+    that no ball leaves it. A ball is a stack of rows along the last axis,
+    one per cell of a disc across it; a row's uncovered cells are two
+    lookups in the rows' running sums (`prefix`), so counting a ball costs
+    its cross-section, not its volume."""
 
-    def __init__(self, cells: Cells, centres: np.ndarray, radii: np.ndarray):
-        n = cells.inside.shape
-        self.axes = [cells.origin[k] + (np.arange(n[k]) + 0.5) * cells.width[k] for k in range(3)]
-        self.centres = centres
-        self.radii = radii + 1e-9 * float(cells.width.max())
-        self.lo = np.column_stack(
-            [np.searchsorted(self.axes[k], centres[:, k] - self.radii) for k in range(3)]
-        )
-        self.hi = np.column_stack(
-            [
-                np.searchsorted(self.axes[k], centres[:, k] + self.radii, side="right")
-                for k in range(3)
-            ]
-        )
+    def __init__(self, cells: Cells, uncovered: np.ndarray, centres: np.ndarray, radii: np.ndarray):
+        self.width = np.asarray(cells.width, float)
+        self.radii = radii + 1e-9 * float(self.width.max())
+        self.pad = np.ceil(self.radii.max() / self.width).astype(int)
+        self.shape = uncovered.shape
+        self.cell = np.rint((centres - cells.origin) / self.width - 0.5).astype(int) + self.pad
+        self.left = np.pad(uncovered, [(p, p) for p in self.pad])
+        self.prefix = np.zeros(self.left.shape[:2] + (self.left.shape[2] + 1,), np.int32)
+        np.cumsum(self.left, axis=2, out=self.prefix[:, :, 1:])
+        # the rows of the largest ball: their offsets across and squared distance
+        across = np.stack(
+            np.meshgrid(*(np.arange(-n, n + 1) for n in self.pad[:2]), indexing="ij"), axis=-1
+        ).reshape(-1, 2)
+        rho2 = ((across * self.width[:2]) ** 2).sum(axis=1)
+        order = np.argsort(rho2, kind="stable")  # a ball of radius r: the rows with rho2 <= r^2
+        self.across, self.rho2 = across[order], rho2[order]
 
-    def block(self, j: int) -> tuple[slice, ...]:
-        return tuple(slice(a, b) for a, b in zip(self.lo[j], self.hi[j]))
+    def uncovered(self) -> np.ndarray:
+        return self.left[tuple(slice(p, p + n) for n, p in zip(self.shape, self.pad))]
 
-    def mask(self, j: int) -> np.ndarray:
-        return _squared_distances(self.axes, self.centres[j], self.block(j)) <= self.radii[j] ** 2
+    def gains(self, js: np.ndarray) -> np.ndarray:
+        """How many uncovered cells each ball `js` holds."""
+        r2 = self.radii[js] ** 2
+        n_rows = np.searchsorted(self.rho2, r2.max(), side="right")
+        half2 = r2[:, None] - self.rho2[None, :n_rows]
+        half = np.floor(np.sqrt(np.clip(half2, 0, None)) / self.width[2]).astype(int)
+        x = self.cell[js, 0, None] + self.across[None, :n_rows, 0]
+        y = self.cell[js, 1, None] + self.across[None, :n_rows, 1]
+        z = self.cell[js, 2, None]
+        rows = self.prefix[x, y, z + half + 1] - self.prefix[x, y, z - half]
+        return np.where(half2 >= 0, rows, 0).sum(axis=1).astype(float)
+
+    def cover(self, j: int) -> None:
+        """Mark ball `j`'s cells covered."""
+        r = self.radii[j]
+        lo = self.cell[j] - np.floor(r / self.width).astype(int)
+        hi = self.cell[j] + np.floor(r / self.width).astype(int) + 1
+        d2 = [
+            ((np.arange(a, b) - c) * w) ** 2 for a, b, c, w in zip(lo, hi, self.cell[j], self.width)
+        ]
+        ball = d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :] <= r * r
+        self.left[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]] &= ~ball
+        rows = self.left[lo[0] : hi[0], lo[1] : hi[1]]
+        np.cumsum(rows, axis=2, out=self.prefix[lo[0] : hi[0], lo[1] : hi[1], 1:])
 
 
 def _squared_distances(axes: list, centre: np.ndarray, block: tuple[slice, ...]) -> np.ndarray:
     """Squared distances from `centre` of the cell centres of `block` (of the grid on `axes`)."""
     d2 = [(axes[k][block[k]] - centre[k]) ** 2 for k in range(3)]
     return d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :]
-
-
-def _block_sums(a: np.ndarray) -> np.ndarray:
-    """Summed-volume table: s[i, j, k] = a[:i, :j, :k].sum()."""
-    s = np.zeros(tuple(d + 1 for d in a.shape), np.int64)
-    s[1:, 1:, 1:] = a.cumsum(0).cumsum(1).cumsum(2)
-    return s
-
-
-def _block_sum(s: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> int:
-    (x0, y0, z0), (x1, y1, z1) = lo, hi
-    return int(
-        s[x1, y1, z1]
-        - s[x0, y1, z1]
-        - s[x1, y0, z1]
-        - s[x1, y1, z0]
-        + s[x0, y0, z1]
-        + s[x0, y1, z0]
-        + s[x1, y0, z0]
-        - s[x0, y0, z0]
-    )
 
 
 def greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
@@ -122,45 +128,56 @@ def greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
     return SphereSet(*(np.concatenate(p) for p in zip(*parts)))
 
 
+# stale candidates re-counted at once, the highest bounds first
+RECOUNT_BATCH = 32
+
+
+def _beats(gain: np.ndarray, a: int, b: int) -> bool:
+    return gain[a] > gain[b] or (gain[a] == gain[b] and a < b)
+
+
 def _lazy_cover(
     cells: Cells, uncovered: np.ndarray, centres: np.ndarray, radii: np.ndarray
 ) -> list[int]:
     """Accept candidates by largest gain until none covers an uncovered cell;
     `uncovered` is updated in place."""
-    balls = _Balls(cells, centres, radii)
-    # Initial priorities are upper bounds, not counts: every cell whose centre
-    # lies in a ball of radius R lies wholly in the ball of radius R + half a
-    # cell diagonal, so its volume over the cell volume bounds the gain.
+    balls = _Balls(cells, uncovered, centres, radii)
+    # Gains start as upper bounds: every cell whose centre lies in a ball of
+    # radius R lies wholly in the ball of radius R + half a cell diagonal, so
+    # its volume over the cell volume bounds the gain. A counted gain stays
+    # exact (`fresh`) until a ball that reaches this one is accepted; after
+    # that it is only a bound, since gains only fall.
     half_diagonal = float(np.linalg.norm(cells.width)) / 2.0
-    bound = 4.0 / 3.0 * np.pi * (radii + half_diagonal) ** 3 / cells.cell_volume
-    heap = [(-float(b), j) for j, b in enumerate(bound)]
-    heapq.heapify(heap)
-    sums = _block_sums(uncovered)
+    gain = 4.0 / 3.0 * np.pi * (radii + half_diagonal) ** 3 / cells.cell_volume
+    fresh = np.zeros(len(radii), bool)
     n_left = int(uncovered.sum())
     chosen = []
-    while n_left > 0 and heap:
-        priority, j = heapq.heappop(heap)
-        # the uncovered cells of the ball's bounding block bound its gain in
-        # O(1); only a candidate that survives that bound is counted exactly
-        in_block = _block_sum(sums, balls.lo[j], balls.hi[j])
-        if heap and in_block < -priority and (-in_block, j) > heap[0]:
-            if in_block > 0:
-                heapq.heappush(heap, (-in_block, j))
-            continue
-        block, mask = balls.block(j), balls.mask(j)
-        gain = int(np.count_nonzero(uncovered[block] & mask))
-        # accept only if it beats every other bound, ties going to the lower
-        # index as an argmax over the paper's matrix would
-        if heap and (-gain, j) > heap[0]:
-            if gain > 0:
-                heapq.heappush(heap, (-gain, j))
-            continue
-        if gain == 0:
+    while n_left > 0:
+        # count the stale candidates whose bounds beat the best counted gain,
+        # highest first, until none does: the best is then the largest gain
+        # (ties going to the lower index, as an argmax over the paper's
+        # matrix would)
+        best = int(np.argmax(np.where(fresh, gain, -1.0)))
+        stale = np.flatnonzero(~fresh & (gain >= (gain[best] if fresh[best] else 0.0)))
+        stale = stale[np.lexsort((stale, -gain[stale]))]
+        for start in range(0, len(stale), RECOUNT_BATCH):
+            batch = stale[start : start + RECOUNT_BATCH]
+            if fresh[best] and not _beats(gain, batch[0], best):
+                break
+            gain[batch] = balls.gains(batch)
+            fresh[batch] = True
+            top = batch[np.lexsort((batch, -gain[batch]))[0]]
+            if not fresh[best] or _beats(gain, top, best):
+                best = int(top)
+        j = best
+        if gain[j] == 0:
             break
-        uncovered[block] &= ~mask
-        sums = _block_sums(uncovered)
-        n_left -= gain
+        balls.cover(j)
+        n_left -= int(gain[j])
         chosen.append(j)
+        reach = balls.radii + balls.radii[j]
+        fresh &= ((centres - centres[j]) ** 2).sum(axis=1) > reach**2
+    uncovered[...] = balls.uncovered()
     return chosen
 
 
