@@ -3,6 +3,7 @@
 
 from snakemake.utils import min_version
 
+from powderbed.dem.checkpoint import remove_stale_checkpoints
 from powderbed.prepare import prepare_config
 
 min_version("9.0")
@@ -42,6 +43,15 @@ if "tradeoff" in config:
 if "finite_size" in config:
 
     include: "workflow/rules/finite_size.smk"
+
+
+onstart:
+    # a run whose folder a changed parameter renamed never resumes its old
+    # folder's checkpoint: remove those before the jobs start
+    for folder, size in remove_stale_checkpoints(
+        Path("results"), live_run_folders()
+    ):
+        print(f"removed the stale checkpoint {folder} ({size / 1e6:.1f} MB)")
 
 
 rule all:

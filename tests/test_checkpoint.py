@@ -17,7 +17,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from powderbed.dem.checkpoint import resume_point, run_key, segment_ends
+from powderbed.dem.checkpoint import (
+    remove_stale_checkpoints,
+    resume_point,
+    run_key,
+    segment_ends,
+    stale_checkpoints,
+)
 from powderbed.spreaders.blade import blade_run
 from tests.conftest import ROOT, TEST_CONFIG, rod_blade_run
 from tests.test_workflow import SNAKEMAKE, snakemake
@@ -36,6 +42,26 @@ def test_segments_end_every_so_many_steps_and_at_the_end():
     assert segment_ends(10, 30, 10) == [20, 30]
     assert segment_ends(10, 35, 0) == [35]
     assert segment_ends(10, 35, 100) == [35]
+
+
+def test_only_checkpoints_outside_every_run_the_config_makes_are_stale(tmp_path):
+    results = tmp_path / "results"
+    folders = {
+        "run": results / "spreading/rods/seed1/blade/n_s~2.0",
+        "renamed": results / "spreading/rods/seed1/blade/n_s~3.0",
+        "in a study": results / "tradeoff/dt/seed1/run",
+        "old seed": results / "tradeoff/dt/seed9/run",
+    }
+    for folder in folders.values():
+        (folder / "checkpoint").mkdir(parents=True)
+        (folder / "checkpoint/step5.restart").write_bytes(b"x" * 1000)
+    live = [folders["run"], results / "tradeoff/dt/seed1"]
+    stale = [folders["old seed"] / "checkpoint", folders["renamed"] / "checkpoint"]
+    assert stale_checkpoints(results, live) == sorted(stale)
+    assert remove_stale_checkpoints(results, live) == [(f, 1000) for f in sorted(stale)]
+    assert stale_checkpoints(results, live) == []
+    assert (folders["run"] / "checkpoint/step5.restart").exists()
+    assert (folders["in a study"] / "checkpoint/step5.restart").exists()
 
 
 def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):

@@ -595,3 +595,20 @@ def test_a_users_stl_and_height_map_go_through_the_grain_chain(tmp_path):
     # the user's STL entered the chain as it is: no reconstruction of it
     assert not (work / "results/grains/mine/grain.stl").exists()
     assert (work / "results/grains/dome/grain.stl").exists()
+
+
+def test_a_run_s_checkpoint_left_behind_by_a_changed_parameter_is_removed(tmp_path):
+    """A blade the sweep no longer has left its half-run checkpoint; a bed the
+    config still pours keeps its own (a killed job resumes from it) whatever
+    the target."""
+    stale = tmp_path / "results/spreading/rods/seed4242/blade/n_s~9.0/a_s~4.0/b_s~4.0/velocity~0.25"
+    live = tmp_path / f"results/beds/rods/seed{ROD_SEEDS[0]}"
+    for run in (stale, live):
+        (run / "checkpoint").mkdir(parents=True)
+        (run / "checkpoint/step100.restart").write_bytes(b"x" * 2_000_000)
+    done = snakemake(tmp_path, TEST_CONFIG, "--cores", "1", "results/figures/fig03_profiles.png")
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert not (stale / "checkpoint").exists() and (live / "checkpoint/step100.restart").exists()
+    assert f"removed the stale checkpoint {stale.relative_to(tmp_path)}/checkpoint (2.0 MB)" in (
+        done.stdout + done.stderr
+    )

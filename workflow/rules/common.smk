@@ -126,6 +126,31 @@ def spreading_metrics():
     return rods + grains
 
 
+def live_run_folders():
+    """The folders of every run (and bed) this config makes, whose
+    checkpoints a killed job resumes from; a study's runs by their study's
+    folder per setting or scale and seed."""
+    folders = [Path(f).parent for f in spreading_metrics()]
+    folders += [Path(f"results/beds/rods/seed{s}") for s in ROD_SEEDS]
+    folders += [Path(f"results/beds/grains/seed{s}") for s in GRAIN_SEEDS]
+    folders += [Path(f"results/shear/{p}") for p in SHEAR_RUNS.instance_patterns]
+    if TRADEOFF:
+        seeds = TRADEOFF["seeds"]
+        folders += [
+            Path(TRADEOFF_RUN.format(setting=s, seed=k))
+            for s in TRADEOFF_SETTINGS
+            for k in seeds
+        ]
+    if config.get("finite_size"):
+        study = config["finite_size"]
+        folders += [
+            Path(FINITE_SIZE_RUN.format(scale=float(x), seed=k))
+            for x in study["scales"]
+            for k in study["seeds"]
+        ]
+    return folders
+
+
 # inputs users bring live beside the Snakefile, whatever --directory says
 RESOURCES = Path(workflow.main_snakefile).parent / "resources"
 

@@ -112,7 +112,9 @@ def run_in_segments(
     for segment in (s for s in planned if s.start >= start):
         restart = segment.restart
         text = first_deck if restart is None else deck_of(segment)
-        deck = workdir / deck_name if restart is None else folder / f"{deck_name}.from{segment.start}"
+        deck = (
+            workdir / deck_name if restart is None else folder / f"{deck_name}.from{segment.start}"
+        )
         deck.write_text(segment_text(segment, text, folder, log))
         run_lammps(
             deck,
@@ -162,3 +164,29 @@ def _commit(folder: Path, step: int, key: str, previous: int | None) -> None:
 
 def discard_checkpoints(workdir: Path) -> None:
     shutil.rmtree(Path(workdir) / CHECKPOINT_DIR, ignore_errors=True)
+
+
+def stale_checkpoints(results: Path, live: list[Path]) -> list[Path]:
+    """The checkpoint folders under `results` that no run of the config can
+    resume: those outside every `live` folder (a run the config makes, or a
+    study's folder of them). A changed parameter that names a run's folder
+    leaves the old folder's checkpoint behind, which no job would ever
+    visit again; a run the config still makes keeps its checkpoint, killed
+    or not, whatever this invocation's targets."""
+    live = {Path(f).resolve() for f in live}
+    found = sorted(p for p in Path(results).rglob(CHECKPOINT_DIR) if p.is_dir())
+    return [
+        p
+        for p in found
+        if not any(f == p.parent.resolve() or f in p.resolve().parents for f in live)
+    ]
+
+
+def remove_stale_checkpoints(results: Path, live: list[Path]) -> list[tuple[Path, int]]:
+    """Delete `stale_checkpoints`; returns each folder and the bytes it held."""
+    removed = []
+    for folder in stale_checkpoints(results, live):
+        size = sum(f.stat().st_size for f in folder.rglob("*") if f.is_file())
+        shutil.rmtree(folder, ignore_errors=True)
+        removed.append((folder, size))
+    return removed
