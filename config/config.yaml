@@ -62,7 +62,8 @@ run:
   ranks_spreading: 1        # MPI ranks per spreading run (runs go in parallel)
   ranks_shear: 1            # MPI ranks per shear-flow run
   thermo_interval: 1.0e-3   # s of simulated time between thermo lines
-  checkpoint_steps: 1000000 # a spreading or shear run restarts from a checkpoint this many steps apart (0: none)
+  throughputs: null          # a finished run's results/tables/throughputs.json: DEM jobs' walltimes from the cost model
+  checkpoint_steps: 1000000 # a bed, spreading or shear run restarts from a checkpoint this many steps apart (0: none)
 
 shear:                      # Section 3.1, Fig. 5: simple shear of the rod mix, Lees-Edwards boundaries
   volume_fractions: [0.50, 0.55, 0.58, 0.61]   # phi, each compressed to from the lattice

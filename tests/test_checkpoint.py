@@ -25,7 +25,7 @@ from powderbed.dem.checkpoint import (
     stale_checkpoints,
 )
 from powderbed.spreaders.blade import blade_run
-from tests.conftest import ROOT, TEST_CONFIG, rod_blade_run
+from tests.conftest import ROD_SCENE, ROOT, TEST_CONFIG, rod_blade_run
 from tests.test_workflow import SNAKEMAKE, snakemake
 
 # twice the test config's blade speed: a ~48,000-step run on the small rod bed
@@ -293,3 +293,50 @@ def test_a_killed_shear_run_is_not_complete_and_resumes_to_the_uninterrupted_res
     assert fresh.returncode == 0, fresh.stderr[-3000:]
     assert json.loads((run_dir / "run.json").read_text())["resumed_from_step"] is None
     assert (run_dir / "stress.txt").read_text() == stress
+
+
+def _pour_args(out: Path, rods: list[Path], every: int) -> dict:
+    """A checkpointed pour of the test suite's rod bed (JSON, for a child process)."""
+    sections = {
+        "material": TEST_CONFIG["material"],
+        "contact": TEST_CONFIG["contact"],
+        "domain": ROD_SCENE["domain"],
+        "bed": {**ROD_SCENE["bed"], "seed": 11},
+    }
+    fractions = TEST_CONFIG["rods"]["fractions"]
+    return {
+        "sections": sections,
+        "template_files": [str(r) for r in rods],
+        "fractions": fractions,
+        "out": str(out),
+        "checkpoint_steps": every,
+    }
+
+
+POUR_EVERY = 20_000
+
+
+@pytest.mark.slow
+def test_a_killed_pour_resumes_and_repeats_the_uninterrupted_pour(tmp_path, rods):
+    from powderbed.dem.rainfall import pour_bed
+
+    uninterrupted = tmp_path / "whole"
+    whole = pour_bed(**_pour_args(uninterrupted, rods, POUR_EVERY))
+    assert whole.steps > 2 * POUR_EVERY  # it settled in the third segment or later
+    assert whole.restart_step == whole.steps
+    assert not (uninterrupted / "checkpoint").exists()
+
+    killed = tmp_path / "killed"
+    child = (
+        "import json, sys\n"
+        "from powderbed.dem.rainfall import pour_bed\n"
+        "pour_bed(**json.loads(sys.argv[1]))"
+    )
+    args = json.dumps(_pour_args(killed, rods, POUR_EVERY))
+    _kill_after_first_checkpoint([sys.executable, "-c", child, args], killed / "checkpoint")
+    assert not (killed / "bed.restart").exists() and not (killed / "bed.json").exists()
+
+    resumed = pour_bed(**_pour_args(killed, rods, POUR_EVERY))
+    assert "# from the checkpoint of step" in (killed / "log.lammps").read_text()
+    assert (killed / "bed.dump").read_bytes() == (uninterrupted / "bed.dump").read_bytes()
+    assert resumed.steps == whole.steps and resumed.restart_step == whole.restart_step

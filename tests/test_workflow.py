@@ -612,3 +612,48 @@ def test_a_run_s_checkpoint_left_behind_by_a_changed_parameter_is_removed(tmp_pa
     assert f"removed the stale checkpoint {stale.relative_to(tmp_path)}/checkpoint (2.0 MB)" in (
         done.stdout + done.stderr
     )
+
+
+def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_path):
+    """With a finished run's throughputs (synthetic here) every bed, spreading
+    and shear job asks for twice its predicted core-hours over its ranks;
+    without, the fixed fallback."""
+    from powderbed.cost import predicted_core_minutes, walltime_minutes
+
+    bed = {
+        "mean_body_volume": 8e-13,
+        "atoms": 2000,
+        "n_bodies": 800,
+        "steps": 4e5,
+        "timestep": 1e-7,
+    }
+    kinds = ["bed_rods", "bed_grains", "spread_rods_blade", "spread_grains_blade"]
+    rates = {k: 1e5 for k in [*kinds, "spread_grains_roller", "shear"]}
+    measured = {"rates": rates, "beds": {"rods": [bed], "grains": [bed]}}
+    (tmp_path / "throughputs.json").write_text(json.dumps(measured))
+    config = copy.deepcopy(TEST_CONFIG)
+    config["run"]["throughputs"] = str(tmp_path / "throughputs.json")
+    expected = predicted_core_minutes(config, measured)
+
+    def runtimes(config: dict) -> dict[str, int]:
+        plan = snakemake(tmp_path, config, "--dry-run", "--cores", "2")
+        assert plan.returncode == 0, plan.stderr[-3000:]
+        found = {}
+        for job in plan.stdout.split("\nrule ")[1:]:
+            output = re.search(r"output: (\S+?)(,|\n)", job)
+            runtime = re.search(r"runtime=(\d+)", job)
+            if output and runtime and job.split(":")[0] in DEM_RULES:
+                found[str(Path(output.group(1)).parent)] = int(runtime.group(1))
+        return found
+
+    predicted = runtimes(config)
+    assert len(predicted) == len(expected)  # every bed, spreading and shear run
+    threads = {"beds": config["run"]["ranks_bed"], "shear": config["run"]["ranks_shear"]}
+    for folder, minutes in predicted.items():
+        ranks = threads.get(folder.split("/")[1], config["run"]["ranks_spreading"])
+        assert minutes == walltime_minutes(expected[folder], ranks), folder
+    config["run"]["throughputs"] = None
+    assert set(runtimes(config).values()) == {720, 2880, 4320}
+
+
+DEM_RULES = ("rainfall_bed", "spread_blade", "spread_roller", "shear_flow")

@@ -378,9 +378,17 @@ properties:
         description: simulated time between thermo lines in the LAMMPS logs
         x-unit: s
         $ref: "#/definitions/positive"
+      throughputs:
+        description: >-
+          a finished run's `results/tables/throughputs.json` (its measured atom-steps per
+          core-second and beds, written by the cost model): each DEM job then requests the
+          walltime the cost model predicts for it, twice its core-hours over its ranks (the
+          SLURM profile's `runtime`); null: the profile's fixed runtimes
+        x-unit: path
+        type: [string, "null"]
       checkpoint_steps:
         description: >-
-          a spreading or shear run is cut into segments this long, each ending with a restart
+          a bed, spreading or shear run is cut into segments this long, each ending with a restart
           file in the run's `checkpoint/` folder; a killed run resumes from the last one and
           repeats the uninterrupted run digit for digit; 0 writes none. The default (10^6) is
           longer than any default run: only long runs (the paper's, 10^5) are cut. Changing it

@@ -81,7 +81,11 @@ def _spreader_steps(config: dict, mix: str, spreader: Spreader, timestep: float)
 def _blade(config: dict, mix: str, row: dict) -> SuperEllipseBlade:
     s = scene(config, mix)
     return SuperEllipseBlade.from_config(
-        row, config["blade"], s["spreading"]["gap"], s["domain"], config["material"]["sphere_diameter"]
+        row,
+        config["blade"],
+        s["spreading"]["gap"],
+        s["domain"],
+        config["material"]["sphere_diameter"],
     )
 
 
@@ -150,3 +154,31 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
                 "shear",
             )
     return pd.DataFrame(rows)
+
+
+# a DEM job's walltime request: its predicted core-hours over its ranks, times
+# this (parallel efficiency below one, the 15 % between runs, a slower node),
+# and never under RUNTIME_FLOOR minutes
+RUNTIME_SAFETY = 2.0
+RUNTIME_FLOOR = 10
+
+
+def run_folder(kind: str, run: str) -> str:
+    """The results folder of a predicted run (`predicted_runs`' kind and run)."""
+    parent = {"bed": "results/beds", "shear_flow": "results/shear"}.get(kind, "results/spreading")
+    return f"{parent}/{run}"
+
+
+def predicted_core_minutes(config: dict, measured: dict) -> dict[str, float]:
+    """Core-minutes of every run of `config` by its results folder, from
+    `measured` (a finished run's `throughputs.json`: rates and beds)."""
+    runs = predicted_runs(config, measured["beds"], measured["rates"])
+    return {
+        run_folder(kind, run): 60.0 * hours
+        for kind, run, hours in zip(runs["kind"], runs["run"], runs["core_hours"])
+    }
+
+
+def walltime_minutes(core_minutes: float, ranks: int) -> int:
+    """The walltime to request for a run of `core_minutes` on `ranks`."""
+    return max(RUNTIME_FLOOR, math.ceil(RUNTIME_SAFETY * core_minutes / ranks))

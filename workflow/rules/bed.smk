@@ -18,6 +18,7 @@ rule rainfall_bed:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_bed"]
     resources:
+        runtime=predicted_runtime("results/beds/{mix}/seed{seed}", 720),
         tasks=config["run"]["ranks_bed"],
         mpi=MPI_LAUNCHER,
     params:
@@ -27,5 +28,6 @@ rule rainfall_bed:
         contact=config["contact"],
         domain=scene_of("domain"),
         bed=scene_of("bed"),
+        checkpoint_steps=config["run"]["checkpoint_steps"],
     script:
         "../scripts/rainfall_bed.py"

@@ -1,10 +1,19 @@
+import functools
 import itertools
+import json
 from pathlib import Path
 
 import pandas as pd
 from snakemake.utils import Paramspace
 
-from powderbed.config import blade_runs, depth_map_settings, grain_study_blade, scene
+from powderbed.config import (
+    ConfigError,
+    blade_runs,
+    depth_map_settings,
+    grain_study_blade,
+    scene,
+)
+from powderbed.cost import predicted_core_minutes, walltime_minutes
 from powderbed.fidelity import load_config
 from powderbed.finite_size import scaled_scene, study_blades
 from powderbed.fingerprint import fingerprint
@@ -149,6 +158,36 @@ def live_run_folders():
             for k in study["seeds"]
         ]
     return folders
+
+
+@functools.cache
+def _core_minutes(path):
+    if not Path(path).exists():
+        raise ConfigError(
+            f"run.throughputs: {path} does not exist (a finished run's results/tables/throughputs.json)"
+        )
+    return predicted_core_minutes(config, json.loads(Path(path).read_text()))
+
+
+def predicted_runtime(folder, fallback):
+    """A resource function: the walltime (minutes) of the job whose results
+    folder is `folder` (a pattern of its wildcards) on its threads (one per
+    MPI rank), by the cost model from a finished run's throughputs
+    (`run.throughputs`); else, or for a run the model does not predict,
+    `fallback`."""
+
+    def runtime(wildcards, threads, attempt):
+        path = config["run"].get("throughputs")
+        if not path:
+            return fallback
+        core_minutes = _core_minutes(path).get(folder.format(**dict(wildcards.items())))
+        return (
+            fallback
+            if core_minutes is None
+            else walltime_minutes(core_minutes, threads)
+        )
+
+    return runtime
 
 
 # inputs users bring live beside the Snakefile, whatever --directory says

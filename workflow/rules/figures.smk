@@ -113,11 +113,12 @@ rule cost_model:
         rod_bed=f"results/beds/rods/seed{ROD_SEEDS[0]}/bed.json",
         grain_beds=expand("results/beds/grains/seed{seed}/bed.json", seed=GRAIN_SEEDS),
     output:
-        report(
+        table=report(
             "results/tables/cost_model.csv",
             caption="../report/cost_model.rst",
             category="Tables",
         ),
+        throughputs="results/tables/throughputs.json",
     log:
         "results/logs/cost_model.log",
     conda:

@@ -28,6 +28,7 @@ rule finite_size_bed:
         contact=config["contact"],
         domain=finite_size_scene("domain"),
         bed=finite_size_scene("bed"),
+        checkpoint_steps=config["run"]["checkpoint_steps"],
     script:
         "../scripts/rainfall_bed.py"
 

@@ -18,6 +18,7 @@ rule shear_flow:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_shear"]
     resources:
+        runtime=predicted_runtime(SHEAR_RUN, 4320),
         tasks=config["run"]["ranks_shear"],
         mpi=MPI_LAUNCHER,
     params:

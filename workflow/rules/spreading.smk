@@ -22,6 +22,7 @@ rule spread_blade:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
     resources:
+        runtime=predicted_runtime(BLADE_RUN, 2880),
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
     params:
@@ -58,6 +59,7 @@ rule spread_roller:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
     resources:
+        runtime=predicted_runtime(ROLLER_RUN, 2880),
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
     params:

@@ -25,6 +25,7 @@ rule tradeoff_bed:
         contact=tradeoff_scene("contact"),
         domain=tradeoff_scene("domain"),
         bed=lambda w: scene(setting_config(config, w.setting), "rods", w.seed)["bed"],
+        checkpoint_steps=config["run"]["checkpoint_steps"],
     script:
         "../scripts/rainfall_bed.py"
 

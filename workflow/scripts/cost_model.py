@@ -18,6 +18,9 @@ rates = throughputs(
 )
 runs = predicted_runs(sm.params.target, beds, rates)
 total = pd.DataFrame([{"kind": "total", "run": "all", "core_hours": runs["core_hours"].sum()}])
-pd.concat([runs, total], ignore_index=True).to_csv(sm.output[0], index=False)
+pd.concat([runs, total], ignore_index=True).to_csv(sm.output.table, index=False)
+# what another config's jobs need to predict their walltimes (`run.throughputs`)
+with open(sm.output.throughputs, "w") as f:
+    json.dump({"rates": rates, "beds": beds}, f, indent=2)
 print(json.dumps(rates, indent=2), file=sys.stderr)
 print(runs.groupby("kind")["core_hours"].agg(["count", "sum"]), file=sys.stderr)

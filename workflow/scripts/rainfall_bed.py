@@ -16,5 +16,6 @@ summary = pour_bed(
     reference_stls=list(sm.input.stls) or None,
     ranks=sm.resources.tasks,
     launcher=sm.resources.mpi,
+    checkpoint_steps=sm.params.checkpoint_steps,
 )
 print(json.dumps(summary.to_dict(), indent=2), file=sys.stderr)

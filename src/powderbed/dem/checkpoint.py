@@ -94,13 +94,15 @@ def run_in_segments(
     inputs: list[Path],
     ranks: int = 1,
     launcher: str = LOCAL_LAUNCHER,
+    finished: Callable[[], bool] | None = None,
 ) -> int | None:
     """Run from step `first` in segments ending at `ends` (the last is the
     run's end; `segment_ends`, module docstring); `deck_of(segment)` gives a
     segment's LAMMPS deck, to which this adds the writing of its checkpoint.
-    Returns the step it resumed from, None for a run from its start. The
-    checkpoint folder stays for the caller to collect per-segment files from
-    (`discard_checkpoints`)."""
+    A run that can end early (a bed settles) says so by `finished()` after a
+    segment: the segments after it are not run. Returns the step it resumed
+    from, None for a run from its start. The checkpoint folder stays for the
+    caller to collect per-segment files from (`discard_checkpoints`)."""
     workdir, log = Path(workdir), Path(log).resolve()
     folder = workdir / CHECKPOINT_DIR
     planned = segments(first, ends, folder)
@@ -124,6 +126,8 @@ def run_in_segments(
             launcher=launcher,
             append_log=restart is not None,
         )
+        if finished is not None and finished():
+            break
         if not segment.is_last:
             _commit(folder, segment.end, key, previous=None if restart is None else segment.start)
     return resumed

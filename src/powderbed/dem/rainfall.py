@@ -7,13 +7,13 @@ from pathlib import Path
 
 import numpy as np
 
+from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments, segment_ends
 from powderbed.dem.engine import (
     LAMMPS_LOG,
     LOCAL_LAUNCHER,
     check_molecule_file,
     last_thermo_value,
     loop_stats,
-    run_lammps,
 )
 from powderbed.dem.guard import Guard, collision_steps, fall_speed
 from powderbed.dem.packing import bodies_for_thickness, random_cloud, write_cloud
@@ -87,7 +87,14 @@ def rainfall_bed(
         pour.thickness, scene.width, scene.bed_length, pour.packing_guess, mean_volume
     )
     cloud = random_cloud(
-        templates, fractions, n_bodies, scene.width, scene.bed_length, 0.0, CLOUD_FRACTION, pour.seed
+        templates,
+        fractions,
+        n_bodies,
+        scene.width,
+        scene.bed_length,
+        0.0,
+        CLOUD_FRACTION,
+        pour.seed,
     )
     reach = max(t.reach for t in templates)
     top = cloud.com[:, 2].max() + reach
@@ -111,17 +118,25 @@ def rainfall_bed(
         n_bodies=n_bodies,
         check_every=collision_steps(scene.timestep_fraction),
     )
-    deck = rainfall_deck(
-        scene,
-        pour,
-        timestep=dt,
-        comm_cutoff=scene.comm_cutoff(cutoff, None),
-        guard=guard,
-    )
-    deck_path = workdir / "in.rainfall"
-    deck_path.write_text(deck)
+    max_steps = int(math.ceil(pour.max_settle_time / dt))
+    for output in (BED_RESTART, BED_DUMP):
+        (workdir / output).unlink(missing_ok=True)  # a bed written before is not this one
     with guard.explaining():
-        run_lammps(deck_path, log, ranks=scene.ranks, cwd=workdir, launcher=scene.launcher)
+        run_in_segments(
+            lambda segment: rainfall_deck(
+                scene, pour, segment, dt, scene.comm_cutoff(cutoff, None), guard
+            ),
+            first=0,
+            ends=segment_ends(0, max_steps, scene.checkpoint_steps),
+            workdir=workdir,
+            deck_name="in.rainfall",
+            log=log,
+            inputs=[workdir / "cloud.data", workdir / "cloud.rigid"],
+            ranks=scene.ranks,
+            launcher=scene.launcher,
+            finished=(workdir / BED_RESTART).exists,
+        )
+    discard_checkpoints(workdir)
     stats = loop_stats(log)
     summary = BedSummary(
         n_bodies=n_bodies,
@@ -135,7 +150,7 @@ def rainfall_bed(
         ghost_cutoff=cutoff,
         settled_ke_per_body=last_thermo_value(log, "v_ke_per_body"),
         settle_time=stats["steps"] * dt,
-        # the rainfall is one run from step 0: the restart is of its last step
+        # the rainfall runs from step 0: the restart is of its last step
         restart_step=stats["steps"],
         **stats,
     )
@@ -146,33 +161,44 @@ def rainfall_bed(
 def rainfall_deck(
     scene: Scene,
     pour: Pour,
+    segment: Segment,
     timestep: float,
     comm_cutoff: float,
     guard: Guard,
 ) -> str:
-    """Let the cloud (`cloud.data`, `cloud.rigid`) fall onto the bottom wall,
-    between end walls at y = 0 and the bed's length, and settle until the
-    kinetic energy per body is below `pour.ke_per_body`; write the bed as a
-    restart file (LAMMPS writes the bodies' `.rigid` file beside it)."""
+    """One segment of the pour: the cloud (`cloud.data`, `cloud.rigid`, or
+    the segment's checkpoint) falls onto the bottom wall, between end walls
+    at y = 0 and the bed's length, until the kinetic energy per body is below
+    `pour.ke_per_body`; then the bed is written as a restart file (LAMMPS
+    writes the bodies' `.rigid` file beside it) and the run ends. A segment
+    that ends unsettled goes on to its checkpoint; the last one fails."""
     n_bodies = guard.n_bodies
     check_every = max(1, int(round(pour.check_interval / timestep)))
-    max_steps = int(math.ceil(pour.max_settle_time / timestep))
     ke = fmt(pour.ke_per_body)
+    if segment.restart is None:
+        start = [
+            "units si",
+            "atom_style sphere",
+            "atom_modify map array",
+            # periodic in x; neutral in y and at the top: the box follows the bodies
+            "boundary p m m",
+            "newton off",
+            "fix mol all property/atom mol ghost yes",
+            "read_data cloud.data fix mol NULL Molecules",
+        ]
+        rigid = "cloud.rigid"
+    else:
+        start = [f"read_restart {segment.restart}", "fix mol all property/atom mol ghost yes"]
+        rigid = f"{segment.restart}.rigid"
     lines = [
         f"# powderbed rainfall bed: {n_bodies} rigid bodies fall onto the bottom wall",
-        "units si",
-        "atom_style sphere",
-        "atom_modify map array",
-        # periodic in x; neutral in y and at the top: the box follows the bodies
-        "boundary p m m",
-        "newton off",
-        "fix mol all property/atom mol ghost yes",
-        "read_data cloud.data fix mol NULL Molecules",
+        *start,
         *scene.contact.pair_commands(),
         *common_commands(scene, timestep, comm_cutoff),
         "neigh_modify exclude molecule/intra all",
         *gravity_commands(scene.gravity),
-        scene.rigid_command("all", "cloud.rigid"),
+        scene.rigid_command("all", rigid),
+        # the wall's per-atom contact history is restored from a checkpoint
         scene.contact.bottom_wall_command("floor", "all"),
         # the rain falls between end walls, which the spreading run does not
         # have: without them bodies roll off the bed's ends on the floor,
@@ -186,13 +212,19 @@ def rainfall_deck(
         "",
         "# fall and settle: stop once the kinetic energy per body is below the threshold",
         f"fix settled all halt {check_every} v_ke_per_body < {ke} error continue",
-        f"run {max_steps}",
-        f'if "${{ke_per_body}} > {ke}" then &',
-        f"  \"print 'ERROR: the bed did not settle within {max_steps} steps: kinetic energy "
-        f"per body ${{ke_per_body}} J > {ke} J'\" \"quit 3\"",
+        f"run {segment.end} upto",
+        f'if "${{ke_per_body}} >= {ke}" then "jump SELF unsettled"',
         f"write_restart {BED_RESTART}",
         dump_command("all", BED_DUMP),
+        "quit 0",
+        "label unsettled",
     ]
+    if segment.is_last:
+        lines.append(
+            f"print 'ERROR: the bed did not settle within {segment.last} steps: kinetic "
+            f"energy per body ${{ke_per_body}} J > {ke} J'"
+        )
+        lines.append("quit 3")
     return "\n".join(lines) + "\n"
 
 
@@ -204,11 +236,17 @@ def pour_bed(
     reference_stls: list[Path] | None = None,
     ranks: int = 1,
     launcher: str = LOCAL_LAUNCHER,
+    checkpoint_steps: int = 0,
 ) -> BedSummary:
     """The rainfall bed of the config's `sections` (material, contact,
-    domain, bed) in folder `out`."""
+    domain, bed) in folder `out`, in segments of `checkpoint_steps` (0: one)."""
     scene = Scene.from_config(
-        sections["material"], sections["contact"], sections["domain"], ranks=ranks, launcher=launcher
+        sections["material"],
+        sections["contact"],
+        sections["domain"],
+        ranks=ranks,
+        launcher=launcher,
+        checkpoint_steps=checkpoint_steps,
     )
     Path(out).mkdir(parents=True, exist_ok=True)
     return rainfall_bed(

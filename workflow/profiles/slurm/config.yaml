@@ -3,8 +3,11 @@
 #   snakemake --workflow-profile workflow/profiles/slurm --configfile config/paper.yaml
 # Set your account and partition below (or with --default-resources). Runtimes
 # are minutes, memory MB; DEM rules get `tasks` MPI ranks of one CPU each and
-# run LAMMPS under srun. The ranks and runtimes of the paper config come from
-# the cost model (README, results/tables/cost_model.csv).
+# run LAMMPS under srun. The ranks come from the cost model (README,
+# results/tables/cost_model.csv); each DEM job's runtime too, when the config's
+# `run.throughputs` names a finished run's results/tables/throughputs.json
+# (twice its predicted core-hours over its ranks), else 12 h for a bed, 48 h for
+# a spreading run, 72 h for a shear run (workflow/rules: predicted_runtime).
 executor: slurm
 jobs: 200
 latency-wait: 60
@@ -27,25 +30,21 @@ set-resources:
     tasks: 16
     cpus_per_task: 1
     mpi: srun
-    runtime: 720
     mem_mb: 16000
   spread_blade:
     tasks: 8
     cpus_per_task: 1
     mpi: srun
-    runtime: 2880
     mem_mb: 8000
   spread_roller:
     tasks: 8
     cpus_per_task: 1
     mpi: srun
-    runtime: 2880
     mem_mb: 8000
   shear_flow:
     tasks: 16
     cpus_per_task: 1
     mpi: srun
-    runtime: 4320
     mem_mb: 16000
   analyse_run:
     runtime: 60
