@@ -59,6 +59,7 @@ rule all:
         "results/tables/spreading.parquet",
         "results/figures/fig03_profiles.png",
         "results/figures/fig06_blade_sweep.png",
+        "results/figures/sweep_gallery.png",
         "results/tables/optimum.json",
         "results/tables/blade_summary.csv",
         "results/tables/cost_model.csv",
@@ -71,3 +72,4 @@ rule all:
         "results/figures/fig09_smoothing.png",
         "results/figures/fig10_grains.png",
         expand("results/templates/grain_{grain}.mol", grain=GRAINS),
+        snapshots(),

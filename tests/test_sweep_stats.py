@@ -176,3 +176,22 @@ def test_the_finite_size_table_contrasts_each_scale_on_its_own_beds():
     assert list(table["bed_length"].unique()) == [
         TEST_CONFIG["domain"]["bed_length"] * s for s in (1.0, 2.0)
     ]
+
+
+def test_fig6_shows_one_panel_for_a_sweep_of_n_s_and_the_papers_panels_for_its_grid(tmp_path):
+    from PIL import Image
+
+    from powderbed.figures.blade_sweep import fig6_layout, plot_blade_sweep
+
+    one_axis = _sweep_table(0.02, 0.01)
+    grid = pd.concat(
+        [one_axis, one_axis[one_axis["n_s"] == 2.0].assign(a_s=25.0, b_s=25.0)], ignore_index=True
+    )
+    assert fig6_layout(blade_summary(one_axis)) == "n_s"
+    assert fig6_layout(blade_summary(grid)) == "paper"
+    widths = {}
+    for name, table in (("one", one_axis), ("grid", grid)):
+        plot_blade_sweep(table, tmp_path / f"{name}.png")
+        widths[name] = Image.open(tmp_path / f"{name}.png").size[0]
+    # one panel; the grid's: a panel for its n_s of two blades, then phi_s against n_s
+    assert widths["one"] == 750 and widths["grid"] == 780

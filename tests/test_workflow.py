@@ -111,6 +111,25 @@ def test_tiny_pipeline_runs_end_to_end(finished):
         assert "Loop time" in (finished / run_dir / "log.lammps").read_text()
 
 
+def test_every_run_and_bed_has_a_picture_that_shows_something(finished):
+    from PIL import Image
+
+    table = pd.read_parquet(finished / "results/tables/spreading.parquet")
+    beds = {str(Path(*Path(d).parts[:4])) for d in table["run_dir"]}  # results/spreading/mix/seedN
+    pictures = [Path(d) / "snapshot.png" for d in table["run_dir"]]
+    pictures += [Path(b.replace("spreading", "beds")) / "bed.png" for b in beds]
+    assert len(pictures) == len(table) + len(ROD_SEEDS) + len(TEST_CONFIG["grain_study"]["seeds"])
+    for picture in pictures:
+        image = np.asarray(Image.open(finished / picture).convert("L"), dtype=float)
+        # 6 inches at 110 dpi, as wide as the bed needs
+        assert image.shape[0] == 660 and 400 <= image.shape[1] <= 1760, picture
+        # spheres, the box and the surface: far from a blank page
+        assert (image < 200).mean() > 0.05 and image.std() > 20, picture
+    # the sweep's blades, a row each
+    gallery = Image.open(finished / "results/figures/sweep_gallery.png")
+    assert gallery.size[1] > len(blade_runs(TEST_CONFIG)) * 100
+
+
 def test_grain_study_keeps_every_replicate_of_both_spreaders(finished):
     table = pd.read_parquet(finished / "results/tables/spreading.parquet")
     grains = table[table["mix"] == "grains"]
@@ -173,12 +192,15 @@ def test_report_holds_every_figure_with_captions_from_the_config(finished):
         "fig03_profiles",
         "fig05_flow_curves",
         "fig06_blade_sweep",
+        "sweep_gallery",
         "fig08_discretisation",
         "fig09_smoothing",
         "fig10_grains",
         "fig11_roller_vs_blade",
     ):
         assert f"{figure}.png" in html, figure
+    # a picture of every run and bed
+    assert "snapshot.png" in html and "bed.png" in html
     for table in (
         "spreading.csv",
         "flow_curves.csv",
@@ -244,6 +266,8 @@ def test_new_n_s_adds_one_run_and_keeps_the_bed(finished):
         "all": 1,
         "spread_blade": len(ROD_SEEDS),
         "analyse_run": len(ROD_SEEDS),
+        "snapshot": len(ROD_SEEDS),
+        "sweep_gallery": 1,
         "spreading_table": 1,
         "fig03_profiles": 1,
         "blade_summary": 1,

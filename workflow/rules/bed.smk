@@ -31,3 +31,28 @@ rule rainfall_bed:
         checkpoint_steps=config["run"]["checkpoint_steps"],
     script:
         "../scripts/rainfall_bed.py"
+
+
+rule bed_snapshot:
+    """A picture of one poured bed, from the side and from above."""
+    input:
+        dump="results/beds/{mix}/seed{seed}/bed.dump",
+        summary="results/beds/{mix}/seed{seed}/bed.json",
+    output:
+        report(
+            "results/beds/{mix}/seed{seed}/bed.png",
+            caption="../report/bed.rst",
+            category="Snapshots",
+            subcategory="beds",
+            labels={"mix": "{mix}", "seed": "{seed}"},
+        ),
+    log:
+        "results/logs/bed_snapshot/{mix}_seed{seed}.log",
+    conda:
+        "../envs/powderbed.yaml"
+    params:
+        code=code("bed_snapshot"),
+        diameter=config["material"]["sphere_diameter"],
+        label=lambda w: f"{w.mix} bed seed {w.seed}",
+    script:
+        "../scripts/bed_snapshot.py"

@@ -190,6 +190,13 @@ def predicted_runtime(folder, fallback):
     return runtime
 
 
+def snapshots():
+    """A picture of every spreading run and of every bed."""
+    runs = [f.replace("metrics.json", "snapshot.png") for f in spreading_metrics()]
+    beds = [f"results/beds/rods/seed{s}/bed.png" for s in ROD_SEEDS]
+    return runs + beds + [f"results/beds/grains/seed{s}/bed.png" for s in GRAIN_SEEDS]
+
+
 # inputs users bring live beside the Snakefile, whatever --directory says
 RESOURCES = Path(workflow.main_snakefile).parent / "resources"
 

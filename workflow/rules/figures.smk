@@ -83,6 +83,34 @@ rule fig06_blade_sweep:
         "../scripts/fig06_blade_sweep.py"
 
 
+rule sweep_gallery:
+    """The side views of every blade of the sweep on the first rod bed, a row
+    per blade, so the blades can be compared by eye."""
+    input:
+        dumps=expand(
+            f"results/spreading/rods/seed{ROD_SEEDS[0]}/blade/{{params}}/final.dump",
+            params=BLADE_RUNS.instance_patterns,
+        ),
+        metrics=expand(
+            f"results/spreading/rods/seed{ROD_SEEDS[0]}/blade/{{params}}/metrics.json",
+            params=BLADE_RUNS.instance_patterns,
+        ),
+    output:
+        report(
+            "results/figures/sweep_gallery.png",
+            caption="../report/gallery.rst",
+            category="Blade sweep",
+        ),
+    log:
+        "results/logs/sweep_gallery.log",
+    conda:
+        "../envs/powderbed.yaml"
+    params:
+        code=code("sweep_gallery"),
+    script:
+        "../scripts/sweep_gallery.py"
+
+
 rule fig11_roller_vs_blade:
     """phi_s and epsilon against V, roller and optimised blade, realistic
     grains; error bars are the spread over the replicate seeds."""

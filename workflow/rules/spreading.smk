@@ -94,6 +94,31 @@ rule analyse_run:
         "../scripts/analyse_run.py"
 
 
+rule snapshot:
+    """A picture of one spread bed: the spheres from the side with the
+    spreader where it stopped and the measurement box, and the surface's
+    height from above."""
+    input:
+        dump="results/spreading/{mix}/seed{seed}/{run}/final.dump",
+        metrics="results/spreading/{mix}/seed{seed}/{run}/metrics.json",
+    output:
+        report(
+            "results/spreading/{mix}/seed{seed}/{run}/snapshot.png",
+            caption="../report/snapshot.rst",
+            category="Snapshots",
+            subcategory="{mix}",
+            labels={"seed": "{seed}", "run": "{run}"},
+        ),
+    log:
+        "results/logs/snapshot/{mix}/seed{seed}/{run}.log",
+    conda:
+        "../envs/powderbed.yaml"
+    params:
+        code=code("snapshot"),
+    script:
+        "../scripts/snapshot.py"
+
+
 rule spreading_table:
     """Every run's parameters and bed quality in one table: the rod sweep and
     each replicate of the grain study."""

@@ -16,19 +16,54 @@ from powderbed.spreaders.blade import BladeProfile  # noqa: E402
 LETTERS = "abcdefghijklmnop"
 
 
+def fig6_layout(summary: pd.DataFrame) -> str:
+    """`paper` when some n_s of the sweep is run at several (a_s, b_s), as the
+    paper's grid is (a panel per n_s, phi_s against b_s, then phi_s against
+    n_s at the best blade); else `n_s`: one panel of phi_s against n_s, a
+    line per (a_s, b_s, V), which is all a sweep of n_s alone can show."""
+    means = summary[~summary["straight_edge"]]
+    pairs = means.groupby("n_s")[["a_s", "b_s"]].apply(lambda g: len(g.drop_duplicates()))
+    return "paper" if (pairs > 1).any() else "n_s"
+
+
 def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
-    """Fig. 6: one panel per n_s of the grid with phi_s against b_s, a line
-    per (a_s, V) (the paper's (a)-(e)); a last panel with phi_s against n_s at the best
-    (a_s, b_s, V) (the paper's (f)). Error bars: the 95 % interval of the
-    mean over the beds. On each panel the straight edge measured on the same
-    beds (mean and 95 % band, per V) and the paper's straight-edge value."""
+    """Fig. 6 (`fig6_layout`): with the paper's grid, one panel per n_s with
+    phi_s against b_s, a line per (a_s, V) (the paper's (a)-(e)), and a last
+    panel with phi_s against n_s at the best (a_s, b_s, V) (the paper's (f));
+    a sweep of n_s alone is the last panel only, a line per (a_s, b_s, V).
+    Error bars: the 95 % interval of the mean over the beds. On each panel the
+    straight edge measured on the same beds (mean and 95 % band, per V) and
+    the paper's straight-edge value."""
     summary = blade_summary(table)
-    best = optimum(table)
     means = summary[~summary["straight_edge"]]
     edges = summary[summary["straight_edge"]]
+    if fig6_layout(summary) == "n_s":
+        fig, ax = plt.subplots(figsize=(5.0, 3.6), constrained_layout=True)
+        for (a_s, b_s, v), g in means.groupby(["a_s", "b_s", "velocity"]):
+            g = g.sort_values("n_s")
+            ax.errorbar(
+                g["n_s"],
+                g["phi_s_mean"],
+                yerr=g["phi_s_ci95"].fillna(0.0),
+                marker="s",
+                capsize=3,
+                label=f"$a_s$={a_s:g}D, $b_s$={b_s:g}D, V={v:g} m/s",
+            )
+        ax.set(xscale="log", xlabel="$n_s$ (Eq. 6)", ylabel=r"$\phi_s$")
+        ax.set_xticks(
+            sorted(means["n_s"].unique()), [f"{n:g}" for n in sorted(means["n_s"].unique())]
+        )
+        ax.minorticks_off()
+        _straight_edges(ax, edges)
+        ax.legend(fontsize=6)
+        ax.set_title("phi_s against the head's shape (95 % intervals over the beds)", fontsize=9)
+        fig.savefig(path, dpi=150)
+        plt.close(fig)
+        return
+    best = optimum(table)
     # n_s run at one (a_s, b_s) only (the paper's extra 7.5-15) are in the last panel
     pairs = means.groupby("n_s")[["a_s", "b_s"]].apply(lambda g: len(g.drop_duplicates()))
-    shapes = sorted(pairs[pairs > 1].index) or sorted(pairs.index)
+    shapes = sorted(pairs[pairs > 1].index)
     fig, axes = plt.subplots(
         1,
         len(shapes) + 1,
@@ -45,7 +80,7 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
                 yerr=g["phi_s_ci95"].fillna(0.0),
                 marker="o",
                 capsize=3,
-                label=f"$a_s$={a_s:g}D, V={v:g}",
+                label=f"$a_s$={a_s:g}D, V={v:g} m/s",
             )
         ax.set(title=f"({letter}) $n_s$ = {n_s:g}", xlabel="$b_s$ (D)")
     at_best = means[
@@ -64,25 +99,29 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
     )
     last.set(
         title=f"({LETTERS[len(shapes)]}) $a_s$={best['a_s']:g}D, $b_s$={best['b_s']:g}D",
-        xlabel="$n_s$",
+        xlabel="$n_s$ (Eq. 6)",
     )
     for ax in axes:
-        for e in edges.dropna(subset=["phi_s_mean"]).itertuples():
-            half = 0.0 if np.isnan(e.phi_s_ci95) else e.phi_s_ci95
-            ax.axhspan(e.phi_s_mean - half, e.phi_s_mean + half, color="tab:red", alpha=0.12, lw=0)
-            ax.axhline(
-                e.phi_s_mean,
-                color="tab:red",
-                lw=1,
-                label=f"straight edge {2 * e.a_s:g}D, V={e.velocity:g} (measured)",
-            )
-        ax.axhline(
-            PAPER_STRAIGHT_EDGE_PHI, color="grey", ls="--", lw=1, label="straight edge (paper)"
-        )
+        _straight_edges(ax, edges)
     axes[0].set_ylabel(r"$\phi_s$")
     axes[0].legend(fontsize=6)
     fig.savefig(path, dpi=150)
     plt.close(fig)
+
+
+def _straight_edges(ax, edges: pd.DataFrame) -> None:
+    """The straight edge measured on the same beds (mean and 95 % band, per
+    V) and the paper's straight-edge value."""
+    for e in edges.dropna(subset=["phi_s_mean"]).itertuples():
+        half = 0.0 if np.isnan(e.phi_s_ci95) else e.phi_s_ci95
+        ax.axhspan(e.phi_s_mean - half, e.phi_s_mean + half, color="tab:red", alpha=0.12, lw=0)
+        ax.axhline(
+            e.phi_s_mean,
+            color="tab:red",
+            lw=1,
+            label=f"straight edge {2 * e.a_s:g}D, V={e.velocity:g} m/s (measured)",
+        )
+    ax.axhline(PAPER_STRAIGHT_EDGE_PHI, color="grey", ls="--", lw=1, label="straight edge (paper)")
 
 
 def plot_profiles(shapes: pd.DataFrame, gap: float, path: Path | str) -> None:
