@@ -62,6 +62,7 @@ run:
   ranks_spreading: 1        # MPI ranks per spreading run (runs go in parallel)
   ranks_shear: 1            # MPI ranks per shear-flow run
   thermo_interval: 1.0e-3   # s of simulated time between thermo lines
+  snapshots: 0               # frames each spreading run dumps along the way, drawn as a strip (0: none)
   throughputs: null          # a finished run's results/tables/throughputs.json: DEM jobs' walltimes from the cost model
   checkpoint_steps: 1000000 # a bed, spreading or shear run restarts from a checkpoint this many steps apart (0: none)
 

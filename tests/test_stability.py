@@ -169,3 +169,38 @@ def test_grains_at_the_finest_smoothing_pour_and_settle(tmp_path):
     )
     assert info.atoms == info.n_bodies * len(template.centres)
     assert read_dump(out / "bed.dump").spheres["body"].nunique() == info.n_bodies
+
+
+@pytest.mark.slow
+def test_a_run_asked_for_frames_dumps_them_along_its_pass_and_draws_the_strip(tmp_path, rod_bed):
+    """`run.snapshots` = 3: frames evenly over the run's steps, the blade
+    further along in each, and a strip with a row per frame and the final bed."""
+    from PIL import Image
+
+    from powderbed.analysis.bed import measure_spread
+    from powderbed.figures.snapshot import plot_frames
+
+    run = {**TEST_CONFIG["run"], "snapshots": 3}
+    info = blade_run(**rod_blade_run(rod_bed, tmp_path, run=run))
+    frames = sorted(
+        (tmp_path / "frames").glob("frame.*.dump"), key=lambda p: int(p.suffixes[0][1:])
+    )
+    steps = [read_dump(f).step for f in frames]
+    assert 3 <= len(frames) <= 4 and steps == sorted(steps)
+    assert steps[-1] - steps[0] >= 0.5 * info.steps
+    metrics = {
+        **json.loads((tmp_path / "run.json").read_text()),
+        **measure_spread(
+            tmp_path, TEST_CONFIG["analysis"], TEST_CONFIG["material"]["sphere_diameter"]
+        ),
+        "material.sphere_diameter": TEST_CONFIG["material"]["sphere_diameter"],
+    }
+    plot_frames([*frames, tmp_path / "final.dump"], metrics, tmp_path / "frames.png")
+    strip = np.asarray(Image.open(tmp_path / "frames.png").convert("L"), dtype=float)
+    one = tmp_path / "one.png"
+    plot_frames([tmp_path / "final.dump"], metrics, one)
+    # a row per frame and the final bed's, each at least as tall as the
+    # one-row figure's row (0.6 inch of the figure, 66 pixels, is its margin)
+    row = np.asarray(Image.open(one)).shape[0] - 66
+    assert strip.shape[0] >= 66 + (len(frames) + 1) * row - 2
+    assert (strip < 200).mean() > 0.02  # spheres in every row: far from a blank page

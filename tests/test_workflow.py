@@ -681,3 +681,13 @@ def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_p
 
 
 DEM_RULES = ("rainfall_bed", "spread_blade", "spread_roller", "shear_flow")
+
+
+def test_frames_are_asked_for_by_the_config_and_off_by_default(tmp_path):
+    """`run.snapshots` > 0 adds a strip per spreading run of the sweep and the
+    grain study; 0 (the default) plans none, so the main job does not change."""
+    runs = ROD_RUNS + 2 * len(TEST_CONFIG["grain_study"]["seeds"]) * len(
+        TEST_CONFIG["grain_study"]["velocities"]
+    )
+    assert "heap_strip" not in planned_jobs(tmp_path, TEST_CONFIG)
+    assert planned_jobs(tmp_path, edit(TEST_CONFIG, "run.snapshots", 3))["heap_strip"] == runs

@@ -357,7 +357,7 @@ properties:
     description: how the DEM jobs run
     type: object
     additionalProperties: false
-    required: [ranks_bed, ranks_spreading, ranks_shear, thermo_interval, checkpoint_steps]
+    required: [ranks_bed, ranks_spreading, ranks_shear, thermo_interval, checkpoint_steps, snapshots]
     properties:
       ranks_bed:
         description: MPI ranks of the rainfall (the bed is a single job)
@@ -378,6 +378,15 @@ properties:
         description: simulated time between thermo lines in the LAMMPS logs
         x-unit: s
         $ref: "#/definitions/positive"
+      snapshots:
+        description: >-
+          frames each spreading run of the sweep and the grain study dumps along the way
+          (`frames/frame.{step}.dump`, evenly over its steps), drawn beside its snapshot as a strip
+          of side views of the heap moving (`frames.png`); 0 writes none, so the main job's cost
+          does not change. Changing it re-runs the spreading runs (their outputs change)
+        x-unit: "-"
+        type: integer
+        minimum: 0
       throughputs:
         description: >-
           a finished run's `results/tables/throughputs.json` (its measured atom-steps per

@@ -41,6 +41,15 @@ ROD_RATIOS = [as_float(a) for a in config["rods"]["aspect_ratios"]]
 
 # what a spreading run uses of `run` (its ranks come from the rule's resources)
 RUN_SETTINGS = {k: config["run"][k] for k in ("thermo_interval", "checkpoint_steps")}
+# the sweep's and the grain study's runs dump that many frames along the way
+SNAPSHOTS = config["run"]["snapshots"]
+SPREAD_RUN_SETTINGS = {**RUN_SETTINGS, "snapshots": SNAPSHOTS}
+
+
+def frames_output(run):
+    """A spreading run's frames (a folder) as an output, when the config asks for any."""
+    return {"frames": directory(f"{run}/frames")} if SNAPSHOTS else {}
+
 
 # every row of the sweep table, and the straight edge at each of its V, is one
 # blade run on every rod bed
@@ -193,6 +202,8 @@ def predicted_runtime(folder, fallback):
 def snapshots():
     """A picture of every spreading run and of every bed."""
     runs = [f.replace("metrics.json", "snapshot.png") for f in spreading_metrics()]
+    if SNAPSHOTS:
+        runs += [f.replace("metrics.json", "frames.png") for f in spreading_metrics()]
     beds = [f"results/beds/rods/seed{s}/bed.png" for s in ROD_SEEDS]
     return runs + beds + [f"results/beds/grains/seed{s}/bed.png" for s in GRAIN_SEEDS]
 

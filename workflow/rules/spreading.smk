@@ -11,6 +11,7 @@ rule spread_blade:
         bed_dump=f"{BED}/bed.dump",
         bed=f"{BED}/bed.json",
     output:
+        **frames_output(BLADE_RUN),
         dump=f"{BLADE_RUN}/final.dump",
         summary=f"{BLADE_RUN}/run.json",
     log:
@@ -32,7 +33,7 @@ rule spread_blade:
         domain=scene_of("domain"),
         spreading=scene_of("spreading"),
         blade=config["blade"],
-        run=RUN_SETTINGS,
+        run=SPREAD_RUN_SETTINGS,
         row=lambda w: {
             k: float(getattr(w, k)) for k in ("n_s", "a_s", "b_s", "velocity")
         },
@@ -48,6 +49,7 @@ rule spread_roller:
         bed_dump=f"{BED}/bed.dump",
         bed=f"{BED}/bed.json",
     output:
+        **frames_output(ROLLER_RUN),
         dump=f"{ROLLER_RUN}/final.dump",
         summary=f"{ROLLER_RUN}/run.json",
     log:
@@ -69,7 +71,7 @@ rule spread_roller:
         domain=scene_of("domain"),
         spreading=scene_of("spreading"),
         roller=config["roller"],
-        run=RUN_SETTINGS,
+        run=SPREAD_RUN_SETTINGS,
     script:
         "../scripts/spread_roller.py"
 
@@ -117,6 +119,31 @@ rule snapshot:
         code=code("snapshot"),
     script:
         "../scripts/snapshot.py"
+
+
+rule heap_strip:
+    """The run's frames (`run.snapshots`) as a strip of side views: the heap
+    moving along the bed, the spreader where it was at each."""
+    input:
+        frames="results/spreading/{mix}/seed{seed}/{run}/frames",
+        dump="results/spreading/{mix}/seed{seed}/{run}/final.dump",
+        metrics="results/spreading/{mix}/seed{seed}/{run}/metrics.json",
+    output:
+        report(
+            "results/spreading/{mix}/seed{seed}/{run}/frames.png",
+            caption="../report/frames.rst",
+            category="Snapshots",
+            subcategory="{mix} frames",
+            labels={"seed": "{seed}", "run": "{run}"},
+        ),
+    log:
+        "results/logs/heap_strip/{mix}/seed{seed}/{run}.log",
+    conda:
+        "../envs/powderbed.yaml"
+    params:
+        code=code("heap_strip"),
+    script:
+        "../scripts/heap_strip.py"
 
 
 rule spreading_table:

@@ -44,6 +44,7 @@ class Scene:
     launcher: str = LOCAL_LAUNCHER
     thermo_interval: float = 1.0e-3  # s of simulated time between thermo lines
     checkpoint_steps: int = 0  # steps a segment of a long run; 0: one segment
+    snapshots: int = 0  # dumps a spreading run writes along the way (`run.snapshots`)
 
     @classmethod
     def from_config(
@@ -56,6 +57,7 @@ class Scene:
         launcher: str = LOCAL_LAUNCHER,
         thermo_interval: float = 1.0e-3,
         checkpoint_steps: int = 0,
+        snapshots: int = 0,
     ) -> "Scene":
         """From the config's sections (`domain` in sphere diameters; the shear
         flow has none: its box comes from phi)."""
@@ -72,6 +74,7 @@ class Scene:
             launcher=launcher,
             thermo_interval=thermo_interval,
             checkpoint_steps=checkpoint_steps,
+            snapshots=snapshots,
         )
 
     @property

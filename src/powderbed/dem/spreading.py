@@ -151,6 +151,8 @@ class BedInput:
 # a spreading run's files in its folder, beside its deck and LAMMPS's log
 FINAL_DUMP = "final.dump"
 RUN_SUMMARY = "run.json"
+# the dumps along the way (`run.snapshots`): FRAMES/frame.{step}.dump
+FRAMES = "frames"
 
 
 @dataclass(frozen=True)
@@ -255,9 +257,22 @@ class SpreadPlan:
             # time-dependent variables (the roller's) count from the run's first step
             f"run {segment.end} upto start {segment.first} stop {segment.last}"
         )
+        if spreader and scene.snapshots > 0:
+            # at multiples of `every` of the run's steps: the same frames
+            # whichever segment writes them
+            every = max(1, (self.last - self.first) // scene.snapshots)
+            lines.insert(-1, frames_command(PARTICLES, every))
         if spreader and segment.is_last:
             lines.append(dump_command(PARTICLES, FINAL_DUMP))
         return "\n".join(lines) + "\n"
+
+
+def frames_command(group: str, every: int) -> str:
+    """The run's frames: a dump of `group` every `every` steps, one file a frame."""
+    return (
+        f"dump frames {group} custom {every} {FRAMES}/frame.*.dump id mol type x y z radius\n"
+        'dump_modify frames format float "%.8g"'
+    )
 
 
 def plan_spread(
@@ -310,6 +325,8 @@ def spread(
     config values the summary records besides the spreader's own (`section.key`)."""
     plan = plan_spread(scene, spreader, bed, travel, out, bare)
     workdir = Path(out)
+    if scene.snapshots > 0 and not bare:
+        (workdir / FRAMES).mkdir(exist_ok=True)
     log = workdir / LAMMPS_LOG
     with plan.guard.explaining():
         resumed = run_in_segments(

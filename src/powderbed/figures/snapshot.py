@@ -153,32 +153,33 @@ def plot_snapshot(bed: Bed, metrics: dict | None, diameter: float, title: str, p
     plt.close(fig)
 
 
+def _rows(rows: list[tuple[Bed, dict, str]], d: float, path: Path | str) -> None:
+    """Side views (`_side_view`), a row each (bed, metrics, title), on one scale."""
+    extents = [_extent(bed, metrics, d) for bed, metrics, _ in rows]
+    extent = (min(e[0] for e in extents), max(e[1] for e in extents), max(e[2] for e in extents))
+    width = (extent[1] - extent[0]) / d
+    fig, axes = plt.subplots(
+        len(rows),
+        1,
+        figsize=(min(4.0 + 0.25 * width, 16.0), 0.6 + (0.12 * extent[2] / d + 0.5) * len(rows)),
+        squeeze=False,
+        constrained_layout=True,
+    )
+    for ax, (bed, metrics, title) in zip(axes[:, 0], rows):
+        _side_view(ax, bed, metrics, d, extent)
+        ax.set_title(title, fontsize=7)
+    axes[0, 0].legend(loc="upper right", fontsize=6)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def plot_gallery(runs: list[tuple[Path, dict]], path: Path | str) -> None:
     """The side views of a sweep's runs on one bed, a row per spreader, on
     one scale, each titled with its spreader and bed quality."""
     from powderbed.dem.dump import read_dump
 
-    beds = [(read_dump(dump), metrics) for dump, metrics in runs]
-    d = runs[0][1]["material.sphere_diameter"]
-    extents = [_extent(bed, metrics, d) for bed, metrics in beds]
-    extent = (min(e[0] for e in extents), max(e[1] for e in extents), max(e[2] for e in extents))
-    width = (extent[1] - extent[0]) / d
-    fig, axes = plt.subplots(
-        len(beds),
-        1,
-        figsize=(
-            min(4.0 + 0.25 * width, 16.0),
-            0.6 + 0.12 * extent[2] / d * len(beds) + 0.5 * len(beds),
-        ),
-        squeeze=False,
-        constrained_layout=True,
-    )
-    for ax, (bed, metrics) in zip(axes[:, 0], beds):
-        _side_view(ax, bed, metrics, d, extent)
-        ax.set_title(run_title(metrics), fontsize=7)
-    axes[0, 0].legend(loc="upper right", fontsize=6)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    rows = [(read_dump(dump), metrics, run_title(metrics)) for dump, metrics in runs]
+    _rows(rows, runs[0][1]["material.sphere_diameter"], path)
 
 
 def run_title(metrics: dict) -> str:
@@ -211,3 +212,28 @@ def plot_bed(dump: Path | str, summary: dict, diameter: float, label: str, path)
         f"{1e3 * summary['settle_time']:.1f} ms ({summary['steps']} steps)"
     )
     plot_snapshot(read_dump(dump), None, diameter, title, path)
+
+
+def plot_frames(dumps: list[Path], metrics: dict, path: Path | str) -> None:
+    """A run's frames (the last dump its final bed) as a strip of side views,
+    a row each on one scale, the spreader where it was at each frame: it moves
+    at V through the pass and then stands (the settle)."""
+    from powderbed.dem.dump import read_dump
+
+    beds = [read_dump(dump) for dump in dumps]
+    dt = metrics["timestep"]
+    first = beds[-1].step - metrics["steps"]
+    pass_steps = int(np.ceil(metrics["duration"] / dt))
+    rows = []
+    for bed in beds:
+        moved = min(bed.step - first, pass_steps) * dt * metrics["velocity"]
+        at = {k: v for k, v in metrics.items() if k not in ("box", "mean_height")}
+        rows.append(
+            (bed, {**at, "spreader_travel": moved}, f"t = {1e3 * (bed.step - first) * dt:.2f} ms")
+        )
+    rows[-1] = (
+        beds[-1],
+        metrics,
+        f"{run_title(metrics)}\nthe final bed, t = {1e3 * metrics['steps'] * dt:.2f} ms",
+    )
+    _rows(rows, metrics["material.sphere_diameter"], path)

@@ -17,9 +17,7 @@ SWEEP_COLUMNS = ["n_s", "a_s", "b_s", "velocity"]
 SPREADING_SECTIONS = ("material", "contact", "domain", "spreading", "run")
 
 
-def spreading_scene(
-    sections: dict, ranks: int = 1, launcher: str = LOCAL_LAUNCHER
-) -> Scene:
+def spreading_scene(sections: dict, ranks: int = 1, launcher: str = LOCAL_LAUNCHER) -> Scene:
     run = sections["run"]
     return Scene.from_config(
         sections["material"],
@@ -29,6 +27,8 @@ def spreading_scene(
         launcher=launcher,
         thermo_interval=run["thermo_interval"],
         checkpoint_steps=run["checkpoint_steps"],
+        # the tradeoff's and finite-size study's runs are given none
+        snapshots=run.get("snapshots", 0),
     )
 
 
