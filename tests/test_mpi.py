@@ -22,7 +22,7 @@ from powderbed.dem.engine import run_lammps
 from powderbed.dem.spreading import BedInput, Pass, plan_spread
 from powderbed.spreaders.blade import blade_of, blade_run
 from powderbed.spreaders.runs import spreading_scene
-from tests.conftest import rod_blade_run
+from tests.conftest import TEST_CONFIG, rod_blade_run
 
 pytestmark = pytest.mark.slow  # real LAMMPS
 
@@ -56,7 +56,7 @@ def test_two_ranks_move_every_body_as_one_does_over_a_short_horizon(tmp_path, ro
     one = _first_steps(rod_bed, tmp_path / "one", 1, HORIZON)
     two = _first_steps(rod_bed, tmp_path / "two", 2, HORIZON)
     assert np.array_equal(one[:, 0], two[:, 0])  # the same atoms, none lost
-    diameter = rod_blade_run(rod_bed, tmp_path)["sections"]["material"]["sphere_diameter"]
+    diameter = TEST_CONFIG["material"]["sphere_diameter"]
     moved = np.abs(one[:, 1:4] - two[:, 1:4]).max() / diameter
     faster = np.abs(one[:, 4:7] - two[:, 4:7]).max()
     print(f"after {HORIZON} steps: positions {moved:.2g} D, velocities {faster:.2g} m/s apart")
