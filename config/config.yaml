@@ -97,7 +97,7 @@ grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, g
   bed_thickness: 8.0        # [D]
   gap: 5.0                  # [D], both spreaders
   analysis_y: [1.5, 7.5]    # [D], measurement box along the bed
-  depth_below_surface: 0.5  # [D], box top below the mean surface (the grains lie flat: ~0.8 D thick)
+  depth_below_surface: 0.5  # [D], box top below the mean surface (the grains lie flat: 0.5-0.9 D thick)
   settle_time: 0.015        # s, the spreaders stand still after the pass (the grains' layer settles slower)
   blade:                    # the paper's optimum; a_s, b_s scaled by bed_length / 400 D (here 2, 1)
     n_s: 5.0
