@@ -16,14 +16,27 @@ from powderbed.spreaders.blade import BladeProfile  # noqa: E402
 LETTERS = "abcdefghijklmnop"
 
 
+def _shapes(means: pd.DataFrame) -> list[float]:
+    """The n_s run at several (a_s, b_s): the paper's panels (a)-(e); an n_s
+    run at one (a_s, b_s) only (the paper's extra 7.5-15) is in its last panel."""
+    pairs = means.groupby("n_s")[["a_s", "b_s"]].apply(lambda g: len(g.drop_duplicates()))
+    return sorted(pairs[pairs > 1].index)
+
+
 def fig6_layout(summary: pd.DataFrame) -> str:
     """`paper` when some n_s of the sweep is run at several (a_s, b_s), as the
     paper's grid is (a panel per n_s, phi_s against b_s, then phi_s against
     n_s at the best blade); else `n_s`: one panel of phi_s against n_s, a
     line per (a_s, b_s, V), which is all a sweep of n_s alone can show."""
-    means = summary[~summary["straight_edge"]]
-    pairs = means.groupby("n_s")[["a_s", "b_s"]].apply(lambda g: len(g.drop_duplicates()))
-    return "paper" if (pairs > 1).any() else "n_s"
+    return "paper" if _shapes(summary[~summary["straight_edge"]]) else "n_s"
+
+
+def _errorbars(ax, rows: pd.DataFrame, x: str, **style) -> None:
+    """phi_s of `rows` against column `x`, error bars the 95 % interval of the mean."""
+    rows = rows.sort_values(x)
+    ax.errorbar(
+        rows[x], rows["phi_s_mean"], yerr=rows["phi_s_ci95"].fillna(0.0), capsize=3, **style
+    )
 
 
 def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
@@ -40,14 +53,8 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
     if fig6_layout(summary) == "n_s":
         fig, ax = plt.subplots(figsize=(5.0, 3.6), constrained_layout=True)
         for (a_s, b_s, v), g in means.groupby(["a_s", "b_s", "velocity"]):
-            g = g.sort_values("n_s")
-            ax.errorbar(
-                g["n_s"],
-                g["phi_s_mean"],
-                yerr=g["phi_s_ci95"].fillna(0.0),
-                marker="s",
-                capsize=3,
-                label=f"$a_s$={a_s:g}D, $b_s$={b_s:g}D, V={v:g} m/s",
+            _errorbars(
+                ax, g, "n_s", marker="s", label=f"$a_s$={a_s:g}D, $b_s$={b_s:g}D, V={v:g} m/s"
             )
         ax.set(xscale="log", xlabel="$n_s$ (Eq. 6)", ylabel=r"$\phi_s$")
         ax.set_xticks(
@@ -61,9 +68,7 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
         plt.close(fig)
         return
     best = optimum(table)
-    # n_s run at one (a_s, b_s) only (the paper's extra 7.5-15) are in the last panel
-    pairs = means.groupby("n_s")[["a_s", "b_s"]].apply(lambda g: len(g.drop_duplicates()))
-    shapes = sorted(pairs[pairs > 1].index)
+    shapes = _shapes(means)
     fig, axes = plt.subplots(
         1,
         len(shapes) + 1,
@@ -73,30 +78,15 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
     )
     for ax, n_s, letter in zip(axes, shapes, LETTERS):
         for (a_s, v), g in means[means["n_s"] == n_s].groupby(["a_s", "velocity"]):
-            g = g.sort_values("b_s")
-            ax.errorbar(
-                g["b_s"],
-                g["phi_s_mean"],
-                yerr=g["phi_s_ci95"].fillna(0.0),
-                marker="o",
-                capsize=3,
-                label=f"$a_s$={a_s:g}D, V={v:g} m/s",
-            )
+            _errorbars(ax, g, "b_s", marker="o", label=f"$a_s$={a_s:g}D, V={v:g} m/s")
         ax.set(title=f"({letter}) $n_s$ = {n_s:g}", xlabel="$b_s$ (D)")
     at_best = means[
         (means["a_s"] == best["a_s"])
         & (means["b_s"] == best["b_s"])
         & (means["velocity"] == best["velocity"])
-    ].sort_values("n_s")
+    ]
     last = axes[-1]
-    last.errorbar(
-        at_best["n_s"],
-        at_best["phi_s_mean"],
-        yerr=at_best["phi_s_ci95"].fillna(0.0),
-        marker="s",
-        color="k",
-        capsize=3,
-    )
+    _errorbars(last, at_best, "n_s", marker="s", color="k")
     last.set(
         title=f"({LETTERS[len(shapes)]}) $a_s$={best['a_s']:g}D, $b_s$={best['b_s']:g}D",
         xlabel="$n_s$ (Eq. 6)",

@@ -12,7 +12,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from powderbed.dem.dump import Bed  # noqa: E402
+from powderbed.dem.dump import Bed, read_dump  # noqa: E402
 from powderbed.spreaders.blade import BladeProfile  # noqa: E402
 
 # the top view's cells, in sphere diameters
@@ -176,8 +176,6 @@ def _rows(rows: list[tuple[Bed, dict, str]], d: float, path: Path | str) -> None
 def plot_gallery(runs: list[tuple[Path, dict]], path: Path | str) -> None:
     """The side views of a sweep's runs on one bed, a row per spreader, on
     one scale, each titled with its spreader and bed quality."""
-    from powderbed.dem.dump import read_dump
-
     rows = [(read_dump(dump), metrics, run_title(metrics)) for dump, metrics in runs]
     _rows(rows, runs[0][1]["material.sphere_diameter"], path)
 
@@ -197,16 +195,12 @@ def run_title(metrics: dict) -> str:
 
 
 def plot_run(dump: Path | str, metrics: dict, path: Path | str) -> None:
-    from powderbed.dem.dump import read_dump
-
     d = metrics["material.sphere_diameter"]
     plot_snapshot(read_dump(dump), metrics, d, run_title(metrics), path)
 
 
 def plot_bed(dump: Path | str, summary: dict, diameter: float, label: str, path) -> None:
     """A poured bed (`bed.json`'s `summary`) before any spreader."""
-    from powderbed.dem.dump import read_dump
-
     title = (
         f"{label}: {summary['n_bodies']} bodies poured, settled after "
         f"{1e3 * summary['settle_time']:.1f} ms ({summary['steps']} steps)"
@@ -218,8 +212,6 @@ def plot_frames(dumps: list[Path], metrics: dict, path: Path | str) -> None:
     """A run's frames (the last dump its final bed) as a strip of side views,
     a row each on one scale, the spreader where it was at each frame: it moves
     at V through the pass and then stands (the settle)."""
-    from powderbed.dem.dump import read_dump
-
     beds = [read_dump(dump) for dump in dumps]
     dt = metrics["timestep"]
     first = beds[-1].step - metrics["steps"]

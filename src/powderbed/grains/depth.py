@@ -13,7 +13,13 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from powderbed.grains.sem import ImageError, check_closed, largest_grain, mesh_from_depth
+from powderbed.grains.sem import (
+    ImageError,
+    check_closed,
+    inside_corners,
+    largest_grain,
+    mesh_from_depth,
+)
 
 # the height-map files a grain may come from, by extension
 DEPTH_SUFFIXES = (".npy", ".csv", ".tif", ".tiff", ".png")
@@ -72,9 +78,8 @@ def height_map_mesh(
     fine = np.kron(np.where(mask, heights, 0.0), np.ones((2, 2))) * height_scale / (pixel_size / 2)
     # a corner's height: the mean of its four pixels, when all four are the grain's
     corner = np.zeros((fine.shape[0] + 1, fine.shape[1] + 1))
-    inside = fine_mask[:-1, :-1] & fine_mask[1:, :-1] & fine_mask[:-1, 1:] & fine_mask[1:, 1:]
-    mean = (fine[:-1, :-1] + fine[1:, :-1] + fine[:-1, 1:] + fine[1:, 1:]) / 4
-    corner[1:-1, 1:-1] = np.where(inside, mean, 0.0)
+    corner[1:-1, 1:-1] = (fine[:-1, :-1] + fine[1:, :-1] + fine[:-1, 1:] + fine[1:, 1:]) / 4
+    corner *= inside_corners(fine_mask)
     mesh = mesh_from_depth(fine_mask, corner, flat_bottom=True)
     check_closed(mesh, path)
     mesh.apply_scale(pixel_size / 2)

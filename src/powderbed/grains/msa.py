@@ -6,10 +6,10 @@ Candidates sit on the internal cells, each with the radius R_ca of its
 distance to the nearest boundary cell, inflated by S_F w_cell / 2. Repeatedly
 the candidate covering the most still-uncovered cells is accepted, until every
 cell is covered. The paper's N x N_int 0/1 matrix is never built: a
-candidate's cells are one offset table per radius on the cell grid, counted
-when needed, and the selection is lazy: gains only fall as cells get covered,
-and only for balls that reach the accepted one, so a counted gain that tops
-every other's bound is the best one.
+candidate's uncovered cells are counted when needed, from running sums along
+the rows of the cell grid, and the selection is lazy: gains only fall as cells
+get covered, and only for balls that reach the accepted one, so a counted
+gain that tops every other's bound is the best one.
 """
 
 from dataclasses import dataclass
@@ -62,6 +62,8 @@ class _Balls:
         self.shape = uncovered.shape
         self.cell = np.rint((centres - cells.origin) / self.width - 0.5).astype(int) + self.pad
         self.left = np.pad(uncovered, [(p, p) for p in self.pad])
+        # the padded grid's cell centres, from the first cell's
+        self.axes = [np.arange(n) * w for n, w in zip(self.left.shape, self.width)]
         self.prefix = np.zeros(self.left.shape[:2] + (self.left.shape[2] + 1,), np.int32)
         np.cumsum(self.left, axis=2, out=self.prefix[:, :, 1:])
         # the rows of the largest ball: their offsets across and squared distance
@@ -90,15 +92,11 @@ class _Balls:
     def cover(self, j: int) -> None:
         """Mark ball `j`'s cells covered."""
         r = self.radii[j]
-        lo = self.cell[j] - np.floor(r / self.width).astype(int)
-        hi = self.cell[j] + np.floor(r / self.width).astype(int) + 1
-        d2 = [
-            ((np.arange(a, b) - c) * w) ** 2 for a, b, c, w in zip(lo, hi, self.cell[j], self.width)
-        ]
-        ball = d2[0][:, None, None] + d2[1][None, :, None] + d2[2][None, None, :] <= r * r
-        self.left[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]] &= ~ball
-        rows = self.left[lo[0] : hi[0], lo[1] : hi[1]]
-        np.cumsum(rows, axis=2, out=self.prefix[lo[0] : hi[0], lo[1] : hi[1], 1:])
+        reach = np.floor(r / self.width).astype(int)
+        block = tuple(slice(c - n, c + n + 1) for c, n in zip(self.cell[j], reach))
+        self.left[block] &= _squared_distances(self.axes, self.cell[j] * self.width, block) > r * r
+        rows = block[:2]
+        np.cumsum(self.left[rows], axis=2, out=self.prefix[rows + (slice(1, None),)])
 
 
 def _squared_distances(axes: list, centre: np.ndarray, block: tuple[slice, ...]) -> np.ndarray:

@@ -2,8 +2,8 @@
 
 The grain is segmented (Otsu threshold, largest component, holes filled), a
 depth map is built from the image (the distance to the silhouette sets the
-profile, a flat top with a rounded rim or a dome; the brightness modulates it), and the depth is replicated symmetrically
-about the image plane: the top surface z = +d and the bottom z = -d meet on the
+profile, a flat top with a rounded rim or a dome; the brightness modulates
+it), and the depth is replicated symmetrically about the image plane: the top surface z = +d and the bottom z = -d meet on the
 silhouette, where d = 0, so the mesh is closed by construction.
 """
 
@@ -142,14 +142,20 @@ def depth_map(
     silhouette."""
     if profile not in PROFILES:
         raise ValueError(f"profile {profile!r}: expected one of {PROFILES}")
-    corner_mask = np.zeros((mask.shape[0] + 1, mask.shape[1] + 1), bool)
-    # a corner is inside when all four pixels around it are
-    corner_mask[1:-1, 1:-1] = mask[:-1, :-1] & mask[1:, :-1] & mask[:-1, 1:] & mask[1:, 1:]
+    corner_mask = inside_corners(mask)
     dist = ndimage.distance_transform_edt(corner_mask)
     rise = dist.max() * (RIM_WIDTH if profile == "flat_top" else 1.0)
     shape = np.sqrt(np.minimum(dist / rise, 1.0))
     brightness = np.pad(ndimage.gaussian_filter(image, 2.0), ((0, 1), (0, 1)), mode="edge")
     return thickness * dist.max() * shape * (0.9 + 0.2 * brightness) * corner_mask
+
+
+def inside_corners(mask: np.ndarray) -> np.ndarray:
+    """The pixel corners inside the grain: those whose four pixels all are
+    (the silhouette's corners, where the depth is zero, are not)."""
+    corners = np.zeros((mask.shape[0] + 1, mask.shape[1] + 1), bool)
+    corners[1:-1, 1:-1] = mask[:-1, :-1] & mask[1:, :-1] & mask[:-1, 1:] & mask[1:, 1:]
+    return corners
 
 
 def mesh_from_depth(
