@@ -4,7 +4,9 @@ under tests/data/decks, so that a change to a deck is seen in review. After a
 deliberate change, rewrite them with `POWDERBED_WRITE_DECKS=1 pytest
 tests/test_decks.py` and say in the commit why the deck changed."""
 
+import math
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -105,7 +107,33 @@ def test_generated_decks_are_the_golden_ones(tmp_path):
     golden = {p.name: p.read_text() for p in DATA.glob("*.*")}
     assert sorted(decks) == sorted(golden)
     for name, text in decks.items():
-        assert text == golden[name], f"{name} differs from tests/data/decks/{name}"
+        assert same_deck(text, golden[name]), f"{name} differs from tests/data/decks/{name}"
+
+
+# machines differ in the last printed digit of a computed value (a blade
+# sphere's mass: 1.697511895e-09 on one, ...894e-09 on another), never by this much
+DECK_RTOL = 1e-9
+NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def same_deck(text: str, golden: str) -> bool:
+    """The same commands and words, and numbers within DECK_RTOL of each other."""
+    if NUMBER.split(text) != NUMBER.split(golden):
+        return False
+    ours, theirs = NUMBER.findall(text), NUMBER.findall(golden)
+    return len(ours) == len(theirs) and all(
+        math.isclose(float(a), float(b), rel_tol=DECK_RTOL, abs_tol=0.0)
+        for a, b in zip(ours, theirs)
+    )
+
+
+def test_a_deck_differs_by_a_word_or_a_value_but_not_by_round_off():
+    deck = "fix push blade move linear 0 0.25 0\nmass 1 1.697511895e-09\n"
+    assert same_deck(deck, deck.replace("895e-09", "894e-09"))
+    assert not same_deck(deck, deck.replace("895e-09", "1e-09"))
+    assert not same_deck(deck, deck.replace("0.25", "0.2500001"))
+    assert not same_deck(deck, deck.replace("linear", "wiggle"))
+    assert not same_deck(deck, deck + "run 10\n")
 
 
 @pytest.mark.parametrize("kind", ["blade", "roller"])
