@@ -4,10 +4,11 @@ also run end to end in tests/test_workflow.py). The overlays merged over the
 default are configs the pipeline runs."""
 
 import copy
+import re
 
 import pytest
 
-from powderbed.fidelity import load_config
+from powderbed.fidelity import FidelityError, load_config
 from powderbed.prepare import prepare_config
 from tests.conftest import ROOT, TEST_CONFIG
 
@@ -86,3 +87,31 @@ def test_a_repeated_sweep_row_is_refused_naming_both_rows():
     last = len(config["sweep"]) - 1
     with pytest.raises(Exception, match=rf"sweep\[0\] and sweep\[{last}\] are the same run"):
         prepare_config(config, LEVELS)
+
+
+@pytest.mark.parametrize(
+    "overlay, named",
+    [
+        ("bed: {seeds: null}", "bed.seeds: null"),  # required: validation would say only "missing"
+        ("analysis: {box: {y: null}}", "analysis.box.y: null"),
+        ("tradeoff: null", "tradeoff: null"),  # optional: validation would not notice it gone
+        ("bed: {seedz: null}", "bed.seedz: null"),  # a misspelt key
+    ],
+)
+def test_a_null_on_a_key_the_schema_does_not_mark_removable_is_refused_naming_it(
+    overlay, named, tmp_path
+):
+    """In Python and on the Snakefile's path (the merged raw config), before
+    anything runs; the message lists what a null may remove."""
+    import yaml
+    from snakemake.utils import update_config
+
+    path = tmp_path / "overlay.yaml"
+    path.write_text(overlay)
+    refusal = rf"{re.escape(named)} would remove .*removable .*grains\.sizes\.\*"
+    with pytest.raises(FidelityError, match=refusal):
+        load_config(ROOT / "config/config.yaml", path)
+    raw = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    update_config(raw, yaml.safe_load(overlay))
+    with pytest.raises(FidelityError, match=re.escape(named)):
+        prepare_config(raw, LEVELS)

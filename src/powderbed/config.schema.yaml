@@ -4,7 +4,10 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 # there is one), its unit (`x-unit`: "[D]" is a length in sphere diameters,
 # material.sphere_diameter; "-" is dimensionless) and, for the fidelity knobs,
 # the range the stability tests cover (`x-covered: [lo, hi]`, refused outside
-# it by powderbed.fidelity, which reads it from here). config/README.md's
+# it by powderbed.fidelity, which reads it from here). A null removes a key
+# only where `x-removable: true` says so (on the key, or on a map's
+# `additionalProperties` for each of its entries): powderbed.fidelity.drop_unset
+# refuses any other, naming the key. config/README.md's
 # tables are generated from this file (python -m powderbed.config_reference);
 # the defaults are config/config.yaml's, the knobs' values config/fidelity.yaml's.
 description: powderbed configuration
@@ -394,7 +397,8 @@ properties:
           walltime the cost model predicts for it, twice its core-hours over its ranks (the
           SLURM profile's `runtime`); null: the profile's fixed runtimes
         x-unit: path
-        type: [string, "null"]
+        type: string
+        x-removable: true
       checkpoint_steps:
         description: >-
           a bed, spreading or shear run is cut into segments this long, each ending with a restart
@@ -421,7 +425,8 @@ properties:
         type: object
         minProperties: 1
         propertyNames: {pattern: "^[A-Za-z0-9]+$"}
-        additionalProperties: {$ref: "#/definitions/positive"}
+        # an overlay keeps some of the default's grains (the test scene two)
+        additionalProperties: {$ref: "#/definitions/positive", x-removable: true}
       cells:
         description: >-
           stair-step cells per direction of each grain's bounding box (n; 50 in the paper, at
@@ -667,6 +672,8 @@ properties:
           the fidelity levels but `grains.smoothing` and `shear.lattice`)
         x-unit: knob values
         type: object
+        # an overlay drops the default's knobs its scene does not measure
+        additionalProperties: {x-removable: true}
       cheaper:
         description: >-
           each knob alone at these values, every other at the reference; a setting that
@@ -675,7 +682,7 @@ properties:
           runs
         x-unit: "knob: list"
         type: object
-        additionalProperties: {type: array, minItems: 1}
+        additionalProperties: {type: array, minItems: 1, x-removable: true}
       smoothing:
         description: >-
           S_F values of the MSA knob, measured on the first grain without DEM (spheres per

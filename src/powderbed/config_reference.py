@@ -14,7 +14,14 @@ from pathlib import Path
 
 import yaml
 
-from powderbed.fidelity import KNOB_RANGES, LEVELS_NAME, knob_value, schema, schema_keys
+from powderbed.fidelity import (
+    KNOB_RANGES,
+    LEVELS_NAME,
+    REMOVABLE,
+    knob_value,
+    schema,
+    schema_keys,
+)
 
 INTRO = """\
 # Configuration keys
@@ -28,8 +35,12 @@ and config/fidelity.yaml: edit those, not this file. -->
 tiny scene of the end-to-end test) are overlays on it: `snakemake --configfile
 config/paper.yaml` merges the file over the default (Snakemake's own merge:
 dicts key by key, a list replaces the whole list), so an overlay holds only
-the keys that differ; a key set to `null` in an overlay removes the default's
-(the test scene keeps two of the six grains so). In Python,
+the keys that differ. A key set to `null` in an overlay removes the default's
+where the schema marks it removable (`x-removable`; `.*` is any entry of the
+map, so the test scene keeps two of the six grains):
+{removable}.
+Any other null is refused before any job starts, naming the key, since it
+would silently drop a value the run needs. In Python,
 `powderbed.fidelity.load_config("config/config.yaml", "config/paper.yaml")`
 builds the same config.
 
@@ -138,7 +149,7 @@ def render(config_dir: Path | str = "config") -> str:
     units = {key: prop["x-unit"] for key, prop in keys}
     return "\n".join(
         [
-            INTRO,
+            INTRO.format(removable=", ".join(f"`{key}`" for key in REMOVABLE)),
             LEVELS_INTRO,
             levels_table(levels, units),
             KEYS_INTRO,

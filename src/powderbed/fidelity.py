@@ -8,6 +8,10 @@ still be set by hand. Every knob has the range the stability tests cover
 (tests/test_stability.py and the scenes of the other tests), the `x-covered` of
 its key in the schema (config.schema.yaml, beside this module); a value outside
 it is refused, naming the key and the range.
+
+A null in a config removes the key (an overlay's way to drop a default's key),
+but only where the schema marks the key `x-removable`; any other null is
+refused, naming the key, so that an overlay cannot silently drop a default.
 """
 
 import copy
@@ -47,8 +51,24 @@ def _knob_ranges() -> dict[str, tuple]:
 KNOB_RANGES = _knob_ranges()
 
 
+def _removable_keys() -> list[str]:
+    keys = []
+    for key, prop in schema_keys(schema()):
+        if prop.get("x-removable"):
+            keys.append(key)
+        entries = prop.get("additionalProperties")
+        if isinstance(entries, dict) and entries.get("x-removable"):
+            keys.append(f"{key}.*")
+    return keys
+
+
+# the keys a null may remove, in the schema's order (`map.*`: any entry of the map)
+REMOVABLE = _removable_keys()
+
+
 class FidelityError(ValueError):
-    """An unknown level or a knob outside its covered range; names the key."""
+    """An unknown level, a knob outside its covered range or a null where the
+    schema does not allow one; names the key."""
 
 
 def knob_value(config: dict, dotted: str):
@@ -132,18 +152,47 @@ def merge_config(base: dict, update: dict) -> dict:
 def drop_unset(config: dict) -> dict:
     """Remove every key whose value is null (in place, and returned): an
     overlay removes a key of the config it is merged over by setting it to
-    null, since a merge can only add and replace."""
-    for key in [k for k, v in config.items() if v is None]:
-        del config[key]
-    for value in config.values():
-        if isinstance(value, dict):
-            drop_unset(value)
+    null, since a merge can only add and replace. A null on a key the schema
+    does not mark removable is refused, naming every such key."""
+    refused = _drop_nulls(config, schema(), "")
+    if refused:
+        raise FidelityError(
+            f"{', '.join(f'{key}: null' for key in refused)} would remove the default's value; "
+            f"only keys the schema marks removable may be set to null ({', '.join(REMOVABLE)})"
+        )
     return config
+
+
+def _drop_nulls(config: dict, node: dict, prefix: str) -> list[str]:
+    """Drop the removable nulls below `config`, whose schema is `node`;
+    the dotted keys of the others."""
+    refused = []
+    for key, value in list(config.items()):
+        entry = _entry_schema(node, key)
+        if value is None:
+            if entry.get("x-removable"):
+                del config[key]
+            else:
+                refused.append(f"{prefix}{key}")
+        elif isinstance(value, dict):
+            refused += _drop_nulls(value, entry, f"{prefix}{key}.")
+    return refused
+
+
+def _entry_schema(node: dict, key) -> dict:
+    """The schema of entry `key` of a map whose schema is `node`: its
+    property, else the map's `additionalProperties` ({} where the schema
+    does not know the key: validation names it)."""
+    if key in node.get("properties", {}):
+        return node["properties"][key]
+    entries = node.get("additionalProperties")
+    return entries if isinstance(entries, dict) else {}
 
 
 def load_config(*paths: Path | str, levels: Path | str | None = None) -> dict:
     """The config Snakemake builds from these files, merged in order (the
-    nulls of an overlay removing keys), with its fidelity level of `levels`
+    nulls of an overlay removing the keys the schema marks removable, and
+    refused elsewhere), with its fidelity level of `levels`
     applied; by default the fidelity.yaml beside the first file."""
     config: dict = {}
     for path in paths:

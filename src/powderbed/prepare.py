@@ -9,8 +9,9 @@ from powderbed.fidelity import SCHEMA, drop_unset, resolve_fidelity
 
 def prepare_config(config: dict, levels_file: Path | str) -> dict:
     """Turn the merged raw config into the checked one, in place (and return
-    it): drop the keys an overlay set to null, fill the knobs of its fidelity
-    level from `levels_file`, validate it against the schema, then check what
+    it): drop the keys an overlay set to null (refusing a null on a key the
+    schema does not mark removable), fill the knobs of its fidelity level from
+    `levels_file`, validate it against the schema, then check what
     spans several keys (powderbed.config.check_config). Each failure names
     the key."""
     from snakemake.utils import validate
