@@ -14,6 +14,7 @@ from powderbed.analysis.sweep import (
     distinguishable,
     mean_interval,
     optimum,
+    replicate_stats,
 )
 from powderbed.config import blade_runs
 from powderbed.finite_size import finite_size_table, scaled_scene, study_blades
@@ -131,6 +132,58 @@ def test_optimum_says_whether_it_beats_the_runner_up():
     assert not tied["distinguishable_from_runner_up"]
     one_bed = optimum(_sweep_table(best_margin=0.02, noise=0.002, seeds=(1,)))
     assert one_bed["phi_s_ci95"] is None and not one_bed["distinguishable_from_runner_up"]
+
+
+NO_BODY = "no body lies wholly inside the box: z 0 to 2e-05 m, the mean surface at 8e-05 m"
+
+
+def _one_bed_lost(table: pd.DataFrame, n_s: float, seed: int) -> pd.DataFrame:
+    """`table` with the run of blade `n_s` on bed `seed` measuring no phi_s,
+    its reason as analyse_bed records it."""
+    lost = (table["n_s"] == n_s) & (table["seed"] == seed)
+    return table.assign(phi_s=table["phi_s"].mask(lost), phi_s_missing=np.where(lost, NO_BODY, ""))
+
+
+def test_a_bed_without_phi_s_is_counted_named_and_warned_of():
+    """Blade n_s = 2 loses phi_s on bed 2 of three: its row says two beds of
+    three, names the bed and why, and warns; its differences pair the two
+    beds left; the other blades keep all three."""
+    table = _one_bed_lost(_sweep_table(best_margin=0.02, noise=0.002), 2.0, 2)
+    with pytest.warns(UserWarning, match=r"n_s = 2, .*phi_s measured on 2 of 3 beds") as said:
+        summary = blade_summary(table)
+    assert f"seed 2 ({NO_BODY})" in str(said[0].message)
+    by_n = summary.set_index("n_s")
+    assert by_n.loc[2.0, "runs"] == 3 and by_n.loc[2.0, "beds_phi_s"] == by_n.loc[2.0, "beds"] == 2
+    assert by_n.loc[2.0, "missing_phi_s"] == f"seed 2 ({NO_BODY})"
+    assert by_n.loc[2.0, "beds_epsilon"] == 3 and by_n.loc[2.0, "missing_epsilon"] == ""
+    others = by_n.drop(index=2.0)
+    assert (others["beds_phi_s"] == 3).all() and (others["missing_phi_s"] == "").all()
+    assert by_n.loc[2.0, "vs_straight_edge_pairs"] == by_n.loc[2.0, "vs_best_pairs"] == 2
+    assert by_n.loc[0.5, "vs_straight_edge_pairs"] == by_n.loc[0.5, "vs_best_pairs"] == 3
+    # the straight edge losing a bed: every blade's difference to it pairs two
+    edge_lost = _one_bed_lost(_sweep_table(best_margin=0.02, noise=0.002), np.inf, 3)
+    with pytest.warns(UserWarning, match=r"the straight edge \(2 D thick\) at V = 0.1 m/s"):
+        best = optimum(edge_lost)
+    assert best["straight_edge"]["replicates"] == 2
+    assert best["straight_edge"]["missing_phi_s"] == f"seed 3 ({NO_BODY})"
+    assert best["straight_edge"]["difference"]["pairs"] == 2 and best["missing_phi_s"] == ""
+
+
+def test_a_bed_missing_without_a_reason_is_named_all_the_same():
+    """A table from runs that recorded no reason, and the grain study's and
+    the finite-size study's tables, name the bed the same way."""
+    table = _sweep_table(best_margin=0.02, noise=0.002)
+    table.loc[(table["n_s"] == 5.0) & (table["seed"] == 1), "phi_s"] = np.nan
+    with pytest.warns(UserWarning, match="the finite-size study at scale 2, the blade n_s = 5"):
+        sizes = finite_size_table(table.assign(scale=2.0), TEST_CONFIG)
+    assert sizes.set_index("n_s").loc[5.0, "missing_phi_s"] == "seed 1 (no reason recorded)"
+    grains = table[table["n_s"].isin([0.5, 5.0])].assign(mix="grains")
+    grains["spreader"] = np.where(grains["n_s"] == 5.0, "blade", "roller")
+    with pytest.warns(UserWarning, match="the grain study, the blade at V = 0.1 m/s"):
+        stats = replicate_stats(grains)
+    assert stats.loc[("blade", 0.1), ("phi_s", "count")] == 2
+    assert stats.loc[("blade", 0.1), ("phi_s", "missing")] == "seed 1 (no reason recorded)"
+    assert stats.loc[("roller", 0.1), ("phi_s", "missing")] == ""
 
 
 def test_the_straight_edge_runs_at_every_sweep_velocity():

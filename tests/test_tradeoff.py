@@ -109,6 +109,30 @@ def test_table_gives_cost_ratios_and_flags_changes_beyond_the_noise():
     assert not table.loc[REFERENCE, "phi_s_beyond_noise"]
 
 
+def test_a_setting_that_lost_a_bed_says_so_and_still_compares():
+    """The cheaper timestep measures no phi_s on seed 2: its change is over
+    the two beds left, which it counts and names with why, with a warning."""
+    cheaper, no_body = "contact.timestep_fraction~0.05", "no body lies wholly inside the box"
+    metrics, beds = [], {}
+    for seed, phi in zip(TRADEOFF["seeds"], (0.50, 0.51, 0.52)):
+        lost = seed == 2
+        metrics += [
+            _summary(REFERENCE, seed, 10.0, phi, 0.1) | {"phi_s_missing": ""},
+            _summary(cheaper, seed, 10.0, np.nan if lost else phi - 0.1, 0.1)
+            | {"phi_s_missing": no_body if lost else ""},
+        ]
+        for setting in (REFERENCE, cheaper):
+            beds[(setting, seed)] = {"wall_seconds": 1.0, "ranks": 1, "atoms": 500, "steps": 10}
+    tradeoff = {**TRADEOFF, "cheaper": {"contact.timestep_fraction": [0.05]}}
+    with pytest.warns(UserWarning, match=f"{cheaper}: phi_s measured on 2 of 3 beds"):
+        table = tradeoff_table(metrics, beds, tradeoff).set_index("setting")
+    row = table.loc[cheaper]
+    assert row["phi_s_change"] == pytest.approx(-0.1) and row["beds_phi_s"] == 2
+    assert row["missing_phi_s"] == f"seed 2 ({no_body})"
+    assert row["beds_epsilon"] == 3 and row["missing_epsilon"] == ""
+    assert table.loc[REFERENCE, "beds_phi_s"] == 3 and table.loc[REFERENCE, "missing_phi_s"] == ""
+
+
 def test_the_union_of_one_sphere_is_the_sphere():
     """A template of one sphere against an icosphere of the same radius: the
     grid-counted union agrees within the mesh's and the grid's resolution."""

@@ -36,7 +36,7 @@ def finite_size_table(table: pd.DataFrame, config: dict) -> pd.DataFrame:
     the bed's length and width in D."""
     parts = []
     for scale, runs in table.groupby("scale"):
-        summary = blade_summary(runs)
+        summary = blade_summary(runs, f"the finite-size study at scale {scale:g}")
         summary.insert(0, "scale", scale)
         summary.insert(1, "bed_length", config["domain"]["bed_length"] * scale)
         summary.insert(2, "width", config["domain"]["width"] * scale)

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from powderbed.analysis.sweep import mean_interval, missing_beds
 from powderbed.fidelity import FidelityError, check_knob, set_knob
 
 REFERENCE = "reference"
@@ -103,7 +104,9 @@ def tradeoff_table(
     metrics: list[dict], beds: dict[tuple[str, int], dict], tradeoff: dict
 ) -> pd.DataFrame:
     """One row per setting: its cost over the seeds (bed + run) and the change
-    of phi_s and epsilon against the reference, with their noise. `metrics`
+    of phi_s and epsilon against the reference, with their noise, over the
+    beds each was measured on (`beds_<measure>`; the rest named with why in
+    `missing_<measure>`, missing_beds). `metrics`
     are the analysed runs (with `setting` and `seed`), `beds` the bed
     summaries by (bed setting, seed)."""
     runs = pd.DataFrame(metrics)
@@ -131,14 +134,19 @@ def tradeoff_table(
         for column in ("core_seconds", "atom_steps"):
             row[column] = cost(s.name, column)
             row[f"{column}_ratio"] = row[column] / cost(REFERENCE, column)
-        for quantity, column in (("phi_s", "phi_s"), ("epsilon", "epsilon")):
-            a, b = mine[column].to_numpy(float), reference[column].to_numpy(float)
-            noise = float(np.sqrt(_se(a) ** 2 + _se(b) ** 2))
-            change = float(a.mean() - b.mean())
-            row[quantity] = float(a.mean())
+        for quantity in ("phi_s", "epsilon"):
+            a, b = mean_interval(mine[quantity]), mean_interval(reference[quantity])
+            # one bed has no spread to measure the noise by: it counts none
+            noise = float(np.hypot(np.nan_to_num(a["se"]), np.nan_to_num(b["se"])))
+            change = a["mean"] - b["mean"]
+            row[quantity] = a["mean"]
             row[f"{quantity}_change"] = change
             row[f"{quantity}_noise"] = noise
             row[f"{quantity}_beyond_noise"] = bool(abs(change) > NOISE_SIGMAS * noise)
+            row[f"beds_{quantity}"] = a["n"]
+            row[f"missing_{quantity}"] = missing_beds(
+                mine, quantity, f"the tradeoff setting {s.name}"
+            )
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -149,11 +157,6 @@ def _cost(summary) -> dict:
         "core_seconds": float(summary["wall_seconds"]) * int(summary["ranks"]),
         "atom_steps": float(summary["atoms"]) * float(summary["steps"]),
     }
-
-
-def _se(values: np.ndarray) -> float:
-    """Standard error of a mean over replicates (0 for a single one)."""
-    return float(np.std(values, ddof=1) / np.sqrt(len(values))) if len(values) > 1 else 0.0
 
 
 def msa_rows(msa: list[dict]) -> pd.DataFrame:

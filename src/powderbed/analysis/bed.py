@@ -45,7 +45,9 @@ def analyse_bed(
     bed's length less 15 % at each end. The box spans `z_range`; an open top
     (None) lies `depth` below the mean surface height over the footprint
     (default: two sphere diameters), since Voronoi cells next to free space
-    stretch into it and would count it as void.
+    stretch into it and would count it as void. A box that holds no whole
+    body has no phi_s: NaN, with a warning and the reason in `phi_s_missing`
+    (empty when measured), which the tables over the beds name it by.
 
     Only bodies resting on the floor (at z = `floor`; by default the lowest
     sphere's bottom) through a chain of contacts are the bed: bodies in flight
@@ -122,8 +124,16 @@ def analyse_bed(
     if mean_volume is None:
         mean_volume = float(volumes.mean())
 
+    no_phi_s = ""
+    if not len(chosen):
+        # a layer too thin to hold a body below its surface: NaN, not a crash
+        no_phi_s = (
+            f"no body lies wholly inside the box: z {box[2, 0]:.3g} to {box[2, 1]:.3g} m, "
+            f"the mean surface at {h.mean():.3g} m"
+        )
+        warnings.append(f"phi_s is NaN: {no_phi_s}")
+
     def phi(body_volume: pd.Series) -> float:
-        # a layer too thin to hold a body below its surface has no phi_s: NaN, not a crash
         return (
             solid_fraction(by_body["cell"].sum(), body_volume.loc[chosen])
             if len(chosen)
@@ -142,6 +152,8 @@ def analyse_bed(
     layer = layer_packing(s, volumes, footprint, float(h.mean()) - floor, gap)
     return {
         "phi_s": phi(volumes),
+        # why phi_s (and phi_s_sphere_union) is NaN; empty when measured
+        "phi_s_missing": no_phi_s,
         **layer,
         # the roughness of Eq. 11
         "epsilon": roughness(h, mean_volume),

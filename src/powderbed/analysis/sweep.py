@@ -18,9 +18,16 @@ beds). On the main job it was the narrower one in 5 of 7 comparisons (the box
 1.0 D below the surface) and the wider in 4 of 5 (the box at 1.5 D): three beds
 cannot tell how much a bed's runs share (docs/results.md). `difference(...,
 paired=False)` gives Welch's interval; blades without two common beds get it.
+
+A bed whose measure is NaN (analyse_bed: no body lies wholly in the box) is
+left out of that measure's mean and interval, never silently: every table
+counts the beds each measure was taken on (`beds_<measure>`), names the rest
+with why (`missing_<measure>`, from the run's `<measure>_missing`) and warns,
+and a paired difference counts its pairs.
 """
 
 import math
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -55,6 +62,31 @@ def mean_interval(values) -> dict:
     return {"mean": mean, "se": se, "n": n, "ci95": float(stats.t.ppf(QUANTILE, n - 1) * se)}
 
 
+# the reason a bed's measure is NaN when its run does not record one
+NO_REASON = "no reason recorded"
+
+
+def missing_beds(runs: pd.DataFrame, column: str, what: str) -> str:
+    """The beds (runs, by `seed`) of `runs` without a finite `column`, each
+    named with why (the run's `{column}_missing`, which analyse_bed writes),
+    "; "-joined ("" when every bed was measured); and a warning that names
+    them and `what` they are runs of (a blade, a setting)."""
+    gone = runs[~np.isfinite(runs[column].to_numpy(float))]
+    if gone.empty:
+        return ""
+    reasons = gone.get(f"{column}_missing", pd.Series(NO_REASON, gone.index))
+    named = "; ".join(
+        f"seed {int(seed)} ({reason if isinstance(reason, str) and reason else NO_REASON})"
+        for seed, reason in zip(gone["seed"], reasons)
+    )
+    warnings.warn(
+        f"{what}: {column} measured on {len(runs) - len(gone)} of {len(runs)} beds; its mean "
+        f"and interval leave out {named}",
+        stacklevel=2,
+    )
+    return named
+
+
 def beds_needed(sd: float, half_width: float = TARGET_HALF_WIDTH, most: int = 1000) -> float:
     """The fewest beds whose 95 % interval of the mean has at most
     `half_width` for replicates of standard deviation `sd` (Student t);
@@ -71,16 +103,25 @@ def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
     """a - b of two runs' measure, each indexed by seed: paired by bed when
     they share two beds or more (module docstring), else (or not `paired`)
     Welch's interval; `lo`, `hi` the 95 % interval (NaN when there is none),
-    `pairing` which."""
+    `pairing` which, `pairs` the beds paired (0 for Welch's)."""
     a, b = a.dropna(), b.dropna()
     shared = a.index.intersection(b.index)
     if paired and len(shared) >= 2:
         d = mean_interval(a[shared] - b[shared])
         mean, half, n, pairing = d["mean"], d["ci95"], d["n"], "paired by bed"
+        pairs = n
     else:
         mean = float(a.mean() - b.mean()) if len(a) and len(b) else math.nan
         half, n, pairing = _welch_half_width(a, b), min(len(a), len(b)), "unpaired (Welch)"
-    return {"difference": mean, "lo": mean - half, "hi": mean + half, "n": n, "pairing": pairing}
+        pairs = 0
+    return {
+        "difference": mean,
+        "lo": mean - half,
+        "hi": mean + half,
+        "n": n,
+        "pairs": pairs,
+        "pairing": pairing,
+    }
 
 
 def _welch_half_width(a: pd.Series, b: pd.Series) -> float:
@@ -103,14 +144,15 @@ def _by_seed(table: pd.DataFrame, blade: tuple, column: str = "phi_s") -> pd.Ser
     return rows.set_index("seed")[column]
 
 
-def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
+def blade_summary(table: pd.DataFrame, study: str = "the rod sweep") -> pd.DataFrame:
     """One row per blade of the rod sweep (the rods' rows of the spreading
     table): each of MEASURES as mean, standard error and 95 % half-width
-    over its beds, the runs and the beds measured, the beds its spread of
-    phi_s needs for a half-width of TARGET_HALF_WIDTH, the bodies measured
-    (in the box, in the layer); and, for each sweep blade, its phi_s minus the
-    straight edge's at the same V and minus the best blade's, with their
-    95 % intervals and pairing."""
+    over its beds, the beds it was measured on and those it was not, named
+    with why (missing_beds; the warnings name the blade and `study`); the
+    runs, the beds its spread of phi_s needs for a half-width of
+    TARGET_HALF_WIDTH, the bodies measured (in the box, in the layer); and,
+    for each sweep blade, its phi_s minus the straight edge's at the same V
+    and minus the best blade's, with their 95 % intervals, pairing and pairs."""
     rows = []
     for blade, runs in table.groupby(SHAPE):
         # the straight edge is Eq. 6's n_s -> infinity (powderbed.config.blade_runs)
@@ -122,6 +164,8 @@ def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
             if column in runs:
                 m = mean_interval(runs[column])
                 row.update({f"{column}_{k}": m[k] for k in ("mean", "se", "ci95")})
+                row[f"beds_{column}"] = m["n"]
+                row[f"missing_{column}"] = missing_beds(runs, column, f"{study}, {_name(blade)}")
         row["phi_s_beds_needed"] = beds_needed(row["phi_s_se"] * math.sqrt(row["beds"]))
         for column in ("n_bodies", "n_bodies_layer"):
             row[f"{column}_mean"] = float(runs[column].mean()) if column in runs else np.nan
@@ -144,15 +188,27 @@ def blade_summary(table: pd.DataFrame) -> pd.DataFrame:
                 "vs_best",
                 difference(_by_seed(table, blade), _by_seed(table, tuple(best[SHAPE]))),
             )
+    # counts, with none where a row has no such comparison (the straight edge, the best)
+    pairs = [c for c in summary if c.endswith("_pairs")]
+    summary[pairs] = summary[pairs].astype("Int64")
     return summary
 
 
+def _name(blade: tuple) -> str:
+    n_s, a_s, b_s, velocity = blade
+    if np.isinf(n_s):
+        return f"the straight edge ({2 * a_s:g} D thick) at V = {velocity:g} m/s"
+    return f"the blade n_s = {n_s:g}, a_s = {a_s:g} D, b_s = {b_s:g} D at V = {velocity:g} m/s"
+
+
 def _put(summary: pd.DataFrame, k, name: str, d: dict) -> None:
-    """Row k's columns phi_s_{name}, phi_s_{name}_lo, _hi and {name}_pairing."""
+    """Row k's columns phi_s_{name}, phi_s_{name}_lo, _hi, {name}_pairing
+    and {name}_pairs."""
     summary.loc[k, f"phi_s_{name}"] = d["difference"]
     summary.loc[k, f"phi_s_{name}_lo"] = d["lo"]
     summary.loc[k, f"phi_s_{name}_hi"] = d["hi"]
     summary.loc[k, f"{name}_pairing"] = d["pairing"]
+    summary.loc[k, f"{name}_pairs"] = d["pairs"]
 
 
 def optimum(table: pd.DataFrame) -> dict:
@@ -173,6 +229,8 @@ def optimum(table: pd.DataFrame) -> dict:
         "phi_s_ci95": _number(best["phi_s_ci95"]),
         "epsilon": float(best["epsilon_mean"]),
         "replicates": int(best["beds"]),
+        "runs": int(best["runs"]),
+        "missing_phi_s": best["missing_phi_s"],
         "blades_compared": len(sweep),
         "paper_straight_edge_phi_s": PAPER_STRAIGHT_EDGE_PHI,
     }
@@ -193,6 +251,8 @@ def optimum(table: pd.DataFrame) -> dict:
             "thickness": 2.0 * float(e["a_s"]),
             "phi_s": _number(e["phi_s_mean"]),
             "phi_s_ci95": _number(e["phi_s_ci95"]),
+            "replicates": int(e["beds"]),
+            "missing_phi_s": e["missing_phi_s"],
             "difference": _interval(d),
             "distinguishable": distinguishable(d),
         }
@@ -205,6 +265,7 @@ def _interval(d: dict) -> dict:
         "ci95": [_number(d["lo"]), _number(d["hi"])],
         "pairing": d["pairing"],
         "beds": int(d["n"]),
+        "pairs": int(d["pairs"]),
     }
 
 
@@ -214,9 +275,10 @@ def _number(x) -> float | None:
 
 
 def replicate_stats(table: pd.DataFrame) -> pd.DataFrame:
-    """Mean, standard deviation, count and 95 % half-width of phi_s and
-    epsilon over the replicates (seeds) of each (spreader, V) point of the
-    grain study."""
+    """Mean, standard deviation, count (the beds measured) and 95 %
+    half-width of phi_s and epsilon over the replicates (seeds) of each
+    (spreader, V) point of the grain study, and the beds missing, named with
+    why (missing_beds)."""
     grains = table[table["mix"] == "grains"]
     if grains.empty:
         raise ValueError("the spreading table holds no grain-study run (mix == 'grains')")
@@ -224,4 +286,8 @@ def replicate_stats(table: pd.DataFrame) -> pd.DataFrame:
     out = groups[["phi_s", "epsilon"]].agg(["mean", "std", "count"])
     for column in ("phi_s", "epsilon"):
         out[(column, "ci95")] = groups[column].apply(lambda x: mean_interval(x)["ci95"])
+        out[(column, "missing")] = [
+            missing_beds(runs, column, f"the grain study, the {spreader} at V = {v:g} m/s")
+            for (spreader, v), runs in groups
+        ]
     return out.sort_index(axis=1)

@@ -13,13 +13,15 @@ from powderbed.analysis.sweep import replicate_stats  # noqa: E402
 
 def plot_roller_vs_blade(table: pd.DataFrame, path: Path | str) -> None:
     """(a) phi_s and (b) epsilon against V, one line per spreader, the 95 %
-    interval of the mean over the replicates as error bars."""
+    interval of the mean over the replicates as error bars; the legend gives
+    the seeds phi_s was measured on (a range when some V lost a bed)."""
     stats = replicate_stats(table)
     fig, (ax_phi, ax_eps) = plt.subplots(1, 2, figsize=(9, 3.6), constrained_layout=True)
     for (spreader, group), marker in zip(stats.groupby(level="spreader"), "os"):
         v = group.index.get_level_values("velocity")
-        n = int(group[("phi_s", "count")].min())
-        label = f"{'optimised blade' if spreader == 'blade' else 'roller'} ({n} seeds)"
+        fewest, most = group[("phi_s", "count")].agg(["min", "max"]).astype(int)
+        seeds = f"{fewest}" if fewest == most else f"{fewest}-{most}"
+        label = f"{'optimised blade' if spreader == 'blade' else 'roller'} ({seeds} seeds)"
         for ax, col in ((ax_phi, "phi_s"), (ax_eps, "epsilon")):
             ax.errorbar(
                 v,
