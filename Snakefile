@@ -3,7 +3,7 @@
 
 from snakemake.utils import min_version
 
-from powderbed.dem.checkpoint import remove_stale_checkpoints
+from powderbed.dem.checkpoint import held_checkpoints, outside
 from powderbed.prepare import prepare_config
 
 min_version("9.0")
@@ -46,12 +46,16 @@ if "finite_size" in config:
 
 
 onstart:
-    # a run whose folder a changed parameter renamed never resumes its old
-    # folder's checkpoint: remove those before the jobs start
-    for folder, size in remove_stale_checkpoints(
-        Path("results"), live_run_folders()
-    ):
-        print(f"removed the stale checkpoint {folder} ({size / 1e6:.1f} MB)")
+    # deletes nothing: a checkpoint outside this config's runs may be another
+    # config's killed run (paper.yaml's, an overlay's), which that config
+    # resumes; a run deletes its own folder's checkpoint when its key changed
+    elsewhere = outside(held_checkpoints(Path("results")), live_run_folders())
+    if elsewhere:
+        print(
+            f"kept {len(elsewhere)} checkpoint folders of runs this config does not make "
+            f"({sum(h.size for h in elsewhere) / 1e6:.1f} MB); "
+            "`powderbed checkpoints` lists them, `--remove` removes them"
+        )
 
 
 rule all:

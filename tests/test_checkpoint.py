@@ -18,11 +18,12 @@ import numpy as np
 import pytest
 
 from powderbed.dem.checkpoint import (
-    remove_stale_checkpoints,
+    held_checkpoints,
+    outside,
+    remove_checkpoints,
     resume_point,
     run_key,
     segment_ends,
-    stale_checkpoints,
 )
 from powderbed.spreaders.blade import blade_run
 from tests.conftest import ROD_SCENE, ROOT, TEST_CONFIG, rod_blade_run
@@ -44,24 +45,34 @@ def test_segments_end_every_so_many_steps_and_at_the_end():
     assert segment_ends(10, 35, 100) == [35]
 
 
-def test_only_checkpoints_outside_every_run_the_config_makes_are_stale(tmp_path):
+def test_checkpoints_are_removed_only_when_stale_or_named(tmp_path):
     results = tmp_path / "results"
     folders = {
         "run": results / "spreading/rods/seed1/blade/n_s~2.0",
-        "renamed": results / "spreading/rods/seed1/blade/n_s~3.0",
+        "another config's": results / "spreading/rods/seed1/blade/n_s~3.0",
         "in a study": results / "tradeoff/dt/seed1/run",
-        "old seed": results / "tradeoff/dt/seed9/run",
+        "killed in its first segment": results / "tradeoff/dt/seed9/run",
     }
-    for folder in folders.values():
+    for name, folder in folders.items():
         (folder / "checkpoint").mkdir(parents=True)
         (folder / "checkpoint/step5.restart").write_bytes(b"x" * 1000)
+        if name != "killed in its first segment":
+            (folder / "checkpoint/step5.json").write_text(json.dumps({"key": "k", "step": 5}))
+    held = held_checkpoints(results)
+    assert [h.folder.parent for h in held] == sorted(folders.values())
     live = [folders["run"], results / "tradeoff/dt/seed1"]
-    stale = [folders["old seed"] / "checkpoint", folders["renamed"] / "checkpoint"]
-    assert stale_checkpoints(results, live) == sorted(stale)
-    assert remove_stale_checkpoints(results, live) == [(f, 1000) for f in sorted(stale)]
-    assert stale_checkpoints(results, live) == []
-    assert (folders["run"] / "checkpoint/step5.restart").exists()
-    assert (folders["in a study"] / "checkpoint/step5.restart").exists()
+    assert sorted(h.folder.parent for h in outside(held, live)) == sorted(
+        [folders["another config's"], folders["killed in its first segment"]]
+    )
+    removed, kept = remove_checkpoints(held, named=[folders["in a study"]])
+    assert sorted(h.folder.parent for h in removed) == sorted(
+        [folders["in a study"], folders["killed in its first segment"]]
+    )
+    assert all(h.size == 1000 + len('{"key": "k", "step": 5}') for h in kept)
+    assert {h.resumable_from for h in kept} == {5}
+    assert [h.folder.parent for h in held_checkpoints(results)] == sorted(
+        [folders["run"], folders["another config's"]]
+    )
 
 
 def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
@@ -69,13 +80,29 @@ def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
     folder.mkdir()
     data = tmp_path / "input.data"
     data.write_text("atoms")
-    key = run_key("deck", [data], [10, 20])
+    key = run_key("deck", [data], [10, 20], tmp_path)
     (folder / "step10.json").write_text(json.dumps({"key": key, "step": 10}))
     (folder / "step10.restart").write_text("")
     assert resume_point(folder, key) == 10
     data.write_text("other atoms")
-    assert resume_point(folder, run_key("deck", [data], [10, 20])) is None
+    assert resume_point(folder, run_key("deck", [data], [10, 20], tmp_path)) is None
     assert not folder.exists()
+
+
+def test_a_run_keeps_its_key_when_its_project_moves(tmp_path, monkeypatch):
+    """The deck names files by absolute paths; the key must not."""
+
+    def key_in(project: Path, bed: str = "bed") -> str:
+        run = project / "results/spreading/run"
+        run.mkdir(parents=True, exist_ok=True)
+        (run / "blade.data").write_text("atoms")
+        monkeypatch.chdir(project)
+        deck = f"read_restart {project}/results/beds/{bed}.restart\nread_data {run}/blade.data\n"
+        return run_key(deck, [run / "blade.data"], [10, 20], run)
+
+    assert key_in(tmp_path / "here") == key_in(tmp_path / "moved")
+    # the bed, by its path in the project, is still part of the run
+    assert key_in(tmp_path / "here") != key_in(tmp_path / "here", bed="other")
 
 
 def _blade_run(bed: Path, out: Path, every: int) -> dict:
@@ -239,60 +266,98 @@ def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_pa
         _assert_the_checkpoint_carries_on(writer, reader, tmp_path, m["sphere_diameter"])
 
 
-SHEAR_RUN = "results/shear/phi~0.62/rate~2000.0"
+# each long rule's run of the test config, in segments of RESUME_EVERY steps
+# (a 5-9 segment run each), the blade's with frames
+RESUME_EVERY = 10_000
+BED_RUN = f"results/beds/rods/seed{TEST_CONFIG['bed']['seeds'][0]}"
+LONG_RUNS = {
+    "rainfall_bed": (BED_RUN, "bed.json"),
+    "spread_blade": (
+        BED_RUN.replace("beds", "spreading") + "/blade/n_s~5.0/a_s~4.0/b_s~4.0/velocity~0.25",
+        "run.json",
+    ),
+    "spread_roller": (BED_RUN.replace("beds", "spreading") + "/roller/velocity~0.25", "run.json"),
+    "shear_flow": ("results/shear/phi~0.62/rate~2000.0", "run.json"),
+}
+RESUME_CONFIG = {
+    **TEST_CONFIG,
+    "run": {**TEST_CONFIG["run"], "checkpoint_steps": RESUME_EVERY, "snapshots": 3},
+}
+# what differs between two runs of the same physics: the machine's time, and
+# whether a run resumed
+RUN_TIME = ("wall_seconds", "atom_steps_per_second", "resumed_from_step")
+
+
+def _run_files(workdir: Path, rule: str) -> dict[str, bytes]:
+    """Every file a long rule's job leaves in its run's folder but its logs
+    and decks, its summary without its times (NaN included, as JSON writes it)."""
+    folder, summary = LONG_RUNS[rule]
+    files = {}
+    for path in sorted((workdir / folder).rglob("*")):
+        name = path.relative_to(workdir / folder).as_posix()
+        ours = "/" not in name or name.startswith("frames/")
+        if path.is_file() and ours and not name.startswith(("log.", "in.")):
+            files[name] = path.read_bytes()
+    values = json.loads(files.pop(summary))
+    files[summary] = json.dumps({k: v for k, v in values.items() if k not in RUN_TIME}).encode()
+    return files
 
 
 @pytest.fixture(scope="module")
-def killed_shear_workflow(tmp_path_factory):
-    """One shear run of the test config, in checkpoints of 4000 steps, its
-    `snakemake` process group killed after the first."""
-    workdir = tmp_path_factory.mktemp("killed_shear")
-    config = {**TEST_CONFIG, "run": {**TEST_CONFIG["run"], "checkpoint_steps": 4000}}
-    snakemake(workdir, config, "--dry-run", f"{SHEAR_RUN}/stress.txt")  # writes the config
-    cmd = [
-        *SNAKEMAKE,
-        "--directory",
-        str(workdir),
-        "--configfile",
-        str(workdir / "config.yaml"),
-        "--cores",
-        "1",
-        f"{SHEAR_RUN}/stress.txt",
-    ]
-    _kill_after_first_checkpoint(cmd, workdir / SHEAR_RUN / "checkpoint")
-    return workdir, config
+def uninterrupted_workflow(tmp_path_factory):
+    """The long rules' runs of RESUME_CONFIG, never stopped."""
+    workdir = tmp_path_factory.mktemp("whole")
+    targets = [f"{folder}/{summary}" for folder, summary in LONG_RUNS.values()]
+    done = snakemake(workdir, RESUME_CONFIG, "--cores", "2", *targets)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return workdir
 
 
 @pytest.mark.slow
-def test_a_killed_shear_run_is_not_complete_and_resumes_to_the_uninterrupted_result(
-    killed_shear_workflow,
+def test_every_long_rule_killed_under_snakemake_resumes_to_the_uninterrupted_result(
+    tmp_path, uninterrupted_workflow
 ):
-    workdir, config = killed_shear_workflow
-    run_dir = workdir / SHEAR_RUN
-    assert not (run_dir / "stress.txt").exists()
-    plan = snakemake(workdir, config, "--dry-run", f"{SHEAR_RUN}/stress.txt")
-    assert plan.returncode == 0 and "shear_flow" in plan.stdout, plan.stdout + plan.stderr
-    # a killed Snakemake leaves its lock behind: the user unlocks, then reruns
-    assert snakemake(workdir, config, "--unlock").returncode == 0
-
-    again = snakemake(
-        workdir, config, "--cores", "1", "--rerun-incomplete", f"{SHEAR_RUN}/stress.txt"
-    )
-    assert again.returncode == 0, again.stderr[-3000:]
-    resumed = json.loads((run_dir / "run.json").read_text())
-    assert resumed["resumed_from_step"] is not None and resumed["resumed_from_step"] >= 4000
-    stress = (run_dir / "stress.txt").read_text()
-    steps = [int(ln.split()[0]) for ln in stress.splitlines() if not ln.startswith("#")]
-    assert steps == sorted(set(steps)), "every sample once, in order"
-
-    # an option first (--configfile takes every word after it for a file),
-    # then the target, then --forcerun (which takes every word after it for a rule)
-    fresh = snakemake(
-        workdir, config, "--cores", "1", f"{SHEAR_RUN}/stress.txt", "--forcerun", "shear_flow"
-    )
-    assert fresh.returncode == 0, fresh.stderr[-3000:]
-    assert json.loads((run_dir / "run.json").read_text())["resumed_from_step"] is None
-    assert (run_dir / "stress.txt").read_text() == stress
+    """Each long rule's `snakemake` killed with its job in the segment after
+    the first checkpoint, unlocked and run again with --rerun-incomplete: its
+    summary (but the times) and every output match the uninterrupted run's,
+    byte for byte; the spreading runs are made on the resumed bed. Between
+    the blade's kill and its resume the project moves to another folder."""
+    workdir = tmp_path / "killed"
+    workdir.mkdir()
+    snakemake(workdir, RESUME_CONFIG, "--dry-run", BED_RUN)  # writes the config
+    for rule, (folder, summary) in LONG_RUNS.items():
+        target = f"{folder}/{summary}"
+        cmd = [
+            *SNAKEMAKE,
+            "--directory",
+            str(workdir),
+            "--configfile",
+            str(workdir / "config.yaml"),
+            "--cores",
+            "1",
+            target,
+        ]
+        _kill_after_first_checkpoint(cmd, workdir / folder / "checkpoint")
+        assert not (workdir / target).exists(), rule
+        if rule == "spread_blade":
+            moved = tmp_path / "moved"
+            workdir.rename(moved)
+            workdir = moved
+        assert snakemake(workdir, RESUME_CONFIG, "--unlock").returncode == 0
+        again = snakemake(workdir, RESUME_CONFIG, "--cores", "1", "--rerun-incomplete", target)
+        assert again.returncode == 0, again.stderr[-3000:]
+        # only the killed job ran again
+        assert f"rule {rule}:" in again.stdout + again.stderr
+        resumed = json.loads((workdir / target).read_text())
+        if rule != "rainfall_bed":
+            assert resumed["resumed_from_step"] is not None, rule
+        assert "# from the checkpoint of step" in (workdir / folder / "log.lammps").read_text()
+        ours, theirs = _run_files(workdir, rule), _run_files(uninterrupted_workflow, rule)
+        assert sorted(ours) == sorted(theirs), rule
+        for name in theirs:
+            assert ours[name] == theirs[name], f"{rule}: {name}"
+        if rule == "spread_blade":
+            assert len([n for n in ours if n.startswith("frames/")]) >= 3
 
 
 def _pour_args(out: Path, rods: list[Path], every: int) -> dict:

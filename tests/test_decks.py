@@ -13,7 +13,6 @@ import pytest
 
 from powderbed.config import shear_templates
 from powderbed.dem.checkpoint import CHECKPOINT_DIR, segment_ends, segment_text, segments
-from powderbed.dem.engine import LAMMPS_LOG
 from powderbed.dem.scene import Scene
 from powderbed.dem.shear import ShearSettings
 from powderbed.dem.shear.deck import shear_deck
@@ -64,11 +63,11 @@ def _spreading_decks(tmp: Path, kind: str) -> dict[str, str]:
         run,
         bare=False,
     )
-    folder, log = run / CHECKPOINT_DIR, (run / LAMMPS_LOG).resolve()
+    folder = run / CHECKPOINT_DIR
     decks = {}
     for segment in segments(plan.first, plan.segment_ends(scene.checkpoint_steps), folder):
         name = "in.spread" + (f".from{segment.start}" if segment.restart else "")
-        text = segment_text(segment, plan.deck(segment), folder, log)
+        text = segment_text(segment, plan.deck(segment), folder)
         decks[f"{kind}.{name}"] = _normalised(text, run)
     if kind == "blade":
         decks["blade.data"] = (run / "blade.data").read_text()
@@ -84,12 +83,12 @@ def _shear_decks(tmp: Path) -> dict[str, str]:
     run.mkdir()
     write_assembly_data(run / "assembly.data", assembly, templates)
     guard = shear_guard(scene, templates, assembly, 2000.0)
-    folder, log = run / CHECKPOINT_DIR, (run / "log.lammps").resolve()
+    folder = run / CHECKPOINT_DIR
     decks = {"assembly.data": (run / "assembly.data").read_text()}
     for segment in segments(0, segment_ends(0, plan.last, scene.checkpoint_steps), folder):
         name = "in.shear" + (f".from{segment.start}" if segment.restart else "")
         deck = shear_deck(scene, plan, segment, str(shear_stress_part(run, segment.start)), guard)
-        decks[f"shear.{name}"] = _normalised(segment_text(segment, deck, folder, log), run)
+        decks[f"shear.{name}"] = _normalised(segment_text(segment, deck, folder), run)
     return decks
 
 

@@ -87,6 +87,71 @@ def test_sliding_under_the_roller_feels_coulomb_friction(lmp, paper_contact, x):
     assert abs(f[0]) < 1e-9 * f_n
 
 
+def _spheres_around_the_roller(lmp, contact, roller: Roller, axis_y: float) -> float:
+    """Two spheres held still (never integrated), `OVERLAP` into the roller
+    whose axis is at `axis_y`: one right below it, one in front at 45 degrees."""
+    dt = contact.timestep(SPHERE_MASS, 0.02)
+    reach = roller.radius + D / 2 - OVERLAP
+    front = (axis_y + reach / math.sqrt(2), roller.axis_z - reach / math.sqrt(2))
+    lmp.commands_list(
+        [
+            "units si",
+            "atom_style sphere",
+            "atom_modify map array",
+            "boundary p f f",
+            f"region box block 0 {WIDTH} 0 {40 * D} 0 {20 * D} units box",
+            "create_box 1 box",
+            "fix mol all property/atom mol ghost yes",
+            "comm_modify vel yes",
+            *contact.pair_commands(),
+            f"neighbor {0.2 * D} bin",
+            f"timestep {dt}",
+            f"create_atoms 1 single {3 * D} {axis_y} {roller.axis_z - reach} units box",
+            f"create_atoms 1 single {3 * D} {front[0]} {front[1]} units box",
+            f"set group all diameter {D} density {RHO}",
+            "set atom 1 mol 1",
+            "set atom 2 mol 2",
+            "group particles type 1",
+        ]
+    )
+    return dt
+
+
+def _roller_axis(lmp) -> tuple[float, float]:
+    """The roller's axis (y) from its contacts, and how many there are."""
+    return lmp.extract_variable("roller_axis_y"), lmp.extract_variable("roller_contacts")
+
+
+def _at(y: float):
+    # the contact points put the axis within 1e-8 D of where it is
+    return pytest.approx(y, rel=0.0, abs=1e-6 * D)
+
+
+@pytest.mark.slow
+def test_the_roller_s_contacts_place_it_where_it_moves_and_where_it_is_held(lmp, paper_contact):
+    """LAMMPS's own account of the region: the axis found from the wall's
+    contact points follows V t during the pass, and stays put in the hold."""
+    from types import SimpleNamespace
+
+    start, held = 10 * D, 10.5 * D
+    roller = Roller(radius=RADIUS, angular_velocity=40.0, gap=D, velocity=0.01)
+    scene = SimpleNamespace(contact=paper_contact)
+    dt = _spheres_around_the_roller(lmp, paper_contact, roller, start)
+    lmp.commands_list([*roller.commands(scene, start, None, True), "run 0"])
+    assert _roller_axis(lmp) == (_at(start), 2)
+    lmp.command("run 200 start 0")
+    # 1e-4 D moved, well inside the contacts' overlap, and 100 times the precision
+    assert _roller_axis(lmp) == (_at(start + 0.01 * 200 * dt), 2)
+
+    lmp.command("clear")
+    _spheres_around_the_roller(lmp, paper_contact, roller, held)
+    lmp.commands_list([*roller.hold_commands(scene, start, held, None), "run 0"])
+    assert _roller_axis(lmp) == (_at(held), 2)
+    for _ in range(3):
+        lmp.command("run 1000")
+        assert _roller_axis(lmp) == (_at(held), 2)
+
+
 @pytest.mark.parametrize(
     "radius, omega, match", [(2 * D, 10.0, "smaller than the gap"), (10 * D, -5.0, "wheel")]
 )

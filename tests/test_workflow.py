@@ -621,21 +621,37 @@ def test_a_users_stl_and_height_map_go_through_the_grain_chain(tmp_path):
     assert (work / "results/grains/dome/grain.stl").exists()
 
 
-def test_a_run_s_checkpoint_left_behind_by_a_changed_parameter_is_removed(tmp_path):
-    """A blade the sweep no longer has left its half-run checkpoint; a bed the
-    config still pours keeps its own (a killed job resumes from it) whatever
-    the target."""
-    stale = tmp_path / "results/spreading/rods/seed4242/blade/n_s~9.0/a_s~4.0/b_s~4.0/velocity~0.25"
-    live = tmp_path / f"results/beds/rods/seed{ROD_SEEDS[0]}"
-    for run in (stale, live):
-        (run / "checkpoint").mkdir(parents=True)
-        (run / "checkpoint/step100.restart").write_bytes(b"x" * 2_000_000)
+def test_another_config_s_checkpoint_survives_a_run_and_goes_only_when_asked(tmp_path):
+    """A run this config does not make (a blade it does not sweep: another
+    config's, killed) keeps its checkpoint through a workflow run of this
+    config; `powderbed checkpoints` lists it and removes it only when named."""
+    other = tmp_path / "results/spreading/rods/seed4242/blade/n_s~9.0/a_s~4.0/b_s~4.0/velocity~0.25"
+    (other / "checkpoint").mkdir(parents=True)
+    (other / "checkpoint/step100.restart").write_bytes(b"x" * 2_000_000)
+    (other / "checkpoint/step100.json").write_text(json.dumps({"key": "k", "step": 100}))
     done = snakemake(tmp_path, TEST_CONFIG, "--cores", "1", "results/figures/fig03_profiles.png")
     assert done.returncode == 0, done.stderr[-3000:]
-    assert not (stale / "checkpoint").exists() and (live / "checkpoint/step100.restart").exists()
-    assert f"removed the stale checkpoint {stale.relative_to(tmp_path)}/checkpoint (2.0 MB)" in (
+    assert (other / "checkpoint/step100.restart").exists()
+    assert "kept 1 checkpoint folders of runs this config does not make (2.0 MB)" in (
         done.stdout + done.stderr
     )
+
+    def checkpoints(*args):
+        proc = subprocess.run(
+            [sys.executable, "-m", "powderbed", "checkpoints", *args],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+        )
+        assert proc.returncode == 0, proc.stderr
+        return proc.stdout
+
+    folder = other.relative_to(tmp_path) / "checkpoint"
+    assert f"{folder}  2.0 MB  resumes from step 100" in checkpoints()
+    assert f"kept {folder} (2.0 MB): its run resumes from step 100" in checkpoints("--remove")
+    assert (other / "checkpoint").exists()
+    assert f"removed {folder} (2.0 MB)" in checkpoints("--remove", str(other.relative_to(tmp_path)))
+    assert not (other / "checkpoint").exists()
 
 
 def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_path):

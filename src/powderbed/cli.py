@@ -1,5 +1,5 @@
 """Command line: `powderbed analyse-bed DUMP`, `powderbed voxelize STL`,
-`powderbed msa STL` (each with --help)."""
+`powderbed msa STL`, `powderbed checkpoints [RESULTS]` (each with --help)."""
 
 import argparse
 import json
@@ -47,8 +47,7 @@ def main(argv: list[str] | None = None) -> int:
     ab.add_argument(
         "--all-bodies",
         action="store_true",
-        help="measure every body, also those in flight (not resting on the floor through "
-        "contacts)",
+        help="measure every body, also those in flight (not resting on the floor through contacts)",
     )
     ab.add_argument(
         "--step", type=int, default=None, help="the snapshot of this timestep (default: the last)"
@@ -90,9 +89,24 @@ def main(argv: list[str] | None = None) -> int:
         help="fitted: the union keeps the grain's shape (default); covering: the paper's R_ca + S_F w/2",
     )
     ms.add_argument("-o", "--output", help="molecule file to write")
+    ck = sub.add_parser(
+        "checkpoints",
+        help="list the checkpoint folders of killed runs under RESULTS, with their sizes and "
+        "the step each run would resume from; remove them only when asked",
+    )
+    ck.add_argument("results", nargs="?", default="results", help="default: results")
+    ck.add_argument(
+        "--remove",
+        nargs="*",
+        metavar="RUN",
+        help="remove the checkpoints no run can resume (no segment finished), and those of "
+        "the RUN folders named (a run's folder or its checkpoint/ folder); any other is kept",
+    )
     args = parser.parse_args(argv)
     if args.command in ("voxelize", "msa"):
         return _grain_command(args)
+    if args.command == "checkpoints":
+        return _checkpoints_command(args)
     try:
         bed = read_dump(args.dump, step=args.step)
         options = {
@@ -116,6 +130,32 @@ def main(argv: list[str] | None = None) -> int:
     for warning in result["warnings"]:
         print(f"powderbed analyse-bed: warning: {warning}", file=sys.stderr)
     print(json.dumps({**result, "step": bed.step}, indent=2))
+    return 0
+
+
+def _checkpoints_command(args) -> int:
+    from pathlib import Path
+
+    from powderbed.dem.checkpoint import held_checkpoints, remove_checkpoints
+
+    held = held_checkpoints(Path(args.results))
+    if args.remove is None:
+        for h in held:
+            state = (
+                "stale: no segment finished" if h.stale else f"resumes from step {h.resumable_from}"
+            )
+            print(f"{h.folder}  {h.size / 1e6:.1f} MB  {state}")
+        if not held:
+            print(f"no checkpoint under {args.results}")
+        return 0
+    removed, kept = remove_checkpoints(held, [Path(r) for r in args.remove])
+    for h in removed:
+        print(f"removed {h.folder} ({h.size / 1e6:.1f} MB)")
+    for h in kept:
+        print(
+            f"kept {h.folder} ({h.size / 1e6:.1f} MB): its run resumes from step "
+            f"{h.resumable_from}; name its folder after --remove to remove it"
+        )
     return 0
 
 

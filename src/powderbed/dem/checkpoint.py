@@ -11,14 +11,21 @@ velocities and re-diagonalises each rigid body's inertia, so a run that
 restarts and one that carries on are two realisations of a chaotic flow.)
 
 The checkpoints live in `checkpoint/` beside the run's outputs and are not
-declared outputs: Snakemake deletes the outputs of a killed job before it
-reruns it, never this folder. Each finished segment leaves a marker naming
-the run's key (a hash of its first deck and its input files), so a run whose
-parameters or input changed never resumes from another run's checkpoint.
+declared outputs: Snakemake deletes the outputs and the `log:` files of a
+killed job before it reruns it, never this folder. So each segment writes its
+LAMMPS log there too, and the run's log (a `log:` of its rule) is rebuilt from
+them after every segment: a resumed run's log, and the step counts and thermo
+values read from it, cover the whole run. Each finished segment leaves a
+marker naming the run's key (a hash of its first deck, with the run's folder
+and the working directory taken out of its paths, and of its input files'
+contents), so a run whose parameters or input changed never resumes from
+another run's checkpoint, and a project moved to another folder resumes its
+own.
 """
 
 import hashlib
 import json
+import os
 import shutil
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -51,8 +58,14 @@ def segment_ends(first: int, last: int, every: int) -> list[int]:
     return [*range(first + every, last, every), last]
 
 
-def run_key(first_deck: str, inputs: list[Path], ends: list[int]) -> str:
-    digest = hashlib.sha256(first_deck.encode())
+def run_key(first_deck: str, inputs: list[Path], ends: list[int], workdir: Path) -> str:
+    """The run's identity: its deck, with the paths of its folder and of the
+    working directory made relative (a moved project is the same run), its
+    segments and its input files' contents."""
+    deck = first_deck.replace(str(Path(workdir).resolve()), "<RUN>")
+    if os.getcwd() != os.sep:
+        deck = deck.replace(os.getcwd(), "<CWD>")
+    digest = hashlib.sha256(deck.encode())
     digest.update(repr(ends).encode())
     for path in inputs:
         digest.update(Path(path).read_bytes())
@@ -61,6 +74,23 @@ def run_key(first_deck: str, inputs: list[Path], ends: list[int]) -> str:
 
 def _marker(folder: Path, step: int) -> Path:
     return folder / f"step{step}.json"
+
+
+def segment_log(folder: Path, start: int) -> Path:
+    """The LAMMPS log of the segment starting at step `start`."""
+    return (folder / f"log.from{start}.lammps").resolve()
+
+
+def _segment_start(path: Path) -> int:
+    return int(path.name.removeprefix("log.from").removesuffix(".lammps"))
+
+
+def join_segment_logs(folder: Path, log: Path) -> None:
+    """The run's log: its segments' logs in order (written whole, by a rename)."""
+    parts = sorted(folder.glob("log.from*.lammps"), key=_segment_start)
+    tmp = log.with_name(log.name + ".tmp")
+    tmp.write_text("".join(p.read_text(errors="replace") for p in parts))
+    tmp.replace(log)
 
 
 def checkpoint_restart(folder: Path, step: int) -> Path:
@@ -107,29 +137,39 @@ def run_in_segments(
     folder = workdir / CHECKPOINT_DIR
     planned = segments(first, ends, folder)
     first_deck = deck_of(planned[0])
-    key = run_key(first_deck, inputs, [s.end for s in planned])
+    key = run_key(first_deck, inputs, [s.end for s in planned], workdir)
     resumed = resume_point(folder, key)
     start = first if resumed is None else resumed
     folder.mkdir(parents=True, exist_ok=True)
-    for segment in (s for s in planned if s.start >= start):
-        restart = segment.restart
-        text = first_deck if restart is None else deck_of(segment)
-        deck = (
-            workdir / deck_name if restart is None else folder / f"{deck_name}.from{segment.start}"
-        )
-        deck.write_text(segment_text(segment, text, folder, log))
-        run_lammps(
-            deck,
-            log,
-            ranks=ranks,
-            cwd=workdir,
-            launcher=launcher,
-            append_log=restart is not None,
-        )
-        if finished is not None and finished():
-            break
-        if not segment.is_last:
-            _commit(folder, segment.end, key, previous=None if restart is None else segment.start)
+    for part in folder.glob("log.from*.lammps"):
+        if _segment_start(part) >= start:  # a killed segment's, run again below
+            part.unlink()
+    try:
+        for segment in (s for s in planned if s.start >= start):
+            restart = segment.restart
+            text = first_deck if restart is None else deck_of(segment)
+            deck = (
+                workdir / deck_name
+                if restart is None
+                else folder / f"{deck_name}.from{segment.start}"
+            )
+            deck.write_text(segment_text(segment, text, folder))
+            run_lammps(
+                deck,
+                segment_log(folder, segment.start),
+                ranks=ranks,
+                cwd=workdir,
+                launcher=launcher,
+            )
+            if finished is not None and finished():
+                break
+            if not segment.is_last:
+                _commit(
+                    folder, segment.end, key, previous=None if restart is None else segment.start
+                )
+    finally:
+        # a failed segment's log too: LAMMPS's own message, in the rule's log
+        join_segment_logs(folder, log)
     return resumed
 
 
@@ -143,13 +183,12 @@ def segments(first: int, ends: list[int], folder: Path) -> list[Segment]:
     ]
 
 
-def segment_text(segment: Segment, deck: str, folder: Path, log: Path) -> str:
-    """A segment's deck as it runs: a later segment adds to the run's log,
-    which LAMMPS then opens itself (the command line opens none); every
-    segment but the last writes the checkpoint the next starts from."""
+def segment_text(segment: Segment, deck: str, folder: Path) -> str:
+    """A segment's deck as it runs: every segment but the last writes the
+    checkpoint the next starts from."""
     text = deck
     if segment.restart is not None:
-        text = f"log {log} append\n# from the checkpoint of step {segment.start}\n" + deck
+        text = f"# from the checkpoint of step {segment.start}\n" + deck
     if not segment.is_last:
         text += f"write_restart {checkpoint_restart(folder, segment.end)}\n"
     return text
@@ -170,27 +209,52 @@ def discard_checkpoints(workdir: Path) -> None:
     shutil.rmtree(Path(workdir) / CHECKPOINT_DIR, ignore_errors=True)
 
 
-def stale_checkpoints(results: Path, live: list[Path]) -> list[Path]:
-    """The checkpoint folders under `results` that no run of the config can
-    resume: those outside every `live` folder (a run the config makes, or a
-    study's folder of them). A changed parameter that names a run's folder
-    leaves the old folder's checkpoint behind, which no job would ever
-    visit again; a run the config still makes keeps its checkpoint, killed
-    or not, whatever this invocation's targets."""
+@dataclass(frozen=True)
+class Held:
+    """A checkpoint folder under a results folder: its run, its size and the
+    step its run would resume from (None: no segment finished)."""
+
+    folder: Path
+    size: int  # bytes
+    resumable_from: int | None
+
+    @property
+    def stale(self) -> bool:
+        """Nothing to resume: no run, of any config, can use it."""
+        return self.resumable_from is None
+
+
+def held_checkpoints(results: Path) -> list[Held]:
+    """Every checkpoint folder under `results`, by its run's folder."""
+    held = []
+    for folder in sorted(p for p in Path(results).rglob(CHECKPOINT_DIR) if p.is_dir()):
+        steps = [int(m.stem.removeprefix("step")) for m in folder.glob("step*.json")]
+        size = sum(f.stat().st_size for f in folder.rglob("*") if f.is_file())
+        held.append(Held(folder, size, max(steps) if steps else None))
+    return held
+
+
+def outside(held: list[Held], live: list[Path]) -> list[Held]:
+    """The checkpoints of runs outside every `live` folder (a run a config
+    makes, or a study's folder of them)."""
     live = {Path(f).resolve() for f in live}
-    found = sorted(p for p in Path(results).rglob(CHECKPOINT_DIR) if p.is_dir())
     return [
-        p
-        for p in found
-        if not any(f == p.parent.resolve() or f in p.resolve().parents for f in live)
+        h
+        for h in held
+        if not any(f == h.folder.parent.resolve() or f in h.folder.resolve().parents for f in live)
     ]
 
 
-def remove_stale_checkpoints(results: Path, live: list[Path]) -> list[tuple[Path, int]]:
-    """Delete `stale_checkpoints`; returns each folder and the bytes it held."""
-    removed = []
-    for folder in stale_checkpoints(results, live):
-        size = sum(f.stat().st_size for f in folder.rglob("*") if f.is_file())
-        shutil.rmtree(folder, ignore_errors=True)
-        removed.append((folder, size))
-    return removed
+def remove_checkpoints(held: list[Held], named: list[Path]) -> tuple[list[Held], list[Held]]:
+    """Remove the stale checkpoints and those whose run's folder (or the
+    checkpoint folder itself) is `named`; keep any other that a run could
+    resume. Returns (removed, kept)."""
+    named = {Path(n).resolve() for n in named}
+    removed, kept = [], []
+    for h in held:
+        if h.stale or {h.folder.resolve(), h.folder.parent.resolve()} & named:
+            shutil.rmtree(h.folder, ignore_errors=True)
+            removed.append(h)
+        else:
+            kept.append(h)
+    return removed, kept

@@ -95,14 +95,12 @@ def run_lammps(
     ranks: int = 1,
     cwd: Path | str | None = None,
     launcher: str = LOCAL_LAUNCHER,
-    append_log: bool = False,
 ) -> None:
     """Run a LAMMPS input deck; on failure raise LammpsError with the ERROR
-    lines LAMMPS wrote to its log (which stays in place for the rule's log).
-    With `append_log` the deck itself opens `log` to append (`log ... append`)."""
+    lines LAMMPS wrote to its log (which stays in place for the rule's log)."""
     deck, log = Path(deck).resolve(), Path(log).resolve()
     proc = subprocess.run(
-        lammps_command(deck, None if append_log else log, ranks, launcher),
+        lammps_command(deck, log, ranks, launcher),
         cwd=cwd or deck.parent,
         env=_child_env(),
         capture_output=True,

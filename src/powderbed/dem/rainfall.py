@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments, segment_ends
+from powderbed.dem.dump import read_dump
 from powderbed.dem.engine import (
     LAMMPS_LOG,
     LOCAL_LAUNCHER,
@@ -137,7 +138,8 @@ def rainfall_bed(
             finished=(workdir / BED_RESTART).exists,
         )
     discard_checkpoints(workdir)
-    stats = loop_stats(log)
+    # what LAMMPS wrote with the bed, not a count of the runs in a log
+    settled_step = read_dump(workdir / BED_DUMP).step
     summary = BedSummary(
         n_bodies=n_bodies,
         n_types=len(templates),
@@ -149,10 +151,10 @@ def rainfall_bed(
         box_top=float(box[2, 1]),
         ghost_cutoff=cutoff,
         settled_ke_per_body=last_thermo_value(log, "v_ke_per_body"),
-        settle_time=stats["steps"] * dt,
-        # the rainfall runs from step 0: the restart is of its last step
-        restart_step=stats["steps"],
-        **stats,
+        # the rainfall runs from step 0
+        settle_time=settled_step * dt,
+        restart_step=settled_step,
+        **loop_stats(log),
     )
     summary.write(workdir / BED_SUMMARY)
     return summary

@@ -12,7 +12,13 @@ from pathlib import Path
 
 import numpy as np
 
-from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments, segment_ends
+from powderbed.dem.checkpoint import (
+    CHECKPOINT_DIR,
+    Segment,
+    discard_checkpoints,
+    run_in_segments,
+    segment_ends,
+)
 from powderbed.dem.dump import read_dump
 from powderbed.dem.engine import LAMMPS_LOG, loop_stats
 from powderbed.dem.guard import Guard, collision_steps, fall_speed
@@ -111,8 +117,9 @@ class Spreader(ABC):
         """Thermo columns it adds, to check its motion against."""
         return []
 
-    def measured(self, log: Path) -> dict:
-        """What LAMMPS measured of it in the run's log."""
+    def measured(self, log: Path, hold_from: int) -> dict:
+        """What LAMMPS measured of it in the run's log (from step `hold_from`
+        on, it is held still)."""
         return {}
 
     def start_y(self, bed_rear: float, travel: Pass) -> float:
@@ -151,7 +158,10 @@ class BedInput:
 # a spreading run's files in its folder, beside its deck and LAMMPS's log
 FINAL_DUMP = "final.dump"
 RUN_SUMMARY = "run.json"
-# the dumps along the way (`run.snapshots`): FRAMES/frame.{step}.dump
+# the dumps along the way (`run.snapshots`): FRAMES/frame.{step}.dump. They
+# are written in the checkpoint folder, which survives a killed job (Snakemake
+# deletes a directory output before it reruns the job), and moved to FRAMES
+# when the run ends.
 FRAMES = "frames"
 
 
@@ -199,6 +209,17 @@ class SpreadPlan:
         if self.last > self.pass_end:
             ends += segment_ends(self.pass_end, self.last, every)
         return ends
+
+    @property
+    def frame_every(self) -> int:
+        """Steps between frames (`run.snapshots` of them over the run)."""
+        return max(1, (self.last - self.first) // self.scene.snapshots)
+
+    def frame_steps(self) -> list[int]:
+        """The steps LAMMPS dumps a frame at: the multiples of `frame_every`
+        in the run, the same whichever segment writes them."""
+        every = self.frame_every
+        return list(range(-(-self.first // every) * every, self.last + 1, every))
 
     @property
     def thermo_every(self) -> int:
@@ -258,21 +279,39 @@ class SpreadPlan:
             f"run {segment.end} upto start {segment.first} stop {segment.last}"
         )
         if spreader and scene.snapshots > 0:
-            # at multiples of `every` of the run's steps: the same frames
-            # whichever segment writes them
-            every = max(1, (self.last - self.first) // scene.snapshots)
-            lines.insert(-1, frames_command(PARTICLES, every))
+            lines.insert(-1, frames_command(PARTICLES, self.frame_every))
         if spreader and segment.is_last:
             lines.append(dump_command(PARTICLES, FINAL_DUMP))
         return "\n".join(lines) + "\n"
 
 
 def frames_command(group: str, every: int) -> str:
-    """The run's frames: a dump of `group` every `every` steps, one file a frame."""
+    """The run's frames: a dump of `group` every `every` steps, one file a
+    frame, in the checkpoint folder (FRAMES)."""
+    folder = f"{CHECKPOINT_DIR}/{FRAMES}"
     return (
-        f"dump frames {group} custom {every} {FRAMES}/frame.*.dump id mol type x y z radius\n"
+        f"shell mkdir {folder}\n"
+        f"dump frames {group} custom {every} {folder}/frame.*.dump id mol type x y z radius\n"
         'dump_modify frames format float "%.8g"'
     )
+
+
+def collect_frames(plan: SpreadPlan, workdir: Path) -> list[Path]:
+    """Move the run's frames out of its checkpoint folder into FRAMES; every
+    one of `plan.frame_steps()` must be there (a strip never shows a partial set)."""
+    written = workdir / CHECKPOINT_DIR / FRAMES
+    frames = workdir / FRAMES
+    frames.mkdir(exist_ok=True)
+    missing = []
+    for step in plan.frame_steps():
+        name = f"frame.{step}.dump"
+        if (written / name).exists():
+            (written / name).replace(frames / name)
+        elif not (frames / name).exists():
+            missing.append(step)
+    if missing:
+        raise RuntimeError(f"{workdir}: the run wrote no frame of steps {missing}")
+    return sorted(frames.glob("frame.*.dump"))
 
 
 def plan_spread(
@@ -325,8 +364,6 @@ def spread(
     config values the summary records besides the spreader's own (`section.key`)."""
     plan = plan_spread(scene, spreader, bed, travel, out, bare)
     workdir = Path(out)
-    if scene.snapshots > 0 and not bare:
-        (workdir / FRAMES).mkdir(exist_ok=True)
     log = workdir / LAMMPS_LOG
     with plan.guard.explaining():
         resumed = run_in_segments(
@@ -340,6 +377,8 @@ def spread(
             ranks=scene.ranks,
             launcher=scene.launcher,
         )
+    if scene.snapshots > 0 and not bare:
+        collect_frames(plan, workdir)
     discard_checkpoints(workdir)
     result = RunSummary(
         # a bare run names the spreader whose travel it took
@@ -351,7 +390,7 @@ def spread(
         duration=plan.duration,
         timestep=plan.timestep,
         resumed_from_step=resumed,
-        extra={} if bare else spreader.measured(log),
+        extra={} if bare else spreader.measured(log, plan.pass_end),
         **loop_stats(log),
     )
     result.write(workdir / RUN_SUMMARY)

@@ -118,8 +118,10 @@ class RunSummary(LoopCost):
 
 # config sections a run records as `section.key`
 INPUT_SECTIONS = ("contact", "material", "domain", "spreading")
-# measured by LAMMPS about the spreader (the roller's displacement)
-EXTRA_FIELDS = ("spreader_travel",)
+# measured by LAMMPS about the spreader: how far it travelled (m), where it
+# stood after its pass (y, m: the blade's centre of mass; the roller's axis,
+# from its contacts, NaN with none) and how far it moved meanwhile (m)
+EXTRA_FIELDS = ("spreader_travel", "spreader_held_y", "spreader_hold_drift")
 
 
 @dataclass(frozen=True)

@@ -359,10 +359,15 @@ class SuperEllipseBlade(Spreader):
     def thermo_columns(self) -> list[str]:
         return [f"v_{BLADE_POSITION}"]
 
-    def measured(self, log: Path) -> dict:
-        # where LAMMPS moved the blade, to check against V t
+    def measured(self, log: Path, hold_from: int) -> dict:
+        # where LAMMPS moved the blade, to check against V t, and held it
         y = thermo_values(log, f"v_{BLADE_POSITION}")
-        return {"spreader_travel": y[-1] - y[0]}
+        held = [b for s, b in zip(thermo_values(log, "Step"), y) if s >= hold_from]
+        return {
+            "spreader_travel": y[-1] - y[0],
+            "spreader_held_y": float(np.mean(held)),
+            "spreader_hold_drift": float(np.ptp(held)),
+        }
 
 
 def blade_of(sections: dict, row: dict) -> SuperEllipseBlade:

@@ -21,13 +21,18 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.dem.contact import ContactModel
-from powderbed.dem.engine import last_thermo_value
+from powderbed.dem.engine import last_thermo_value, thermo_values
 from powderbed.dem.scene import Scene, fmt
 from powderbed.dem.spreading import PARTICLES, Spreader
 from powderbed.dem.summaries import BedSummary
 
 # the LAMMPS variable holding the roller's displacement along y (m)
 ROLLER_DISPLACEMENT = "roller_dy"
+# where the wall's contacts put the roller's axis (m; 0 with no contact), and
+# how many contacts that is: LAMMPS's own account of where the region is,
+# independent of the motion the deck asks for
+ROLLER_AXIS = "roller_axis_y"
+ROLLER_CONTACTS = "roller_contacts"
 # the particles' own bodies: the roller is a wall, it has no atoms to exclude
 EXCLUSIONS = f"neigh_modify exclude molecule/intra {PARTICLES}"
 
@@ -118,11 +123,20 @@ class Roller(Spreader):
         ]
 
     def thermo_columns(self) -> list[str]:
-        return [f"v_{ROLLER_DISPLACEMENT}"]
+        return [f"v_{ROLLER_DISPLACEMENT}", f"v_{ROLLER_CONTACTS}", f"v_{ROLLER_AXIS}"]
 
-    def measured(self, log: Path) -> dict:
-        # where LAMMPS moved the roller, to check against V t
-        return {"spreader_travel": last_thermo_value(log, f"v_{ROLLER_DISPLACEMENT}")}
+    def measured(self, log: Path, hold_from: int) -> dict:
+        # how far LAMMPS moved the roller, to check against V t; where its
+        # contacts put it while it is held (NaN: nothing touched it then)
+        steps = thermo_values(log, "Step")
+        contacts = thermo_values(log, f"v_{ROLLER_CONTACTS}")
+        axis = thermo_values(log, f"v_{ROLLER_AXIS}")
+        held = [y for s, n, y in zip(steps, contacts, axis) if s >= hold_from and n > 0]
+        return {
+            "spreader_travel": last_thermo_value(log, f"v_{ROLLER_DISPLACEMENT}"),
+            "spreader_held_y": float(np.mean(held)) if held else float("nan"),
+            "spreader_hold_drift": float(np.ptp(held)) if held else float("nan"),
+        }
 
     def lammps_commands(self, contact: ContactModel, group: str, axis_y: float) -> list[str]:
         """The region and the wall fix, starting with the axis at y = `axis_y`."""
@@ -143,11 +157,30 @@ class Roller(Spreader):
 
     def _wall(self, contact: ContactModel, group: str, axis_y: float, motion: str) -> list[str]:
         """The cylinder region, its axis at y = `axis_y` (`motion`: its move and
-        rotate keywords, if any), and the granular wall fix on it."""
+        rotate keywords, if any), the granular wall fix on it, and the axis
+        measured from the wall's contacts (ROLLER_AXIS)."""
         return [
             f"region roller cylinder x {fmt(axis_y)} {fmt(self.axis_z)} {fmt(self.radius)} "
             f"INF INF side out {motion}units box",
-            contact.region_wall_command("roller", group, "roller"),
+            contact.region_wall_command("roller", group, "roller") + " contacts",
+            *self._axis_from_contacts(group),
+        ]
+
+    def _axis_from_contacts(self, group: str) -> list[str]:
+        """The axis lies R from each contact point on the wall, opposite the
+        touching sphere's centre: averaged over the contacts (f_roller[1] is 1
+        in contact, [6], [7] the contact point's y and z)."""
+        touching, cy, cz = "f_roller[1]", "f_roller[6]", "f_roller[7]"
+        # 1 - touching keeps the distance of a sphere out of contact from 0
+        distance = f"sqrt((y-{cy})^2+(z-{cz})^2+1-{touching})"
+        return [
+            f"variable roller_touch atom {touching}",
+            f"variable roller_touch_axis atom {touching}*({cy}-{fmt(self.radius)}*(y-{cy})/{distance})",
+            f"compute roller_touches {group} reduce sum v_roller_touch v_roller_touch_axis",
+            f"variable {ROLLER_CONTACTS} equal c_roller_touches[1]",
+            # (n == 0) keeps the mean of no contacts from dividing by 0
+            f"variable {ROLLER_AXIS} equal "
+            "c_roller_touches[2]/(c_roller_touches[1]+(c_roller_touches[1]==0))",
         ]
 
 
