@@ -4,7 +4,9 @@ import numpy as np
 import pandas as pd
 import pytest
 import trimesh
+from mpl_toolkits.mplot3d import Axes3D
 
+from powderbed.grains.grain import msa_report
 from powderbed.grains.msa import (
     FIT_PASSES,
     dense_greedy_cover,
@@ -198,7 +200,7 @@ def test_fig10_draws_each_grain_across_most_of_its_panel(tmp_path):
             "x": np.tile(x, 6),
             "y": 0.0,
             "z": 0.0,
-            "covering_diameter": 40e-6,
+            "diameter": 40e-6,
         }
     )
     plot_grains(spheres, tmp_path / "fig10.png")
@@ -209,3 +211,86 @@ def test_fig10_draws_each_grain_across_most_of_its_panel(tmp_path):
             # below the panel's title
             drawn = np.nonzero((panel[panel.shape[0] // 10 :] < 200).any(axis=0))[0]
             assert np.ptp(drawn) > 0.5 * panel.shape[1]
+
+
+def _lens_volume(big: float, small: float, d: float) -> float:
+    """Volume common to two balls of radii `big` and `small`, centres `d` apart."""
+    if d >= big + small:
+        return 0.0
+    if d <= abs(big - small):
+        return 4.0 / 3.0 * np.pi * min(big, small) ** 3
+    return (
+        np.pi
+        * (big + small - d) ** 2
+        * (d * d + 2 * d * small - 3 * small**2 + 2 * d * big + 6 * small * big - 3 * big**2)
+        / (12 * d)
+    )
+
+
+@pytest.mark.parametrize("n", [20, 30, 40])
+def test_the_fine_grid_scores_the_union_closer_to_its_exact_errors(n):
+    """At S_F 5 the unit sphere's molecule is one ball, centred on a cell
+    centre (half a cell off the sphere's along each axis, n being even), so
+    its union's excess and deficit against the sphere are lens volumes. Counted on the 2n^3 cells they fall
+    within 0.0025 of them (measured at most 0.0016), each closer than on the
+    n^3 cells the ball was fitted on (off by up to 0.008 at these n)."""
+    mesh = _sphere()
+    template, summary, _ = msa_report(mesh, n, 5.0, 1.0, "sphere")
+    assert summary["n_spheres"] == 1 and summary["fine_cells"] == 2 * n
+    com = mass_properties(discretise(mesh.vertices, mesh.faces, n), 1.0)["com"]
+    r = template.diameters[0] / 2.0
+    common = _lens_volume(1.0, r, float(np.linalg.norm(template.centres[0] + com)))
+    ball = 4.0 / 3.0 * np.pi
+    exact = {"excess": (ball * r**3 - common) / ball, "deficit": (ball - common) / ball}
+    for key, value in exact.items():
+        fit, fine = summary[f"union_{key}"], summary[f"union_{key}_fine"]
+        assert abs(fine - value) <= 0.0025, key
+        assert abs(fine - value) < abs(fit - value), key
+    assert summary["union_volume_fine"] == pytest.approx(ball * r**3, rel=0.01)
+
+
+def test_figs_9_and_10_draw_every_sphere_with_its_own_centre_and_diameter(tmp_path, monkeypatch):
+    """Each panel draws its group's spheres, each at its row's centre with its
+    row's `diameter` (the molecule's), never the table's other diameters."""
+    from powderbed.figures.grains import plot_grains, plot_smoothing
+
+    drawn = []  # (axes, centre, radius) of every sphere drawn, in µm
+    surface = Axes3D.plot_surface
+
+    def record(ax, x, y, z, **kwargs):
+        # the surfaces' first and last rows are the poles
+        top, bottom = (np.array([a[k, 0] for a in (x, y, z)]) for k in (0, -1))
+        drawn.append((ax, (top + bottom) / 2, np.linalg.norm(top - bottom) / 2))
+        return surface(ax, x, y, z, **kwargs)
+
+    monkeypatch.setattr(Axes3D, "plot_surface", record)
+    rng = np.random.default_rng(0)
+    n = 24
+    spheres = pd.DataFrame(
+        {
+            "grain": np.repeat(["grain1", "grain2"], n // 2),
+            "smoothing": np.tile(np.repeat([1.0, 3.0, 5.0], 4), 2),
+            "x": rng.uniform(-50e-6, 50e-6, n),
+            "y": rng.uniform(-50e-6, 50e-6, n),
+            "z": rng.uniform(-20e-6, 20e-6, n),
+            "diameter": rng.uniform(10e-6, 30e-6, n),
+        }
+    )
+    # another set's diameters beside the molecule's, which the figures must not draw
+    spheres["covering_diameter"] = 1.3 * spheres["diameter"]
+    # as the rule draws them: Fig. 9 one grain at every S_F, Fig. 10 one S_F
+    figures = (
+        (plot_smoothing, spheres[spheres["grain"] == "grain1"], "smoothing"),
+        (plot_grains, spheres[spheres["smoothing"] == 5.0], "grain"),
+    )
+    for plot, table, by in figures:
+        drawn.clear()
+        plot(table, tmp_path / "fig.png")
+        panels = list(dict.fromkeys(ax for ax, _, _ in drawn))
+        groups = [g for _, g in table.groupby(by)]
+        assert len(panels) == len(groups)
+        for ax, g in zip(panels, groups):
+            centres = np.array([c for a, c, _ in drawn if a is ax])
+            radii = np.array([r for a, _, r in drawn if a is ax])
+            np.testing.assert_allclose(centres, g[["x", "y", "z"]].to_numpy() * 1e6)
+            np.testing.assert_allclose(radii, g["diameter"].to_numpy() / 2 * 1e6)

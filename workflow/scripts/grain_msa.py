@@ -14,10 +14,11 @@ mesh = load_mesh(sm.input[0])
 grain = sm.wildcards.grain
 summaries, tables = [], []
 for sf in sorted(set(sm.params.report) | {sm.params.smoothing}):
-    template, summary, covering = msa_report(
+    template, summary, _ = msa_report(
         mesh, sm.params.cells, sf, sm.params.density, f"grain_{grain}", sm.params.radii
     )
     summaries.append({"grain": grain, **summary})
+    # the molecule's spheres in its centre-of-mass frame: what Figs. 9-10 draw
     c = template.centres
     tables.append(
         pd.DataFrame(
@@ -27,8 +28,7 @@ for sf in sorted(set(sm.params.report) | {sm.params.smoothing}):
                 "x": c[:, 0],
                 "y": c[:, 1],
                 "z": c[:, 2],
-                "diameter": template.diameters,  # the molecule's
-                "covering_diameter": 2.0 * covering.radii,  # the paper's, for Figs. 9-10
+                "diameter": template.diameters,
             }
         )
     )

@@ -9,9 +9,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-# Figs. 9-10 draw the covering spheres, as the paper does (the molecule files
-# may use fitted radii: the sphere table's `diameter`)
-DRAWN = "covering_diameter"
+# Figs. 9-10 draw the molecule's spheres, the ones LAMMPS simulates: the
+# sphere table's centres with their own diameters. The paper draws its
+# covering radii, which with `grains.radii: fitted` belong to other centres
+# (the fit moves them) and reach S_F w / 2 beyond the grain.
+DRAWN = "diameter"
 # high, so the spheres' colours (their diameters) stay readable in the shade
 LIGHT = matplotlib.colors.LightSource(azdeg=315, altdeg=65)
 
@@ -83,7 +85,7 @@ def _panel_figure(groups, title_of, path, ncols) -> None:
 
 
 def plot_smoothing(spheres: pd.DataFrame, path: Path | str) -> None:
-    """Fig. 9: one grain's MSA at each smoothing factor, coloured by diameter."""
+    """Fig. 9: one grain's molecule at each smoothing factor, coloured by diameter."""
     _panel_figure(
         spheres.groupby("smoothing"),
         lambda sf, g: f"$S_F$ = {sf:g}: {len(g)} spheres",
@@ -93,7 +95,7 @@ def plot_smoothing(spheres: pd.DataFrame, path: Path | str) -> None:
 
 
 def plot_grains(spheres: pd.DataFrame, path: Path | str) -> None:
-    """Fig. 10: every grain's MSA at one smoothing factor."""
+    """Fig. 10: every grain's molecule at one smoothing factor."""
     _panel_figure(
         spheres.groupby("grain"), lambda grain, g: f"{grain}: {len(g)} spheres", path, ncols=3
     )

@@ -94,6 +94,15 @@ def msa_template(cells: Cells, spheres: SphereSet, density: float, name: str) ->
     )
 
 
+# The fit chooses each sphere to leave the fewest of the n^3 cells wrong, so
+# counted on those same cells its union looks better than it is. Scored again
+# on the grain re-discretised with FINE times the cells per direction, whose
+# cell centres (at odd quarters of a fit cell) are none of the fit's, the
+# union meets cells it was not fitted to, and the grain's stair-step surface
+# lies FINE times closer to the mesh.
+FINE = 2
+
+
 def msa_report(
     mesh: trimesh.Trimesh,
     n: int,
@@ -103,9 +112,11 @@ def msa_report(
     radii: str = "fitted",
 ) -> tuple[Template, dict, SphereSet]:
     """Template and summary of one grain's MSA at smoothing factor
-    `smoothing`, its spheres' radii `radii` (RADII); and the covering spheres,
-    which Figs. 9-10 draw as the paper does. The summary has the union's
-    volume, excess and deficit against the cells, for both kinds of radii."""
+    `smoothing`, its spheres' radii `radii` (RADII); and the greedy cover's
+    spheres (the paper's covering radii). The summary has the union's volume,
+    excess and deficit against the n^3 cells the spheres were chosen and
+    fitted on, for both kinds of radii, and the molecule's (`_fine`) against
+    the grain's cells on a grid of FINE x n per direction."""
     if radii not in RADII:
         raise ValueError(f"radii {radii!r}: expected one of {RADII}")
     cells = discretise(mesh.vertices, mesh.faces, n)
@@ -114,6 +125,7 @@ def msa_report(
     template = msa_template(cells, spheres, density, name)
     union = union_errors(cells, spheres)
     covering_union = union if spheres is covering else union_errors(cells, covering)
+    fine = union_errors(discretise(mesh.vertices, mesh.faces, FINE * n), spheres)
     return (
         template,
         {
@@ -128,6 +140,10 @@ def msa_report(
             "union_deficit": union["deficit"],
             "covering_union_excess": covering_union["excess"],
             "covering_union_deficit": covering_union["deficit"],
+            "fine_cells": FINE * n,
+            "union_volume_fine": fine["union_volume"],
+            "union_excess_fine": fine["excess"],
+            "union_deficit_fine": fine["deficit"],
             "r_min": float(spheres.radii.min()),
             "r_max": float(spheres.radii.max()),
         },

@@ -33,7 +33,9 @@ class Template:
     @property
     def reach(self) -> float:
         """Radius of the sphere about the centre of mass that holds the body."""
-        return float(np.max(np.linalg.norm(self.centres - self.props.com, axis=1) + self.diameters / 2))
+        return float(
+            np.max(np.linalg.norm(self.centres - self.props.com, axis=1) + self.diameters / 2)
+        )
 
 
 def write_molecule(path: Path | str, template: Template) -> None:
