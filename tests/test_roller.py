@@ -123,7 +123,7 @@ def _roller_axis(lmp) -> tuple[float, float]:
 
 
 def _at(y: float):
-    # the contact points put the axis within 1e-8 D of where it is
+    # the contact points put the axis within a few 1e-8 D of where it is (measured 2.4e-8 D)
     return pytest.approx(y, rel=0.0, abs=1e-6 * D)
 
 

@@ -151,6 +151,14 @@ def test_grain_study_keeps_every_replicate_of_both_spreaders(finished):
     ).abs().max() < 2 * grains["timestep"].max()
     expected = grains["velocity"] * grains["duration"]
     assert (grains["spreader_travel"] / expected).between(0.999, 1.001).all()
+    # and LAMMPS saw it stand still: the blade's atoms, and the roller's
+    # contacts where anything touched it during the hold
+    d = TEST_CONFIG["material"]["sphere_diameter"]
+    assert (blade["spreader_hold_drift"] == 0.0).all()
+    roller = grains[grains["spreader"] == "roller"].dropna(subset=["spreader_held_y"])
+    assert (roller["spreader_hold_drift"] < 1e-6 * d).all()
+    held = roller["spreader_start_y"] + roller["spreader_travel"]
+    assert ((roller["spreader_held_y"] - held).abs() < 1e-6 * d).all()
 
 
 def test_jamming_study_tabulates_every_run_and_brackets_phi_c(finished):

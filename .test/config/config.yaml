@@ -1,6 +1,6 @@
 # tiny scene for the end-to-end test (minutes on 2 cores): an overlay on
 # config/config.yaml (Snakemake merges it over the default: dicts key by key, a
-# list replaces the list; a null removes the default's key), so only what
+# list replaces the list; a null removes a key the schema marks x-removable), so only what
 # differs is here. The tests load it with powderbed.fidelity.load_config.
 fidelity: quick             # every knob is also set below, for this tiny scene
 contact:

@@ -403,9 +403,11 @@ properties:
         description: >-
           a bed, spreading or shear run is cut into segments this long, each ending with a restart
           file in the run's `checkpoint/` folder; a killed run resumes from the last one and
-          repeats the uninterrupted run digit for digit; 0 writes none. The default (10^6) is
-          longer than any default run: only long runs (the paper's, 10^5) are cut. Changing it
-          re-runs the DEM jobs: a run cut elsewhere is another realisation of the same flow
+          repeats the uninterrupted run digit for digit; 0 writes none. A spreading run is also
+          cut where its pass ends (the pass and the settle are two segments). The default (10^6)
+          is longer than any default bed, pass or shear run, so only long runs (the paper's,
+          10^5) are cut further. Changing it re-runs the DEM jobs: a run cut elsewhere is another
+          realisation of the same flow
         x-unit: steps
         type: integer
         minimum: 0
