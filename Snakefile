@@ -66,6 +66,7 @@ rule all:
         "results/figures/sweep_gallery.png",
         "results/tables/optimum.json",
         "results/tables/blade_summary.csv",
+        "results/tables/readme_tables.md",
         "results/tables/cost_model.csv",
         "results/figures/fig11_roller_vs_blade.png",
         "results/figures/fig05_flow_curves.png",

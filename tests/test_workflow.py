@@ -105,6 +105,8 @@ def test_tiny_pipeline_runs_end_to_end(finished):
     assert (table["n_bodies_total"] + table["n_airborne"] == table["bed_bodies_poured"]).all()
     assert (table["epsilon"] > 0).all()
     assert (finished / "results/tables/spreading.csv").exists()
+    tables = (finished / "results/tables/readme_tables.md").read_text()
+    assert "## Rod sweep" in tables and "## Roller against the optimised blade" in tables
     assert (finished / "results/figures/fig06_blade_sweep.png").stat().st_size > 10_000
     for run_dir in table["run_dir"]:
         assert (finished / run_dir / "final.dump").exists()

@@ -41,6 +41,24 @@ rule blade_summary:
         "../scripts/blade_summary.py"
 
 
+rule readme_tables:
+    """The README's result tables, as Markdown: the rod sweep's blades and the
+    roller against the blade, so that the README copies a job's numbers."""
+    input:
+        summary="results/tables/blade_summary.csv",
+        spreading="results/tables/spreading.parquet",
+    output:
+        "results/tables/readme_tables.md",
+    log:
+        "results/logs/readme_tables.log",
+    conda:
+        "../envs/powderbed.yaml"
+    params:
+        code=code("readme_tables"),
+    script:
+        "../scripts/readme_tables.py"
+
+
 rule optimum:
     """The blade of the sweep with the highest mean phi_s, whether it is
     distinguishable from the runner-up, and the straight edge at its V."""
