@@ -34,7 +34,7 @@ def grain_molecules(config: dict, folder: Path) -> list[Path]:
         path = folder / f"grain_{name}.mol"
         if not path.exists():
             mesh = reconstruct(ROOT / "resources/sem" / f"{name}.png", size)
-            template, _, _ = msa_report(
+            template, _ = msa_report(
                 mesh, g["cells"], g["smoothing"], density, f"grain_{name}", g["radii"]
             )
             write_molecule(path, template)

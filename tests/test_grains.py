@@ -235,7 +235,7 @@ def test_the_fine_grid_scores_the_union_closer_to_its_exact_errors(n):
     within 0.0025 of them (measured at most 0.0016), each closer than on the
     n^3 cells the ball was fitted on (off by up to 0.008 at these n)."""
     mesh = _sphere()
-    template, summary, _ = msa_report(mesh, n, 5.0, 1.0, "sphere")
+    template, summary = msa_report(mesh, n, 5.0, 1.0, "sphere")
     assert summary["n_spheres"] == 1 and summary["fine_cells"] == 2 * n
     com = mass_properties(discretise(mesh.vertices, mesh.faces, n), 1.0)["com"]
     r = template.diameters[0] / 2.0

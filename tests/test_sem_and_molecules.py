@@ -137,7 +137,7 @@ def test_voxelize_and_msa_commands(tmp_path, capsys):
 @pytest.mark.slow
 def test_grain_molecule_round_trips_through_lammps(tmp_path, grain_png, lmp):
     mesh = reconstruct(grain_png, 8e-5)
-    template, summary, _ = msa_report(mesh, 30, 5.0, RHO, "grain")
+    template, summary = msa_report(mesh, 30, 5.0, RHO, "grain")
     path = tmp_path / "grain.mol"
     write_molecule(path, template)
     lmp.commands_list(
@@ -170,7 +170,7 @@ def grain_files(tmp_path_factory, grain_png):
     folder = tmp_path_factory.mktemp("grain")
     mesh = reconstruct(grain_png, 2e-4)
     mesh.export(folder / "grain.stl")
-    template, _, _ = msa_report(mesh, 30, 5.0, RHO, "grain")
+    template, _ = msa_report(mesh, 30, 5.0, RHO, "grain")
     write_molecule(folder / "grain.mol", template)
     return folder / "grain.stl", folder / "grain.mol", template
 

@@ -142,7 +142,7 @@ def test_grains_at_the_finest_smoothing_pour_and_settle(tmp_path):
     png = tmp_path / "grain.png"
     Image.fromarray(synthetic_sem(seed=3)).save(png)
     lo = KNOB_RANGES["grains.smoothing"][0]
-    template, _, _ = msa_report(reconstruct(png, 2 * D), 30, lo, RHO, "grain")
+    template, _ = msa_report(reconstruct(png, 2 * D), 30, lo, RHO, "grain")
     assert len(template.centres) >= 200
     mol = tmp_path / "grain.mol"
     write_molecule(mol, template)

@@ -181,7 +181,7 @@ def _grain_command(args) -> int:
         if args.command == "voxelize":
             _, result = voxel_report(mesh, args.cells, args.density)
         else:
-            template, result, _ = msa_report(
+            template, result = msa_report(
                 mesh, args.cells, args.sf, args.density, Path(args.stl).stem, args.radii
             )
             if args.output:

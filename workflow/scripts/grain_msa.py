@@ -14,7 +14,7 @@ mesh = load_mesh(sm.input[0])
 grain = sm.wildcards.grain
 summaries, tables = [], []
 for sf in sorted(set(sm.params.report) | {sm.params.smoothing}):
-    template, summary, _ = msa_report(
+    template, summary = msa_report(
         mesh, sm.params.cells, sf, sm.params.density, f"grain_{grain}", sm.params.radii
     )
     summaries.append({"grain": grain, **summary})

@@ -12,7 +12,7 @@ mesh = load_mesh(sm.input[0])
 rows = []
 for smoothing in sm.params.smoothing:
     start = time.perf_counter()
-    template, _, _ = msa_report(
+    template, _ = msa_report(
         mesh, sm.params.cells, smoothing, sm.params.density, "grain", sm.params.radii
     )
     rows.append(

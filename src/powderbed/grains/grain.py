@@ -110,10 +110,9 @@ def msa_report(
     density: float,
     name: str,
     radii: str = "fitted",
-) -> tuple[Template, dict, SphereSet]:
+) -> tuple[Template, dict]:
     """Template and summary of one grain's MSA at smoothing factor
-    `smoothing`, its spheres' radii `radii` (RADII); and the greedy cover's
-    spheres (the paper's covering radii). The summary has the union's volume,
+    `smoothing`, its spheres' radii `radii` (RADII). The summary has the union's volume,
     excess and deficit against the n^3 cells the spheres were chosen and
     fitted on, for both kinds of radii, and the molecule's (`_fine`) against
     the grain's cells on a grid of FINE x n per direction."""
@@ -147,7 +146,6 @@ def msa_report(
             "r_min": float(spheres.radii.min()),
             "r_max": float(spheres.radii.max()),
         },
-        covering,
     )
 
 
