@@ -281,6 +281,7 @@ def test_new_n_s_adds_one_run_and_keeps_the_bed(finished):
         "spreading_table": 1,
         "fig03_profiles": 1,
         "blade_summary": 1,
+        "readme_tables": 1,
         "optimum": 1,
         "fig06_blade_sweep": 1,
         "fig11_roller_vs_blade": 1,
