@@ -6,6 +6,7 @@ import pytest
 import trimesh
 from mpl_toolkits.mplot3d import Axes3D
 
+from powderbed.analysis.bodies import lens_volume
 from powderbed.grains.grain import msa_report
 from powderbed.grains.msa import (
     FIT_PASSES,
@@ -213,33 +214,20 @@ def test_fig10_draws_each_grain_across_most_of_its_panel(tmp_path):
             assert np.ptp(drawn) > 0.5 * panel.shape[1]
 
 
-def _lens_volume(big: float, small: float, d: float) -> float:
-    """Volume common to two balls of radii `big` and `small`, centres `d` apart."""
-    if d >= big + small:
-        return 0.0
-    if d <= abs(big - small):
-        return 4.0 / 3.0 * np.pi * min(big, small) ** 3
-    return (
-        np.pi
-        * (big + small - d) ** 2
-        * (d * d + 2 * d * small - 3 * small**2 + 2 * d * big + 6 * small * big - 3 * big**2)
-        / (12 * d)
-    )
-
-
 @pytest.mark.parametrize("n", [20, 30, 40])
 def test_the_fine_grid_scores_the_union_closer_to_its_exact_errors(n):
     """At S_F 5 the unit sphere's molecule is one ball, centred on a cell
     centre (half a cell off the sphere's along each axis, n being even), so
-    its union's excess and deficit against the sphere are lens volumes. Counted on the 2n^3 cells they fall
-    within 0.0025 of them (measured at most 0.0016), each closer than on the
-    n^3 cells the ball was fitted on (off by up to 0.008 at these n)."""
+    its union's excess and deficit against the sphere are lens volumes.
+    Counted on the (2n)^3 cells they fall within 0.0025 of them (measured at
+    most 0.0016), each closer than on the n^3 cells the ball was fitted on
+    (off by up to 0.008 at these n)."""
     mesh = _sphere()
     template, summary = msa_report(mesh, n, 5.0, 1.0, "sphere")
     assert summary["n_spheres"] == 1 and summary["fine_cells"] == 2 * n
     com = mass_properties(discretise(mesh.vertices, mesh.faces, n), 1.0)["com"]
     r = template.diameters[0] / 2.0
-    common = _lens_volume(1.0, r, float(np.linalg.norm(template.centres[0] + com)))
+    common = lens_volume(1.0, r, float(np.linalg.norm(template.centres[0] + com)))
     ball = 4.0 / 3.0 * np.pi
     exact = {"excess": (ball * r**3 - common) / ball, "deficit": (ball - common) / ball}
     for key, value in exact.items():
