@@ -16,6 +16,24 @@ OVERLAP = 0.01 * D
 WIDTH = 6 * D
 
 
+def _box(contact, length: float, dt: float) -> list[str]:
+    """An empty box, periodic in x, `length` along y, for spheres of molecules
+    (the roller's hold excludes a molecule's own pairs)."""
+    return [
+        "units si",
+        "atom_style sphere",
+        "atom_modify map array",
+        "boundary p f f",
+        f"region box block 0 {WIDTH} 0 {length} 0 {20 * D} units box",
+        "create_box 1 box",
+        "fix mol all property/atom mol ghost yes",
+        "comm_modify vel yes",
+        *contact.pair_commands(),
+        f"neighbor {0.2 * D} bin",
+        f"timestep {dt}",
+    ]
+
+
 def _sphere_under_roller(lmp, contact, x, omega, velocity):
     """One sphere resting on nothing, held still (never integrated), its top
     `OVERLAP` into the roller whose axis is right above it."""
@@ -23,16 +41,7 @@ def _sphere_under_roller(lmp, contact, x, omega, velocity):
     dt = contact.timestep(SPHERE_MASS, 0.02)
     lmp.commands_list(
         [
-            "units si",
-            "atom_style sphere",
-            "atom_modify map array",
-            "boundary p f f",
-            f"region box block 0 {WIDTH} 0 {20 * D} 0 {20 * D} units box",
-            "create_box 1 box",
-            "comm_modify vel yes",
-            *contact.pair_commands(),
-            f"neighbor {0.2 * D} bin",
-            f"timestep {dt}",
+            *_box(contact, 20 * D, dt),
             f"create_atoms 1 single {x} {10 * D} {D / 2} units box",
             f"set atom 1 diameter {D} density {RHO}",
             *roller.lammps_commands(contact, "all", axis_y=10 * D),
@@ -95,17 +104,7 @@ def _spheres_around_the_roller(lmp, contact, roller: Roller, axis_y: float) -> f
     front = (axis_y + reach / math.sqrt(2), roller.axis_z - reach / math.sqrt(2))
     lmp.commands_list(
         [
-            "units si",
-            "atom_style sphere",
-            "atom_modify map array",
-            "boundary p f f",
-            f"region box block 0 {WIDTH} 0 {40 * D} 0 {20 * D} units box",
-            "create_box 1 box",
-            "fix mol all property/atom mol ghost yes",
-            "comm_modify vel yes",
-            *contact.pair_commands(),
-            f"neighbor {0.2 * D} bin",
-            f"timestep {dt}",
+            *_box(contact, 40 * D, dt),
             f"create_atoms 1 single {3 * D} {axis_y} {roller.axis_z - reach} units box",
             f"create_atoms 1 single {3 * D} {front[0]} {front[1]} units box",
             f"set group all diameter {D} density {RHO}",

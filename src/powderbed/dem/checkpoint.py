@@ -76,6 +76,10 @@ def _marker(folder: Path, step: int) -> Path:
     return folder / f"step{step}.json"
 
 
+def _marker_step(marker: Path) -> int:
+    return int(marker.stem.removeprefix("step"))
+
+
 def segment_log(folder: Path, start: int) -> Path:
     """The LAMMPS log of the segment starting at step `start`."""
     return (folder / f"log.from{start}.lammps").resolve()
@@ -105,7 +109,7 @@ def resume_point(folder: Path, key: str) -> int | None:
     for marker in folder.glob("step*.json"):
         try:
             if json.loads(marker.read_text())["key"] == key:
-                steps.append(int(marker.stem.removeprefix("step")))
+                steps.append(_marker_step(marker))
         except (ValueError, KeyError):
             continue  # not a marker (they are written whole, by a rename)
     if not steps:
@@ -228,7 +232,7 @@ def held_checkpoints(results: Path) -> list[Held]:
     """Every checkpoint folder under `results`, by its run's folder."""
     held = []
     for folder in sorted(p for p in Path(results).rglob(CHECKPOINT_DIR) if p.is_dir()):
-        steps = [int(m.stem.removeprefix("step")) for m in folder.glob("step*.json")]
+        steps = [_marker_step(m) for m in folder.glob("step*.json")]
         size = sum(f.stat().st_size for f in folder.rglob("*") if f.is_file())
         held.append(Held(folder, size, max(steps) if steps else None))
     return held

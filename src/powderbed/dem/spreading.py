@@ -296,7 +296,7 @@ def frames_command(group: str, every: int) -> str:
     )
 
 
-def collect_frames(plan: SpreadPlan, workdir: Path) -> list[Path]:
+def collect_frames(plan: SpreadPlan, workdir: Path) -> None:
     """Move the run's frames out of its checkpoint folder into FRAMES; every
     one of `plan.frame_steps()` must be there (a strip never shows a partial set)."""
     written = workdir / CHECKPOINT_DIR / FRAMES
@@ -311,7 +311,6 @@ def collect_frames(plan: SpreadPlan, workdir: Path) -> list[Path]:
             missing.append(step)
     if missing:
         raise RuntimeError(f"{workdir}: the run wrote no frame of steps {missing}")
-    return sorted(frames.glob("frame.*.dump"))
 
 
 def plan_spread(
