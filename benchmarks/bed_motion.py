@@ -14,7 +14,7 @@ particle every EVERY steps. Against each body's place in the poured bed it print
   more than BEHIND behind the blade's lowest point: the layer that could be
   frozen behind it.
 
-Usage: python benchmarks/bed_motion.py [--workdir DIR] [--beds N]
+Usage: python benchmarks/bed_motion.py [--workdir DIR] [--beds N] [--length L]
 """
 
 import argparse
@@ -102,9 +102,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--workdir", type=Path, default=None, help="reuses the runs it holds")
     parser.add_argument("--beds", type=int, default=len(SEEDS))
+    parser.add_argument("--length", type=float, default=None, help="bed length (D); the config's")
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-motion-"))
     config = load_config(ROOT / "config/config.yaml")
+    if args.length:
+        config["domain"]["bed_length"] = args.length
     d = config["material"]["sphere_diameter"]
     print(f"beds and runs in {workdir}")
     for seed in SEEDS[: args.beds]:

@@ -66,6 +66,15 @@ run:
   throughputs: null          # a finished run's results/tables/throughputs.json: DEM jobs' walltimes from the cost model
   checkpoint_steps: 1000000 # a bed, spreading or shear run restarts from a checkpoint this many steps apart (0: none)
 
+active_window:              # bodies at rest leave a spreading run's integration (docs/performance.md)
+  enabled: false            # until bench_active_window.py validates it
+  rest_speed: 1.0e-3        # m/s, a body's fastest sphere below it, and its move since the last regroup below it times the interval
+  rest_time: 1.0e-3         # s at rest before a body freezes (two regroups)
+  margin: 3.0               # [D], nothing frozen within it of a moving body's sphere
+  ahead: 10.0               # [D], nor within it ahead of the spreader's front (the bed it pushes)
+  interval: 5.0e-4          # s between regroups (a LAMMPS process each)
+  hit_weights: 5.0          # a frozen body's contact with a moving one above this many of its weights is a hit
+
 shear:                      # Section 3.1, Fig. 5: simple shear of the rod mix, Lees-Edwards boundaries
   volume_fractions: [0.50, 0.55, 0.58, 0.61]   # phi, each compressed to from the lattice
   shear_rates: [1000.0, 3000.0, 10000.0]       # 1/s, gamma-dot (gamma-dot* = 1.3e-3 .. 1.3e-2)

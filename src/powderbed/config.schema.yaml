@@ -14,7 +14,7 @@ description: powderbed configuration
 type: object
 additionalProperties: false
 required: [fidelity, material, contact, rods, domain, bed, spreading, blade,
-           roller, sweep, analysis, run, shear, grains, grain_study]
+           roller, sweep, analysis, run, active_window, shear, grains, grain_study]
 
 definitions:
   positive: {type: number, exclusiveMinimum: 0}
@@ -411,6 +411,68 @@ properties:
         x-unit: steps
         type: integer
         minimum: 0
+
+  active_window:
+    description: >-
+      bodies at rest leave a spreading run's integration (powderbed.dem.window): at each regroup,
+      `interval` apart, a body at rest for `rest_time`, farther than `margin` from every moving
+      body and outside the spreader's reach is frozen (exactly still, its pairs with other frozen
+      bodies dropped); it thaws at the first regroup that finds something moving within the
+      margin. Each run's `frozen_hits` (contacts of a frozen body with a moving one above
+      `hit_weights` of its weight) must be 0. With it on, a spreading run's segments end at the
+      regroups instead of every `run.checkpoint_steps`
+    type: object
+    additionalProperties: false
+    required: [enabled, rest_speed, rest_time, margin, ahead, interval, hit_weights]
+    properties:
+      enabled:
+        description: >-
+          off until its validation (benchmarks/bench_active_window.py, docs/performance.md)
+          shows it gives the same beds; on re-runs every spreading run
+        x-unit: "-"
+        type: boolean
+      rest_speed:
+        description: >-
+          a body is at rest while its fastest sphere is slower than this and none moved farther
+          than this times the time since the last regroup: 1 % of the slowest spreader speed of
+          the paper (0.03 m/s is 3 %), and what a sphere of the settled layer still has a few ms
+          after the pass (benchmarks/bed_motion.py)
+        x-unit: m/s
+        $ref: "#/definitions/positive"
+      rest_time:
+        description: >-
+          how long a body must have been at rest before it freezes: two regroups, so a body
+          stopped for one instant by a collision is not taken for resting
+        x-unit: s
+        minimum: 0
+        type: number
+      margin:
+        description: >-
+          nothing freezes, and every frozen body thaws, within this of a moving body's sphere
+          (surface to surface): what a body at the heap's fastest speed (about 0.3 m/s, a fall
+          from the top of the heap) crosses in two intervals, so it cannot reach a frozen body
+          before the next regroup
+        x-unit: "[D]"
+        $ref: "#/definitions/positive"
+      ahead:
+        description: >-
+          nothing freezes within this ahead of the spreader's front (beyond what it travels in
+          one interval): how far ahead of the blade the bed is pushed (benchmarks/bed_motion.py)
+        x-unit: "[D]"
+        minimum: 0
+        type: number
+      interval:
+        description: >-
+          simulated time between two regroups, each a checkpoint (a LAMMPS process per segment):
+          short enough that `margin` covers what moves meanwhile
+        x-unit: s
+        $ref: "#/definitions/positive"
+      hit_weights:
+        description: >-
+          a contact between a frozen body and a moving one (or the blade) counts as a hit above
+          this many weights of the frozen body: a resting neighbour presses with about one weight
+        x-unit: "-"
+        $ref: "#/definitions/positive"
 
   grains:
     description: realistic grains from SEM images (Section 4.1)

@@ -60,6 +60,7 @@ rule finite_size_spread:
         spreading=finite_size_scene("spreading"),
         blade=config["blade"],
         run=RUN_SETTINGS,
+        active_window=config["active_window"],
         row=lambda w: {
             k: float(getattr(w, k)) for k in ("n_s", "a_s", "b_s", "velocity")
         },

@@ -34,6 +34,7 @@ rule spread_blade:
         spreading=scene_of("spreading"),
         blade=config["blade"],
         run=SPREAD_RUN_SETTINGS,
+        active_window=config["active_window"],
         row=lambda w: {
             k: float(getattr(w, k)) for k in ("n_s", "a_s", "b_s", "velocity")
         },
@@ -72,6 +73,7 @@ rule spread_roller:
         spreading=scene_of("spreading"),
         roller=config["roller"],
         run=SPREAD_RUN_SETTINGS,
+        active_window=config["active_window"],
     script:
         "../scripts/spread_roller.py"
 

@@ -54,6 +54,7 @@ rule tradeoff_spread:
         spreading=config["spreading"],
         blade=tradeoff_scene("blade"),
         run=RUN_SETTINGS,
+        active_window=config["active_window"],
         row=TRADEOFF["case"],
     script:
         "../scripts/spread_blade.py"

@@ -129,12 +129,15 @@ def run_in_segments(
     ranks: int = 1,
     launcher: str = LOCAL_LAUNCHER,
     finished: Callable[[], bool] | None = None,
+    after: Callable[[Segment], None] | None = None,
 ) -> int | None:
     """Run from step `first` in segments ending at `ends` (the last is the
     run's end; `segment_ends`, module docstring); `deck_of(segment)` gives a
     segment's LAMMPS deck, to which this adds the writing of its checkpoint.
     A run that can end early (a bed settles) says so by `finished()` after a
-    segment: the segments after it are not run. Returns the step it resumed
+    segment: the segments after it are not run. `after(segment)` runs after
+    each segment, before its checkpoint is marked finished: what it writes
+    in the folder as `step{end}.*` belongs to that checkpoint. Returns the step it resumed
     from, None for a run from its start. The checkpoint folder stays for the
     caller to collect per-segment files from (`discard_checkpoints`)."""
     workdir, log = Path(workdir), Path(log).resolve()
@@ -165,6 +168,8 @@ def run_in_segments(
                 cwd=workdir,
                 launcher=launcher,
             )
+            if after is not None:
+                after(segment)
             if finished is not None and finished():
                 break
             if not segment.is_last:
@@ -199,13 +204,14 @@ def segment_text(segment: Segment, deck: str, folder: Path) -> str:
 
 
 def _commit(folder: Path, step: int, key: str, previous: int | None) -> None:
-    """Mark the checkpoint of `step` finished, then drop the one before it."""
+    """Mark the checkpoint of `step` finished, then drop the one before it
+    (its marker first, then every `step{previous}.*` file)."""
     tmp = folder / "marker.tmp"
     tmp.write_text(json.dumps({"key": key, "step": step}))
     tmp.replace(_marker(folder, step))
     if previous is not None:
         _marker(folder, previous).unlink(missing_ok=True)
-        for f in folder.glob(f"{checkpoint_restart(folder, previous).name}*"):
+        for f in folder.glob(f"step{previous}.*"):
             f.unlink()
 
 

@@ -14,6 +14,7 @@ import numpy as np
 
 from powderbed.dem.contact import ContactModel, contact_model
 from powderbed.dem.engine import LOCAL_LAUNCHER
+from powderbed.dem.window import ActiveWindow
 from powderbed.grains.molecule import Template
 
 # Bodies are rigid fixes over molecules; the fix ID is shared by every scene
@@ -45,6 +46,7 @@ class Scene:
     thermo_interval: float = 1.0e-3  # s of simulated time between thermo lines
     checkpoint_steps: int = 0  # steps a segment of a long run; 0: one segment
     snapshots: int = 0  # dumps a spreading run writes along the way (`run.snapshots`)
+    window: ActiveWindow | None = None  # a spreading run's active window (None: off)
 
     @classmethod
     def from_config(
@@ -58,6 +60,7 @@ class Scene:
         thermo_interval: float = 1.0e-3,
         checkpoint_steps: int = 0,
         snapshots: int = 0,
+        window: dict | None = None,
     ) -> "Scene":
         """From the config's sections (`domain` in sphere diameters; the shear
         flow has none: its box comes from phi)."""
@@ -75,6 +78,7 @@ class Scene:
             thermo_interval=thermo_interval,
             checkpoint_steps=checkpoint_steps,
             snapshots=snapshots,
+            window=ActiveWindow.from_config(window, d),
         )
 
     @property

@@ -30,6 +30,17 @@ from powderbed.dem.scene import (
     gravity_commands,
 )
 from powderbed.dem.summaries import BED_DUMP, BED_RESTART, BED_SUMMARY, BedSummary, RunSummary
+from powderbed.dem.window import (
+    ACTIVE,
+    ActiveWindow,
+    WindowState,
+    Zone,
+    active_file,
+    end_commands,
+    freeze_commands,
+    regroup,
+    window_file,
+)
 
 # the group of the bed's particle atoms (a spreader's own atoms are not in it)
 PARTICLES = "particles"
@@ -181,6 +192,7 @@ class SpreadPlan:
     comm_cutoff: float  # m
     guard: Guard
     inputs: list[Path]  # files the first deck reads (a checkpoint's key)
+    window: ActiveWindow | None = None  # bodies at rest leave the integration (None: off)
 
     @property
     def first(self) -> int:
@@ -202,9 +214,30 @@ class SpreadPlan:
         assert self.spreader is not None
         return self.start_y + self.spreader.velocity * (self.pass_end - self.first) * self.timestep
 
+    def spreader_y(self, step: int) -> float:
+        """Where the spreader's lowest point is at `step`."""
+        assert self.spreader is not None
+        moved = min(step, self.pass_end) - self.first
+        return self.start_y + self.spreader.velocity * moved * self.timestep
+
+    def zone(self, step: int) -> Zone:
+        """Where along y the spreader reaches from `step` to the next regroup:
+        itself, and ahead of its front what it travels in the interval and
+        the window's `ahead` (its push)."""
+        assert self.spreader is not None and self.window is not None
+        y = self.spreader_y(step)
+        moving = self.spreader.velocity if step < self.pass_end else 0.0
+        return Zone(
+            back=y - self.spreader.behind,
+            front=y + self.spreader.ahead + moving * self.window.interval + self.window.ahead,
+        )
+
     def segment_ends(self, every: int) -> list[int]:
         """Checkpoint segments, one ending where the pass does: a segment
-        either moves the spreader or holds it."""
+        either moves the spreader or holds it. With the window, a segment
+        ends at each regroup instead."""
+        if self.window is not None:
+            every = self.window.interval_steps(self.timestep)
         ends = segment_ends(self.first, self.pass_end, every)
         if self.last > self.pass_end:
             ends += segment_ends(self.pass_end, self.last, every)
@@ -254,10 +287,20 @@ class SpreadPlan:
             first_segment = segment.restart is None
             lines += spreader.commands(scene, self.start_y, bed, first_segment)
             thermo += spreader.thermo_columns()
+        bodies, infile = PARTICLES, f"{restart}.rigid"
+        if self.window is not None and spreader is not None and segment.restart is not None:
+            # the regroup before this segment chose its frozen bodies (the
+            # first has none: nothing has been seen at rest yet)
+            folder = segment.restart.parent
+            infile = str(active_file(folder, segment.start))
+            frozen = WindowState.read(window_file(folder, segment.start)).frozen
+            if frozen:
+                lines += freeze_commands(frozen, PARTICLES)
+                bodies = ACTIVE
         lines += [
             "",
             *gravity_commands(scene.gravity),
-            scene.rigid_command(PARTICLES, f"{restart}.rigid"),
+            scene.rigid_command(bodies, infile),
             *body_energy_commands(bed.n_bodies),
             f"thermo_style custom {' '.join(thermo)}",
             "thermo_modify lost error flush yes",
@@ -280,6 +323,8 @@ class SpreadPlan:
         )
         if spreader and scene.snapshots > 0:
             lines.insert(-1, frames_command(PARTICLES, self.frame_every))
+        if self.window is not None and spreader is not None:
+            lines += end_commands(Path(CHECKPOINT_DIR), segment.end)
         if spreader and segment.is_last:
             lines.append(dump_command(PARTICLES, FINAL_DUMP))
         return "\n".join(lines) + "\n"
@@ -344,6 +389,7 @@ def plan_spread(
             group=PARTICLES,
         ),
         inputs=[Path(bed.restart), Path(f"{bed.restart}.rigid"), *files],
+        window=None if bare else scene.window,
     )
 
 
@@ -364,6 +410,23 @@ def spread(
     plan = plan_spread(scene, spreader, bed, travel, out, bare)
     workdir = Path(out)
     log = workdir / LAMMPS_LOG
+    folder = workdir / CHECKPOINT_DIR
+
+    def regroup_after(segment: Segment) -> None:
+        regroup(
+            folder.resolve(),
+            segment.start,
+            segment.end,
+            plan.window,
+            plan.timestep,
+            plan.zone(segment.end),
+            first_bodies=Path(f"{bed.restart}.rigid"),
+            first_spheres=bed.folder / BED_DUMP,
+            gravity=scene.gravity,
+            k_n=scene.contact.k_n,
+            n_types=bed.summary.n_types,
+        )
+
     with plan.guard.explaining():
         resumed = run_in_segments(
             plan.deck,
@@ -375,9 +438,15 @@ def spread(
             inputs=plan.inputs,
             ranks=scene.ranks,
             launcher=scene.launcher,
+            after=None if plan.window is None else regroup_after,
         )
     if scene.snapshots > 0 and not bare:
         collect_frames(plan, workdir)
+    window = (
+        WindowState.read(window_file(folder, plan.last))
+        if plan.window is not None
+        else WindowState(step=plan.last, frozen=[])
+    )
     discard_checkpoints(workdir)
     result = RunSummary(
         # a bare run names the spreader whose travel it took
@@ -389,7 +458,13 @@ def spread(
         duration=plan.duration,
         timestep=plan.timestep,
         resumed_from_step=resumed,
-        extra={} if bare else spreader.measured(log, plan.pass_end),
+        extra={}
+        if bare
+        else {
+            **spreader.measured(log, plan.pass_end),
+            "frozen_hits": window.hits,
+            "frozen_fraction": window.frozen_fraction,
+        },
         **loop_stats(log),
     )
     result.write(workdir / RUN_SUMMARY)

@@ -120,8 +120,16 @@ class RunSummary(LoopCost):
 INPUT_SECTIONS = ("contact", "material", "domain", "spreading")
 # measured by LAMMPS about the spreader: how far it travelled (m), where it
 # stood after its pass (y, m: the blade's centre of mass; the roller's axis,
-# from its contacts, NaN with none) and how far it moved meanwhile (m)
-EXTRA_FIELDS = ("spreader_travel", "spreader_held_y", "spreader_hold_drift")
+# from its contacts, NaN with none) and how far it moved meanwhile (m); and
+# of the active window (powderbed.dem.window): the hits on frozen bodies and
+# the mean share of spheres frozen (0 and 0.0 without it)
+EXTRA_FIELDS = (
+    "spreader_travel",
+    "spreader_held_y",
+    "spreader_hold_drift",
+    "frozen_hits",
+    "frozen_fraction",
+)
 
 
 @dataclass(frozen=True)

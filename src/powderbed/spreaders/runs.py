@@ -13,8 +13,9 @@ from powderbed.dem.summaries import RunSummary
 SWEEP_COLUMNS = ["n_s", "a_s", "b_s", "velocity"]
 
 
-# the sections of the config a spreading run uses (`run`: thermo_interval, checkpoint_steps)
-SPREADING_SECTIONS = ("material", "contact", "domain", "spreading", "run")
+# the sections of the config a spreading run uses (`run`: thermo_interval,
+# checkpoint_steps; `active_window`, when given)
+SPREADING_SECTIONS = ("material", "contact", "domain", "spreading", "run", "active_window")
 
 
 def spreading_scene(sections: dict, ranks: int = 1, launcher: str = LOCAL_LAUNCHER) -> Scene:
@@ -29,6 +30,7 @@ def spreading_scene(sections: dict, ranks: int = 1, launcher: str = LOCAL_LAUNCH
         checkpoint_steps=run["checkpoint_steps"],
         # the tradeoff's and finite-size study's runs are given none
         snapshots=run.get("snapshots", 0),
+        window=sections.get("active_window"),
     )
 
 

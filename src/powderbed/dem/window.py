@@ -1,0 +1,396 @@
+"""The active window of a spreading run: bodies at rest leave the integration.
+
+A long bed is mostly at rest (the bed far ahead of the heap, the settled layer
+far behind the spreader), yet every body is integrated at every step. With the
+window (config `active_window`) the run is cut into segments `interval`
+apart, and at each cut (a regroup) the bodies are split in two groups:
+
+- frozen: at rest (every sphere slower than `rest_speed`, and none moved
+  farther than `rest_speed` times the time since the last regroup) for at
+  least `rest_time`, farther than `margin` from every moving body, and outside
+  the spreader's zone (the spreader, and ahead of its front the distance it
+  travels in one interval plus `ahead`, the measured reach of its push);
+- active: the rest, integrated by the rigid fix as without the window.
+
+Frozen bodies are exactly still: they are left out of the rigid fix's group
+(not integrated, no gravity), their spheres' velocities and spins are zero,
+and `neigh_modify exclude group frozen frozen` drops the pairs between them,
+as LAMMPS's chute benchmark builds its frozen rough base. A frozen body thaws
+at the next regroup that finds a moving body within the margin, or the
+spreader's zone reaching it; the margin must cover what moves in one interval.
+
+What a thaw loses: the contact history (tangential and rolling springs) of
+the pairs between two frozen bodies, which the exclusion drops; a pair between
+a frozen and an active body keeps its history, and so does every floor contact.
+
+The regroup is Python between two LAMMPS processes, as the checkpointed
+segments already are (`powderbed.dem.checkpoint`): each segment's deck names
+its frozen bodies and gives the rigid fix the mass properties of its active
+ones; at its end LAMMPS writes the spheres' state and the contact forces,
+from which the next segment's groups are chosen. Every such state is a
+checkpoint's, so a killed run resumes with the groups it would have had.
+
+Counted in every run (`frozen_hits`, `frozen_fraction`): at each regroup, the
+contacts between a frozen body and a moving one (or the blade) that carry more
+than `hit_weights` times the frozen body's weight. A frozen body cannot
+yield, so a non-zero count means the margins let something reach one.
+"""
+
+import json
+import re
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.spatial import cKDTree
+
+# LAMMPS groups of the bed's bodies under the window
+FROZEN = "frozen"
+ACTIVE = "active"
+
+
+@dataclass(frozen=True)
+class ActiveWindow:
+    """The window's settings (config `active_window`, lengths in m)."""
+
+    rest_speed: float  # m/s
+    rest_time: float  # s
+    margin: float  # m
+    ahead: float  # m, beyond the spreader's front and one interval's travel
+    interval: float  # s between regroups
+    hit_weights: float  # a hit's force, in weights of the frozen body
+
+    @classmethod
+    def from_config(cls, section: dict | None, diameter: float) -> "ActiveWindow | None":
+        """The window of config section `active_window`; None when it is off."""
+        if not section or not section.get("enabled", False):
+            return None
+        return cls(
+            rest_speed=section["rest_speed"],
+            rest_time=section["rest_time"],
+            margin=section["margin"] * diameter,
+            ahead=section["ahead"] * diameter,
+            interval=section["interval"],
+            hit_weights=section["hit_weights"],
+        )
+
+    def interval_steps(self, timestep: float) -> int:
+        return max(1, int(round(self.interval / timestep)))
+
+
+@dataclass
+class WindowState:
+    """What a regroup leaves for the next segment (a checkpoint holds it)."""
+
+    step: int
+    frozen: list[int]  # bodies (molecule IDs) frozen in the next segment
+    rest: dict[int, float] = field(default_factory=dict)  # s each body has been at rest
+    hits: int = 0  # frozen_hits so far
+    frozen_sphere_steps: float = 0.0  # sum over segments of frozen spheres x steps
+    sphere_steps: float = 0.0  # ... of all spheres x steps
+    shares: list[list[float]] = field(default_factory=list)  # [step, frozen share] per segment
+    regroup_seconds: float = 0.0  # Python time spent choosing the groups
+
+    def write(self, path: Path) -> None:
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(json.dumps(asdict(self)))
+        tmp.replace(path)
+
+    @classmethod
+    def read(cls, path: Path) -> "WindowState":
+        values = json.loads(Path(path).read_text())
+        values["rest"] = {int(k): v for k, v in values["rest"].items()}
+        return cls(**values)
+
+    @property
+    def frozen_fraction(self) -> float:
+        """The mean share of the bed's spheres frozen, over the steps run."""
+        return self.frozen_sphere_steps / self.sphere_steps if self.sphere_steps else 0.0
+
+
+# the files of a regroup at `step` in a run's checkpoint folder: the spheres'
+# state and contact forces LAMMPS wrote, every body's rigid-fix line, the
+# rigid fix's input of the next segment (its active bodies), the state above
+# (not `.json`: a checkpoint's markers are its `step*.json`)
+def state_dump(folder: Path, step: int) -> Path:
+    return folder / f"step{step}.state"
+
+
+def bodies_file(folder: Path, step: int) -> Path:
+    return folder / f"step{step}.bodies.rigid"
+
+
+def active_file(folder: Path, step: int) -> Path:
+    return folder / f"step{step}.active.rigid"
+
+
+def window_file(folder: Path, step: int) -> Path:
+    return folder / f"step{step}.window"
+
+
+def end_commands(folder: Path, step: int) -> list[str]:
+    """After a segment's run: every sphere's state (the spreader's too), for
+    the regroup. (The contacts are found from the spheres' overlaps: LAMMPS's
+    local computes would change the run's digits.)"""
+    return [
+        f"write_dump all custom {state_dump(folder, step)} id mol type x y z vx vy vz radius "
+        'modify format float "%.15g"',
+    ]
+
+
+def freeze_commands(frozen: list[int], particles: str) -> list[str]:
+    """A segment's groups: `frozen` still and out of the integration, the
+    rest of `particles` in ACTIVE (the rigid fix's group)."""
+    # a restart keeps the groups of the segment before, and a group command
+    # adds to a group: each is emptied first (`empty` makes it if it is new)
+    renewed = [f"group {g} {word}" for g in (FROZEN, ACTIVE) for word in ("empty", "clear")]
+    return [
+        *renewed,
+        f"group {FROZEN} molecule {id_ranges(frozen)}",
+        f"group {ACTIVE} subtract {particles} {FROZEN}",
+        f"velocity {FROZEN} set 0.0 0.0 0.0 units box",
+        f"set group {FROZEN} omega 0.0 0.0 0.0",
+        f"neigh_modify exclude group {FROZEN} {FROZEN}",
+    ]
+
+
+def id_ranges(ids: list[int]) -> str:
+    """IDs as LAMMPS's group command takes them, runs written A:B."""
+    ids = sorted(ids)
+    words, k = [], 0
+    while k < len(ids):
+        j = k
+        while j + 1 < len(ids) and ids[j + 1] == ids[j] + 1:
+            j += 1
+        words.append(f"{ids[k]}:{ids[j]}" if j > k else f"{ids[k]}")
+        k = j + 1
+    return " ".join(words)
+
+
+def read_table(path: Path) -> pd.DataFrame:
+    """A one-snapshot LAMMPS text dump (atoms or local entries) as a table."""
+    with open(path) as f:
+        header = [next(f) for _ in range(9)]
+    columns = header[8].split()[2:]
+    if int(header[3]) == 0:
+        return pd.DataFrame(columns=columns, dtype=float)
+    return pd.read_csv(path, skiprows=9, sep=" ", header=None, names=columns, usecols=columns)
+
+
+def read_bodies(path: Path) -> dict[int, str]:
+    """A rigid fix's file (`infile`, `.rigid`) as its lines by body ID."""
+    lines = [ln for ln in Path(path).read_text().splitlines() if ln.strip() and ln[0] != "#"]
+    return {int(ln.split()[0]): ln for ln in lines[1:]}
+
+
+def write_bodies(path: Path, bodies: dict[int, str]) -> None:
+    lines = [f"# powderbed active window: {len(bodies)} bodies", str(len(bodies))]
+    path.write_text("\n".join([*lines, *(bodies[b] for b in sorted(bodies))]) + "\n")
+
+
+def stilled(line: str) -> str:
+    """A body's rigid-fix line with its velocity and angular momentum zero."""
+    words = line.split()
+    words[11:17] = ["0"] * 6
+    return " ".join(words)
+
+
+def body_masses(bodies: dict[int, str]) -> pd.Series:
+    return pd.Series({b: float(line.split()[1]) for b, line in bodies.items()})
+
+
+@dataclass(frozen=True)
+class Zone:
+    """Where, along y, the spreader reaches in the next interval (m)."""
+
+    back: float
+    front: float
+
+
+def body_motion(atoms: pd.DataFrame, before: pd.DataFrame, width: float) -> pd.DataFrame:
+    """Each body's fastest sphere (m/s) and farthest move (m) since `before`
+    (the same spheres, by `id`, at the last regroup; x periodic over `width`)."""
+    speed = np.sqrt(atoms["vx"] ** 2 + atoms["vy"] ** 2 + atoms["vz"] ** 2)
+    then = before.set_index("id").loc[atoms["id"], ["x", "y", "z"]].to_numpy()
+    d = atoms[["x", "y", "z"]].to_numpy() - then
+    d[:, 0] -= width * np.round(d[:, 0] / width)
+    moved = np.linalg.norm(d, axis=1)
+    frame = pd.DataFrame({"mol": atoms["mol"], "speed": speed, "moved": moved})
+    return frame.groupby("mol").max()
+
+
+def near_moving(
+    atoms: pd.DataFrame, moving: pd.Index, margin: float, box: np.ndarray
+) -> set[int]:
+    """The bodies with a sphere within `margin` (surface to surface) of a
+    sphere of a `moving` body; x is periodic over `box`."""
+    mask = atoms["mol"].isin(moving).to_numpy()
+    if not mask.any():
+        return set()
+    width = box[0, 1] - box[0, 0]
+    xyz = _tree_coordinates(atoms, box)
+    mol, radius = atoms["mol"].to_numpy().astype(int), atoms["radius"].to_numpy()
+    tree = cKDTree(xyz, boxsize=[width, 1e9, 1e9])
+    near = set()
+    # centres within margin + r_i + r_j, bounded by the largest radius, then exact
+    reach = margin + 2 * float(radius.max())
+    for i, neighbours in zip(np.flatnonzero(mask), tree.query_ball_point(xyz[mask], reach)):
+        j = np.array(neighbours, dtype=int)
+        d = xyz[j] - xyz[i]
+        d[:, 0] -= width * np.round(d[:, 0] / width)
+        gap = np.linalg.norm(d, axis=1) - radius[j] - radius[i]
+        near.update(mol[j[gap <= margin]].tolist())
+    return near
+
+
+def in_zone(atoms: pd.DataFrame, zone: Zone, margin: float) -> set[int]:
+    """The bodies with a sphere within `margin` of the spreader's zone along y."""
+    y, r = atoms["y"], atoms["radius"]
+    reach = (y + r > zone.back - margin) & (y - r < zone.front + margin)
+    return set(atoms.loc[reach, "mol"].astype(int).tolist())
+
+
+def choose_frozen(
+    atoms: pd.DataFrame,
+    before: pd.DataFrame,
+    rest: dict[int, float],
+    elapsed: float,
+    window: ActiveWindow,
+    zone: Zone,
+    box: np.ndarray,
+) -> tuple[list[int], dict[int, float], pd.Index]:
+    """The freeze/thaw rule at a regroup, `elapsed` s after the last (whose
+    spheres were `before`). Returns the bodies frozen next, each body's time
+    at rest, and the moving bodies."""
+    motion = body_motion(atoms, before, box[0, 1] - box[0, 0])
+    resting = (motion["speed"] < window.rest_speed) & (
+        motion["moved"] < window.rest_speed * elapsed
+    )
+    rest_now = {
+        int(b): (rest.get(int(b), 0.0) + elapsed if still else 0.0)
+        for b, still in resting.items()
+    }
+    moving = motion.index[~resting]
+    blocked = near_moving(atoms, moving, window.margin, box) | in_zone(atoms, zone, window.margin)
+    frozen = [
+        b for b, t in rest_now.items() if t >= window.rest_time - 1e-12 and b not in blocked
+    ]
+    return sorted(frozen), rest_now, moving
+
+
+def count_hits(
+    atoms: pd.DataFrame,
+    frozen: list[int],
+    moving: pd.Index,
+    masses: pd.Series,
+    k_n: float,
+    window: ActiveWindow,
+    gravity: float,
+    box: np.ndarray,
+) -> int:
+    """Contacts of a frozen body with a moving body or the spreader (its
+    spheres given molecule 0) whose normal force k_n * overlap (the
+    Hookean contact's) exceeds `hit_weights` of the frozen body's weight:
+    one per (frozen body, other body) pair."""
+    mol = atoms["mol"].to_numpy().astype(int)
+    mine = np.isin(mol, frozen)
+    others = np.isin(mol, np.asarray(moving, dtype=int)) | (mol == 0)
+    if not mine.any() or not others.any():
+        return 0
+    width = box[0, 1] - box[0, 0]
+    xyz, radius = _tree_coordinates(atoms, box), atoms["radius"].to_numpy()
+    tree = cKDTree(xyz[others], boxsize=[width, 1e9, 1e9])
+    other_index = np.flatnonzero(others)
+    hits = set()
+    reach = 2 * float(radius.max())
+    for i, near in zip(np.flatnonzero(mine), tree.query_ball_point(xyz[mine], reach)):
+        j = other_index[np.array(near, dtype=int)]
+        d = xyz[j] - xyz[i]
+        d[:, 0] -= width * np.round(d[:, 0] / width)
+        overlap = radius[i] + radius[j] - np.linalg.norm(d, axis=1)
+        strong = k_n * overlap > window.hit_weights * masses[mol[i]] * gravity
+        hits.update((mol[i], int(m)) for m in mol[j[strong]])
+    return len(hits)
+
+
+def _tree_coordinates(atoms: pd.DataFrame, box: np.ndarray) -> np.ndarray:
+    """Sphere centres for a tree periodic in x over `box` (the other axes
+    shifted positive, within the tree's size)."""
+    xyz = atoms[["x", "y", "z"]].to_numpy() - box[:, 0] + np.array([0.0, 1.0, 1.0])
+    xyz[:, 0] = np.mod(xyz[:, 0], box[0, 1] - box[0, 0])
+    return xyz
+
+
+def regroup(
+    folder: Path,
+    start: int,
+    end: int,
+    window: ActiveWindow,
+    timestep: float,
+    zone: Zone,
+    first_bodies: Path,
+    first_spheres: Path,
+    gravity: float,
+    k_n: float,
+    n_types: int,
+) -> WindowState:
+    """The regroup at the end (`end`) of the segment from `start`: read what
+    LAMMPS wrote, count the hits, choose the next segment's frozen bodies and
+    write their files (bodies_file, active_file, window_file). The run's
+    first segment starts from `first_bodies` (the bed's rigid-fix file) and
+    `first_spheres` (its dump)."""
+    clock = time.perf_counter()
+    before = (
+        WindowState.read(window_file(folder, start))
+        if window_file(folder, start).exists()
+        else WindowState(step=start, frozen=[])
+    )
+    previous = (
+        read_bodies(bodies_file(folder, start))
+        if bodies_file(folder, start).exists()
+        else read_bodies(first_bodies)
+    )
+    every = read_table(state_dump(folder, end))
+    box = _dump_box(state_dump(folder, end))
+    # the bed's spheres are its `n_types` types; the spreader's, molecule 0 here
+    every.loc[every["type"] > n_types, "mol"] = 0
+    atoms = every[every["mol"] > 0]
+    start_spheres = state_dump(folder, start)
+    spheres_before = read_table(start_spheres if start_spheres.exists() else first_spheres)
+    spheres_before = spheres_before[spheres_before["type"] <= n_types]
+    # the bodies integrated in the segment have new lines; the frozen keep theirs
+    bodies = {**previous}
+    if (folder / f"step{end}.restart.rigid").exists():
+        bodies.update(read_bodies(folder / f"step{end}.restart.rigid"))
+    elapsed = (end - start) * timestep
+    frozen, rest, moving = choose_frozen(
+        atoms, spheres_before, before.rest, elapsed, window, zone, box
+    )
+    hits = count_hits(every, before.frozen, moving, body_masses(bodies), k_n, window, gravity, box)
+    for b in frozen:
+        bodies[b] = stilled(bodies[b])
+    write_bodies(bodies_file(folder, end), bodies)
+    frozen_set = set(frozen)
+    write_bodies(active_file(folder, end), {b: ln for b, ln in bodies.items() if b not in frozen_set})
+    spheres = len(atoms)
+    frozen_spheres = int(atoms["mol"].isin(before.frozen).sum())
+    state = WindowState(
+        step=end,
+        frozen=frozen,
+        rest=rest,
+        hits=before.hits + hits,
+        frozen_sphere_steps=before.frozen_sphere_steps + frozen_spheres * (end - start),
+        sphere_steps=before.sphere_steps + spheres * (end - start),
+        shares=[*before.shares, [start, frozen_spheres / spheres]],
+        regroup_seconds=before.regroup_seconds + time.perf_counter() - clock,
+    )
+    state.write(window_file(folder, end))
+    return state
+
+
+def _dump_box(path: Path) -> np.ndarray:
+    with open(path) as f:
+        header = [next(f) for _ in range(8)]
+    return np.array([[float(v) for v in re.split(r"\s+", header[5 + k].strip())[:2]] for k in range(3)])
