@@ -59,7 +59,9 @@ def write_bed(path: Path, template: Template, seed: int) -> None:
         turn, _ = np.linalg.qr(rng.normal(size=(3, 3)))
         at = (np.array([i, j, k]) + 0.5 + rng.uniform(-0.05, 0.05, 3)) * spacing
         for c, d in zip((template.centres - template.props.com) @ turn.T + at, template.diameters):
-            rows.append(f"{len(rows) + 1} {b + 1} 1 {c[0]:.10g} {c[1]:.10g} {c[2]:.10g} {d / 2:.10g}")
+            rows.append(
+                f"{len(rows) + 1} {b + 1} 1 {c[0]:.10g} {c[1]:.10g} {c[2]:.10g} {d / 2:.10g}"
+            )
     box = [(0, nx * spacing), (0, ny * spacing), (0, (nz + 1) * spacing)]
     head = ["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ATOMS", str(len(rows))]
     head += ["ITEM: BOX BOUNDS pp ff ff", *(f"{lo:.10g} {hi:.10g}" for lo, hi in box)]

@@ -80,7 +80,11 @@ def pour(config: dict, folder: Path, seed: int) -> Path:
         m, r = config["material"], config["rods"]
         (folder / "templates").mkdir(parents=True, exist_ok=True)
         templates = write_rod_molecules(
-            folder / "templates", r["aspect_ratios"], m["sphere_diameter"], r["overlap"], m["density"]
+            folder / "templates",
+            r["aspect_ratios"],
+            m["sphere_diameter"],
+            r["overlap"],
+            m["density"],
         )
         sections = {k: config[k] for k in ("material", "contact")}
         sections.update({k: scene(config, "rods", seed)[k] for k in ("domain", "bed")})
@@ -130,7 +134,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--workdir", type=Path, default=None, help="reuses the runs it holds")
     parser.add_argument("--beds", type=int, default=len(SEEDS))
-    parser.add_argument("--only", default=None, help="comma-separated variants (r, a, c, candidates)")
+    parser.add_argument(
+        "--only", default=None, help="comma-separated variants (r, a, c, candidates)"
+    )
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-throughput-"))
     config = load_config(ROOT / "config/config.yaml")

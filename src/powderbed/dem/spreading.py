@@ -174,6 +174,9 @@ RUN_SUMMARY = "run.json"
 # deletes a directory output before it reruns the job), and moved to FRAMES
 # when the run ends.
 FRAMES = "frames"
+# with the active window: its last regroup's state (hits, the frozen share of
+# each segment, the regroups' time), beside the summary
+WINDOW_SUMMARY = "window.json"
 
 
 @dataclass(frozen=True)
@@ -442,11 +445,10 @@ def spread(
         )
     if scene.snapshots > 0 and not bare:
         collect_frames(plan, workdir)
-    window = (
-        WindowState.read(window_file(folder, plan.last))
-        if plan.window is not None
-        else WindowState(step=plan.last, frozen=[])
-    )
+    window = WindowState(step=plan.last, frozen=[])
+    if plan.window is not None:
+        window = WindowState.read(window_file(folder, plan.last))
+        window.write(workdir / WINDOW_SUMMARY)
     discard_checkpoints(workdir)
     result = RunSummary(
         # a bare run names the spreader whose travel it took

@@ -1,0 +1,152 @@
+"""Validation of the active window (config `active_window`, docs/performance.md):
+the same beds with it on and off, and what it saves.
+
+On replicate rod beds of each length (6 D wide, the default scene otherwise,
+poured on two ranks as in bench_throughput.py), the straight edge and the
+n_s = 5, a_s = b_s = 10 D blade at V = 0.1 m/s, each run twice: with the
+window off and on (the config's settings, `enabled: true`). The measurement
+box is the default's [5, 20] D scaled by length / 24 D. Runs go two at a time
+(one core each) in the order off, on of each bed and blade, so both sides of
+a pair share the machine's conditions; a run that finished is reused.
+
+It prints, per length and blade:
+- each measure's on - off difference, paired by bed, with its 95 % interval
+  (`powderbed.analysis.sweep.difference`), and the off runs' replicate spread;
+- core-seconds (wall time of the whole run, LAMMPS processes and regroups)
+  of both, and their ratio;
+- frozen_hits and frozen_fraction of the on runs, and the frozen share
+  over the run (every tenth segment).
+
+Usage: python benchmarks/bench_active_window.py [--workdir DIR] [--lengths 48 96]
+       [--beds 3] [--jobs 2]
+"""
+
+import argparse
+import json
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from bench_throughput import ROOT, SEEDS, TODAY, pour, with_values
+
+from powderbed.analysis.bed import measure_spread
+from powderbed.analysis.sweep import difference
+from powderbed.config import scene, straight_edge
+from powderbed.dem.spreading import WINDOW_SUMMARY
+from powderbed.fidelity import load_config
+from powderbed.spreaders.blade import blade_run
+
+N_S5 = {"n_s": 5.0, "a_s": 10.0, "b_s": 10.0}
+VELOCITY = 0.1
+MEASURES = ["phi_s", "epsilon", "phi_layer_gap", "layer_solid_height", "n_overflow"]
+DEFAULT_LENGTH = 24.0
+
+
+def config_of(length: float) -> dict:
+    config = load_config(ROOT / "config/config.yaml")
+    scale = length / DEFAULT_LENGTH
+    config["domain"]["bed_length"] = length
+    config["analysis"]["box"]["y"] = [y * scale for y in config["analysis"]["box"]["y"]]
+    return config
+
+
+def one_run(job: dict) -> dict:
+    """One run (skipped when its folder holds it): its measures and cost."""
+    out = Path(job["out"])
+    result = out / "bench.json"
+    if result.exists():
+        return json.loads(result.read_text())
+    config = config_of(job["length"])
+    sections = {k: config[k] for k in ("material", "contact", "blade", "run")}
+    sections.update({k: scene(config, "rods")[k] for k in ("domain", "spreading")})
+    sections["active_window"] = {**config["active_window"], "enabled": job["window"]}
+    start = time.perf_counter()
+    run = blade_run(with_values(sections, TODAY), job["row"], job["bed"], out, ranks=1).to_dict()
+    seconds = time.perf_counter() - start
+    metrics = measure_spread(
+        out, scene(config, "rods")["analysis"], config["material"]["sphere_diameter"]
+    )
+    values = {
+        **{k: job[k] for k in ("length", "seed", "blade", "window")},
+        **{m: metrics[m] for m in MEASURES},
+        "core_seconds": seconds,
+        "lammps_seconds": run["wall_seconds"],
+        "frozen_hits": run["frozen_hits"],
+        "frozen_fraction": run["frozen_fraction"],
+        "frozen_shares": _shares(out),
+    }
+    result.write_text(json.dumps(values))
+    return values
+
+
+def _shares(out: Path) -> list:
+    """The frozen share of each segment, [start step, share] (window.json)."""
+    path = out / WINDOW_SUMMARY
+    return json.loads(path.read_text())["shares"] if path.exists() else []
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--workdir", type=Path, default=None, help="reuses the runs it holds")
+    parser.add_argument("--lengths", type=float, nargs="+", default=[48.0, 96.0])
+    parser.add_argument("--beds", type=int, default=len(SEEDS))
+    parser.add_argument("--jobs", type=int, default=2)
+    args = parser.parse_args()
+    workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-window-"))
+    print(f"beds and runs in {workdir}")
+    jobs = []
+    for length in args.lengths:
+        config = config_of(length)
+        for seed in SEEDS[: args.beds]:
+            bed = pour(config, workdir / f"L{length:g}" / "beds", seed)
+            for blade, row in {"straight edge": straight_edge(config), "n_s=5": N_S5}.items():
+                for window in (False, True):
+                    name = f"{blade.replace(' ', '_').replace('=', '')}_{'on' if window else 'off'}"
+                    jobs.append(
+                        {
+                            "length": length,
+                            "seed": seed,
+                            "blade": blade,
+                            "window": window,
+                            "row": {**row, "velocity": VELOCITY},
+                            "bed": str(bed),
+                            "out": str(workdir / f"L{length:g}" / "runs" / f"bed{seed}" / name),
+                        }
+                    )
+    with ProcessPoolExecutor(args.jobs) as pool:
+        table = pd.DataFrame(list(pool.map(one_run, jobs)))
+    report(table)
+
+
+def report(table: pd.DataFrame) -> None:
+    for (length, blade), runs in table.groupby(["length", "blade"]):
+        off = runs[~runs["window"]].set_index("seed")
+        on = runs[runs["window"]].set_index("seed")
+        print(f"\n{blade}, bed {length:g} D, {len(off)} beds: on - off (95 %), off spread (sd)")
+        for m in MEASURES:
+            d = difference(on[m], off[m])
+            print(
+                f"  {m:20s} {d['difference']:+.4f} [{d['lo']:+.4f}, {d['hi']:+.4f}]"
+                f"  sd {off[m].std(ddof=1):.4f}"
+            )
+        ratio = off["core_seconds"] / on["core_seconds"]
+        print(
+            f"  core-seconds off {off['core_seconds'].mean():.0f}, on {on['core_seconds'].mean():.0f}:"
+            f" {ratio.mean():.2f}x fewer (per bed {', '.join(f'{r:.2f}' for r in ratio)})"
+        )
+        print(
+            f"  on: frozen_hits {on['frozen_hits'].tolist()}, frozen_fraction "
+            f"{np.round(on['frozen_fraction'].to_numpy(), 3).tolist()}"
+        )
+        shares = on["frozen_shares"].iloc[0]
+        print(
+            "  frozen share over the run (first bed, every tenth segment): "
+            + ", ".join(f"{s:.2f}" for _, s in shares[::10])
+        )
+
+
+if __name__ == "__main__":
+    main()
