@@ -12,7 +12,12 @@ particle every EVERY steps. Against each body's place in the poured bed it print
   the bodies there could be frozen;
 - at every dump, the share of particle spheres at rest (speed below REST)
   more than BEHIND behind the blade's lowest point: the layer that could be
-  frozen behind it.
+  frozen behind it;
+- at every tenth dump, how far ahead of the blade's front and how far behind
+  its lowest point the bed moves (where the first 3 D slab along y whose
+  bodies' median speed is at most REST starts), and the share of all spheres at rest:
+  the most the active window (config `active_window`) could freeze, whose
+  mean over the run bounds its saving at 1 / (1 - share).
 
 Usage: python benchmarks/bed_motion.py [--workdir DIR] [--beds N] [--length L]
 """
@@ -98,6 +103,37 @@ def motion(bed: Path, dumps: list[Path], d: float) -> tuple[dict, list[tuple]]:
     return tables, rest
 
 
+def reach(dumps: list[Path], d: float) -> list[tuple]:
+    """(front, moving ahead of it, moving behind the lowest point, share of
+    spheres at rest) at each dump, lengths in D (module docstring)."""
+    rows = []
+    for path in dumps:
+        s = read_snapshot(path)
+        blade, particles = s[s["type"] == BLADE_TYPE], s[s["type"] < BLADE_TYPE]
+        front, lowest = blade["y"].max(), blade.loc[blade["z"].idxmin(), "y"]
+        speed = np.linalg.norm(particles[["vx", "vy", "vz"]].to_numpy(), axis=1)
+        bodies = (
+            particles.assign(speed=speed)
+            .groupby("mol")
+            .agg(y=("y", "mean"), speed=("speed", "max"), spheres=("y", "size"))
+        )
+        slab = (bodies["y"] / d // 3) * 3
+        resting = bodies.groupby(slab)["speed"].median() <= REST
+        ahead = _first(resting[resting.index >= front / d], front / d)
+        behind = _first(resting[resting.index + 3 <= lowest / d][::-1], lowest / d)
+        rest = bodies["spheres"][bodies["speed"] < REST].sum() / bodies["spheres"].sum()
+        rows.append((front / d, ahead, behind, rest))
+    return rows
+
+
+def _first(resting: pd.Series, edge: float) -> float:
+    """How far from `edge` (D) the first resting slab of `resting` (slabs
+    in order away from the edge) starts: the moving zone's extent."""
+    if not resting.any():
+        return float("inf")
+    return abs(resting.index[resting.to_numpy()][0] - edge)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--workdir", type=Path, default=None, help="reuses the runs it holds")
@@ -122,6 +158,15 @@ def main() -> None:
         for front, lowest, share in rest[:: max(1, len(rest) // 10)]:
             print(f"  front {front:5.1f} D, lowest point {lowest:5.1f} D: {share:.2f}")
         print(f"  mean over the run: {np.mean([r[2] for r in rest]):.2f}")
+        rows = reach(dumps, d)
+        print(f"bed {seed}: where the bed moves (median speed of a 3 D slab above {REST:g} m/s)")
+        for front, ahead, behind, share in rows[::10]:
+            print(
+                f"  front {front:5.1f} D: moving to {ahead:5.1f} D ahead, {behind:5.1f} D behind"
+                f" the lowest point; spheres at rest {share:.2f}"
+            )
+        mean = np.mean([r[3] for r in rows])
+        print(f"  at rest on average {mean:.2f}: the window saves at most {1 / (1 - mean):.2f}x")
 
 
 if __name__ == "__main__":

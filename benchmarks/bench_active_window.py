@@ -18,7 +18,7 @@ It prints, per length and blade:
   over the run (every tenth segment).
 
 Usage: python benchmarks/bench_active_window.py [--workdir DIR] [--lengths 48 96]
-       [--beds 3] [--jobs 2]
+       [--beds 3] [--jobs 2] [--blades "straight edge" n_s=5]
 """
 
 import argparse
@@ -94,6 +94,12 @@ def main() -> None:
     parser.add_argument("--lengths", type=float, nargs="+", default=[48.0, 96.0])
     parser.add_argument("--beds", type=int, default=len(SEEDS))
     parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument(
+        "--blades",
+        nargs="+",
+        default=["straight edge", "n_s=5"],
+        choices=["straight edge", "n_s=5"],
+    )
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-window-"))
     print(f"beds and runs in {workdir}")
@@ -102,7 +108,9 @@ def main() -> None:
         config = config_of(length)
         for seed in SEEDS[: args.beds]:
             bed = pour(config, workdir / f"L{length:g}" / "beds", seed)
-            for blade, row in {"straight edge": straight_edge(config), "n_s=5": N_S5}.items():
+            blades = {"straight edge": straight_edge(config), "n_s=5": N_S5}
+            for blade in args.blades:
+                row = blades[blade]
                 for window in (False, True):
                     name = f"{blade.replace(' ', '_').replace('=', '')}_{'on' if window else 'off'}"
                     jobs.append(
