@@ -74,6 +74,8 @@ active_window:              # bodies at rest leave a spreading run's integration
   ahead: 10.0               # [D], nor within it ahead of the spreader's front (the bed it pushes)
   interval: 5.0e-4          # s between regroups (a LAMMPS process each)
   hit_weights: 5.0          # a frozen body's contact with a moving one above this many of its weights is a hit
+  early_end: false          # end once the box's bodies are frozen and the spreader has passed it
+  early_end_margin: 6.0     # [D], its rear this far past the box's far end
 
 shear:                      # Section 3.1, Fig. 5: simple shear of the rod mix, Lees-Edwards boundaries
   volume_fractions: [0.50, 0.55, 0.58, 0.61]   # phi, each compressed to from the lattice

@@ -73,12 +73,23 @@ def test_the_raw_test_config_prepares_to_what_the_tests_use():
         ("shear.volume_fractions", [0.4, 0.7], "random close packing"),
         ("shear.shear_rates", [2000.0, 1.0e6], "shear.shear_rates"),
         ("shear.bond_stiffness", 0.5, "bond_stiffness"),
+        ("active_window.early_end", True, "active_window.early_end = true needs"),
+        ("active_window.rest_speed", 0.0, "rest_speed"),
     ],
 )
 def test_bad_config_is_refused_naming_the_key(dotted, value, named):
     with pytest.raises(Exception) as refused:
         prepare_config(edit(TEST_CONFIG, dotted, value), LEVELS)
     assert named in str(refused.value)
+
+
+def test_an_active_window_margin_short_of_a_spreader_s_travel_between_regroups_is_refused():
+    window = edit(TEST_CONFIG, "active_window.enabled", True)
+    assert prepare_config(window, LEVELS)["active_window"]["enabled"]
+    # the test grain study's fastest spreader, 0.4 m/s, crosses 2 D in 5e-4 s
+    with pytest.raises(Exception, match=r"active_window.margin = 1.9 D is less than .* \(2 D\)"):
+        prepare_config(edit(window, "active_window.margin", 1.9), LEVELS)
+    assert prepare_config(edit(window, "active_window.margin", 2.0), LEVELS)
 
 
 def test_a_repeated_sweep_row_is_refused_naming_both_rows():

@@ -127,29 +127,45 @@ def window_section(**values) -> dict:
     return {**TEST_CONFIG["active_window"], "enabled": True, **values}
 
 
-@pytest.mark.slow
-def test_a_frozen_body_is_exactly_still_and_thaws_before_anything_reaches_it(
-    rod_bed, tmp_path, monkeypatch
-):
-    """The test bed (settled to 1e-13 J a body) still creeps at mm/s: at rest
-    below 5 cm/s here, so that the blade meets frozen bodies. Any contact of a
-    frozen body with a moving one counts as a hit (1e-6 weights)."""
-    kept = tmp_path / "regroups"
+# the test bed (settled to 1e-13 J a body) still creeps at mm/s: at rest below
+# 5 cm/s here, so that the blade meets frozen bodies; any contact of a frozen
+# body with a moving one counts as a hit (1e-6 weights)
+FREEZING = {"rest_speed": 0.05, "ahead": 1.0, "hit_weights": 1e-6}
+SLOW = {**TEST_CONFIG["sweep"][-1], "velocity": 0.1}
+BOX_Y = [2.0, 8.0]  # [D], of the 14 D test bed
+
+
+@pytest.fixture(scope="module")
+def freezing_run(rod_bed, tmp_path_factory):
+    """A run with the window freezing, every regroup's state kept (the
+    checkpoint folder holds only the last): its summary and the kept folder."""
+    from powderbed.spreaders.blade import blade_run
+
+    folder = tmp_path_factory.mktemp("freezing")
+    kept = folder / "regroups"
     kept.mkdir()
     regroup = spreading.regroup
 
-    def keeping(folder, start, end, *args, **kwargs):
-        state = regroup(folder, start, end, *args, **kwargs)
-        for path in (state_dump(folder, end), window_file(folder, end)):
+    def keeping(checkpoints, start, end, *args, **kwargs):
+        state = regroup(checkpoints, start, end, *args, **kwargs)
+        for path in (state_dump(checkpoints, end), window_file(checkpoints, end)):
             shutil.copy(path, kept / path.name)
         return state
 
-    monkeypatch.setattr(spreading, "regroup", keeping)
-    from powderbed.spreaders.blade import blade_run
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(spreading, "regroup", keeping)
+        run = blade_run(
+            **rod_blade_run(
+                rod_bed, folder / "run", row=SLOW, active_window=window_section(**FREEZING)
+            )
+        )
+    return run, folder
 
-    row = {**TEST_CONFIG["sweep"][-1], "velocity": 0.1}
-    window = window_section(rest_speed=0.05, ahead=1.0, hit_weights=1e-6)
-    run = blade_run(**rod_blade_run(rod_bed, tmp_path / "run", row=row, active_window=window))
+
+@pytest.mark.slow
+def test_a_frozen_body_is_exactly_still_and_thaws_before_anything_reaches_it(freezing_run):
+    run, folder = freezing_run
+    kept = folder / "regroups"
     assert run.extra["frozen_hits"] == 0
     assert 0.05 < run.extra["frozen_fraction"] < 0.9
     steps = sorted(
@@ -168,6 +184,29 @@ def test_a_frozen_body_is_exactly_still_and_thaws_before_anything_reaches_it(
         assert (b.loc[still, ["vx", "vy", "vz"]] == 0.0).all().all()
         checked += len(still)
     assert checked > 0
+
+
+@pytest.mark.slow
+def test_a_run_that_ends_early_measures_the_box_of_the_run_to_its_end(
+    freezing_run, rod_bed, tmp_path
+):
+    """The same run, ending once the box's bodies are frozen and the blade's
+    rear is 2 D past the box: the same digits until then, so the same box."""
+    from powderbed.analysis.bed import measure_spread
+    from powderbed.dem.summaries import BedSummary
+    from powderbed.spreaders.blade import blade_run
+
+    full, folder = freezing_run
+    window = window_section(**FREEZING, early_end=True, early_end_margin=2.0, box_y=BOX_Y)
+    early = blade_run(**rod_blade_run(rod_bed, tmp_path / "early", row=SLOW, active_window=window))
+    assert early.steps < 0.95 * full.steps
+    end = WindowState.read(tmp_path / "early" / spreading.WINDOW_SUMMARY)
+    bed = BedSummary.read(rod_bed / "bed.json")
+    assert end.box_frozen and end.step == bed.restart_step + early.steps
+    analysis = {**TEST_CONFIG["analysis"], "box": {"y": BOX_Y, "depth_below_surface": 0.0}}
+    measured = [measure_spread(f, analysis, D) for f in (folder / "run", tmp_path / "early")]
+    for key in ("phi_s", "epsilon", "n_bodies"):
+        assert measured[0][key] == pytest.approx(measured[1][key], rel=1e-8), key
 
 
 @pytest.mark.slow

@@ -81,6 +81,7 @@ def check_config(config: dict) -> None:
                 f"(gap + {key} = {head_top:g} D)"
             )
     _check_shear(config)
+    _check_window(config)
     roller, gap = config["roller"], config["grain_study"]["gap"]
     if roller["radius"] < gap:
         raise ConfigError(
@@ -92,6 +93,27 @@ def check_config(config: dict) -> None:
             f"roller.angular_velocity = {roller['angular_velocity']} rad/s: a negative spin "
             "rolls the roller forward like a wheel; a counter-rotating roller needs >= 0 "
             "(its front face moves up)"
+        )
+
+
+def _check_window(config: dict) -> None:
+    """The active window's margin must cover what the fastest spreader
+    travels between two regroups (a body it pushes moves as fast)."""
+    window = config["active_window"]
+    if window["early_end"] and not window["enabled"]:
+        raise ConfigError(
+            "active_window.early_end = true needs active_window.enabled = true: "
+            "a run ends early on the window's frozen bodies"
+        )
+    if not window["enabled"]:
+        return
+    speeds = [*sweep_table(config)["velocity"], *config["grain_study"]["velocities"]]
+    travel = max(speeds) * window["interval"] / config["material"]["sphere_diameter"]
+    if window["margin"] < travel:
+        raise ConfigError(
+            f"active_window.margin = {window['margin']} D is less than the fastest spreader "
+            f"(V = {max(speeds):g} m/s) travels in active_window.interval = "
+            f"{window['interval']} s ({travel:.3g} D): a body it pushes could reach a frozen one"
         )
 
 

@@ -423,7 +423,8 @@ properties:
       regroups instead of every `run.checkpoint_steps`
     type: object
     additionalProperties: false
-    required: [enabled, rest_speed, rest_time, margin, ahead, interval, hit_weights]
+    required: [enabled, rest_speed, rest_time, margin, ahead, interval, hit_weights, early_end,
+               early_end_margin]
     properties:
       enabled:
         description: >-
@@ -473,6 +474,23 @@ properties:
           this many weights of the frozen body: a resting neighbour presses with about one weight
         x-unit: "-"
         $ref: "#/definitions/positive"
+      early_end:
+        description: >-
+          a run whose bed matters only in its measurement box (phi_s, epsilon, the layer) ends at
+          the first regroup where every body reaching into the box is frozen and the spreader's
+          rear is `early_end_margin` past the box's far end, instead of after its pass and settle;
+          its n_overflow then counts only what had left the bed by then. Off until validated on
+          its own (benchmarks/bench_active_window.py --early-end)
+        x-unit: "-"
+        type: boolean
+      early_end_margin:
+        description: >-
+          how far past the box's far end the spreader's rear must be before an early end: the
+          layer it has just left is still moving a few D behind it (benchmarks/bed_motion.py:
+          at rest from 4-6 D behind the blade's lowest point on a 96 D bed)
+        x-unit: "[D]"
+        minimum: 0
+        type: number
 
   grains:
     description: realistic grains from SEM images (Section 4.1)

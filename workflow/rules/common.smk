@@ -120,6 +120,16 @@ def bed_fractions(wildcards):
     return [1.0 / len(GRAINS)] * len(GRAINS)
 
 
+def active_window(analysis_of):
+    """A param function: the active window's settings, with the measurement
+    box along y [D] (`analysis_of(wildcards)`'s) when a run may end early;
+    no box otherwise, so a changed box re-runs no spreading run."""
+    window = config["active_window"]
+    if not (window["enabled"] and window["early_end"]):
+        return window
+    return lambda w: {**window, "box_y": analysis_of(w)["box"]["y"]}
+
+
 def scene_of(key):
     """A param function: one part of the scene of the run's mix and seed."""
     return lambda wildcards: scene(

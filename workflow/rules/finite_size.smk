@@ -60,7 +60,7 @@ rule finite_size_spread:
         spreading=finite_size_scene("spreading"),
         blade=config["blade"],
         run=RUN_SETTINGS,
-        active_window=config["active_window"],
+        active_window=active_window(finite_size_scene("analysis")),
         row=lambda w: {
             k: float(getattr(w, k)) for k in ("n_s", "a_s", "b_s", "velocity")
         },

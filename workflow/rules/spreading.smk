@@ -34,7 +34,7 @@ rule spread_blade:
         spreading=scene_of("spreading"),
         blade=config["blade"],
         run=SPREAD_RUN_SETTINGS,
-        active_window=config["active_window"],
+        active_window=active_window(scene_of("analysis")),
         row=lambda w: {
             k: float(getattr(w, k)) for k in ("n_s", "a_s", "b_s", "velocity")
         },
@@ -73,7 +73,7 @@ rule spread_roller:
         spreading=scene_of("spreading"),
         roller=config["roller"],
         run=SPREAD_RUN_SETTINGS,
-        active_window=config["active_window"],
+        active_window=active_window(scene_of("analysis")),
     script:
         "../scripts/spread_roller.py"
 

@@ -54,7 +54,7 @@ rule tradeoff_spread:
         spreading=config["spreading"],
         blade=tradeoff_scene("blade"),
         run=RUN_SETTINGS,
-        active_window=config["active_window"],
+        active_window=active_window(tradeoff_scene("analysis")),
         row=TRADEOFF["case"],
     script:
         "../scripts/spread_blade.py"

@@ -235,6 +235,16 @@ class SpreadPlan:
             front=y + self.spreader.ahead + moving * self.window.interval + self.window.ahead,
         )
 
+    def ends_early(self, state: WindowState) -> bool:
+        """With the window's early end: after the regroup of `state`, the
+        bodies of the measurement box are all frozen and the spreader's rear
+        is the margin past the box's far end."""
+        window = self.window
+        if window is None or window.early_end is None or self.spreader is None:
+            return False
+        rear = self.spreader_y(state.step) - self.spreader.behind
+        return state.box_frozen and rear >= window.box_y[1] + window.early_end
+
     def segment_ends(self, every: int) -> list[int]:
         """Checkpoint segments, one ending where the pass does: a segment
         either moves the spreader or holds it. With the window, a segment
@@ -328,9 +338,18 @@ class SpreadPlan:
             lines.insert(-1, frames_command(PARTICLES, self.frame_every))
         if self.window is not None and spreader is not None:
             lines += end_commands(Path(CHECKPOINT_DIR), segment.end)
+            if self.window.early_end is not None and not segment.is_last:
+                # the run's bed, should it end here
+                lines.append(dump_command(PARTICLES, str(early_dump(segment.end))))
         if spreader and segment.is_last:
             lines.append(dump_command(PARTICLES, FINAL_DUMP))
         return "\n".join(lines) + "\n"
+
+
+def early_dump(step: int) -> Path:
+    """The bed at the end of a segment, kept in the checkpoint folder: the
+    run's FINAL_DUMP if it ends there (the window's early end)."""
+    return Path(CHECKPOINT_DIR) / f"step{step}.final"
 
 
 def frames_command(group: str, every: int) -> str:
@@ -344,14 +363,15 @@ def frames_command(group: str, every: int) -> str:
     )
 
 
-def collect_frames(plan: SpreadPlan, workdir: Path) -> None:
+def collect_frames(plan: SpreadPlan, workdir: Path, until: int) -> None:
     """Move the run's frames out of its checkpoint folder into FRAMES; every
-    one of `plan.frame_steps()` must be there (a strip never shows a partial set)."""
+    one of `plan.frame_steps()` up to step `until` (where the run ended) must
+    be there (a strip never shows a partial set)."""
     written = workdir / CHECKPOINT_DIR / FRAMES
     frames = workdir / FRAMES
     frames.mkdir(exist_ok=True)
     missing = []
-    for step in plan.frame_steps():
+    for step in (s for s in plan.frame_steps() if s <= until):
         name = f"frame.{step}.dump"
         if (written / name).exists():
             (written / name).replace(frames / name)
@@ -415,19 +435,23 @@ def spread(
     log = workdir / LAMMPS_LOG
     folder = workdir / CHECKPOINT_DIR
 
+    states = []  # the regroups of the segments run here
+
     def regroup_after(segment: Segment) -> None:
-        regroup(
-            folder.resolve(),
-            segment.start,
-            segment.end,
-            plan.window,
-            plan.timestep,
-            plan.zone(segment.end),
-            first_bodies=Path(f"{bed.restart}.rigid"),
-            first_spheres=bed.folder / BED_DUMP,
-            gravity=scene.gravity,
-            k_n=scene.contact.k_n,
-            n_types=bed.summary.n_types,
+        states.append(
+            regroup(
+                folder.resolve(),
+                segment.start,
+                segment.end,
+                plan.window,
+                plan.timestep,
+                plan.zone(segment.end),
+                first_bodies=Path(f"{bed.restart}.rigid"),
+                first_spheres=bed.folder / BED_DUMP,
+                gravity=scene.gravity,
+                k_n=scene.contact.k_n,
+                n_types=bed.summary.n_types,
+            )
         )
 
     with plan.guard.explaining():
@@ -442,12 +466,16 @@ def spread(
             ranks=scene.ranks,
             launcher=scene.launcher,
             after=None if plan.window is None else regroup_after,
+            finished=None if plan.window is None else lambda: plan.ends_early(states[-1]),
         )
+    end = states[-1].step if states else plan.last
+    if end < plan.last:
+        (workdir / early_dump(end)).replace(workdir / FINAL_DUMP)
     if scene.snapshots > 0 and not bare:
-        collect_frames(plan, workdir)
+        collect_frames(plan, workdir, until=end)
     window = WindowState(step=plan.last, frozen=[])
     if plan.window is not None:
-        window = WindowState.read(window_file(folder, plan.last))
+        window = WindowState.read(window_file(folder, end))
         window.write(workdir / WINDOW_SUMMARY)
     discard_checkpoints(workdir)
     result = RunSummary(

@@ -61,6 +61,10 @@ class ActiveWindow:
     ahead: float  # m, beyond the spreader's front and one interval's travel
     interval: float  # s between regroups
     hit_weights: float  # a hit's force, in weights of the frozen body
+    # the run may end once the bodies of its measurement box (`box_y`, m) are
+    # frozen and the spreader's rear is this far past it (None: it runs to its end)
+    early_end: float | None = None
+    box_y: tuple[float, float] | None = None
 
     @classmethod
     def from_config(cls, section: dict | None, diameter: float) -> "ActiveWindow | None":
@@ -74,6 +78,9 @@ class ActiveWindow:
             ahead=section["ahead"] * diameter,
             interval=section["interval"],
             hit_weights=section["hit_weights"],
+            early_end=section["early_end_margin"] * diameter if section["early_end"] else None,
+            # the rules give the box (analysis.box.y, [D]) only to a run that may end early
+            box_y=tuple(y * diameter for y in section["box_y"]) if section["early_end"] else None,
         )
 
     def interval_steps(self, timestep: float) -> int:
@@ -92,6 +99,7 @@ class WindowState:
     sphere_steps: float = 0.0  # ... of all spheres x steps
     shares: list[list[float]] = field(default_factory=list)  # [step, frozen share] per segment
     regroup_seconds: float = 0.0  # Python time spent choosing the groups
+    box_frozen: bool = False  # every body with a sphere in the measurement box is frozen next
 
     def write(self, path: Path) -> None:
         tmp = path.with_name(path.name + ".tmp")
@@ -221,9 +229,7 @@ def body_motion(atoms: pd.DataFrame, before: pd.DataFrame, width: float) -> pd.D
     return frame.groupby("mol").max()
 
 
-def near_moving(
-    atoms: pd.DataFrame, moving: pd.Index, margin: float, box: np.ndarray
-) -> set[int]:
+def near_moving(atoms: pd.DataFrame, moving: pd.Index, margin: float, box: np.ndarray) -> set[int]:
     """The bodies with a sphere within `margin` (surface to surface) of a
     sphere of a `moving` body; x is periodic over `box`."""
     mask = atoms["mol"].isin(moving).to_numpy()
@@ -269,14 +275,11 @@ def choose_frozen(
         motion["moved"] < window.rest_speed * elapsed
     )
     rest_now = {
-        int(b): (rest.get(int(b), 0.0) + elapsed if still else 0.0)
-        for b, still in resting.items()
+        int(b): (rest.get(int(b), 0.0) + elapsed if still else 0.0) for b, still in resting.items()
     }
     moving = motion.index[~resting]
     blocked = near_moving(atoms, moving, window.margin, box) | in_zone(atoms, zone, window.margin)
-    frozen = [
-        b for b, t in rest_now.items() if t >= window.rest_time - 1e-12 and b not in blocked
-    ]
+    frozen = [b for b, t in rest_now.items() if t >= window.rest_time - 1e-12 and b not in blocked]
     return sorted(frozen), rest_now, moving
 
 
@@ -373,7 +376,9 @@ def regroup(
         bodies[b] = stilled(bodies[b])
     write_bodies(bodies_file(folder, end), bodies)
     frozen_set = set(frozen)
-    write_bodies(active_file(folder, end), {b: ln for b, ln in bodies.items() if b not in frozen_set})
+    write_bodies(
+        active_file(folder, end), {b: ln for b, ln in bodies.items() if b not in frozen_set}
+    )
     spheres = len(atoms)
     frozen_spheres = int(atoms["mol"].isin(before.frozen).sum())
     state = WindowState(
@@ -385,12 +390,22 @@ def regroup(
         sphere_steps=before.sphere_steps + spheres * (end - start),
         shares=[*before.shares, [start, frozen_spheres / spheres]],
         regroup_seconds=before.regroup_seconds + time.perf_counter() - clock,
+        box_frozen=window.box_y is not None and _all_frozen(atoms, frozen_set, window.box_y),
     )
     state.write(window_file(folder, end))
     return state
 
 
+def _all_frozen(atoms: pd.DataFrame, frozen: set[int], box_y: tuple[float, float]) -> bool:
+    """Whether every body with a sphere reaching into `box_y` is `frozen`."""
+    y, r = atoms["y"], atoms["radius"]
+    inside = atoms.loc[(y + r > box_y[0]) & (y - r < box_y[1]), "mol"].astype(int)
+    return set(inside.tolist()) <= frozen
+
+
 def _dump_box(path: Path) -> np.ndarray:
     with open(path) as f:
         header = [next(f) for _ in range(8)]
-    return np.array([[float(v) for v in re.split(r"\s+", header[5 + k].strip())[:2]] for k in range(3)])
+    return np.array(
+        [[float(v) for v in re.split(r"\s+", header[5 + k].strip())[:2]] for k in range(3)]
+    )

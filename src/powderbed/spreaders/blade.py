@@ -361,12 +361,13 @@ class SuperEllipseBlade(Spreader):
 
     def measured(self, log: Path, hold_from: int) -> dict:
         # where LAMMPS moved the blade, to check against V t, and held it
+        # (NaN: the run ended before its hold, the active window's early end)
         y = thermo_values(log, f"v_{BLADE_POSITION}")
         held = [b for s, b in zip(thermo_values(log, "Step"), y) if s >= hold_from]
         return {
             "spreader_travel": y[-1] - y[0],
-            "spreader_held_y": float(np.mean(held)),
-            "spreader_hold_drift": float(np.ptp(held)),
+            "spreader_held_y": float(np.mean(held)) if held else float("nan"),
+            "spreader_hold_drift": float(np.ptp(held)) if held else float("nan"),
         }
 
 
