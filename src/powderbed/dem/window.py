@@ -235,20 +235,28 @@ def near_moving(atoms: pd.DataFrame, moving: pd.Index, margin: float, box: np.nd
     mask = atoms["mol"].isin(moving).to_numpy()
     if not mask.any():
         return set()
-    width = box[0, 1] - box[0, 0]
-    xyz = _tree_coordinates(atoms, box)
     mol, radius = atoms["mol"].to_numpy().astype(int), atoms["radius"].to_numpy()
-    tree = cKDTree(xyz, boxsize=[width, 1e9, 1e9])
-    near = set()
-    # centres within margin + r_i + r_j, bounded by the largest radius, then exact
-    reach = margin + 2 * float(radius.max())
-    for i, neighbours in zip(np.flatnonzero(mask), tree.query_ball_point(xyz[mask], reach)):
-        j = np.array(neighbours, dtype=int)
-        d = xyz[j] - xyz[i]
-        d[:, 0] -= width * np.round(d[:, 0] / width)
-        gap = np.linalg.norm(d, axis=1) - radius[j] - radius[i]
-        near.update(mol[j[gap <= margin]].tolist())
-    return near
+    # centres within margin + r_i + r_j (bounded by the largest radius), then exact
+    everyone = np.ones(len(atoms), bool)
+    i, j, distance = _pairs_within(atoms, mask, everyone, margin + 2 * radius.max(), box)
+    close = distance - radius[i] - radius[j] <= margin
+    return set(mol[j[close]].tolist())
+
+
+def _pairs_within(
+    atoms: pd.DataFrame, first: np.ndarray, second: np.ndarray, reach: float, box: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sphere pairs (i of `first`, j of `second`, indices into `atoms`) whose
+    centres lie within `reach`, and their distances; x periodic over `box`."""
+    xyz = atoms[["x", "y", "z"]].to_numpy() - box[:, 0] + np.array([0.0, 1.0, 1.0])
+    width = box[0, 1] - box[0, 0]
+    xyz[:, 0] = np.mod(xyz[:, 0], width)
+    size = [width, 1e9, 1e9]  # periodic in x only: the others far beyond the bed
+    a, b = np.flatnonzero(first), np.flatnonzero(second)
+    pairs = cKDTree(xyz[a], boxsize=size).sparse_distance_matrix(
+        cKDTree(xyz[b], boxsize=size), reach, output_type="ndarray"
+    )
+    return a[pairs["i"]], b[pairs["j"]], pairs["v"]
 
 
 def in_zone(atoms: pd.DataFrame, zone: Zone, margin: float) -> set[int]:
@@ -302,28 +310,11 @@ def count_hits(
     others = np.isin(mol, np.asarray(moving, dtype=int)) | (mol == 0)
     if not mine.any() or not others.any():
         return 0
-    width = box[0, 1] - box[0, 0]
-    xyz, radius = _tree_coordinates(atoms, box), atoms["radius"].to_numpy()
-    tree = cKDTree(xyz[others], boxsize=[width, 1e9, 1e9])
-    other_index = np.flatnonzero(others)
-    hits = set()
-    reach = 2 * float(radius.max())
-    for i, near in zip(np.flatnonzero(mine), tree.query_ball_point(xyz[mine], reach)):
-        j = other_index[np.array(near, dtype=int)]
-        d = xyz[j] - xyz[i]
-        d[:, 0] -= width * np.round(d[:, 0] / width)
-        overlap = radius[i] + radius[j] - np.linalg.norm(d, axis=1)
-        strong = k_n * overlap > window.hit_weights * masses[mol[i]] * gravity
-        hits.update((mol[i], int(m)) for m in mol[j[strong]])
-    return len(hits)
-
-
-def _tree_coordinates(atoms: pd.DataFrame, box: np.ndarray) -> np.ndarray:
-    """Sphere centres for a tree periodic in x over `box` (the other axes
-    shifted positive, within the tree's size)."""
-    xyz = atoms[["x", "y", "z"]].to_numpy() - box[:, 0] + np.array([0.0, 1.0, 1.0])
-    xyz[:, 0] = np.mod(xyz[:, 0], box[0, 1] - box[0, 0])
-    return xyz
+    radius = atoms["radius"].to_numpy()
+    i, j, distance = _pairs_within(atoms, mine, others, 2 * radius.max(), box)
+    force = k_n * (radius[i] + radius[j] - distance)
+    strong = force > window.hit_weights * masses[mol[i]].to_numpy() * gravity
+    return len(set(zip(mol[i[strong]].tolist(), mol[j[strong]].tolist())))
 
 
 def regroup(
