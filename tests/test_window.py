@@ -236,3 +236,36 @@ def test_a_window_where_nothing_rests_repeats_the_run_without_it_digit_for_digit
         k: v for k, v in off.to_dict().items() if k not in timing
     }
     assert on.extra["frozen_fraction"] == 0.0
+
+
+@pytest.mark.slow
+def test_a_window_run_killed_after_a_regroup_resumes_to_the_uninterrupted_result(
+    freezing_run, rod_bed, tmp_path, monkeypatch
+):
+    """Killed just after its 20th regroup wrote the next segment's groups, and
+    before the checkpoint is marked finished, the run resumes from the
+    checkpoint before with the groups it had (the snakemake kill of each long
+    rule is tests/test_checkpoint.py's)."""
+    from powderbed.spreaders.blade import blade_run
+
+    regroup, calls = spreading.regroup, []
+
+    def killed(*args, **kwargs):
+        state = regroup(*args, **kwargs)
+        calls.append(state.step)
+        if len(calls) == 20:
+            raise KeyboardInterrupt
+        return state
+
+    args = rod_blade_run(
+        rod_bed, tmp_path / "run", row=SLOW, active_window=window_section(**FREEZING)
+    )
+    with monkeypatch.context() as patch:
+        patch.setattr(spreading, "regroup", killed)
+        with pytest.raises(KeyboardInterrupt):
+            blade_run(**args)
+    resumed = blade_run(**args)
+    full, folder = freezing_run
+    assert resumed.resumed_from_step is not None and resumed.resumed_from_step < calls[-1]
+    assert filecmp.cmp(tmp_path / "run/final.dump", folder / "run/final.dump", shallow=False)
+    assert resumed.extra == full.extra
