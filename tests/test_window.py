@@ -100,9 +100,11 @@ def test_a_hit_is_a_frozen_body_pressed_by_a_moving_one_or_the_spreader_beyond_i
     atoms.loc[3, ["mol", "z"]] = [0, 1.5 * D - 4 * weight_overlap]
     masses = pd.Series({1: mass, 2: mass, 3: mass})
     hits = count_hits(atoms, [1], pd.Index([2]), masses, k_n, WINDOW, g, BOX)
-    assert hits == 1  # the moving body only: the spreader's 4 weights are below 5
-    assert count_hits(atoms, [1], pd.Index([2]), masses, k_n, WINDOW, g / 2, BOX) == 2
-    assert count_hits(atoms, [1], pd.Index([]), masses, k_n, WINDOW, g, BOX) == 0
+    # the moving body only: the spreader's 4 weights are below 5
+    assert [(h["frozen"], h["other"]) for h in hits] == [(1, 2)]
+    assert hits[0]["weights"] == pytest.approx(6.0, rel=1e-4)  # overlaps of 4e-11 m at 1e-4 m
+    assert len(count_hits(atoms, [1], pd.Index([2]), masses, k_n, WINDOW, g / 2, BOX)) == 2
+    assert count_hits(atoms, [1], pd.Index([]), masses, k_n, WINDOW, g, BOX) == []
 
 
 def test_frozen_ids_are_written_as_ranges_and_a_stilled_body_keeps_all_but_its_motion():

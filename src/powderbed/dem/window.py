@@ -95,6 +95,7 @@ class WindowState:
     frozen: list[int]  # bodies (molecule IDs) frozen in the next segment
     rest: dict[int, float] = field(default_factory=dict)  # s each body has been at rest
     hits: int = 0  # frozen_hits so far
+    hit_details: list[dict] = field(default_factory=list)  # each hit (count_hits), with its step
     frozen_sphere_steps: float = 0.0  # sum over segments of frozen spheres x steps
     sphere_steps: float = 0.0  # ... of all spheres x steps
     shares: list[list[float]] = field(default_factory=list)  # [step, frozen share] per segment
@@ -300,21 +301,33 @@ def count_hits(
     window: ActiveWindow,
     gravity: float,
     box: np.ndarray,
-) -> int:
+) -> list[dict]:
     """Contacts of a frozen body with a moving body or the spreader (its
     spheres given molecule 0) whose normal force k_n * overlap (the
     Hookean contact's) exceeds `hit_weights` of the frozen body's weight:
-    one per (frozen body, other body) pair."""
+    one per (frozen body, other body) pair, with the largest force (in the
+    frozen body's weights), the other sphere's speed (m/s) and where (y, m)."""
     mol = atoms["mol"].to_numpy().astype(int)
     mine = np.isin(mol, frozen)
     others = np.isin(mol, np.asarray(moving, dtype=int)) | (mol == 0)
     if not mine.any() or not others.any():
-        return 0
+        return []
     radius = atoms["radius"].to_numpy()
     i, j, distance = _pairs_within(atoms, mine, others, 2 * radius.max(), box)
-    force = k_n * (radius[i] + radius[j] - distance)
-    strong = force > window.hit_weights * masses[mol[i]].to_numpy() * gravity
-    return len(set(zip(mol[i[strong]].tolist(), mol[j[strong]].tolist())))
+    weights = k_n * (radius[i] + radius[j] - distance) / (masses[mol[i]].to_numpy() * gravity)
+    speed = np.linalg.norm(atoms[["vx", "vy", "vz"]].to_numpy()[j], axis=1)
+    hits: dict[tuple[int, int], dict] = {}
+    for k in np.flatnonzero(weights > window.hit_weights):
+        pair = (int(mol[i[k]]), int(mol[j[k]]))
+        if pair not in hits or weights[k] > hits[pair]["weights"]:
+            hits[pair] = {
+                "frozen": pair[0],
+                "other": pair[1],
+                "weights": float(weights[k]),
+                "speed": float(speed[k]),
+                "y": float(atoms["y"].iat[i[k]]),
+            }
+    return list(hits.values())
 
 
 def regroup(
@@ -363,6 +376,7 @@ def regroup(
         atoms, spheres_before, before.rest, elapsed, window, zone, box
     )
     hits = count_hits(every, before.frozen, moving, body_masses(bodies), k_n, window, gravity, box)
+    hits = [{"step": end, **hit} for hit in hits]
     for b in frozen:
         bodies[b] = stilled(bodies[b])
     write_bodies(bodies_file(folder, end), bodies)
@@ -376,7 +390,8 @@ def regroup(
         step=end,
         frozen=frozen,
         rest=rest,
-        hits=before.hits + hits,
+        hits=before.hits + len(hits),
+        hit_details=before.hit_details + hits,
         frozen_sphere_steps=before.frozen_sphere_steps + frozen_spheres * (end - start),
         sphere_steps=before.sphere_steps + spheres * (end - start),
         shares=[*before.shares, [start, frozen_spheres / spheres]],
