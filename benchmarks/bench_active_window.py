@@ -18,7 +18,7 @@ It prints, per length and blade:
   over the run (every tenth segment).
 
 Usage: python benchmarks/bench_active_window.py [--workdir DIR] [--lengths 48 96]
-       [--beds 3] [--jobs 2] [--blades "straight edge" n_s=5]
+       [--beds 3] [--jobs 2] [--blades "straight edge" n_s=5] [--ahead D]
 """
 
 import argparse
@@ -63,6 +63,8 @@ def one_run(job: dict) -> dict:
     sections = {k: config[k] for k in ("material", "contact", "blade", "run")}
     sections.update({k: scene(config, "rods")[k] for k in ("domain", "spreading")})
     sections["active_window"] = {**config["active_window"], "enabled": job["window"]}
+    if job.get("ahead") is not None:
+        sections["active_window"]["ahead"] = job["ahead"]
     start = time.perf_counter()
     run = blade_run(with_values(sections, TODAY), job["row"], job["bed"], out, ranks=1).to_dict()
     seconds = time.perf_counter() - start
@@ -95,6 +97,9 @@ def main() -> None:
     parser.add_argument("--beds", type=int, default=len(SEEDS))
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument(
+        "--ahead", type=float, default=None, help="active_window.ahead (D); the config's"
+    )
+    parser.add_argument(
         "--blades",
         nargs="+",
         default=["straight edge", "n_s=5"],
@@ -121,6 +126,7 @@ def main() -> None:
                             "window": window,
                             "row": {**row, "velocity": VELOCITY},
                             "bed": str(bed),
+                            "ahead": args.ahead,
                             "out": str(workdir / f"L{length:g}" / "runs" / f"bed{seed}" / name),
                         }
                     )
