@@ -71,7 +71,7 @@ active_window:              # bodies at rest leave a spreading run's integration
   rest_speed: 1.0e-3        # m/s, a body's fastest sphere below it, and its move since the last regroup below it times the interval
   rest_time: 1.0e-3         # s at rest before a body freezes (two regroups)
   margin: 3.0               # [D], nothing frozen within it of a moving body's sphere
-  ahead: 10.0               # [D], nor within it ahead of the spreader's front (the bed it pushes)
+  ahead: 1000.0             # [D], nor within it ahead of the spreader's front: on the smooth floor the push creeps through the whole bed
   interval: 5.0e-4          # s between regroups (a LAMMPS process each)
   hit_weights: 5.0          # a frozen body's contact with a moving one above this many of its weights is a hit
   early_end: false          # end once the box's bodies are frozen and the spreader has passed it

@@ -458,7 +458,10 @@ properties:
       ahead:
         description: >-
           nothing freezes within this ahead of the spreader's front (beyond what it travels in
-          one interval): how far ahead of the blade the bed is pushed (benchmarks/bed_motion.py)
+          one interval): how far ahead of the blade the bed is pushed. On the smooth floor that is
+          the whole bed: a 96 D bed moves 14-50 D ahead of the blade and then all of it
+          (benchmarks/bed_motion.py), and a body frozen 26 D ahead was pressed by the creeping bed
+          with 25 of its weights (docs/performance.md, "The active window")
         x-unit: "[D]"
         minimum: 0
         type: number
