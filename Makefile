@@ -19,11 +19,13 @@ setup: $(BIN)/powderbed
 run: setup
 	$(BIN)/snakemake --cores $(CORES)
 
+# a test file per worker, so that a module fixture (the finished run of
+# tests/test_workflow.py) runs once
 test: setup
-	$(BIN)/pytest -q
+	$(BIN)/pytest -q -n $(CORES) --dist loadfile
 
 test-fast: setup
-	$(BIN)/pytest -q -m "not slow"
+	$(BIN)/pytest -q -n $(CORES) --dist loadfile -m "not slow"
 
 lint: setup
 	$(BIN)/ruff check src tests workflow/scripts benchmarks

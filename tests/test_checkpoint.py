@@ -27,7 +27,7 @@ from powderbed.dem.checkpoint import (
 )
 from powderbed.spreaders.blade import blade_run
 from tests.conftest import ROD_SCENE, ROOT, TEST_CONFIG, rod_blade_run
-from tests.test_workflow import SNAKEMAKE, snakemake
+from tests.workflow_run import SNAKEMAKE, snakemake
 
 # twice the test config's blade speed: a ~48,000-step run on the small rod bed
 ROW = {**TEST_CONFIG["sweep"][-1], "velocity": 0.5}

@@ -12,8 +12,8 @@ import pytest
 
 from powderbed.dem.dump import read_dump
 from powderbed.dem.engine import LammpsError, lammps_binary, lammps_command, run_lammps
-from tests.conftest import D
-from tests.test_workflow import TEST_CONFIG, snakemake
+from tests.conftest import TEST_CONFIG, D
+from tests.workflow_run import snakemake
 
 
 @pytest.mark.slow

@@ -1,0 +1,366 @@
+"""The Snakemake workflow without a finished run: config checks end to end,
+the paper config's plan, the tables and figures drawn from synthetic runs, a
+user's own grains, and what each job asks of a scheduler. (Every bad-config
+case is checked in-process in tests/test_config_checks.py.)"""
+
+import copy
+import json
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from powderbed.analysis.sweep import replicate_stats
+from tests.conftest import ROOT, TEST_CONFIG
+from tests.test_config_checks import edit
+from tests.workflow_run import PAPER_CONFIG, ROD_RUNS, SNAKEMAKE, planned_jobs, snakemake
+
+pytestmark = pytest.mark.slow  # every test runs Snakemake
+
+
+@pytest.mark.parametrize(
+    "dotted, value, named",
+    [
+        ("contact.k_nn", 1500.0, "k_nn"),  # misspelt key: the schema
+        ("roller.radius", 1.0, "roller.radius"),  # a check across keys: check_config
+    ],
+)
+def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, dotted, value, named):
+    """Two of the bad configs of tests/test_config_checks.py end to end: the
+    Snakefile prepares its config with that same function."""
+    proc = snakemake(tmp_path, edit(TEST_CONFIG, dotted, value), "--dry-run", "--cores", "1")
+    assert proc.returncode != 0
+    assert named in proc.stderr + proc.stdout
+    assert not (tmp_path / "results").exists()
+
+
+def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
+    jobs = planned_jobs(tmp_path, PAPER_CONFIG)
+    seeds, speeds = 3, 3
+    assert jobs["rainfall_bed"] == 1 + seeds
+    # the 48 of Fig. 6 and the straight edge at their one V, on one rod bed
+    assert jobs["spread_blade"] == 48 + 1 + seeds * speeds
+    assert jobs["spread_roller"] == seeds * speeds
+    assert jobs["shear_flow"] == 60
+
+
+def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
+    """On a machine without SLURM the profile still plans; every DEM job asks
+    for its MPI ranks and srun."""
+    proc = snakemake(
+        tmp_path,
+        PAPER_CONFIG,
+        "--dry-run",
+        "--workflow-profile",
+        str(ROOT / "workflow/profiles/slurm"),
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    jobs = proc.stdout.split("\nrule ")[1:]
+    dem = [j for j in jobs if j.split(":")[0] in ("rainfall_bed", "spread_blade", "shear_flow")]
+    assert len(dem) == 4 + 58 + 60
+    assert all("mpi=srun" in j and "tasks=" in j and "runtime=" in j for j in dem)
+
+
+def test_fig11_is_drawn_from_the_table_alone(tmp_path):
+    rng = np.random.default_rng(1)
+    rows = [
+        {"mix": "grains", "spreader": s, "velocity": v, "seed": seed, "phi_s": p, "epsilon": e}
+        for s in ("blade", "roller")
+        for v in (0.03, 0.06, 0.09)
+        for seed in (1, 2)
+        for p, e in [(0.55 + 0.01 * rng.standard_normal(), 0.5 + 0.05 * rng.random())]
+    ]
+    rows.append({"mix": "rods", "spreader": "blade", "velocity": 0.1, "seed": 1, "phi_s": 0.5})
+    table = tmp_path / "results/tables/spreading.parquet"
+    table.parent.mkdir(parents=True)
+    pd.DataFrame(rows).to_parquet(table)
+    figure = "results/figures/fig11_roller_vs_blade.png"
+    proc = snakemake(
+        tmp_path, TEST_CONFIG, "--cores", "1", figure, "--allowed-rules", "fig11_roller_vs_blade"
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert (tmp_path / figure).stat().st_size > 10_000
+    assert sorted(p.name for p in (tmp_path / "results").iterdir()) == ["figures", "logs", "tables"]
+    stats = replicate_stats(pd.read_parquet(table))
+    assert len(stats) == 6 and (stats[("phi_s", "count")] == 2).all()
+
+
+def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
+    """A paper-like sweep (3 x 3 x 5 grid and 3 extra n_s at one blade, two
+    seeds) where phi_s peaks at n_s = 5, a_s = 100, b_s = 50."""
+    rng = np.random.default_rng(2)
+    rows = []
+    grid = [
+        (n, a, b)
+        for a in (10.0, 25.0, 100.0)
+        for b in (10.0, 20.0, 50.0)
+        for n in (0.5, 1.0, 1.5, 2.0, 5.0)
+    ]
+    straight_edge = (np.inf, 1.0, 1.0)
+    for n, a, b in grid + [(n, 100.0, 50.0) for n in (7.5, 10.0, 15.0)] + [straight_edge]:
+        peak = 0.58 - 0.02 * abs(np.log(n / 5.0)) - 0.0005 * (100 - a) - 0.001 * (50 - b)
+        if np.isinf(n):
+            peak = 0.41
+        for seed in (1, 2):
+            rows.append(
+                {
+                    "mix": "rods",
+                    "spreader": "blade",
+                    "seed": seed,
+                    "n_s": n,
+                    "a_s": a,
+                    "b_s": b,
+                    "velocity": 0.03,
+                    "epsilon": 0.5,
+                    "phi_s": peak + 0.002 * rng.standard_normal(),
+                }
+            )
+    table = tmp_path / "results/tables/spreading.parquet"
+    table.parent.mkdir(parents=True)
+    pd.DataFrame(rows).to_parquet(table)
+    targets = ["results/figures/fig06_blade_sweep.png", "results/tables/optimum.json"]
+    proc = snakemake(
+        tmp_path,
+        TEST_CONFIG,
+        "--cores",
+        "1",
+        *targets,
+        "--allowed-rules",
+        "fig06_blade_sweep",
+        "optimum",
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    best = json.loads((tmp_path / targets[1]).read_text())
+    assert (best["n_s"], best["a_s"], best["b_s"]) == (5.0, 100.0, 50.0)
+    assert best["replicates"] == 2 and best["blades_compared"] == 48
+    assert best["straight_edge"]["phi_s"] == pytest.approx(0.41, abs=0.01)
+    assert best["straight_edge"]["difference"]["pairing"] == "paired by bed"
+    assert (tmp_path / targets[0]).stat().st_size > 20_000
+
+
+def test_the_finite_size_study_plans_every_blade_on_every_scaled_bed(tmp_path):
+    study = TEST_CONFIG["finite_size"]
+    beds = len(study["scales"]) * len(study["seeds"])
+    runs = beds * (len(study["blades"]) + 1) * len(study["velocities"])
+    jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("finite_size",))
+    assert jobs["finite_size_bed"] == beds and jobs["finite_size_spread"] == runs
+    assert jobs["finite_size_analyse"] == runs and jobs["finite_size_table"] == 1
+    assert not {"rainfall_bed", "spread_blade", "shear_flow"} & set(jobs)
+    assert not any(rule.startswith("finite_size") for rule in planned_jobs(tmp_path, TEST_CONFIG))
+
+
+def test_the_finite_size_table_and_figure_come_from_the_runs_alone(tmp_path):
+    """Synthetic analysed runs in every folder the study plans: the blade's
+    lead over the straight edge shrinks from 0.1 at scale 1 to 0.04 at 2."""
+    study = TEST_CONFIG["finite_size"]
+    rng = np.random.default_rng(5)
+    blades = [*study["blades"], {"n_s": "inf", "a_s": 0.5, "b_s": 0.5}]
+    for scale, lead in zip(study["scales"], (0.1, 0.04)):
+        for seed in study["seeds"]:
+            bed = 0.02 * rng.standard_normal()
+            for blade in blades:
+                for v in study["velocities"]:
+                    edge = blade["n_s"] == "inf"
+                    shape = {k: float(blade[k]) for k in ("n_s", "a_s", "b_s")}
+                    folder = tmp_path / (
+                        f"results/finite_size/x{float(scale)}/seed{seed}/blade/"
+                        f"n_s~{shape['n_s']}/a_s~{shape['a_s']}/b_s~{shape['b_s']}/velocity~{float(v)}"
+                    )
+                    folder.mkdir(parents=True)
+                    phi = 0.45 + bed + (0.0 if edge else lead) + 0.001 * rng.standard_normal()
+                    metrics = {
+                        "mix": "rods",
+                        "scale": float(scale),
+                        "seed": seed,
+                        **shape,
+                        "velocity": float(v),
+                        "phi_s": phi,
+                        "epsilon": 0.7,
+                        "phi_layer_gap": 0.8 * phi,
+                        "phi_layer_surface": phi,
+                        "n_bodies": 40,
+                        "n_bodies_layer": 120,
+                        "box": [],
+                        "type_volumes": {},
+                        "type_union_volumes": {},
+                    }
+                    (folder / "metrics.json").write_text(json.dumps(metrics))
+    rules = ("finite_size_table", "finite_size_figure", "finite_size")
+    proc = snakemake(
+        tmp_path, TEST_CONFIG, "--cores", "1", "finite_size", "--allowed-rules", *rules
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    table = pd.read_csv(tmp_path / "results/tables/finite_size.csv")
+    blade = table[table["n_s"] == study["blades"][0]["n_s"]].set_index("scale")
+    assert blade["phi_s_vs_straight_edge"].to_numpy() == pytest.approx([0.1, 0.04], abs=0.005)
+    assert (blade["vs_straight_edge_pairing"] == "paired by bed").all()
+    assert (tmp_path / "results/figures/finite_size.png").stat().st_size > 10_000
+
+
+def test_sweep_paths_are_stable_for_float_values(tmp_path):
+    """1 and 1.0 name the same run; 0.5 and 7.5 keep their digits."""
+    config = copy.deepcopy(TEST_CONFIG)
+    config["sweep"] = [{"n_s": n, "a_s": 4, "b_s": 4.0, "velocity": 0.25} for n in (0.5, 1, 7.5)]
+    proc = snakemake(tmp_path, config, "--dry-run", "--cores", "1")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    for n_s in ("0.5", "1.0", "7.5"):
+        assert f"blade/n_s~{n_s}/a_s~4.0/b_s~4.0/velocity~0.25/final.dump" in proc.stdout
+
+
+def _scratch_workflow(tmp_path: Path) -> Path:
+    """A copy of the workflow, so a test can put a user's inputs in its resources/."""
+    copy_root = tmp_path / "workflow_copy"
+    copy_root.mkdir()
+    for part in ("Snakefile", "workflow", "config", "resources"):
+        source = ROOT / part
+        if source.is_dir():
+            shutil.copytree(source, copy_root / part)
+        else:
+            shutil.copy(source, copy_root / part)
+    return copy_root
+
+
+def test_a_users_stl_and_height_map_go_through_the_grain_chain(tmp_path):
+    import trimesh
+
+    root = _scratch_workflow(tmp_path)
+    capsule = trimesh.creation.capsule(height=1.0, radius=0.5, count=[32, 32])
+    capsule.apply_scale(1e-4)
+    (root / "resources/stl").mkdir(exist_ok=True)
+    capsule.export(root / "resources/stl/mine.stl")
+    # a hemisphere of radius 50 um on the substrate, pixels 1 um apart
+    y, x = np.mgrid[0:121, 0:121] - 60.0
+    (root / "resources/depth").mkdir()
+    np.save(root / "resources/depth/dome.npy", np.sqrt(np.clip(2500.0 - x**2 - y**2, 0.0, None)))
+    config = copy.deepcopy(TEST_CONFIG)
+    config["grains"]["sizes"] = {"mine": 2e-4, "dome": 1e-4}
+    work = tmp_path / "run"
+    work.mkdir()
+    targets = ["results/templates/grain_mine.mol", "results/templates/grain_dome.mol"]
+    snakefile = ["--snakefile", str(root / "Snakefile")]
+
+    def run(*args):
+        path = work / "config.yaml"
+        path.write_text(yaml.safe_dump(config))
+        return subprocess.run(
+            [*SNAKEMAKE, *snakefile, "--directory", str(work), "--configfile", str(path), *args],
+            capture_output=True,
+            text=True,
+            cwd=root,
+        )
+
+    # the height map's scale is missing: refused before any job, naming the key
+    refused = run("--cores", "1", *targets)
+    assert refused.returncode != 0 and "grains.depth_maps.dome" in refused.stdout + refused.stderr
+    assert not (work / "results/grains").exists()
+    config["grains"]["depth_maps"] = {"dome": {"pixel_size": 1e-6, "height_scale": 1e-6}}
+    done = run("--cores", "1", *targets)
+    assert done.returncode == 0, done.stderr[-3000:]
+    msa = {
+        name: next(
+            s
+            for s in json.loads((work / f"results/grains/{name}/msa.json").read_text())
+            if s["smoothing"] == config["grains"]["smoothing"]
+        )
+        for name in ("mine", "dome")
+    }
+    # each template has its input's volume to the discretisation error (20 cells a side)
+    assert msa["mine"]["volume"] == pytest.approx(capsule.volume, rel=0.05)
+    assert msa["dome"]["volume"] == pytest.approx(2 / 3 * np.pi * (50e-6) ** 3, rel=0.05)
+    # the user's STL entered the chain as it is: no reconstruction of it
+    assert not (work / "results/grains/mine/grain.stl").exists()
+    assert (work / "results/grains/dome/grain.stl").exists()
+
+
+def test_another_config_s_checkpoint_survives_a_run_and_goes_only_when_asked(tmp_path):
+    """A run this config does not make (a blade it does not sweep: another
+    config's, killed) keeps its checkpoint through a workflow run of this
+    config; `powderbed checkpoints` lists it and removes it only when named."""
+    other = tmp_path / "results/spreading/rods/seed4242/blade/n_s~9.0/a_s~4.0/b_s~4.0/velocity~0.25"
+    (other / "checkpoint").mkdir(parents=True)
+    (other / "checkpoint/step100.restart").write_bytes(b"x" * 2_000_000)
+    (other / "checkpoint/step100.json").write_text(json.dumps({"key": "k", "step": 100}))
+    done = snakemake(tmp_path, TEST_CONFIG, "--cores", "1", "results/figures/fig03_profiles.png")
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert (other / "checkpoint/step100.restart").exists()
+    assert "kept 1 checkpoint folders of runs this config does not make (2.0 MB)" in (
+        done.stdout + done.stderr
+    )
+
+    def checkpoints(*args):
+        proc = subprocess.run(
+            [sys.executable, "-m", "powderbed", "checkpoints", *args],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+        )
+        assert proc.returncode == 0, proc.stderr
+        return proc.stdout
+
+    folder = other.relative_to(tmp_path) / "checkpoint"
+    assert f"{folder}  2.0 MB  resumes from step 100" in checkpoints()
+    assert f"kept {folder} (2.0 MB): its run resumes from step 100" in checkpoints("--remove")
+    assert (other / "checkpoint").exists()
+    assert f"removed {folder} (2.0 MB)" in checkpoints("--remove", str(other.relative_to(tmp_path)))
+    assert not (other / "checkpoint").exists()
+
+
+def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_path):
+    """With a finished run's throughputs (synthetic here) every bed, spreading
+    and shear job asks for twice its predicted core-hours over its ranks;
+    without, the fixed fallback."""
+    from powderbed.cost import predicted_core_minutes, walltime_minutes
+
+    bed = {
+        "mean_body_volume": 8e-13,
+        "atoms": 2000,
+        "n_bodies": 800,
+        "steps": 4e5,
+        "timestep": 1e-7,
+    }
+    kinds = ["bed_rods", "bed_grains", "spread_rods_blade", "spread_grains_blade"]
+    rates = {k: 1e5 for k in [*kinds, "spread_grains_roller", "shear"]}
+    measured = {"rates": rates, "beds": {"rods": [bed], "grains": [bed]}}
+    (tmp_path / "throughputs.json").write_text(json.dumps(measured))
+    config = copy.deepcopy(TEST_CONFIG)
+    config["run"]["throughputs"] = str(tmp_path / "throughputs.json")
+    expected = predicted_core_minutes(config, measured)
+
+    def runtimes(config: dict) -> dict[str, int]:
+        plan = snakemake(tmp_path, config, "--dry-run", "--cores", "2")
+        assert plan.returncode == 0, plan.stderr[-3000:]
+        found = {}
+        for job in plan.stdout.split("\nrule ")[1:]:
+            output = re.search(r"output: (\S+?)(,|\n)", job)
+            runtime = re.search(r"runtime=(\d+)", job)
+            if output and runtime and job.split(":")[0] in DEM_RULES:
+                found[str(Path(output.group(1)).parent)] = int(runtime.group(1))
+        return found
+
+    predicted = runtimes(config)
+    assert len(predicted) == len(expected)  # every bed, spreading and shear run
+    threads = {"beds": config["run"]["ranks_bed"], "shear": config["run"]["ranks_shear"]}
+    for folder, minutes in predicted.items():
+        ranks = threads.get(folder.split("/")[1], config["run"]["ranks_spreading"])
+        assert minutes == walltime_minutes(expected[folder], ranks), folder
+    config["run"]["throughputs"] = None
+    assert set(runtimes(config).values()) == {720, 2880, 4320}
+
+
+DEM_RULES = ("rainfall_bed", "spread_blade", "spread_roller", "shear_flow")
+
+
+def test_frames_are_asked_for_by_the_config_and_off_by_default(tmp_path):
+    """`run.snapshots` > 0 adds a strip per spreading run of the sweep and the
+    grain study; 0 (the default) plans none, so the main job does not change."""
+    runs = ROD_RUNS + 2 * len(TEST_CONFIG["grain_study"]["seeds"]) * len(
+        TEST_CONFIG["grain_study"]["velocities"]
+    )
+    assert "heap_strip" not in planned_jobs(tmp_path, TEST_CONFIG)
+    assert planned_jobs(tmp_path, edit(TEST_CONFIG, "run.snapshots", 3))["heap_strip"] == runs

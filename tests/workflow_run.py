@@ -1,0 +1,57 @@
+"""Snakemake as the workflow tests run it: a whole config in a work
+directory, by subprocess, and the job counts of a dry run."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+from powderbed.config import blade_runs
+from powderbed.fidelity import load_config
+from tests.conftest import ROOT, TEST_CONFIG
+
+# the tests pass whole configs (TEST_CONFIG, or one merged from the overlays):
+# each replaces the default the Snakefile would merge it over
+SNAKEMAKE = [
+    sys.executable,
+    "-m",
+    "snakemake",
+    "--snakefile",
+    str(ROOT / "Snakefile"),
+    "--replace-workflow-config",
+]
+# the paper's scale as Snakemake builds it: its overlay over the default
+PAPER_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/paper.yaml")
+# the rod sweep's runs: every blade (the sweep's rows, the straight edge at
+# each V) on every rod bed
+ROD_SEEDS = TEST_CONFIG["bed"]["seeds"]
+ROD_RUNS = len(blade_runs(TEST_CONFIG)) * len(ROD_SEEDS)
+
+
+def snakemake(
+    workdir: Path, config: dict, *args: str, env: dict | None = None
+) -> subprocess.CompletedProcess:
+    path = workdir / "config.yaml"
+    path.write_text(yaml.safe_dump(config))
+    return subprocess.run(
+        [*SNAKEMAKE, "--directory", str(workdir), "--configfile", str(path), *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=env,
+    )
+
+
+def planned_jobs(
+    workdir: Path, config: dict, env: dict | None = None, targets: tuple[str, ...] = ()
+) -> dict[str, int]:
+    """Job counts by rule of a dry run (`env`: of another environment) of `targets` (all)."""
+    proc = snakemake(workdir, config, "--dry-run", "--cores", "2", *targets, env=env)
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    text = proc.stdout + proc.stderr
+    if "Nothing to be done" in text:
+        return {}
+    table = text.split("Job stats:")[1]
+    return {m[0]: int(m[1]) for m in re.findall(r"^(\w+)\s+(\d+)$", table, re.M) if m[0] != "total"}
