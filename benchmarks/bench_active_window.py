@@ -24,7 +24,11 @@ It prints, per length and blade:
   with the spreader past it (every window run is given the box).
 
 Usage: python benchmarks/bench_active_window.py [--workdir DIR] [--lengths 48 96]
-       [--beds 3] [--jobs N] [--blades "straight edge" n_s=5] [--ahead D] [--early-end]
+       [--beds 3] [--floor smooth|rough] [--jobs N] [--blades "straight edge" n_s=5]
+       [--ahead D] [--early-end]
+
+With `--floor rough` the beds lie on the rough base (`domain.floor`); a
+workdir holds one floor's runs (the runs' folders do not name it).
 """
 
 import argparse
@@ -47,15 +51,16 @@ from powderbed.spreaders.blade import blade_run
 
 N_S5 = {"n_s": 5.0, "a_s": 10.0, "b_s": 10.0}
 VELOCITY = 0.1
-MEASURES = ["phi_s", "epsilon", "phi_layer_gap", "layer_solid_height", "n_overflow"]
+MEASURES = ["phi_s", "epsilon", "phi_layer_gap", "layer_solid_height", "n_overflow", "floor_slip"]
 DEFAULT_LENGTH = 24.0
 CHECKPOINT_STEPS = 100_000  # since the 96 D runs; the 48 D runs had the config's 1,000,000
 
 
-def config_of(length: float) -> dict:
+def config_of(length: float, floor: str) -> dict:
     config = load_config(ROOT / "config/config.yaml")
     scale = length / DEFAULT_LENGTH
     config["domain"]["bed_length"] = length
+    config["domain"]["floor"] = floor
     config["analysis"]["box"]["y"] = [y * scale for y in config["analysis"]["box"]["y"]]
     return config
 
@@ -66,7 +71,7 @@ def one_run(job: dict) -> dict:
     result = out / "bench.json"
     if result.exists():
         return json.loads(result.read_text())
-    config = config_of(job["length"])
+    config = config_of(job["length"], job["floor"])
     sections = {k: config[k] for k in ("material", "contact", "blade", "run")}
     # a killed benchmark resumes its off runs from at most this far back too
     sections["run"] = {**config["run"], "checkpoint_steps": CHECKPOINT_STEPS}
@@ -83,11 +88,14 @@ def one_run(job: dict) -> dict:
     run = blade_run(with_values(sections, TODAY), job["row"], job["bed"], out, ranks=1).to_dict()
     seconds = time.perf_counter() - start
     metrics = measure_spread(
-        out, scene(config, "rods")["analysis"], config["material"]["sphere_diameter"]
+        out,
+        scene(config, "rods")["analysis"],
+        config["material"]["sphere_diameter"],
+        Path(job["bed"]) / "bed.dump",
     )
     window = _window(out)
     values = {
-        **{k: job[k] for k in ("length", "seed", "blade", "arm")},
+        **{k: job[k] for k in ("length", "floor", "seed", "blade", "arm")},
         **{m: metrics[m] for m in MEASURES},
         "core_seconds": seconds,
         "lammps_seconds": run["wall_seconds"],
@@ -132,6 +140,9 @@ def main() -> None:
     parser.add_argument("--workdir", type=Path, default=None, help="reuses the runs it holds")
     parser.add_argument("--lengths", type=float, nargs="+", default=[48.0, 96.0])
     parser.add_argument("--beds", type=int, default=len(SEEDS))
+    parser.add_argument(
+        "--floor", default="smooth", choices=["smooth", "rough"], help="domain.floor"
+    )
     parser.add_argument("--jobs", type=int, default=None, help="default: one per arm")
     parser.add_argument(
         "--early-end", action="store_true", help="a third arm: the window with early_end"
@@ -151,7 +162,7 @@ def main() -> None:
     print(f"beds and runs in {workdir}")
     jobs = []
     for length in args.lengths:
-        config = config_of(length)
+        config = config_of(length, args.floor)
         for seed in SEEDS[: args.beds]:
             bed = pour(config, workdir / f"L{length:g}" / "beds", seed)
             blades = {"straight edge": straight_edge(config), "n_s=5": N_S5}
@@ -162,6 +173,7 @@ def main() -> None:
                     jobs.append(
                         {
                             "length": length,
+                            "floor": args.floor,
                             "seed": seed,
                             "blade": blade,
                             "arm": arm,

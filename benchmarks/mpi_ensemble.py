@@ -32,7 +32,7 @@ from powderbed.spreaders.blade import blade_run
 ROOT = Path(__file__).resolve().parents[1]
 # tests/conftest.py's ROD_SCENE, and the box its tests measure
 SCENE = {
-    "domain": {"width": 6.0, "bed_length": 14.0},
+    "domain": {"width": 6.0, "bed_length": 14.0, "floor": "smooth"},
     "bed": {"thickness": 6.0},
     "spreading": {"gap": 4.0},
     "analysis": {"box": {"y": [2.0, 12.0], "depth_below_surface": 0.0}},

@@ -34,12 +34,15 @@ bed:
   max_settle_time: 0.1      # s, the rule fails if the bed has not settled by then
   seeds: [4242, 4243, 4244]  # one poured bed per seed: every sweep blade runs on each
 
+domain:                     # width and bed_length come from the fidelity level
+  floor: smooth             # smooth: the paper's wall; rough: fixed spheres of D on it (gap and dam count from their top)
+
 spreading:                  # both spreaders
-  gap: 5.0                  # [D], delta: lowest point above the bottom wall
+  gap: 5.0                  # [D], delta: lowest point above the floor
   start_clearance: 1.0      # [D], front edge behind the rearmost sphere above the gap
   travel_beyond_bed: 2.0    # [D], last point touching the layer ends this far past the bed
   settle_time: 0.01         # s, then the spreader stands still while the layer comes to rest
-  dam_height: 0.0           # [D], a wall across the bed's far end up to this height (0: none)
+  dam_height: 0.0           # [D], a wall across the bed's far end up to this height above the floor (0: none)
 
 blade:
   top: 21.0                 # [D], top edge above the wall: the heap must not spill over it
@@ -106,6 +109,7 @@ grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, g
   domain:
     width: 4.0              # [D], periodic
     bed_length: 8.0         # [D]
+    floor: smooth
   bed_thickness: 8.0        # [D]
   gap: 5.0                  # [D], both spreaders
   analysis_y: [1.5, 7.5]    # [D], measurement box along the bed

@@ -13,7 +13,7 @@ RHO = 1300.0
 TEST_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / ".test/config/config.yaml")
 # a small rod bed, thick enough that the box below its surface holds whole rods
 ROD_SCENE = {
-    "domain": {"width": 6.0, "bed_length": 14.0},
+    "domain": {"width": 6.0, "bed_length": 14.0, "floor": "smooth"},
     "bed": {**TEST_CONFIG["bed"], "thickness": 6.0},
     "spreading": {**TEST_CONFIG["spreading"], "gap": 4.0},
 }
@@ -61,15 +61,15 @@ def rods(tmp_path_factory):
     )
 
 
-def pour_rod_bed(folder: Path, rods: list[Path], seed: int) -> Path:
-    """A settled bed of ROD_SCENE in `folder`/bed{seed} (real LAMMPS, ~8 s)."""
+def pour_rod_bed(folder: Path, rods: list[Path], seed: int, floor: str = "smooth") -> Path:
+    """A settled bed of ROD_SCENE (on `floor`) in `folder`/bed{seed} (real LAMMPS, ~8 s)."""
     from powderbed.dem.rainfall import pour_bed
 
     out = folder / f"bed{seed}"
     sections = {
         "material": TEST_CONFIG["material"],
         "contact": TEST_CONFIG["contact"],
-        "domain": ROD_SCENE["domain"],
+        "domain": {**ROD_SCENE["domain"], "floor": floor},
         "bed": {**ROD_SCENE["bed"], "seed": seed},
     }
     pour_bed(sections, rods, TEST_CONFIG["rods"]["fractions"], out)

@@ -219,3 +219,39 @@ def test_python_m_powderbed_is_the_command():
         proc = subprocess.run([*cmd, "--help"], capture_output=True, text=True, check=True)
         assert proc.stdout.startswith("usage: powderbed")
         assert {"analyse-bed", "voxelize", "msa"} <= set(re.findall(r"[a-z-]+", proc.stdout))
+
+
+@pytest.mark.slow  # Voronoi cells by LAMMPS
+def test_a_lattice_on_a_rough_base_has_pi_over_6_down_to_its_bottom_layer(tmp_path):
+    """Simple cubic layers over a base layer of the same lattice (atom type
+    3): the base bounds the bottom layer's cells, so the box down to the
+    base's top holds pi / 6, as a box away from the floor does, and the
+    layer's height counts from the base's top. Left out of the tessellation,
+    the base would let the bottom layer's cells reach down to the wall: one
+    layer of six counted twice as tall.
+    """
+    xyz, box = cubic_lattice(6, 10, 9, D)
+    base = xyz[:, 2] < D
+    path = tmp_path / "on_base.dump"
+    lines = ["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ATOMS", str(len(xyz))]
+    lines += ["ITEM: BOX BOUNDS pp ff ff", *(f"{lo:.12g} {hi:.12g}" for lo, hi in box)]
+    lines.append("ITEM: ATOMS id mol type x y z radius")
+    for i, (p, b) in enumerate(zip(xyz, base)):
+        mol, kind = (0, 3) if b else (i + 1, 1)
+        lines.append(f"{i + 1} {mol} {kind} {p[0]:.12g} {p[1]:.12g} {p[2]:.12g} {D / 2:.12g}")
+    path.write_text("\n".join(lines) + "\n")
+    bed = read_dump(path)
+    footprint = np.array([box[0], [2 * D, 8 * D]])
+    on_base = analyse_bed(bed, footprint, (D, 7 * D), n_samples=500, gap=8 * D, base_type=3)
+    assert on_base["phi_s"] == pytest.approx(math.pi / 6, rel=5e-3)
+    assert on_base["n_bodies"] == 6 * 6 * 6  # the base's spheres are not bodies
+    assert on_base["n_bodies_layer"] == 6 * 6 * 8
+    assert on_base["floor"] == pytest.approx(D)
+    assert on_base["phi_layer_surface"] == pytest.approx(
+        on_base["layer_solid_height"] / (on_base["mean_height"] - D), rel=1e-12
+    )
+    spheres = bed.spheres
+    without_base = type(bed)(spheres[spheres["type"] != 3], bed.box, bed.periodic, bed.step)
+    on_wall = analyse_bed(without_base, footprint, (D, 7 * D), n_samples=500, floor=D)
+    assert on_wall["n_bodies"] == on_base["n_bodies"]
+    assert on_wall["phi_s"] == pytest.approx(6 / 7 * math.pi / 6, rel=5e-3)

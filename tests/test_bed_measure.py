@@ -246,7 +246,7 @@ def test_a_snapshot_is_picked_by_its_step(tmp_path):
     [
         (["id", "x", "y", "z"], None, "lacks the column.*radius \\(or diameter\\)"),
         (["id", "q1", "q2", "q3", "radius"], None, "lacks the column.*x y z \\(or xu yu zu"),
-        (None, gzip.compress(b"ITEM: TIMESTEP\n0\n")[:-6], "damaged or truncated gzip"),
+        (None, gzip.compress(b"ITEM: TIMESTEP\n0\n", mtime=0)[:-6], "damaged or truncated gzip"),
         (None, b"\x00\xff\xfe binary", "not a LAMMPS text dump \\(binary content"),
     ],
 )

@@ -25,7 +25,7 @@ from tests.conftest import ROOT, TEST_CONFIG
 
 DATA = ROOT / "tests/data/decks"
 BED = DATA / "bed"
-DOMAIN = {"width": 6.0, "bed_length": 14.0}
+DOMAIN = {"width": 6.0, "bed_length": 14.0, "floor": "smooth"}
 SPREADING = {**TEST_CONFIG["spreading"], "gap": 4.0}
 
 

@@ -1,12 +1,81 @@
-"""What the bed stands on, and what ends it: the dam across the bed's far end
-(config `spreading.dam_height`)."""
+"""What the bed stands on, and what ends it: the rough base (config
+`domain.floor`) and the dam across the bed's far end (`spreading.dam_height`)."""
 
+import numpy as np
 import pytest
-from conftest import ROD_SCENE, D, rod_blade_run
+from conftest import ROD_SCENE, D, pour_rod_bed, rod_blade_run
 
+from powderbed.analysis.bed import measure_spread
+from powderbed.dem.base import rough_base
 from powderbed.dem.dump import read_dump
+from powderbed.dem.summaries import BedSummary
 
 DAM = 3.0  # [D], the most the test scene's 4 D gap allows
+ROUGH = {**ROD_SCENE["domain"], "floor": "rough"}
+# the slip is measured over the test bed's middle
+ANALYSIS = {"box": {"y": [3.0, 11.0], "depth_below_surface": 1.0}, "height_samples": 2000}
+
+
+@pytest.fixture(scope="module")
+def rough_bed(tmp_path_factory, rods):
+    """The shared test bed's pour (seed 11) on the rough base."""
+    return pour_rod_bed(tmp_path_factory.mktemp("rough_bed"), rods, 11, floor="rough")
+
+
+def _base_centres(dump, base_type: int) -> np.ndarray:
+    spheres = read_dump(dump).spheres
+    base = spheres[spheres["type"] == base_type].sort_values(["y", "x"])
+    return base[["x", "y", "z"]].to_numpy()
+
+
+def _sorted(centres: np.ndarray) -> np.ndarray:
+    return centres[np.lexsort((centres[:, 0], centres[:, 1]))]
+
+
+@pytest.mark.slow
+def test_the_bed_lies_on_the_base_which_never_moves(rough_bed):
+    """The base's spheres end the pour where they were placed (to the dump's
+    ten digits), and the bed's rest on them, not on the wall."""
+    summary = BedSummary.read(rough_bed / "bed.json")
+    placed = rough_base(ROUGH["width"] * D, ROUGH["bed_length"] * D, D, seed=11)
+    assert summary.base_spheres == len(placed)
+    poured = _base_centres(rough_bed / "bed.dump", summary.base_type)
+    np.testing.assert_allclose(poured, _sorted(placed), rtol=1e-9, atol=1e-9 * D)
+    spheres = read_dump(rough_bed / "bed.dump").spheres
+    bed = spheres[spheres["type"] <= summary.n_types]
+    on_wall = (bed["z"] - bed["radius"] < 0.05 * D).sum()
+    assert on_wall <= 0.01 * len(bed)
+
+
+@pytest.mark.slow
+def test_a_rough_base_holds_the_bottom_layer_the_smooth_wall_lets_slide(
+    rod_bed, rough_bed, tmp_path
+):
+    """The same pour and blade on both floors: on the smooth wall the heap
+    pushes the bottom layer of the box along it by D or more; on the rough
+    base it moves less than 0.5 D (issue 28's bound for the default scene).
+    The base is still where it was placed when the run ends."""
+    from powderbed.spreaders.blade import blade_run
+
+    slip = {}
+    for name, bed, domain in (
+        ("smooth", rod_bed, ROD_SCENE["domain"]),
+        ("rough", rough_bed, ROUGH),
+    ):
+        run = tmp_path / name
+        blade_run(**rod_blade_run(bed, run, domain=domain))
+        measured = measure_spread(run, ANALYSIS, D, bed / "bed.dump")
+        assert measured["n_floor_slip"] >= 10
+        slip[name] = measured["floor_slip"] / D
+    assert slip["smooth"] > 1.0
+    assert abs(slip["rough"]) < 0.5
+    summary = BedSummary.read(rough_bed / "bed.json")
+    np.testing.assert_array_equal(
+        _base_centres(tmp_path / "rough" / "final.dump", summary.base_type),
+        _base_centres(rough_bed / "bed.dump", summary.base_type),
+    )
+    deck = (tmp_path / "rough" / "in.spread").read_text()
+    assert "fix base base freeze" in deck
 
 
 def _in_the_dam(run, height: float) -> int:

@@ -150,6 +150,7 @@ def test_grains_at_the_finest_smoothing_pour_and_settle(tmp_path):
     domain = {
         "width": KNOB_RANGES["domain.width"][0],
         "bed_length": KNOB_RANGES["domain.bed_length"][0],
+        "floor": "smooth",
     }
     sections = {
         "material": TEST_CONFIG["material"],

@@ -7,6 +7,7 @@ from pathlib import Path
 import pandas as pd
 
 from powderbed.dem import shear
+from powderbed.dem.base import floor_height
 from powderbed.dem.contact import contact_model
 from powderbed.fidelity import check_knob_ranges
 from powderbed.grains.rods import rod_template, spheres_for_aspect_ratio
@@ -70,24 +71,30 @@ def check_config(config: dict) -> None:
                 f"{key} = [{y_lo}, {y_hi}] reaches outside the spread layer [0, {end:g}] "
                 "(bed length + spreading.travel_beyond_bed)"
             )
+    # the gap counts from the floor, blade.top from the wall
+    rods_floor = floor_height(config["domain"])
+    grains_floor = floor_height(config["grain_study"]["domain"])
     heads = [
-        ("sweep.b_s", config["spreading"]["gap"] + sweep_table(config)["b_s"].max()),
-        ("grain_study.blade.b_s", config["grain_study"]["gap"] + grain_study_blade(config)["b_s"]),
+        ("sweep.b_s", rods_floor + config["spreading"]["gap"] + sweep_table(config)["b_s"].max()),
+        (
+            "grain_study.blade.b_s",
+            grains_floor + config["grain_study"]["gap"] + grain_study_blade(config)["b_s"],
+        ),
     ]
     for key, head_top in heads:
         if not blade["top"] > head_top:
             raise ConfigError(
                 f"blade.top = {blade['top']} D is not above the blade's head "
-                f"(gap + {key} = {head_top:g} D)"
+                f"(floor + gap + {key} = {head_top:g} D)"
             )
     _check_shear(config)
     _check_window(config)
     _check_dam(config)
     roller, gap = config["roller"], config["grain_study"]["gap"]
-    if roller["radius"] < gap:
+    if roller["radius"] < grains_floor + gap:
         raise ConfigError(
-            f"roller.radius = {roller['radius']} D is smaller than the gap it spreads at "
-            f"(grain_study.gap = {gap} D)"
+            f"roller.radius = {roller['radius']} D is smaller than the height it spreads at "
+            f"(grain_study.gap = {gap} D above a floor {grains_floor:g} D up)"
         )
     if roller["angular_velocity"] < 0:
         raise ConfigError(

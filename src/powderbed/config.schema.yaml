@@ -142,7 +142,7 @@ properties:
     description: the rod sweep's simulation box (both keys are fidelity knobs)
     type: object
     additionalProperties: false
-    required: [width, bed_length]
+    required: [width, bed_length, floor]
     properties:
       width:
         description: "L_x, the periodic width (paper: 24.6; a fidelity knob)"
@@ -156,6 +156,13 @@ properties:
         $ref: "#/definitions/positive"
         # the shortest poured bed of a test; the paper's is 400
         x-covered: [8.0, 800.0]
+      floor:
+        description: >-
+          what the bed lies on: `smooth`, the paper's wall with rolling friction; `rough`, a
+          layer of fixed spheres of D on it (powderbed.dem.base), whose top (1 D up) the gap
+          and the dam then count from
+        x-unit: "-"
+        enum: [smooth, rough]
 
   bed:
     description: the poured bed (rainfall) the spreaders spread
@@ -648,7 +655,7 @@ properties:
         description: the grain study's simulation box
         type: object
         additionalProperties: false
-        required: [width, bed_length]
+        required: [width, bed_length, floor]
         properties:
           width:
             description: L_x of the grain study's scene (Fig. 11), periodic
@@ -659,6 +666,10 @@ properties:
             description: its poured bed's length
             x-unit: "[D]"
             $ref: "#/definitions/positive"
+          floor:
+            description: what its bed lies on (as `domain.floor`)
+            x-unit: "-"
+            enum: [smooth, rough]
       bed_thickness:
         description: >-
           its bed's target thickness (sets the number of grains; `bed.packing_guess` turns it

@@ -300,7 +300,11 @@ def tradeoff_bed(w):
 
 def tradeoff_spread(w):
     run = TRADEOFF_RUN.format(setting=run_of(TRADEOFF, w.setting), seed=w.seed)
-    return {"dump": f"{run}/run/final.dump", "summary": f"{run}/run/run.json"}
+    return {
+        "dump": f"{run}/run/final.dump",
+        "summary": f"{run}/run/run.json",
+        "bed": f"{run}/bed.dump",
+    }
 
 
 # the finite-size study (workflow/rules/finite_size.smk), for configs that

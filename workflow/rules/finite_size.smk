@@ -73,6 +73,7 @@ rule finite_size_analyse:
     input:
         dump=f"{FINITE_SIZE_BLADE}/final.dump",
         summary=f"{FINITE_SIZE_BLADE}/run.json",
+        bed=f"{FINITE_SIZE_RUN}/bed.dump",
     output:
         f"{FINITE_SIZE_BLADE}/metrics.json",
     log:

@@ -83,6 +83,8 @@ rule analyse_run:
     input:
         dump="results/spreading/{mix}/seed{seed}/{run}/final.dump",
         summary="results/spreading/{mix}/seed{seed}/{run}/run.json",
+        # the poured bed: how far the run slid it along the floor
+        bed="results/beds/{mix}/seed{seed}/bed.dump",
     output:
         "results/spreading/{mix}/seed{seed}/{run}/metrics.json",
     log:

@@ -10,7 +10,9 @@ from powderbed.dem.summaries import RunSummary
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
 run = RunSummary.read(sm.input.summary)
-metrics = measure_spread(Path(sm.input.summary).parent, sm.params.analysis, sm.params.diameter)
+metrics = measure_spread(
+    Path(sm.input.summary).parent, sm.params.analysis, sm.params.diameter, sm.input.bed
+)
 for warning in metrics["warnings"]:
     print(f"warning: {warning}", file=sys.stderr)
 # one text column in the tables

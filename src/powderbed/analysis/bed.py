@@ -8,9 +8,10 @@ import pandas as pd
 from powderbed.analysis.bodies import resting_bodies, union_volume, unwrapped
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import GHOST_RADII, laguerre_volumes, solid_fraction
+from powderbed.dem.base import BASE_HEIGHT
 from powderbed.dem.dump import Bed, read_dump
 from powderbed.dem.spreading import FINAL_DUMP, RUN_SUMMARY
-from powderbed.dem.summaries import RunSummary
+from powderbed.dem.summaries import RunSummary, base_type
 
 # two bodies touch when their surfaces are closer than this fraction of the
 # mean sphere radius (a settled contact overlaps; a flowing one may just part)
@@ -36,6 +37,7 @@ def analyse_bed(
     all_bodies: bool = False,
     gap: float | None = None,
     bed_end: float = np.inf,
+    base_type: int | None = None,
 ) -> dict:
     """phi_s of the bodies lying wholly (every sphere centre) inside the
     measurement box, and epsilon (Eq. 11) from `n_samples` surface heights
@@ -70,15 +72,30 @@ def analyse_bed(
 
     Beside the box's phi_s, the layer packing fraction powder-bed experiments
     report (`layer_packing`): every resting body over the whole footprint.
+
+    The spheres of atom type `base_type` are a rough base (the bed's floor):
+    the bed rests on the wall through them, its bottom cells end at theirs,
+    and the layer's height counts from their top; they are not measured.
     """
     everything = bed.spheres
     if floor is None:
         floor = float((everything["z"] - everything["radius"]).min())
+    is_base = (
+        everything["type"] == base_type
+        if base_type is not None
+        else pd.Series(False, everything.index)
+    )
+    base_bodies = everything.loc[is_base, "body"].unique()
     if all_bodies:
-        resting = everything["body"].unique()
+        resting = everything.loc[~is_base, "body"].unique()
     else:
         tolerance = CONTACT_GAP * everything["radius"].mean()
         resting = resting_bodies(everything, _period(bed), tolerance, floor)
+        resting = resting[~np.isin(resting, base_bodies)]
+    base = everything[is_base]
+    # the layer's heights count from the floor the bed lies on
+    layer_floor = float((base["z"] + base["radius"]).max()) if len(base) else floor
+    everything = everything[~is_base]
     if len(resting) == 0:
         raise ValueError(
             f"no body rests on the floor at z = {floor:g} (none touches it, nor a body that "
@@ -114,7 +131,14 @@ def analyse_bed(
         z_top = h.mean() - (4.0 * r.max() if depth is None else depth)
     box = np.array([*np.asarray(footprint, float), [z_range[0], z_top]])
 
-    cells = laguerre_volumes(xyz, r, bed.box, bed.periodic, ghost_cutoff=GHOST_RADII * r.max())
+    # the base's spheres bound the bottom cells; only the bed's are kept
+    cells = laguerre_volumes(
+        np.vstack([xyz, base[["x", "y", "z"]].to_numpy()]),
+        np.concatenate([r, base["radius"].to_numpy()]),
+        bed.box,
+        bed.periodic,
+        ghost_cutoff=GHOST_RADII * r.max(),
+    )[: len(xyz)]
     inside = np.all((xyz >= box[:, 0]) & (xyz <= box[:, 1]), axis=1)
     by_body = pd.DataFrame({"body": s["body"], "cell": cells, "inside": inside}).groupby("body")
     wholly_inside = by_body["inside"].all()
@@ -149,7 +173,7 @@ def analyse_bed(
             "type_union_volumes": {int(t): float(v) for t, v in union_of_type.items()},
         }
         warnings += volume_warnings(union_of_type, type_volumes, body_type.value_counts())
-    layer = layer_packing(s, volumes, footprint, float(h.mean()) - floor, gap)
+    layer = layer_packing(s, volumes, footprint, float(h.mean()) - layer_floor, gap)
     return {
         "phi_s": phi(volumes),
         # why phi_s (and phi_s_sphere_union) is NaN; empty when measured
@@ -162,7 +186,7 @@ def analyse_bed(
         "n_airborne": int(n_bodies_dumped - len(resting)),
         "n_airborne_layer": airborne_layer,
         "n_overflow": int(n_bodies_dumped - len(over_layer)),
-        "floor": floor,
+        "floor": layer_floor,
         "mean_height": float(h.mean()),
         "n_height_samples": int(len(h)),
         "box": box.tolist(),
@@ -199,17 +223,59 @@ def layer_packing(
     }
 
 
-def measure_spread(run_folder: Path | str, analysis: dict, diameter: float) -> dict:
+def floor_slip(
+    poured: Bed, spread: Bed, box_y: tuple[float, float], floor: float, base_type: int | None
+) -> dict:
+    """How far the spreader pushed the bed along the floor: the median y
+    displacement (m), from the pour to the end of the run, of the bodies
+    that lie on the floor (their lowest sphere within CONTACT_GAP of radius of
+    `floor`, the wall or the rough base's top) in both, and whose centre was
+    inside `box_y` when poured. On the smooth wall the heap slides the whole
+    bed (issue 28); a floor that holds it keeps this near 0. NaN (with
+    `n_floor_slip` 0) where no such body is left."""
+
+    def on_floor(bed: Bed) -> pd.DataFrame:
+        s = bed.spheres
+        if base_type is not None:
+            s = s[s["type"] != base_type]
+        s = s[s["body"] > 0]
+        lowest = (s["z"] - s["radius"]).groupby(s["body"]).min()
+        tolerance = CONTACT_GAP * s["radius"].mean()
+        centre = s.groupby("body")["y"].mean()
+        return centre[lowest < floor + tolerance]
+
+    before, after = on_floor(poured), on_floor(spread)
+    before = before[(before >= box_y[0]) & (before <= box_y[1])]
+    both = before.index.intersection(after.index)
+    moved = after.loc[both] - before.loc[both]
+    return {
+        "floor_slip": float(moved.median()) if len(both) else np.nan,
+        "n_floor_slip": int(len(both)),
+    }
+
+
+def measure_spread(
+    run_folder: Path | str, analysis: dict, diameter: float, bed_dump: Path | str | None = None
+) -> dict:
     """phi_s and epsilon of a spreading run's final bed, as the workflow
     measures it: over the config's `analysis` box (y and depth in
     `diameter`s), bodies with their templates' volumes, Eq. 11's V_p the mean
-    over the mix, the floor the scene's wall at z = 0, the layer packing over
-    the run's gap, the overflow beyond where the pass ended."""
+    over the mix, the floor the scene's wall at z = 0 (under the rough base,
+    if the run has one), the layer packing over the run's gap, the overflow
+    beyond where the pass ended; with the poured bed's `bed_dump`, how far
+    the bed slid along the floor (`floor_slip`)."""
     run = RunSummary.read(Path(run_folder) / RUN_SUMMARY)
     bed = read_dump(Path(run_folder) / FINAL_DUMP)
     box = analysis["box"]
     pass_end = run.inputs["domain.bed_length"] + run.inputs["spreading.travel_beyond_bed"]
-    return analyse_bed(
+    rough = run.inputs["domain.floor"] == "rough"
+    base = base_type(len(run.type_volumes)) if rough else None
+    slip = {}
+    if bed_dump is not None:
+        floor = BASE_HEIGHT * diameter if rough else 0.0
+        y = np.array(box["y"]) * diameter
+        slip = floor_slip(read_dump(bed_dump), bed, (y[0], y[1]), floor, base)
+    return slip | analyse_bed(
         bed,
         footprint=np.array([bed.box[0], np.array(box["y"]) * diameter]),
         depth=box["depth_below_surface"] * diameter,
@@ -219,6 +285,7 @@ def measure_spread(run_folder: Path | str, analysis: dict, diameter: float) -> d
         floor=0.0,
         gap=run.inputs["spreading.gap"] * diameter,
         bed_end=pass_end * diameter,
+        base_type=base,
     )
 
 

@@ -14,6 +14,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from powderbed.dem.scene import write_data_file
+from powderbed.dem.summaries import base_type
 from powderbed.grains.molecule import Template
 
 
@@ -105,14 +106,19 @@ def write_cloud(
     density: float,
     data_path: Path | str,
     rigid_path: Path | str,
+    base: np.ndarray | None = None,
+    base_diameter: float = 0.0,
 ) -> int:
     """Write the cloud as a LAMMPS data file (atom style sphere with molecule
     IDs, template k's spheres of atom type k + 1) and a rigid fix's
     `infile` with each body's true mass, centre of mass and inertia in the
     space frame (LAMMPS would otherwise assume its spheres do not overlap).
-    Returns the number of atoms."""
+    The type after the templates' is the spreader's; the rough base's
+    spheres (`base` centres, of `base_diameter`; molecule 0, at rest) take the
+    next. Returns the number of atoms."""
     atoms, mols, vels, body_lines = [], [], [], []
     aid = 0
+    base = np.empty((0, 3)) if base is None else base
     for b, (k, c, rot) in enumerate(zip(cloud.kinds, cloud.com, cloud.rotations)):
         t = templates[k]
         for p, dia in zip(c + rot.apply(t.centres - t.props.com), t.diameters):
@@ -132,11 +138,19 @@ def write_cloud(
             f"{inertia[0, 1]:.10g} {inertia[0, 2]:.10g} {inertia[1, 2]:.10g} "
             f"{velocity[0]:.10g} {velocity[1]:.10g} {velocity[2]:.10g} 0 0 0 0 0 0"
         )
+    for p in base:
+        aid += 1
+        atoms.append(
+            f"{aid} {base_type(len(templates))} {base_diameter:.10g} {density:.10g} "
+            f"{p[0]:.10g} {p[1]:.10g} {p[2]:.10g} 0 0 0"
+        )
+        mols.append(f"{aid} 0")
+        vels.append(f"{aid} 0 0 0 0 0 0")
     write_data_file(
         data_path,
         "rainfall cloud",
         "sphere",
-        len(templates) + 1,
+        base_type(len(templates)) if len(base) else len(templates) + 1,
         box,
         atoms,
         sections={"Velocities": vels, "Molecules": mols},

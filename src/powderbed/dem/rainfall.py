@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from powderbed.dem.base import BASE, base_commands, rough_base
 from powderbed.dem.checkpoint import Segment, discard_checkpoints, run_in_segments, segment_ends
 from powderbed.dem.dump import read_dump
 from powderbed.dem.engine import (
@@ -19,6 +20,7 @@ from powderbed.dem.engine import (
 from powderbed.dem.guard import Guard, collision_steps, fall_speed
 from powderbed.dem.packing import bodies_for_thickness, random_cloud, write_cloud
 from powderbed.dem.scene import (
+    PARTICLES,
     Scene,
     body_energy_commands,
     common_commands,
@@ -27,7 +29,7 @@ from powderbed.dem.scene import (
     ghost_cutoff,
     gravity_commands,
 )
-from powderbed.dem.summaries import BED_DUMP, BED_RESTART, BED_SUMMARY, BedSummary
+from powderbed.dem.summaries import BED_DUMP, BED_RESTART, BED_SUMMARY, BedSummary, base_type
 from powderbed.grains.grain import check_molecule_against_stl
 from powderbed.grains.molecule import read_molecule
 
@@ -87,13 +89,19 @@ def rainfall_bed(
     n_bodies = bodies_for_thickness(
         pour.thickness, scene.width, scene.bed_length, pour.packing_guess, mean_volume
     )
+    # the base lies under the poured bed, between the pour's end walls
+    base = (
+        rough_base(scene.width, scene.bed_length, scene.diameter, pour.seed)
+        if scene.rough_base
+        else np.empty((0, 3))
+    )
     cloud = random_cloud(
         templates,
         fractions,
         n_bodies,
         scene.width,
         scene.bed_length,
-        0.0,
+        scene.floor,
         CLOUD_FRACTION,
         pour.seed,
     )
@@ -109,6 +117,8 @@ def rainfall_bed(
         scene.density,
         workdir / "cloud.data",
         workdir / "cloud.rigid",
+        base,
+        scene.diameter,
     )
     dt = scene.timestep(templates)
     cutoff = ghost_cutoff(templates, scene.skin)
@@ -125,7 +135,7 @@ def rainfall_bed(
     with guard.explaining():
         run_in_segments(
             lambda segment: rainfall_deck(
-                scene, pour, segment, dt, scene.comm_cutoff(cutoff, None), guard
+                scene, pour, segment, dt, scene.comm_cutoff(cutoff, None), guard, len(templates)
             ),
             first=0,
             ends=segment_ends(0, max_steps, scene.checkpoint_steps),
@@ -154,6 +164,7 @@ def rainfall_bed(
         # the rainfall runs from step 0
         settle_time=settled_step * dt,
         restart_step=settled_step,
+        base_spheres=len(base),
         **loop_stats(log),
     )
     summary.write(workdir / BED_SUMMARY)
@@ -167,13 +178,16 @@ def rainfall_deck(
     timestep: float,
     comm_cutoff: float,
     guard: Guard,
+    n_types: int,
 ) -> str:
     """One segment of the pour: the cloud (`cloud.data`, `cloud.rigid`, or
     the segment's checkpoint) falls onto the bottom wall, between end walls
     at y = 0 and the bed's length, until the kinetic energy per body is below
     `pour.ke_per_body`; then the bed is written as a restart file (LAMMPS
     writes the bodies' `.rigid` file beside it) and the run ends. A segment
-    that ends unsettled goes on to its checkpoint; the last one fails."""
+    that ends unsettled goes on to its checkpoint; the last one fails. The
+    bodies are the atoms of the `n_types` templates' types; on a rough base
+    the base's spheres stay where they were placed."""
     n_bodies = guard.n_bodies
     check_every = max(1, int(round(pour.check_interval / timestep)))
     ke = fmt(pour.ke_per_body)
@@ -198,14 +212,16 @@ def rainfall_deck(
         *scene.contact.pair_commands(),
         *common_commands(scene, timestep, comm_cutoff),
         "neigh_modify exclude molecule/intra all",
+        f"group {PARTICLES} type 1:{n_types}",
+        *(base_commands(BASE, base_type(n_types)) if scene.rough_base else []),
         *gravity_commands(scene.gravity),
-        scene.rigid_command("all", rigid),
+        scene.rigid_command(PARTICLES, rigid),
         # the wall's per-atom contact history is restored from a checkpoint
-        scene.contact.bottom_wall_command("floor", "all"),
+        scene.contact.bottom_wall_command("floor", PARTICLES),
         # the rain falls between end walls, which the spreading run does not
         # have: without them bodies roll off the bed's ends on the floor,
         # where only mu_r slows them, and the bed takes ages to settle
-        scene.contact.wall_command("ends", "all", f"yplane 0.0 {fmt(scene.bed_length)}"),
+        scene.contact.wall_command("ends", PARTICLES, f"yplane 0.0 {fmt(scene.bed_length)}"),
         *body_energy_commands(n_bodies),
         "thermo_style custom step atoms v_ke_per_body cpu",
         "thermo_modify lost error flush yes",

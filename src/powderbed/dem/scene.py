@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from powderbed.dem.base import BASE_HEIGHT
 from powderbed.dem.contact import ContactModel, contact_model
 from powderbed.dem.engine import LOCAL_LAUNCHER
 from powderbed.dem.window import ActiveWindow
@@ -20,6 +21,8 @@ from powderbed.grains.molecule import Template
 # Bodies are rigid fixes over molecules; the fix ID is shared by every scene
 # that continues a bed.
 RIGID_FIX = "bodies"
+# the group of the bed's particle atoms (neither a spreader's atoms nor the rough base's)
+PARTICLES = "particles"
 # neighbour-list skin of every scene, in sphere diameters
 SKIN = 0.2
 
@@ -47,6 +50,7 @@ class Scene:
     checkpoint_steps: int = 0  # steps a segment of a long run; 0: one segment
     snapshots: int = 0  # dumps a spreading run writes along the way (`run.snapshots`)
     window: ActiveWindow | None = None  # a spreading run's active window (None: off)
+    rough_base: bool = False  # the bed lies on fixed spheres (`domain.floor: rough`)
 
     @classmethod
     def from_config(
@@ -79,7 +83,13 @@ class Scene:
             checkpoint_steps=checkpoint_steps,
             snapshots=snapshots,
             window=ActiveWindow.from_config(window, d),
+            rough_base=bool(domain) and domain["floor"] == "rough",
         )
+
+    @property
+    def floor(self) -> float:
+        """The floor's height above the wall (m): the rough base's top, or 0."""
+        return BASE_HEIGHT * self.diameter if self.rough_base else 0.0
 
     @property
     def skin(self) -> float:

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from powderbed.dem.base import BASE, base_commands
 from powderbed.dem.checkpoint import (
     CHECKPOINT_DIR,
     Segment,
@@ -23,6 +24,7 @@ from powderbed.dem.dump import read_dump
 from powderbed.dem.engine import LAMMPS_LOG, loop_stats
 from powderbed.dem.guard import Guard, collision_steps, fall_speed
 from powderbed.dem.scene import (
+    PARTICLES,
     Scene,
     body_energy_commands,
     common_commands,
@@ -42,9 +44,6 @@ from powderbed.dem.window import (
     regroup,
     window_file,
 )
-
-# the group of the bed's particle atoms (a spreader's own atoms are not in it)
-PARTICLES = "particles"
 
 
 @dataclass(frozen=True)
@@ -169,6 +168,8 @@ class BedInput:
         return self.folder / BED_RESTART
 
 
+# the group of the particles and the rough base, the bed a run dumps
+BED = "bed"
 # a spreading run's files in its folder, beside its deck and LAMMPS's log
 FINAL_DUMP = "final.dump"
 RUN_SUMMARY = "run.json"
@@ -275,6 +276,13 @@ class SpreadPlan:
     def thermo_every(self) -> int:
         return max(1, int(round(self.scene.thermo_interval / self.timestep)))
 
+    @property
+    def dumped(self) -> str:
+        """The group the run's bed is dumped with: the particles, and the
+        rough base they lie on (the Voronoi cells of the bottom layer end
+        at its spheres, not at the wall)."""
+        return BED if self.bed.base_spheres else PARTICLES
+
     def deck(self, segment: Segment) -> str:
         """One segment of the run, continuing the bed's restart (at step
         `segment.first`): with the spreader and, at the end, a dump, or bare.
@@ -292,6 +300,7 @@ class SpreadPlan:
             *scene.contact.pair_commands(),
             *common_commands(scene, self.timestep, self.comm_cutoff),
             f"group {PARTICLES} type 1:{bed.n_types}",
+            *(bed_group_commands(bed) if bed.base_spheres else []),
             # the wall's per-atom contact history is restored from the restart
             scene.contact.bottom_wall_command("floor", PARTICLES),
             *(dam_commands(scene, self.dam_height) if self.dam_height > 0 else []),
@@ -345,19 +354,30 @@ class SpreadPlan:
             lines += end_commands(Path(CHECKPOINT_DIR), segment.end)
             if self.window.early_end and not segment.is_last:
                 # the run's bed, should it end here
-                lines.append(dump_command(PARTICLES, str(early_dump(segment.end))))
+                lines.append(dump_command(self.dumped, str(early_dump(segment.end))))
         if spreader and segment.is_last:
-            lines.append(dump_command(PARTICLES, FINAL_DUMP))
+            lines.append(dump_command(self.dumped, FINAL_DUMP))
         return "\n".join(lines) + "\n"
 
 
+def bed_group_commands(bed: BedSummary) -> list[str]:
+    """The rough base (never moved) and the group of the base and the
+    particles (BED), the bed as the run dumps it."""
+    return [
+        *base_commands(BASE, bed.base_type),
+        f"group {BED} union {PARTICLES} {BASE}",
+    ]
+
+
 def dam_commands(scene: Scene, height: float) -> list[str]:
-    """A wall across the bed's far end (y = its length) from the floor up to
-    `height`: the surface of a block one D thick, as the roller's cylinder is
-    (infinite along x, so it has no ends to meet at the periodic boundary)."""
+    """A wall across the bed's far end (y = its length) up to `height`
+    above the floor: the surface of a block one D thick, as the roller's
+    cylinder is (infinite along x, so it has no ends to meet at the periodic
+    boundary)."""
     y = scene.bed_length
     return [
-        f"region dam block INF INF {fmt(y)} {fmt(y + scene.diameter)} INF {fmt(height)} "
+        f"region dam block INF INF {fmt(y)} {fmt(y + scene.diameter)} INF "
+        f"{fmt(scene.floor + height)} "
         "side out units box",
         scene.contact.region_wall_command("dam", PARTICLES, "dam"),
     ]

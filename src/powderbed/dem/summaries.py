@@ -43,6 +43,11 @@ class LoopCost(_Summary):
     atom_steps_per_second: float
 
 
+def base_type(n_types: int) -> int:
+    """The rough base's atom type in a bed of `n_types` body types."""
+    return n_types + 2
+
+
 # a bed's files in its folder (LAMMPS writes the restart's `.rigid` beside it)
 BED_RESTART = "bed.restart"
 BED_DUMP = "bed.dump"
@@ -65,6 +70,13 @@ class BedSummary(LoopCost):
     settled_ke_per_body: float  # J
     settle_time: float  # s
     restart_step: int  # the step the restart file holds
+    base_spheres: int = 0  # the rough base's (0: the smooth wall)
+
+    @property
+    def base_type(self) -> int:
+        """The atom type of the rough base's spheres: after the bodies' types
+        and the spreader's, `n_types` + 1."""
+        return base_type(self.n_types)
 
     @classmethod
     def from_dict(cls, values: dict) -> "BedSummary":

@@ -46,6 +46,7 @@ import pandas as pd
 from scipy.spatial import cKDTree
 
 from powderbed.dem.dump import read_snapshot
+from powderbed.dem.summaries import base_type
 
 # LAMMPS groups of the bed's bodies under the window
 FROZEN = "frozen"
@@ -367,6 +368,8 @@ def regroup(
         else read_bodies(first_bodies)
     )
     every, box = read_snapshot(state_dump(folder, end))
+    # the rough base never moves: it is neither a body nor a mover to keep clear of
+    every = every[every["type"] != base_type(n_types)].copy()
     # the bed's spheres are its `n_types` types; the spreader's, molecule 0 here
     every.loc[every["type"] > n_types, "mol"] = 0
     atoms = every[every["mol"] > 0]

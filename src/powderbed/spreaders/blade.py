@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
+from powderbed.dem.base import floor_height
 from powderbed.dem.engine import thermo_values
 from powderbed.dem.scene import Scene, fmt, write_data_file
 from powderbed.dem.spreading import PARTICLES, Spreader
@@ -376,7 +377,8 @@ def blade_of(sections: dict, row: dict) -> SuperEllipseBlade:
     return SuperEllipseBlade.from_config(
         row,
         blade=sections["blade"],
-        gap=sections["spreading"]["gap"],
+        # the config's gap counts from the floor: the rough base's top, or the wall
+        gap=sections["spreading"]["gap"] + floor_height(sections["domain"]),
         domain=sections["domain"],
         diameter=sections["material"]["sphere_diameter"],
     )

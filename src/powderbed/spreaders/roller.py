@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from powderbed.dem.base import floor_height
 from powderbed.dem.contact import ContactModel
 from powderbed.dem.engine import last_thermo_value, thermo_values
 from powderbed.dem.scene import Scene, fmt
@@ -189,6 +190,7 @@ def roller_of(sections: dict, velocity: float) -> Roller:
     return Roller.from_config(
         float(velocity),
         sections["roller"],
-        gap=sections["spreading"]["gap"],
+        # the config's gap counts from the floor: the rough base's top, or the wall
+        gap=sections["spreading"]["gap"] + floor_height(sections["domain"]),
         diameter=sections["material"]["sphere_diameter"],
     )
