@@ -143,10 +143,13 @@ tradeoff:                   # `snakemake tradeoff`: what each fidelity knob cost
     bed.ke_per_body: [1.0e-13]
   smoothing: [1.0, 3.0, 5.0, 8.0]   # S_F of the MSA knob, on the first grain (no DEM)
 
-finite_size:                # `snakemake finite_size`: the blade contrasts against the bed's size (not in `all`)
-  scales: [1.0, 2.0, 4.0]   # the domain (6 D x 24 D) and analysis.box.y times these: 24, 48, 96 D long
-  velocities: [0.1, 0.03]   # m/s
-  blades:                   # besides the straight edge: n_s = 1 and the sweep's best
-    - {n_s: 1.0, a_s: 10.0, b_s: 10.0}
+finite_size:                # `snakemake finite_size`, the scene study: blades on beds of each length and floor (not in `all`)
+  lengths: [24.0, 48.0, 96.0]   # [D], 6 D wide; analysis.box.y scales with the length
+  floors:                   # named sets of scene overrides
+    smooth: {}
+    rough: {domain.floor: rough}
+  reference_floor: smooth   # every scene is compared with the longest bed on it
+  velocities: [0.1]         # m/s
+  blades:                   # besides the straight edge
     - {n_s: 5.0, a_s: 10.0, b_s: 10.0}
-  seeds: [101, 102, 103]    # replicate beds at every scale
+  seeds: [101, 102, 103]    # replicate beds of every length and floor

@@ -17,7 +17,13 @@ from powderbed.analysis.sweep import (
     replicate_stats,
 )
 from powderbed.config import blade_runs
-from powderbed.finite_size import finite_size_table, scaled_scene, study_blades
+from powderbed.finite_size import (
+    against_reference,
+    finite_size_table,
+    reference_scene,
+    study_blades,
+    study_scene,
+)
 from tests.conftest import TEST_CONFIG
 
 
@@ -174,8 +180,8 @@ def test_a_bed_missing_without_a_reason_is_named_all_the_same():
     the finite-size study's tables, name the bed the same way."""
     table = _sweep_table(best_margin=0.02, noise=0.002)
     table.loc[(table["n_s"] == 5.0) & (table["seed"] == 1), "phi_s"] = np.nan
-    with pytest.warns(UserWarning, match="the finite-size study at scale 2, the blade n_s = 5"):
-        sizes = finite_size_table(table.assign(scale=2.0), TEST_CONFIG)
+    with pytest.warns(UserWarning, match="study's 20 D bed on the rough floor, the blade n_s = 5"):
+        sizes = finite_size_table(table.assign(bed_length=20.0, floor="rough"))
     assert sizes.set_index("n_s").loc[5.0, "missing_phi_s"] == "seed 1 (no reason recorded)"
     grains = table[table["n_s"].isin([0.5, 5.0])].assign(mix="grains")
     grains["spreader"] = np.where(grains["n_s"] == 5.0, "blade", "roller")
@@ -199,11 +205,14 @@ def test_the_straight_edge_runs_at_every_sweep_velocity():
     assert len(runs) == len(config["sweep"]) + 2
 
 
-def test_the_finite_size_study_scales_the_domain_and_the_box_and_keeps_the_rest():
-    scene = scaled_scene(TEST_CONFIG, 2.0, seed=7)
-    assert scene["domain"]["bed_length"] == 2 * TEST_CONFIG["domain"]["bed_length"]
-    assert scene["domain"]["width"] == 2 * TEST_CONFIG["domain"]["width"]
-    assert scene["analysis"]["box"]["y"] == [2 * y for y in TEST_CONFIG["analysis"]["box"]["y"]]
+def test_a_scene_of_the_study_has_its_length_its_floor_and_the_box_scaled_with_it():
+    scene = study_scene(TEST_CONFIG, 20.0, "rough", seed=7)
+    scale = 20.0 / TEST_CONFIG["domain"]["bed_length"]
+    assert scene["domain"]["bed_length"] == 20.0
+    assert scene["domain"]["width"] == TEST_CONFIG["domain"]["width"]
+    assert scene["domain"]["floor"] == "rough"
+    assert study_scene(TEST_CONFIG, 20.0, "smooth")["domain"]["floor"] == "smooth"
+    assert scene["analysis"]["box"]["y"] == [scale * y for y in TEST_CONFIG["analysis"]["box"]["y"]]
     assert scene["bed"]["thickness"] == TEST_CONFIG["bed"]["thickness"]
     assert scene["bed"]["seed"] == 7 and "seeds" not in scene["bed"]
     assert scene["spreading"]["gap"] == TEST_CONFIG["spreading"]["gap"]
@@ -211,24 +220,55 @@ def test_the_finite_size_study_scales_the_domain_and_the_box_and_keeps_the_rest(
     study = TEST_CONFIG["finite_size"]
     assert len(blades) == (len(study["blades"]) + 1) * len(study["velocities"])
     assert np.isinf(blades["n_s"]).sum() == len(study["velocities"])
+    assert reference_scene(TEST_CONFIG) == (20.0, "smooth")
 
 
-def test_the_finite_size_table_contrasts_each_scale_on_its_own_beds():
-    """At scale 1 the blade beats the straight edge by 0.14 on every bed, at
-    scale 2 by 0.05: each scale's difference comes from its own runs."""
+def _scene_runs(margins: dict) -> pd.DataFrame:
+    """Synthetic analysed runs of each (length, floor) scene: the blade beats
+    the straight edge by that scene's margin on every bed."""
     parts = []
-    for scale, margin in ((1.0, 0.14), (2.0, 0.05)):
+    for (length, floor), margin in margins.items():
         runs = _sweep_table(best_margin=0.02, noise=0.002)
         edge = np.isinf(runs["n_s"])
         runs.loc[edge, "phi_s"] = runs.loc[runs["n_s"] == 5.0, "phi_s"].to_numpy() - margin
-        parts.append(runs.assign(scale=scale))
-    table = finite_size_table(pd.concat(parts), TEST_CONFIG)
-    blade = table[table["n_s"] == 5.0].set_index("scale")
-    assert blade.loc[1.0, "phi_s_vs_straight_edge"] == pytest.approx(0.14)
-    assert blade.loc[2.0, "phi_s_vs_straight_edge"] == pytest.approx(0.05)
-    assert list(table["bed_length"].unique()) == [
-        TEST_CONFIG["domain"]["bed_length"] * s for s in (1.0, 2.0)
-    ]
+        runs["layer_solid_height"] = 2e-4 * runs["phi_s"]
+        parts.append(runs.assign(bed_length=length, floor=floor))
+    return pd.concat(parts)
+
+
+def test_the_scene_table_contrasts_each_scene_on_its_own_beds():
+    """On the short bed the blade beats the straight edge by 0.14 on every
+    bed, on the long one by 0.05: each scene's difference comes from its own runs."""
+    table = finite_size_table(_scene_runs({(10.0, "smooth"): 0.14, (20.0, "smooth"): 0.05}))
+    blade = table[table["n_s"] == 5.0].set_index("bed_length")
+    assert blade.loc[10.0, "phi_s_vs_straight_edge"] == pytest.approx(0.14)
+    assert blade.loc[20.0, "phi_s_vs_straight_edge"] == pytest.approx(0.05)
+    assert list(table["floor"].unique()) == ["smooth"]
+
+
+def test_a_scene_is_the_reference_s_only_when_its_interval_lies_within_0_01():
+    """Three scenes against the 20 D smooth reference: the rough floor's
+    runs repeat the reference's exactly (an interval of width 0: the same);
+    the 10 D bed's straight edge is 0.09 looser than the reference's (not
+    the same); a scene of noisy beds whose interval spans +/- 0.03 is not
+    the same either, though its mean difference is 0 (it cannot be told)."""
+    runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "smooth"): 0.14})
+    noisy = runs[(runs["bed_length"] == 20.0) & (runs["floor"] == "smooth")].copy()
+    rng = np.random.default_rng(3)
+    noisy["phi_s"] += 0.02 * rng.standard_normal(len(noisy))
+    runs = pd.concat([runs, noisy.assign(floor="noisy")])
+    compared = (
+        against_reference(runs, (20.0, "smooth"))
+        .set_index(["bed_length", "floor", "n_s"])
+        .sort_index()
+    )
+    assert compared.loc[(20.0, "rough"), "same_as_reference"].all()
+    assert compared.loc[(20.0, "rough", 5.0), "phi_s_vs_reference"] == pytest.approx(0.0)
+    short_edge = compared.loc[(10.0, "smooth", np.inf)]
+    assert short_edge["phi_s_vs_reference"] == pytest.approx(-0.09)
+    assert not short_edge["same_as_reference"]
+    assert not compared.loc[(20.0, "noisy"), "same_as_reference"].any()
+    assert (20.0, "smooth", 5.0) not in compared.index
 
 
 def test_fig6_shows_one_panel_for_a_sweep_of_n_s_and_the_papers_panels_for_its_grid(tmp_path):

@@ -144,9 +144,9 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
     assert (tmp_path / targets[0]).stat().st_size > 20_000
 
 
-def test_the_finite_size_study_plans_every_blade_on_every_scaled_bed(tmp_path):
+def test_the_scene_study_plans_every_blade_on_every_length_and_floor(tmp_path):
     study = TEST_CONFIG["finite_size"]
-    beds = len(study["scales"]) * len(study["seeds"])
+    beds = len(study["lengths"]) * len(study["floors"]) * len(study["seeds"])
     runs = beds * (len(study["blades"]) + 1) * len(study["velocities"])
     jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("finite_size",))
     assert jobs["finite_size_bed"] == beds and jobs["finite_size_spread"] == runs
@@ -155,51 +155,68 @@ def test_the_finite_size_study_plans_every_blade_on_every_scaled_bed(tmp_path):
     assert not any(rule.startswith("finite_size") for rule in planned_jobs(tmp_path, TEST_CONFIG))
 
 
-def test_the_finite_size_table_and_figure_come_from_the_runs_alone(tmp_path):
+def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     """Synthetic analysed runs in every folder the study plans: the blade's
-    lead over the straight edge shrinks from 0.1 at scale 1 to 0.04 at 2."""
+    lead over the straight edge shrinks from 0.1 on the short beds to 0.04
+    on the long ones, on both floors; the long rough beds repeat the long
+    smooth ones (the reference) but for their noise."""
     study = TEST_CONFIG["finite_size"]
     rng = np.random.default_rng(5)
     blades = [*study["blades"], {"n_s": "inf", "a_s": 0.5, "b_s": 0.5}]
-    for scale, lead in zip(study["scales"], (0.1, 0.04)):
-        for seed in study["seeds"]:
-            bed = 0.02 * rng.standard_normal()
-            for blade in blades:
-                for v in study["velocities"]:
-                    edge = blade["n_s"] == "inf"
-                    shape = {k: float(blade[k]) for k in ("n_s", "a_s", "b_s")}
-                    folder = tmp_path / (
-                        f"results/finite_size/x{float(scale)}/seed{seed}/blade/"
-                        f"n_s~{shape['n_s']}/a_s~{shape['a_s']}/b_s~{shape['b_s']}/velocity~{float(v)}"
-                    )
-                    folder.mkdir(parents=True)
-                    phi = 0.45 + bed + (0.0 if edge else lead) + 0.001 * rng.standard_normal()
-                    metrics = {
-                        "mix": "rods",
-                        "scale": float(scale),
-                        "seed": seed,
-                        **shape,
-                        "velocity": float(v),
-                        "phi_s": phi,
-                        "epsilon": 0.7,
-                        "phi_layer_gap": 0.8 * phi,
-                        "phi_layer_surface": phi,
-                        "n_bodies": 40,
-                        "n_bodies_layer": 120,
-                        "box": [],
-                        "type_volumes": {},
-                        "type_union_volumes": {},
-                    }
-                    (folder / "metrics.json").write_text(json.dumps(metrics))
+    for length, lead in zip(study["lengths"], (0.1, 0.04)):
+        for floor in study["floors"]:
+            for seed in study["seeds"]:
+                bed = 0.02 * rng.standard_normal()
+                for blade in blades:
+                    for v in study["velocities"]:
+                        edge = blade["n_s"] == "inf"
+                        shape = {k: float(blade[k]) for k in ("n_s", "a_s", "b_s")}
+                        folder = tmp_path / (
+                            f"results/finite_size/L{float(length)}/{floor}/seed{seed}/blade/"
+                            f"n_s~{shape['n_s']}/a_s~{shape['a_s']}/b_s~{shape['b_s']}"
+                            f"/velocity~{float(v)}"
+                        )
+                        folder.mkdir(parents=True)
+                        phi = 0.45 + bed + (0.0 if edge else lead) + 0.001 * rng.standard_normal()
+                        metrics = {
+                            "mix": "rods",
+                            "bed_length": float(length),
+                            "floor": floor,
+                            "seed": seed,
+                            **shape,
+                            "velocity": float(v),
+                            "phi_s": phi,
+                            "epsilon": 0.7,
+                            "phi_layer_gap": 0.8 * phi,
+                            "phi_layer_surface": phi,
+                            "layer_solid_height": 2e-4 * phi,
+                            "floor_slip": 1e-4 if floor == "smooth" else 0.0,
+                            "n_bodies": 40,
+                            "n_bodies_layer": 120,
+                            "box": [],
+                            "type_volumes": {},
+                            "type_union_volumes": {},
+                        }
+                        (folder / "metrics.json").write_text(json.dumps(metrics))
     rules = ("finite_size_table", "finite_size_figure", "finite_size")
     proc = snakemake(
         tmp_path, TEST_CONFIG, "--cores", "1", "finite_size", "--allowed-rules", *rules
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     table = pd.read_csv(tmp_path / "results/tables/finite_size.csv")
-    blade = table[table["n_s"] == study["blades"][0]["n_s"]].set_index("scale")
-    assert blade["phi_s_vs_straight_edge"].to_numpy() == pytest.approx([0.1, 0.04], abs=0.005)
+    blade = table[table["n_s"] == study["blades"][0]["n_s"]].set_index(["floor", "bed_length"])
+    for floor in study["floors"]:
+        lead = blade.loc[floor, "phi_s_vs_straight_edge"].to_numpy()
+        assert lead == pytest.approx([0.1, 0.04], abs=0.005)
     assert (blade["vs_straight_edge_pairing"] == "paired by bed").all()
+    assert blade.loc[("smooth", 10.0), "floor_slip_mean"] == pytest.approx(1e-4)
+    compared = pd.read_csv(tmp_path / "results/tables/finite_size_vs_reference.csv")
+    scenes = set(zip(compared["bed_length"], compared["floor"]))
+    assert scenes == {(10.0, "smooth"), (10.0, "rough"), (20.0, "rough")}
+    long_rough = compared[(compared["bed_length"] == 20.0) & (compared["floor"] == "rough")]
+    # different pours of the same scene: the interval holds 0 and spans the beds' spread
+    assert (long_rough["phi_s_vs_reference_lo"] < 0).all()
+    assert (long_rough["phi_s_vs_reference_hi"] > 0).all()
     assert (tmp_path / "results/figures/finite_size.png").stat().st_size > 10_000
 
 

@@ -79,7 +79,10 @@ tradeoff:                   # the tradeoff target on the tiny scene: a bed knob,
   smoothing: [3.0, 5.0]
 
 finite_size:                # planned and tabled from synthetic runs in the tests; not run
-  scales: [1.0, 2.0]
+  lengths: [10.0, 20.0]
+  floors:
+    smooth: {}
+    rough: {domain.floor: rough}
   velocities: [0.25]
   blades:
     - {n_s: 5.0, a_s: 4.0, b_s: 4.0}

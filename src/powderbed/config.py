@@ -90,6 +90,7 @@ def check_config(config: dict) -> None:
     _check_shear(config)
     _check_window(config)
     _check_dam(config)
+    _check_floors(config)
     roller, gap = config["roller"], config["grain_study"]["gap"]
     if roller["radius"] < grains_floor + gap:
         raise ConfigError(
@@ -116,6 +117,44 @@ def _check_dam(config: dict) -> None:
             raise ConfigError(
                 f"spreading.dam_height = {height} D leaves less than one D under the spreader "
                 f"({key} = {gap} D): a sphere on the dam would be crushed against it"
+            )
+
+
+# the scene sections a floor of the scene study (`finite_size.floors`) may override
+FLOOR_SECTIONS = ("domain", "bed", "spreading")
+
+
+def _check_floors(config: dict) -> None:
+    """Each floor of the scene study overrides keys the rod scene has, and
+    a dam it sets leaves a sphere's room under the spreader."""
+    study = config.get("finite_size")
+    if not study:
+        return
+    if study["reference_floor"] not in study["floors"]:
+        raise ConfigError(
+            f"finite_size.reference_floor = {study['reference_floor']!r} is not one of "
+            f"finite_size.floors ({', '.join(study['floors'])})"
+        )
+    rods = scene(config, "rods")
+    for name, overrides in study["floors"].items():
+        for dotted in overrides:
+            section, _, key = dotted.partition(".")
+            if section not in FLOOR_SECTIONS or key not in rods[section]:
+                raise ConfigError(
+                    f"finite_size.floors.{name}: {dotted!r} is not a key of the rod scene's "
+                    f"{', '.join(FLOOR_SECTIONS)} sections"
+                )
+        if overrides.get("domain.floor", "smooth") not in ("smooth", "rough"):
+            raise ConfigError(
+                f"finite_size.floors.{name}: domain.floor = {overrides['domain.floor']!r} "
+                "is neither smooth nor rough"
+            )
+        gap = overrides.get("spreading.gap", config["spreading"]["gap"])
+        dam = overrides.get("spreading.dam_height", 0.0)
+        if dam > gap - 1.0:
+            raise ConfigError(
+                f"finite_size.floors.{name}: spreading.dam_height = {dam} D leaves less than "
+                f"one D under the spreader (gap {gap} D)"
             )
 
 

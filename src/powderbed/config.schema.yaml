@@ -797,24 +797,37 @@ properties:
 
   finite_size:
     description: >-
-      the `finite_size` target: the blade contrasts against the bed's size (optional
-      section: without it there is no `finite_size` target)
+      the `finite_size` target, the scene study: the blades on beds of each length and
+      floor, against the longest bed on the first floor (optional section: without it
+      there is no `finite_size` target)
     type: object
     additionalProperties: false
-    required: [scales, velocities, blades, seeds]
+    required: [lengths, floors, reference_floor, velocities, blades, seeds]
     properties:
-      scales:
+      lengths:
         description: >-
-          the default domain's width and bed length (and `analysis.box.y`) times each of
-          these; the bed's thickness, the gap and the blades stay
-        x-unit: "-"
+          bed lengths at the default width; `analysis.box.y` scales with length /
+          `domain.bed_length`, the bed's thickness, the gap and the blades stay
+        x-unit: "[D]"
         $ref: "#/definitions/positive_list"
+      floors:
+        description: >-
+          named floors, each a set of overrides of the rod scene's domain, bed and spreading
+          keys (dotted: `domain.floor: rough`, `spreading.dam_height: 3.0`; {} for none)
+        x-unit: knob values
+        type: object
+        minProperties: 1
+        additionalProperties: {type: object, x-removable: true}
+      reference_floor:
+        description: the floor of the reference scene, with the longest bed
+        x-unit: "-"
+        type: string
       velocities:
-        description: V of every blade at every scale
+        description: V of every blade on every bed
         x-unit: m/s
         $ref: "#/definitions/positive_list"
       blades:
-        description: the blades compared at every scale and V, besides the straight edge
+        description: the blades compared on every bed and at every V, besides the straight edge
         x-unit: table
         type: array
         minItems: 1
@@ -836,7 +849,7 @@ properties:
               x-unit: "[D]"
               $ref: "#/definitions/positive"
       seeds:
-        description: replicate beds at every scale; every blade runs on each
+        description: replicate beds of every length and floor; every blade runs on each
         x-unit: "-"
         type: array
         minItems: 1

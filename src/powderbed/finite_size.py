@@ -1,29 +1,49 @@
-"""The finite-size study (`snakemake finite_size`, config `finite_size`):
-the straight edge and the study's blades on beds of increasing size, with
-replicates, at each of its velocities. It says from which size on the blade
-contrasts stop changing, and so what the default scene can resolve."""
+"""The scene study (`snakemake finite_size`, config `finite_size`): the
+straight edge and the study's blades on beds of each length and floor, with
+replicates, at each of its velocities. It says from which length on, and on
+which floor, the answer stops changing, and so which scene the default can
+be (issue 28).
+
+A scene is the rod scene with the bed `length` D long (the width stays) and
+the measurement box along y scaled with it, and a floor's overrides applied:
+named sets of dotted keys of the scene's sections (`domain.floor: rough`,
+`spreading.dam_height: 3.0`). Each scene is compared with the reference:
+the longest bed on the `reference_floor`."""
 
 import copy
 
+import numpy as np
 import pandas as pd
 
-from powderbed.analysis.sweep import blade_summary
+from powderbed.analysis.sweep import blade_summary, difference
 from powderbed.config import scene, straight_edge
 from powderbed.spreaders.runs import SWEEP_COLUMNS
 
+# a scene gives the reference's answer when the 95 % interval of its
+# difference lies within these of 0 (phi_s: absolute; the layer's solid
+# height: relative to the reference's)
+SAME_PHI_S = 0.01
+SAME_LAYER = 0.01
+COMPARED = ("phi_s", "layer_solid_height")
 
-def scaled_scene(config: dict, scale: float, seed: int | None = None) -> dict:
-    """The rod scene with its width, bed length and measurement box along y
-    times `scale` (the bed's thickness, the gap and the blades stay)."""
+
+def study_scene(config: dict, length: float, floor: str, seed: int | None = None) -> dict:
+    """The rod scene of a bed `length` D long on the study's `floor`: the
+    box along y times length / the default bed length, then the floor's
+    overrides (the bed's thickness, the gap and the blades stay)."""
     out = copy.deepcopy(scene(config, "rods", seed))
-    for key in ("width", "bed_length"):
-        out["domain"][key] = config["domain"][key] * scale
+    scale = length / config["domain"]["bed_length"]
+    out["domain"]["bed_length"] = length
     out["analysis"]["box"]["y"] = [y * scale for y in config["analysis"]["box"]["y"]]
+    # check_config has checked every floor's keys
+    for dotted, value in config["finite_size"]["floors"][floor].items():
+        section, _, key = dotted.partition(".")
+        out[section][key] = value
     return out
 
 
 def study_blades(config: dict) -> pd.DataFrame:
-    """Every blade run at each scale: the study's blades and the straight
+    """Every blade run on each bed: the study's blades and the straight
     edge (powderbed.config.straight_edge), each at every velocity of the study."""
     study = config["finite_size"]
     shapes = [*study["blades"], straight_edge(config)]
@@ -31,14 +51,55 @@ def study_blades(config: dict) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=SWEEP_COLUMNS).astype(float)
 
 
-def finite_size_table(table: pd.DataFrame, config: dict) -> pd.DataFrame:
-    """`blade_summary` at each scale (the analysed runs, with `scale`), with
-    the bed's length and width in D."""
+def finite_size_table(table: pd.DataFrame) -> pd.DataFrame:
+    """`blade_summary` of each scene (the analysed runs, with `bed_length`
+    and `floor`), its runs' mean floor slip (D) beside it."""
     parts = []
-    for scale, runs in table.groupby("scale"):
-        summary = blade_summary(runs, f"the finite-size study at scale {scale:g}")
-        summary.insert(0, "scale", scale)
-        summary.insert(1, "bed_length", config["domain"]["bed_length"] * scale)
-        summary.insert(2, "width", config["domain"]["width"] * scale)
+    for (length, floor), runs in table.groupby(["bed_length", "floor"], sort=False):
+        summary = blade_summary(runs, f"the scene study's {length:g} D bed on the {floor} floor")
+        summary.insert(0, "bed_length", length)
+        summary.insert(1, "floor", floor)
+        if "floor_slip" in runs:
+            slip = runs.groupby(["n_s", "a_s", "b_s", "velocity"])["floor_slip"].mean()
+            keys = list(zip(summary["n_s"], summary["a_s"], summary["b_s"], summary["velocity"]))
+            summary["floor_slip_mean"] = slip.reindex(keys).to_numpy()
         parts.append(summary)
     return pd.concat(parts, ignore_index=True)
+
+
+def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.DataFrame:
+    """Each scene's blade runs against the same blade's on the `reference`
+    scene (bed length, floor): the difference of each COMPARED measure with
+    its 95 % interval (Welch's: the beds of two scenes are different pours),
+    and `same` where every interval lies within SAME_PHI_S (phi_s) and
+    SAME_LAYER of the reference's value (the layer). With three beds a side
+    and the spread of +/- 0.02 a bed, a phi_s interval is about +/- 0.04:
+    `same` then needs more beds, and says so by being False."""
+    blade = ["n_s", "a_s", "b_s", "velocity"]
+    ref = table[(table["bed_length"] == reference[0]) & (table["floor"] == reference[1])]
+    rows = []
+    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *blade], sort=False):
+        if (length, floor) == reference:
+            continue
+        mine = ref[(ref[blade] == key).all(axis=1)]
+        row = {"bed_length": length, "floor": floor, **dict(zip(blade, key))}
+        same = len(mine) > 0
+        for measure in COMPARED:
+            d = difference(
+                runs.set_index("seed")[measure], mine.set_index("seed")[measure], paired=False
+            )
+            bound = SAME_PHI_S if measure == "phi_s" else SAME_LAYER * mine[measure].mean()
+            row |= {
+                f"{measure}_vs_reference": d["difference"],
+                f"{measure}_vs_reference_lo": d["lo"],
+                f"{measure}_vs_reference_hi": d["hi"],
+            }
+            same &= bool(np.isfinite(d["lo"]) and -bound <= d["lo"] and d["hi"] <= bound)
+        rows.append(row | {"same_as_reference": same})
+    return pd.DataFrame(rows)
+
+
+def reference_scene(config: dict) -> tuple[float, str]:
+    """The study's reference: its longest bed on its `reference_floor`."""
+    study = config["finite_size"]
+    return float(max(study["lengths"])), study["reference_floor"]

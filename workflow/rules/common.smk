@@ -15,7 +15,7 @@ from powderbed.config import (
 )
 from powderbed.cost import predicted_core_minutes, walltime_minutes
 from powderbed.fidelity import load_config
-from powderbed.finite_size import scaled_scene, study_blades
+from powderbed.finite_size import reference_scene, study_blades, study_scene
 from powderbed.fingerprint import fingerprint
 from powderbed.grains.depth import DEPTH_SUFFIXES
 from powderbed.tradeoff import bed_of, run_of, setting_config
@@ -85,7 +85,8 @@ wildcard_constraints:
     a_s=r"[0-9.eE+-]+",
     b_s=r"[0-9.eE+-]+",
     velocity=r"[0-9.eE+-]+",
-    scale=r"[0-9.eE+-]+",
+    length=r"[0-9.eE+-]+",
+    floor=r"[A-Za-z0-9_]+",
     phi=r"[0-9.eE+-]+",
     rate=r"[0-9.eE+-]+",
     grain=r"[A-Za-z0-9]+",
@@ -172,8 +173,9 @@ def live_run_folders():
     if config.get("finite_size"):
         study = config["finite_size"]
         folders += [
-            Path(FINITE_SIZE_RUN.format(scale=float(x), seed=k))
-            for x in study["scales"]
+            Path(FINITE_SIZE_RUN.format(length=float(x), floor=f, seed=k))
+            for x in study["lengths"]
+            for f in study["floors"]
             for k in study["seeds"]
         ]
     return folders
@@ -307,9 +309,10 @@ def tradeoff_spread(w):
     }
 
 
-# the finite-size study (workflow/rules/finite_size.smk), for configs that
-# define it: the rod sweep's scripts on beds scaled by `finite_size.scales`
-FINITE_SIZE_RUN = "results/finite_size/x{scale}/seed{seed}"
+# the scene study (workflow/rules/finite_size.smk), for configs that define
+# it: the rod sweep's scripts on beds of each of `finite_size.lengths` and
+# `finite_size.floors`
+FINITE_SIZE_RUN = "results/finite_size/L{length}/{floor}/seed{seed}"
 FINITE_SIZE_BLADE = (
     f"{FINITE_SIZE_RUN}/blade/n_s~{{n_s}}/a_s~{{a_s}}/b_s~{{b_s}}/velocity~{{velocity}}"
 )
@@ -319,5 +322,5 @@ FINITE_SIZE_BLADES = (
 
 
 def finite_size_scene(part):
-    """A param function: one section of a scale's scene."""
-    return lambda w: scaled_scene(config, float(w.scale), int(w.seed))[part]
+    """A param function: one section of a length's and floor's scene."""
+    return lambda w: study_scene(config, float(w.length), w.floor, int(w.seed))[part]

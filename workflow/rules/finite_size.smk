@@ -1,9 +1,9 @@
-# The finite-size study (`snakemake finite_size`, not in `all`): the same
-# scripts as the rod sweep's, on beds scaled by `finite_size.scales`.
+# The scene study (`snakemake finite_size`, not in `all`): the same scripts
+# as the rod sweep's, on beds of each of `finite_size.lengths` and `.floors`.
 
 
 rule finite_size_bed:
-    """A rod bed of a scale's domain."""
+    """A rod bed of a length and floor."""
     input:
         templates=rod_template_files(),
         stls=[],
@@ -14,7 +14,7 @@ rule finite_size_bed:
         summary=f"{FINITE_SIZE_RUN}/bed.json",
     log:
         lammps=f"{FINITE_SIZE_RUN}/log.lammps",
-        rule="results/logs/finite_size_bed/x{scale}_seed{seed}.log",
+        rule="results/logs/finite_size_bed/L{length}_{floor}_seed{seed}.log",
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_bed"]
@@ -34,7 +34,7 @@ rule finite_size_bed:
 
 
 rule finite_size_spread:
-    """One blade of the study on a scale's bed."""
+    """One blade of the study on a length's and floor's bed."""
     input:
         restart=f"{FINITE_SIZE_RUN}/bed.restart",
         rigid=f"{FINITE_SIZE_RUN}/bed.restart.rigid",
@@ -69,7 +69,7 @@ rule finite_size_spread:
 
 
 rule finite_size_analyse:
-    """phi_s, epsilon and the layer packing of one run, in its scale's box."""
+    """phi_s, epsilon, the layer packing and the floor slip of one run, in its scene's box."""
     input:
         dump=f"{FINITE_SIZE_BLADE}/final.dump",
         summary=f"{FINITE_SIZE_BLADE}/run.json",
@@ -84,18 +84,25 @@ rule finite_size_analyse:
         code=code("analyse_run"),
         diameter=config["material"]["sphere_diameter"],
         analysis=finite_size_scene("analysis"),
-        labels=lambda w: {"mix": "rods", "scale": float(w.scale), "seed": int(w.seed)},
+        labels=lambda w: {
+            "mix": "rods",
+            "bed_length": float(w.length),
+            "floor": w.floor,
+            "seed": int(w.seed),
+        },
     script:
         "../scripts/analyse_run.py"
 
 
 rule finite_size_table:
-    """Every blade at every scale over its beds: the measures and the
-    contrasts with the straight edge, with 95 % intervals."""
+    """Every blade on every scene over its beds: the measures and the
+    contrasts with the straight edge, and each scene against the reference
+    (the longest bed on the reference floor), with 95 % intervals."""
     input:
         expand(
             f"{FINITE_SIZE_RUN}/blade/{{params}}/metrics.json",
-            scale=[float(s) for s in config["finite_size"]["scales"]],
+            length=[float(x) for x in config["finite_size"]["lengths"]],
+            floor=list(config["finite_size"]["floors"]),
             seed=config["finite_size"]["seeds"],
             params=FINITE_SIZE_BLADES.instance_patterns,
         ),
@@ -103,7 +110,12 @@ rule finite_size_table:
         csv=report(
             "results/tables/finite_size.csv",
             caption="../report/finite_size.rst",
-            category="Finite size",
+            category="Scene study",
+        ),
+        reference=report(
+            "results/tables/finite_size_vs_reference.csv",
+            caption="../report/finite_size.rst",
+            category="Scene study",
         ),
         runs="results/tables/finite_size_runs.parquet",
     log:
@@ -112,7 +124,7 @@ rule finite_size_table:
         "../envs/powderbed.yaml"
     params:
         code=code("finite_size_table"),
-        domain=config["domain"],
+        reference=reference_scene(config),
     script:
         "../scripts/finite_size_table.py"
 
@@ -125,7 +137,7 @@ rule finite_size_figure:
         report(
             "results/figures/finite_size.png",
             caption="../report/finite_size.rst",
-            category="Finite size",
+            category="Scene study",
         ),
     log:
         "results/logs/finite_size_figure.log",
@@ -138,7 +150,8 @@ rule finite_size_figure:
 
 
 rule finite_size:
-    """The blade contrasts against the bed's size (not part of `all`)."""
+    """The scene study (not part of `all`)."""
     input:
         "results/tables/finite_size.csv",
+        "results/tables/finite_size_vs_reference.csv",
         "results/figures/finite_size.png",

@@ -1,11 +1,11 @@
-"""Rule finite_size_table: every blade at every scale over its beds."""
+"""Rule finite_size_table: every blade on every scene over its beds, and each scene against the reference."""
 
 import json
 import sys
 
 import pandas as pd
 
-from powderbed.finite_size import finite_size_table
+from powderbed.finite_size import against_reference, finite_size_table
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
@@ -13,6 +13,10 @@ runs = pd.DataFrame([json.loads(open(path).read()) for path in sm.input])
 for nested in ("box", "type_volumes", "type_union_volumes"):
     runs[nested] = runs[nested].map(json.dumps)
 runs.to_parquet(sm.output.runs, index=False)
-table = finite_size_table(runs, {"domain": sm.params.domain})
+table = finite_size_table(runs)
 table.to_csv(sm.output.csv, index=False)
 print(table.to_string(), file=sys.stderr)
+length, floor = sm.params.reference
+reference = against_reference(runs, (float(length), floor))
+reference.to_csv(sm.output.reference, index=False)
+print(reference.to_string(), file=sys.stderr)

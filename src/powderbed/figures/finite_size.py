@@ -1,4 +1,4 @@
-"""The finite-size study's figure: the blade contrasts against the bed's size."""
+"""The scene study's figure: the measures and the blade contrasts against the bed's length, per floor."""
 
 from pathlib import Path
 
@@ -17,21 +17,21 @@ def _label(row) -> str:
 
 
 def plot_finite_size(table: pd.DataFrame, path: Path | str) -> None:
-    """One column per V: (top) the box's phi_s, (middle) the layer packing by
-    the gap, (bottom) each blade's phi_s minus the straight edge's, against
-    the bed's length; error bars the 95 % intervals (finite_size_table's)."""
-    speeds = sorted(table["velocity"].unique())
+    """One column per floor and V: (top) the box's phi_s, (middle) the layer
+    packing by the gap, (bottom) each blade's phi_s minus the straight
+    edge's, against the bed's length; error bars the 95 % intervals
+    (finite_size_table's)."""
+    panels = list(table.groupby(["floor", "velocity"], sort=False))
     fig, axes = plt.subplots(
         3,
-        len(speeds),
-        figsize=(4.2 * len(speeds), 8.0),
+        len(panels),
+        figsize=(4.2 * len(panels), 8.0),
         squeeze=False,
         sharex=True,
         constrained_layout=True,
     )
-    for k, v in enumerate(speeds):
-        at_v = table[table["velocity"] == v]
-        for _, g in at_v.groupby(["n_s", "a_s", "b_s"]):
+    for k, ((floor, v), panel) in enumerate(panels):
+        for _, g in panel.groupby(["n_s", "a_s", "b_s"]):
             g = g.sort_values("bed_length")
             label = _label(g.iloc[0])
             for ax, column in ((axes[0][k], "phi_s"), (axes[1][k], "phi_layer_gap")):
@@ -53,7 +53,7 @@ def plot_finite_size(table: pd.DataFrame, path: Path | str) -> None:
                     capsize=3,
                     label=label,
                 )
-        axes[0][k].set(title=f"V = {v:g} m/s", ylabel=r"$\phi_s$ (box)")
+        axes[0][k].set(title=f"{floor} floor, V = {v:g} m/s", ylabel=r"$\phi_s$ (box)")
         axes[1][k].set(ylabel=r"$\phi_{layer}$ (by the gap)")
         axes[2][k].axhline(0.0, color="grey", lw=1)
         axes[2][k].set(xlabel="bed length (D)", ylabel=r"$\Delta\phi_s$ vs straight edge")
