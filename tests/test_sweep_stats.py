@@ -6,15 +6,18 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from scipy import stats
 
 from powderbed.analysis.sweep import (
     beds_needed,
     blade_summary,
     difference,
     distinguishable,
+    holm,
     mean_interval,
     optimum,
     replicate_stats,
+    upper_sd,
 )
 from powderbed.config import blade_runs
 from powderbed.finite_size import (
@@ -288,3 +291,72 @@ def test_fig6_shows_one_panel_for_a_sweep_of_n_s_and_the_papers_panels_for_its_g
         widths[name] = Image.open(tmp_path / f"{name}.png").size[0]
     # one panel; the grid's: a panel for its n_s of two blades, then phi_s against n_s
     assert widths["one"] == 750 and widths["grid"] == 780
+
+
+def _hidden_sweep(lead: dict, beds: int, rng) -> pd.DataFrame:
+    """Blades n_s = 1..k and the straight edge on the same `beds`: blade n_s
+    lies `lead[n_s]` above the straight edge; a bed effect of 0.02 and run
+    noise of 0.01."""
+    rows = []
+    for seed in range(1, beds + 1):
+        bed = 0.02 * rng.standard_normal()
+        for n_s, above in [*lead.items(), (np.inf, 0.0)]:
+            a_s = 1.0 if np.isinf(n_s) else 10.0
+            rows.append(
+                {
+                    "mix": "rods",
+                    "seed": seed,
+                    "n_s": n_s,
+                    "a_s": a_s,
+                    "b_s": a_s,
+                    "velocity": 0.1,
+                    "phi_s": 0.5 + above + bed + 0.01 * rng.standard_normal(),
+                    "epsilon": 0.7,
+                    "n_bodies": 50,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def test_a_hidden_difference_is_resolved_and_its_equal_neighbours_are_not():
+    """Eight blades on five beds, one 0.05 above the straight edge, the rest
+    level with it: after Holm only that one is resolved, and every joint
+    interval holds its blade's true difference."""
+    lead = {float(n): 0.0 for n in range(1, 9)} | {5.0: 0.05}
+    summary = blade_summary(_hidden_sweep(lead, 5, np.random.default_rng(8)))
+    sweep = summary[~summary["straight_edge"]].set_index("n_s")
+    assert list(sweep.index[sweep["vs_straight_edge_resolved"]]) == [5.0]
+    truth = pd.Series(lead)
+    assert (sweep["phi_s_vs_straight_edge_joint_lo"] <= truth).all()
+    assert (sweep["phi_s_vs_straight_edge_joint_hi"] >= truth).all()
+    # the joint interval is wider than the single one
+    single = sweep["phi_s_vs_straight_edge_hi"] - sweep["phi_s_vs_straight_edge_lo"]
+    joint = sweep["phi_s_vs_straight_edge_joint_hi"] - sweep["phi_s_vs_straight_edge_joint_lo"]
+    assert (joint > single).all()
+
+
+def test_holm_keeps_a_null_sweep_s_false_alarms_to_five_percent():
+    """2,000 sweeps of ten blades no different from the straight edge, on
+    three beds each (paired t-tests): unadjusted, some blade beats the
+    straight edge at 5 % in about 40 % of them; after Holm in at most 5 %."""
+    rng = np.random.default_rng(11)
+    sweeps, blades, beds = 2000, 10, 3
+    d = rng.standard_normal((sweeps, blades, beds))
+    t = d.mean(axis=2) / (d.std(axis=2, ddof=1) / np.sqrt(beds))
+    p = 2 * stats.t.sf(np.abs(t), beds - 1)
+    unadjusted = (p < 0.05).any(axis=1).mean()
+    adjusted = np.mean([(holm(row) < 0.05).any() for row in p])
+    assert unadjusted > 0.3
+    assert adjusted <= 0.05 + 3 * np.sqrt(0.05 * 0.95 / sweeps)
+
+
+def test_the_upper_bound_of_a_three_bed_spread_covers_the_true_spread_95_percent_of_the_time():
+    rng = np.random.default_rng(12)
+    samples = rng.standard_normal((20_000, 3))
+    # the bound is the measured sd times a factor of n alone
+    bounds = samples.std(axis=1, ddof=1) * upper_sd(1.0, 3)
+    assert upper_sd(0.02, 3) == pytest.approx(0.02 * upper_sd(1.0, 3))
+    assert np.mean(bounds >= 1.0) == pytest.approx(0.95, abs=0.01)
+    # the beds a half-width of 0.01 needs at sd 0.02, and at its three-bed upper bound
+    assert beds_needed(0.02) == 18.0
+    assert beds_needed(upper_sd(0.02, 3)) > 4 * beds_needed(0.02)

@@ -141,6 +141,13 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
     assert best["replicates"] == 2 and best["blades_compared"] == 48
     assert best["straight_edge"]["phi_s"] == pytest.approx(0.41, abs=0.01)
     assert best["straight_edge"]["difference"]["pairing"] == "paired by bed"
+    # adjusted for the 48 blades compared: wider than the single interval
+    single, joint = (
+        best["straight_edge"]["difference"]["ci95"],
+        best["straight_edge"]["difference_joint_ci95"],
+    )
+    assert joint[0] < single[0] and joint[1] > single[1]
+    assert best["straight_edge"]["holm_p"] is not None
     assert (tmp_path / targets[0]).stat().st_size > 20_000
 
 

@@ -103,35 +103,86 @@ def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
     """a - b of two runs' measure, each indexed by seed: paired by bed when
     they share two beds or more (module docstring), else (or not `paired`)
     Welch's interval; `lo`, `hi` the 95 % interval (NaN when there is none),
-    `pairing` which, `pairs` the beds paired (0 for Welch's)."""
+    `se` and `dof` its standard error and degrees of freedom, `p` the
+    two-sided p-value of no difference, `sd` the spread of the per-bed
+    differences (NaN for Welch's), `pairing` which, `pairs` the beds paired
+    (0 for Welch's)."""
     a, b = a.dropna(), b.dropna()
     shared = a.index.intersection(b.index)
+    sd = math.nan
     if paired and len(shared) >= 2:
-        d = mean_interval(a[shared] - b[shared])
-        mean, half, n, pairing = d["mean"], d["ci95"], d["n"], "paired by bed"
-        pairs = n
+        d = a[shared] - b[shared]
+        mean, n, pairing, pairs = float(d.mean()), len(d), "paired by bed", len(d)
+        sd = float(d.std(ddof=1))
+        se, dof = sd / math.sqrt(n), n - 1
     else:
         mean = float(a.mean() - b.mean()) if len(a) and len(b) else math.nan
-        half, n, pairing = _welch_half_width(a, b), min(len(a), len(b)), "unpaired (Welch)"
-        pairs = 0
+        se, dof = _welch(a, b)
+        n, pairing, pairs = min(len(a), len(b)), "unpaired (Welch)", 0
+    half = float(stats.t.ppf(QUANTILE, dof) * se) if np.isfinite(se) else math.nan
     return {
         "difference": mean,
         "lo": mean - half,
         "hi": mean + half,
+        "se": se,
+        "dof": dof,
+        "p": _p_value(mean, se, dof),
+        "sd": sd,
         "n": n,
         "pairs": pairs,
         "pairing": pairing,
     }
 
 
-def _welch_half_width(a: pd.Series, b: pd.Series) -> float:
+def _welch(a: pd.Series, b: pd.Series) -> tuple[float, float]:
+    """Welch's standard error of a difference of means and its degrees of freedom."""
     if len(a) < 2 or len(b) < 2:
-        return math.nan
+        return math.nan, math.nan
     va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
     if va + vb == 0:
-        return 0.0
+        return 0.0, float(len(a) + len(b) - 2)
     dof = (va + vb) ** 2 / (va**2 / (len(a) - 1) + vb**2 / (len(b) - 1))
-    return float(stats.t.ppf(QUANTILE, dof) * math.sqrt(va + vb))
+    return float(math.sqrt(va + vb)), float(dof)
+
+
+def _p_value(mean: float, se: float, dof: float) -> float:
+    if not (np.isfinite(se) and np.isfinite(mean)):
+        return math.nan
+    if se == 0:
+        return 0.0 if mean != 0 else 1.0
+    return float(2 * stats.t.sf(abs(mean / se), dof))
+
+
+def holm(p_values) -> np.ndarray:
+    """Holm's step-down adjustment of a family of p-values (NaNs kept out of
+    the family): a comparison is resolved at 5 % for the family when its
+    adjusted p is below 0.05."""
+    p = np.asarray(p_values, dtype=float)
+    out = np.full(len(p), np.nan)
+    known = np.flatnonzero(np.isfinite(p))
+    order = known[np.argsort(p[known])]
+    m = len(order)
+    adjusted = np.minimum(1.0, np.maximum.accumulate((m - np.arange(m)) * p[order]))
+    out[order] = adjusted
+    return out
+
+
+def simultaneous_interval(d: dict, family: int) -> tuple[float, float]:
+    """The 95 % interval of difference `d` that holds jointly with the other
+    `family` - 1 of its family (Bonferroni: each at 1 - 0.05 / family)."""
+    if not np.isfinite(d["se"]):
+        return math.nan, math.nan
+    half = float(stats.t.ppf(1 - (1 - CONFIDENCE) / (2 * family), d["dof"]) * d["se"])
+    return d["difference"] - half, d["difference"] + half
+
+
+def upper_sd(sd: float, n: int) -> float:
+    """The one-sided 95 % upper confidence bound of a standard deviation `sd`
+    measured on `n` beds (chi-square): three beds' sd may be a sixth of the
+    truth, so the beds a result needs are counted from this bound."""
+    if not np.isfinite(sd) or n < 2:
+        return math.nan
+    return float(sd * math.sqrt((n - 1) / stats.chi2.ppf(1 - CONFIDENCE, n - 1)))
 
 
 def distinguishable(d: dict) -> bool:
@@ -150,9 +201,14 @@ def blade_summary(table: pd.DataFrame, study: str = "the rod sweep") -> pd.DataF
     over its beds, the beds it was measured on and those it was not, named
     with why (missing_beds; the warnings name the blade and `study`); the
     runs, the beds its spread of phi_s needs for a half-width of
-    TARGET_HALF_WIDTH, the bodies measured (in the box, in the layer); and,
-    for each sweep blade, its phi_s minus the straight edge's at the same V
-    and minus the best blade's, with their 95 % intervals, pairing and pairs."""
+    TARGET_HALF_WIDTH (at the measured spread, and at its 95 % upper bound:
+    `_upper`), the bodies measured (in the box, in the layer); and, for each
+    sweep blade, its phi_s minus the straight edge's at the same V and minus
+    the best blade's, with their 95 % intervals, pairing and pairs, and each
+    family adjusted for the comparisons made (`_adjust`: Holm, Bonferroni's
+    joint intervals, beds needed at the upper bound of the spread). The best
+    blade is the argmax of the same means its intervals come from: only the
+    adjusted figures bound that selection."""
     rows = []
     for blade, runs in table.groupby(SHAPE):
         # the straight edge is Eq. 6's n_s -> infinity (powderbed.config.blade_runs)
@@ -166,7 +222,9 @@ def blade_summary(table: pd.DataFrame, study: str = "the rod sweep") -> pd.DataF
                 row.update({f"{column}_{k}": m[k] for k in ("mean", "se", "ci95")})
                 row[f"beds_{column}"] = m["n"]
                 row[f"missing_{column}"] = missing_beds(runs, column, f"{study}, {_name(blade)}")
-        row["phi_s_beds_needed"] = beds_needed(row["phi_s_se"] * math.sqrt(row["beds"]))
+        sd = row["phi_s_se"] * math.sqrt(row["beds"])
+        row["phi_s_beds_needed"] = beds_needed(sd)
+        row["phi_s_beds_needed_upper"] = beds_needed(upper_sd(sd, row["beds"]))
         for column in ("n_bodies", "n_bodies_layer"):
             row[f"{column}_mean"] = float(runs[column].mean()) if column in runs else np.nan
         rows.append(row)
@@ -188,6 +246,8 @@ def blade_summary(table: pd.DataFrame, study: str = "the rod sweep") -> pd.DataF
                 "vs_best",
                 difference(_by_seed(table, blade), _by_seed(table, tuple(best[SHAPE]))),
             )
+    for name in ("vs_straight_edge", "vs_best"):
+        _adjust(summary, name)
     # counts, with none where a row has no such comparison (the straight edge, the best)
     pairs = [c for c in summary if c.endswith("_pairs")]
     summary[pairs] = summary[pairs].astype("Int64")
@@ -202,13 +262,48 @@ def _name(blade: tuple) -> str:
 
 
 def _put(summary: pd.DataFrame, k, name: str, d: dict) -> None:
-    """Row k's columns phi_s_{name}, phi_s_{name}_lo, _hi, {name}_pairing
-    and {name}_pairs."""
+    """Row k's columns phi_s_{name}, phi_s_{name}_lo, _hi, _p, _se, _dof,
+    _sd, {name}_pairing and {name}_pairs."""
     summary.loc[k, f"phi_s_{name}"] = d["difference"]
-    summary.loc[k, f"phi_s_{name}_lo"] = d["lo"]
-    summary.loc[k, f"phi_s_{name}_hi"] = d["hi"]
+    for key in ("lo", "hi", "p", "se", "dof", "sd"):
+        summary.loc[k, f"phi_s_{name}_{key}"] = d[key]
     summary.loc[k, f"{name}_pairing"] = d["pairing"]
     summary.loc[k, f"{name}_pairs"] = d["pairs"]
+
+
+def _adjust(summary: pd.DataFrame, name: str) -> None:
+    """The family of comparisons `name` (every row that has one) adjusted for
+    their number: Holm's p (`phi_s_{name}_holm_p`, and `{name}_resolved`
+    below 0.05), Bonferroni's simultaneous 95 % interval (`_joint_lo`,
+    `_joint_hi`), and the beds a half-width of TARGET_HALF_WIDTH needs at the
+    95 % upper bound of the per-bed differences' spread (`{name}_beds_needed`)."""
+    if f"phi_s_{name}_p" not in summary:
+        return
+    p = summary[f"phi_s_{name}_p"]
+    family = int(p.notna().sum())
+    summary[f"phi_s_{name}_holm_p"] = holm(p)
+    summary[f"{name}_resolved"] = summary[f"phi_s_{name}_holm_p"] < 0.05
+    joint = [
+        simultaneous_interval(
+            {
+                "difference": r[f"phi_s_{name}"],
+                "se": r[f"phi_s_{name}_se"],
+                "dof": r[f"phi_s_{name}_dof"],
+            },
+            family,
+        )
+        if np.isfinite(r[f"phi_s_{name}_p"])
+        else (math.nan, math.nan)
+        for _, r in summary.iterrows()
+    ]
+    summary[f"phi_s_{name}_joint_lo"] = [lo for lo, _ in joint]
+    summary[f"phi_s_{name}_joint_hi"] = [hi for _, hi in joint]
+    summary[f"{name}_beds_needed"] = [
+        beds_needed(upper_sd(r[f"phi_s_{name}_sd"], int(r[f"{name}_pairs"])))
+        if np.isfinite(r[f"phi_s_{name}_sd"])
+        else math.nan
+        for _, r in summary.iterrows()
+    ]
 
 
 def optimum(table: pd.DataFrame) -> dict:
@@ -241,6 +336,9 @@ def optimum(table: pd.DataFrame) -> dict:
             "phi_s": float(second["phi_s_mean"]),
             "difference": _interval(d),
             "distinguishable": distinguishable(d),
+            # the best was picked by these means: against every other blade
+            # (Holm over the family vs the best), the runner-up's p
+            "holm_p": _number(second.get("phi_s_vs_best_holm_p", math.nan)),
         }
         result["distinguishable_from_runner_up"] = distinguishable(d)
     edge = summary[summary["straight_edge"] & (summary["velocity"] == best["velocity"])]
@@ -255,6 +353,13 @@ def optimum(table: pd.DataFrame) -> dict:
             "missing_phi_s": e["missing_phi_s"],
             "difference": _interval(d),
             "distinguishable": distinguishable(d),
+            # adjusted for every blade compared with the straight edge
+            "difference_joint_ci95": [
+                _number(best["phi_s_vs_straight_edge_joint_lo"]),
+                _number(best["phi_s_vs_straight_edge_joint_hi"]),
+            ],
+            "holm_p": _number(best["phi_s_vs_straight_edge_holm_p"]),
+            "beds_needed_upper": _number(best["vs_straight_edge_beds_needed"]),
         }
     return result
 
