@@ -100,3 +100,35 @@ def test_a_dam_keeps_every_sphere_out_of_the_bed_s_far_end(rod_bed, tmp_path):
     assert _in_the_dam(tmp_path / f"dam{DAM}", DAM) == 0
     deck = (tmp_path / f"dam{DAM}" / "in.spread").read_text()
     assert "region dam block" in deck and "wall/gran/region" in deck
+
+
+@pytest.mark.slow
+def test_the_active_window_freezes_bodies_on_the_base_and_never_the_base(rough_bed, tmp_path):
+    """The window on the rough base (test_window.py's freezing settings):
+    no hit, bodies freeze, the base's spheres (molecule 0, their own atom
+    type) are never among the frozen bodies nor in the way of a freeze, and
+    they end the run where they were placed."""
+    from test_window import FREEZING, SLOW, window_section
+
+    from powderbed.dem.spreading import WINDOW_SUMMARY
+    from powderbed.dem.window import WindowState
+    from powderbed.spreaders.blade import blade_run
+
+    run = blade_run(
+        **rod_blade_run(
+            rough_bed,
+            tmp_path / "run",
+            row=SLOW,
+            domain=ROUGH,
+            active_window=window_section(**FREEZING),
+        )
+    )
+    assert run.extra["frozen_hits"] == 0
+    assert run.extra["frozen_fraction"] > 0.05
+    summary = BedSummary.read(rough_bed / "bed.json")
+    frozen = set(WindowState.read(tmp_path / "run" / WINDOW_SUMMARY).frozen)
+    assert frozen <= set(range(1, summary.n_bodies + 1))
+    np.testing.assert_array_equal(
+        _base_centres(tmp_path / "run" / "final.dump", summary.base_type),
+        _base_centres(rough_bed / "bed.dump", summary.base_type),
+    )

@@ -53,16 +53,12 @@ def study_blades(config: dict) -> pd.DataFrame:
 
 def finite_size_table(table: pd.DataFrame) -> pd.DataFrame:
     """`blade_summary` of each scene (the analysed runs, with `bed_length`
-    and `floor`), its runs' mean floor slip (D) beside it."""
+    and `floor`)."""
     parts = []
     for (length, floor), runs in table.groupby(["bed_length", "floor"], sort=False):
         summary = blade_summary(runs, f"the scene study's {length:g} D bed on the {floor} floor")
         summary.insert(0, "bed_length", length)
         summary.insert(1, "floor", floor)
-        if "floor_slip" in runs:
-            slip = runs.groupby(["n_s", "a_s", "b_s", "velocity"])["floor_slip"].mean()
-            keys = list(zip(summary["n_s"], summary["a_s"], summary["b_s"], summary["velocity"]))
-            summary["floor_slip_mean"] = slip.reindex(keys).to_numpy()
         parts.append(summary)
     return pd.concat(parts, ignore_index=True)
 

@@ -42,8 +42,16 @@ QUANTILE = 0.5 + CONFIDENCE / 2
 
 SHAPE = ["n_s", "a_s", "b_s", "velocity"]
 # what the summary gives each blade over its beds: the box's phi_s, the
-# roughness, the layer packing by the gap and by the mean surface height
-MEASURES = ("phi_s", "epsilon", "phi_layer_gap", "phi_layer_surface")
+# roughness, the layer packing by the gap and by the mean surface height, the
+# layer's solid height, and how far the bottom layer slid along the floor
+MEASURES = (
+    "phi_s",
+    "epsilon",
+    "phi_layer_gap",
+    "phi_layer_surface",
+    "layer_solid_height",
+    "floor_slip",
+)
 # the 95 % half-width of phi_s a blade should be known to (issue 16's target):
 # the summary says how many beds its measured spread needs for it
 TARGET_HALF_WIDTH = 0.01
