@@ -20,6 +20,7 @@ particle every EVERY steps. Against each body's place in the poured bed it print
   mean over the run bounds its saving at 1 / (1 - share).
 
 Usage: python benchmarks/bed_motion.py [--workdir DIR] [--beds N] [--length L]
+       [--floor smooth|rough]
 """
 
 import argparse
@@ -41,7 +42,7 @@ from powderbed.spreaders.blade import blade_run
 EVERY = 25_000  # steps between dumps (0.25 D of blade travel at 0.1 m/s)
 REST = 1.0e-3  # m/s
 BEHIND = 5.0  # D
-BLADE_TYPE = 4  # the blade's spheres after the bed's three rod types
+BLADE_TYPE = 4  # the blade's spheres after the bed's three rod types (the rough base's: 5)
 
 
 def dumping_deck(deck):
@@ -133,11 +134,16 @@ def main() -> None:
     parser.add_argument("--workdir", type=Path, default=None, help="reuses the runs it holds")
     parser.add_argument("--beds", type=int, default=len(SEEDS))
     parser.add_argument("--length", type=float, default=None, help="bed length (D); the config's")
+    parser.add_argument(
+        "--floor", choices=["smooth", "rough"], default=None, help="domain.floor; the config's"
+    )
     args = parser.parse_args()
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-motion-"))
     config = load_config(ROOT / "config/config.yaml")
     if args.length:
         config["domain"]["bed_length"] = args.length
+    if args.floor:
+        config["domain"]["floor"] = args.floor
     d = config["material"]["sphere_diameter"]
     print(f"beds and runs in {workdir}")
     for seed in SEEDS[: args.beds]:
