@@ -184,7 +184,9 @@ def test_a_bed_missing_without_a_reason_is_named_all_the_same():
     table = _sweep_table(best_margin=0.02, noise=0.002)
     table.loc[(table["n_s"] == 5.0) & (table["seed"] == 1), "phi_s"] = np.nan
     with pytest.warns(UserWarning, match="study's 20 D bed on the rough floor, the blade n_s = 5"):
-        sizes = finite_size_table(table.assign(bed_length=20.0, floor="rough"))
+        sizes = finite_size_table(
+            table.assign(bed_length=20.0, floor="rough", wall_seconds=1.0, ranks=1)
+        )
     assert sizes.set_index("n_s").loc[5.0, "missing_phi_s"] == "seed 1 (no reason recorded)"
     grains = table[table["n_s"].isin([0.5, 5.0])].assign(mix="grains")
     grains["spreader"] = np.where(grains["n_s"] == 5.0, "blade", "roller")
@@ -235,7 +237,7 @@ def _scene_runs(margins: dict) -> pd.DataFrame:
         edge = np.isinf(runs["n_s"])
         runs.loc[edge, "phi_s"] = runs.loc[runs["n_s"] == 5.0, "phi_s"].to_numpy() - margin
         runs["layer_solid_height"] = 2e-4 * runs["phi_s"]
-        parts.append(runs.assign(bed_length=length, floor=floor))
+        parts.append(runs.assign(bed_length=length, floor=floor, wall_seconds=length, ranks=2))
     return pd.concat(parts)
 
 
@@ -247,6 +249,9 @@ def test_the_scene_table_contrasts_each_scene_on_its_own_beds():
     assert blade.loc[10.0, "phi_s_vs_straight_edge"] == pytest.approx(0.14)
     assert blade.loc[20.0, "phi_s_vs_straight_edge"] == pytest.approx(0.05)
     assert list(table["floor"].unique()) == ["smooth"]
+    assert (
+        table.set_index("bed_length")["core_seconds_mean"] == 2 * table["bed_length"].to_numpy()
+    ).all()
 
 
 def test_a_scene_is_the_reference_s_only_when_its_interval_lies_within_0_01():

@@ -200,6 +200,8 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                             "floor_slip": 1e-4 if floor == "smooth" else 0.0,
                             "n_bodies": 40,
                             "n_bodies_layer": 120,
+                            "wall_seconds": 10.0 * length,
+                            "ranks": 1,
                             "box": [],
                             "type_volumes": {},
                             "type_union_volumes": {},
@@ -217,6 +219,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
         assert lead == pytest.approx([0.1, 0.04], abs=0.005)
     assert (blade["vs_straight_edge_pairing"] == "paired by bed").all()
     assert blade.loc[("smooth", 10.0), "floor_slip_mean"] == pytest.approx(1e-4)
+    assert blade.loc[("rough", 20.0), "core_seconds_mean"] == pytest.approx(200.0)
     compared = pd.read_csv(tmp_path / "results/tables/finite_size_vs_reference.csv")
     scenes = set(zip(compared["bed_length"], compared["floor"]))
     assert scenes == {(10.0, "smooth"), (10.0, "rough"), (20.0, "rough")}

@@ -15,7 +15,7 @@ import copy
 import numpy as np
 import pandas as pd
 
-from powderbed.analysis.sweep import blade_summary, difference
+from powderbed.analysis.sweep import SHAPE, blade_summary, difference
 from powderbed.config import scene, straight_edge
 from powderbed.spreaders.runs import SWEEP_COLUMNS
 
@@ -53,12 +53,17 @@ def study_blades(config: dict) -> pd.DataFrame:
 
 def finite_size_table(table: pd.DataFrame) -> pd.DataFrame:
     """`blade_summary` of each scene (the analysed runs, with `bed_length`
-    and `floor`)."""
+    and `floor`), and what a run of each blade cost there (`core_seconds_mean`:
+    LAMMPS's wall time times its ranks, over the beds): the default scene is
+    the cheapest that gives the reference's answer."""
     parts = []
     for (length, floor), runs in table.groupby(["bed_length", "floor"], sort=False):
         summary = blade_summary(runs, f"the scene study's {length:g} D bed on the {floor} floor")
         summary.insert(0, "bed_length", length)
         summary.insert(1, "floor", floor)
+        cost = (runs["wall_seconds"] * runs["ranks"]).groupby([runs[k] for k in SHAPE]).mean()
+        keys = pd.MultiIndex.from_frame(summary[SHAPE])
+        summary["core_seconds_mean"] = cost.reindex(keys).to_numpy()
         parts.append(summary)
     return pd.concat(parts, ignore_index=True)
 
