@@ -246,7 +246,7 @@ def test_a_lattice_on_a_rough_base_has_pi_over_6_down_to_its_bottom_layer(tmp_pa
     assert on_base["phi_s"] == pytest.approx(math.pi / 6, rel=5e-3)
     assert on_base["n_bodies"] == 6 * 6 * 6  # the base's spheres are not bodies
     assert on_base["n_bodies_layer"] == 6 * 6 * 8
-    assert on_base["floor"] == pytest.approx(D)
+    assert on_base["floor_height"] == pytest.approx(D)
     assert on_base["phi_layer_surface"] == pytest.approx(
         on_base["layer_solid_height"] / (on_base["mean_height"] - D), rel=1e-12
     )

@@ -154,7 +154,7 @@ def test_a_packing_without_contacts_is_said_and_measured_whole_on_request(tmp_pa
     bed = _contact_free(tmp_path, floor=5 * D)
     box = (np.array([[0, WIDTH], [0, 10 * D]]), (5 * D, 15 * D))
     alone = analyse_bed(bed, *box, n_samples=500)
-    assert alone["floor"] == pytest.approx(5 * D) and alone["n_airborne"] == 29
+    assert alone["floor_height"] == pytest.approx(5 * D) and alone["n_airborne"] == 29
     assert "29 of 30 bodies are airborne" in alone["warnings"][0]
     whole = analyse_bed(bed, *box, n_samples=500, all_bodies=True)
     assert whole["n_airborne"] == 0 and whole["n_bodies"] == 30 and not whole["warnings"]

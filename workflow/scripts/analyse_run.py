@@ -13,6 +13,10 @@ run = RunSummary.read(sm.input.summary)
 metrics = measure_spread(
     Path(sm.input.summary).parent, sm.params.analysis, sm.params.diameter, sm.input.bed
 )
+# a label (the rule's wildcards) must not be overwritten by a measure of the same name
+clash = set(sm.params.labels) & set(metrics)
+if clash:
+    raise ValueError(f"analyse_run: the labels {sorted(clash)} are also measures' names")
 for warning in metrics["warnings"]:
     print(f"warning: {warning}", file=sys.stderr)
 # one text column in the tables

@@ -186,7 +186,8 @@ def analyse_bed(
         "n_airborne": int(n_bodies_dumped - len(resting)),
         "n_airborne_layer": airborne_layer,
         "n_overflow": int(n_bodies_dumped - len(over_layer)),
-        "floor": layer_floor,
+        # the floor the layer's heights count from (m; `floor` is a scene's name in the tables)
+        "floor_height": layer_floor,
         "mean_height": float(h.mean()),
         "n_height_samples": int(len(h)),
         "box": box.tolist(),
