@@ -72,6 +72,21 @@ def test_one_bed_gives_no_interval_and_resolves_nothing():
     assert math.isnan(d["lo"]) and not distinguishable(d)
 
 
+def _run(seed: int, n_s: float, a_s: float, phi_s: float) -> dict:
+    """One analysed rod run of a synthetic sweep (b_s = a_s, V = 0.1 m/s)."""
+    return {
+        "mix": "rods",
+        "seed": seed,
+        "n_s": n_s,
+        "a_s": a_s,
+        "b_s": a_s,
+        "velocity": 0.1,
+        "phi_s": phi_s,
+        "epsilon": 0.7,
+        "n_bodies": 50,
+    }
+
+
 def _sweep_table(best_margin: float, noise: float, seeds=(1, 2, 3)) -> pd.DataFrame:
     """Three blades and the straight edge on the same beds: n_s = 5 above
     n_s = 2 by `best_margin`, the straight edge 0.12 below; a bed effect of
@@ -87,19 +102,7 @@ def _sweep_table(best_margin: float, noise: float, seeds=(1, 2, 3)) -> pd.DataFr
     for seed in seeds:
         bed = 0.1 * noise * rng.standard_normal()
         for (n_s, a_s), phi in blades.items():
-            rows.append(
-                {
-                    "mix": "rods",
-                    "seed": seed,
-                    "n_s": n_s,
-                    "a_s": a_s,
-                    "b_s": a_s,
-                    "velocity": 0.1,
-                    "phi_s": phi + bed + noise * rng.standard_normal(),
-                    "epsilon": 0.7,
-                    "n_bodies": 50,
-                }
-            )
+            rows.append(_run(seed, n_s, a_s, phi + bed + noise * rng.standard_normal()))
     return pd.DataFrame(rows)
 
 
@@ -307,19 +310,7 @@ def _hidden_sweep(lead: dict, beds: int, rng) -> pd.DataFrame:
         bed = 0.02 * rng.standard_normal()
         for n_s, above in [*lead.items(), (np.inf, 0.0)]:
             a_s = 1.0 if np.isinf(n_s) else 10.0
-            rows.append(
-                {
-                    "mix": "rods",
-                    "seed": seed,
-                    "n_s": n_s,
-                    "a_s": a_s,
-                    "b_s": a_s,
-                    "velocity": 0.1,
-                    "phi_s": 0.5 + above + bed + 0.01 * rng.standard_normal(),
-                    "epsilon": 0.7,
-                    "n_bodies": 50,
-                }
-            )
+            rows.append(_run(seed, n_s, a_s, 0.5 + above + bed + 0.01 * rng.standard_normal()))
     return pd.DataFrame(rows)
 
 

@@ -108,16 +108,17 @@ def check_config(config: dict) -> None:
 def _check_dam(config: dict) -> None:
     """The dam must leave a sphere's room under each spreader's lowest point
     (both mixes share it)."""
-    height = config["spreading"]["dam_height"]
-    for key, gap in (
-        ("spreading.gap", config["spreading"]["gap"]),
-        ("grain_study.gap", config["grain_study"]["gap"]),
-    ):
-        if height > gap - 1.0:
-            raise ConfigError(
-                f"spreading.dam_height = {height} D leaves less than one D under the spreader "
-                f"({key} = {gap} D): a sphere on the dam would be crushed against it"
-            )
+    for key in ("spreading.gap", "grain_study.gap"):
+        section, name = key.split(".")
+        _check_dam_room(config["spreading"]["dam_height"], config[section][name], key)
+
+
+def _check_dam_room(height: float, gap: float, gap_key: str, where: str = "") -> None:
+    if height > gap - 1.0:
+        raise ConfigError(
+            f"{where}spreading.dam_height = {height} D leaves less than one D under the "
+            f"spreader ({gap_key} = {gap} D): a sphere on the dam would be crushed against it"
+        )
 
 
 # the scene sections a floor of the scene study (`finite_size.floors`) may override
@@ -149,13 +150,12 @@ def _check_floors(config: dict) -> None:
                 f"finite_size.floors.{name}: domain.floor = {overrides['domain.floor']!r} "
                 "is neither smooth nor rough"
             )
-        gap = overrides.get("spreading.gap", config["spreading"]["gap"])
-        dam = overrides.get("spreading.dam_height", 0.0)
-        if dam > gap - 1.0:
-            raise ConfigError(
-                f"finite_size.floors.{name}: spreading.dam_height = {dam} D leaves less than "
-                f"one D under the spreader (gap {gap} D)"
-            )
+        _check_dam_room(
+            overrides.get("spreading.dam_height", config["spreading"]["dam_height"]),
+            overrides.get("spreading.gap", config["spreading"]["gap"]),
+            "spreading.gap",
+            f"finite_size.floors.{name}: ",
+        )
 
 
 def _check_window(config: dict) -> None:
