@@ -6,7 +6,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 
-.PHONY: setup run test test-fast lint config-docs benchmark benchmark-throughput benchmark-msa clean
+.PHONY: setup run test test-fast test-cluster lint config-docs benchmark benchmark-throughput benchmark-msa clean
 
 $(BIN)/powderbed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -22,10 +22,17 @@ run: setup
 # a test file per worker, so that a module fixture (the finished run of
 # tests/test_workflow.py) runs once
 test: setup
-	$(BIN)/pytest -q -n $(CORES) --dist loadfile
+	$(BIN)/pytest -q -n $(CORES) --dist loadfile -m "not cluster"
 
 test-fast: setup
-	$(BIN)/pytest -q -n $(CORES) --dist loadfile -m "not slow"
+	$(BIN)/pytest -q -n $(CORES) --dist loadfile -m "not slow and not cluster"
+
+# a one-node Slurm on this machine (as root: it installs Debian's slurm-wlm,
+# slurmdbd, munge and mariadb-server if missing), the tests marked cluster
+# through workflow/profiles/slurm, then Slurm stopped, also on a failure
+test-cluster: setup
+	trap 'tests/cluster/slurm.sh stop' EXIT; \
+	tests/cluster/slurm.sh start && $(BIN)/pytest -q -m cluster -s tests/test_cluster.py
 
 lint: setup
 	$(BIN)/ruff check src tests workflow/scripts benchmarks

@@ -3,6 +3,7 @@
 
 from snakemake.utils import min_version
 
+from powderbed.cluster import missing_slurm_settings
 from powderbed.dem.checkpoint import held_checkpoints, outside
 from powderbed.prepare import prepare_config
 
@@ -46,6 +47,26 @@ if "finite_size" in config:
 
 
 onstart:
+    # before the first job is submitted: Snakemake 9 does not pass
+    # --replace-workflow-config on to the jobs a cluster executor starts, so each
+    # would merge its config over config/config.yaml again and build other inputs
+    if (
+        workflow.executor_plugin.common_settings.non_local_exec
+        and workflow.config_settings.replace_workflow_config
+    ):
+        raise WorkflowError(
+            "--replace-workflow-config does not reach the jobs of the "
+            f"{workflow.executor_plugin.name} executor: give the config as an "
+            "overlay (--configfile FILE, merged over config/config.yaml) instead"
+        )
+    # on Slurm: a job without an account or partition would be billed to a
+    # guessed account or queued in the default partition
+    if workflow.executor_plugin.name == "slurm":
+        problems = missing_slurm_settings(
+            (job.rule.name, job.resources) for job in workflow.dag.needrun_jobs()
+        )
+        if problems:
+            raise WorkflowError("\n".join(problems))
     # deletes nothing: a checkpoint outside this config's runs may be another
     # config's killed run (paper.yaml's, an overlay's), which that config
     # resumes; a run deletes its own folder's checkpoint when its key changed

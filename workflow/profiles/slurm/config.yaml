@@ -1,18 +1,36 @@
-# SLURM profile (snakemake-executor-plugin-slurm: `pip install -e ".[cluster]"`)
+# Slurm profile (snakemake-executor-plugin-slurm: `pip install -e ".[cluster]"`)
 # for the paper's scale:
 #   snakemake --workflow-profile workflow/profiles/slurm --configfile config/paper.yaml
-# Set your account and partition below (or with --default-resources). Runtimes
-# are minutes, memory MB; DEM rules get `tasks` MPI ranks of one CPU each and
-# run LAMMPS under srun. The ranks come from the cost model (README,
-# results/tables/cost_model.csv); each DEM job's runtime too, when the config's
-# `run.throughputs` names a finished run's results/tables/throughputs.json
-# (twice its predicted core-hours over its ranks), else 12 h for a bed, 48 h for
-# a spreading run, 72 h for a shear run (workflow/rules: predicted_runtime).
+# Tested end to end on a one-node Slurm 22.05 with accounting (`make test-cluster`:
+# tests/test_cluster.py fills in the account and partition and cuts tasks and
+# memory to its node, and changes nothing else).
+#
+# What you set, for your cluster:
+# - slurm_account, slurm_partition (default-resources): the workflow refuses to
+#   submit while either is empty, naming it.
+# - tasks (set-resources) and set-threads: each DEM job's MPI ranks, one CPU each;
+#   keep the two equal. The walltime of a DEM job is its predicted core-hours over
+#   its threads (below).
+# - mem_mb: a job's memory in MB, for the whole job (all its ranks). A DEM job
+#   needs about 0.85 GB for Snakemake and its Python driver, and per rank about
+#   50 MB plus 1.3 kB per atom of the rank (peak RSS measured: docs/performance.md,
+#   "Memory of a job"). The values below are at least twice that for the paper config's
+#   largest jobs (beds and spreading runs of about a million atoms, shear runs
+#   of 21,600) on the ranks below; scale them with the ranks and the atoms.
+# - mpi: how a DEM job launches LAMMPS inside its allocation. The lammps wheel's
+#   MPICH talks to Slurm over PMI-2, so srun is told so: a cluster whose default
+#   (MpiDefault) is none or pmix would otherwise start each rank as a lone
+#   1-rank run.
+# Runtimes are minutes. Each DEM job's runtime is the cost model's prediction
+# when the config's `run.throughputs` names a finished run's
+# results/tables/throughputs.json (twice its predicted core-hours over its
+# threads, at least 10 min), else 12 h for a bed, 48 h for a spreading run, 72 h
+# for a shear run (workflow/rules/common.smk: predicted_runtime).
 executor: slurm
 jobs: 200
 latency-wait: 60
-# a job SLURM kills (node failure, walltime) is resubmitted and resumes from
-# its last checkpoint (run.checkpoint_steps)
+# a job Slurm ends (walltime: TIMEOUT, node failure) is resubmitted and resumes
+# from its last checkpoint (run.checkpoint_steps); tested with a 1-minute walltime
 retries: 3
 rerun-incomplete: true
 default-resources:
@@ -29,23 +47,25 @@ set-resources:
   rainfall_bed:
     tasks: 16
     cpus_per_task: 1
-    mpi: srun
-    mem_mb: 16000
+    mpi: srun --mpi=pmi2
+    mem_mb: 8000
   spread_blade:
     tasks: 8
     cpus_per_task: 1
-    mpi: srun
+    mpi: srun --mpi=pmi2
     mem_mb: 8000
   spread_roller:
     tasks: 8
     cpus_per_task: 1
-    mpi: srun
+    mpi: srun --mpi=pmi2
     mem_mb: 8000
   shear_flow:
     tasks: 16
     cpus_per_task: 1
-    mpi: srun
-    mem_mb: 16000
+    mpi: srun --mpi=pmi2
+    mem_mb: 4000
+  # not measured at the paper's scale: the Voronoi analysis of a bed of a
+  # million spheres
   analyse_run:
     runtime: 60
     mem_mb: 8000
