@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import cKDTree
+from scipy.spatial.distance import cdist
 
 from powderbed.grains.voxels import Cells
 
@@ -200,8 +201,11 @@ def dense_greedy_cover(cells: Cells, smoothing: float) -> SphereSet:
 
 
 def _dense_cover(points, left, centres, radii) -> list[int]:
-    """Greedy over the full membership matrix; `left` is updated in place."""
-    m = ((points[:, None, :] - centres[None, :, :]) ** 2).sum(axis=2) <= radii[None, :] ** 2
+    """Greedy over the full membership matrix; `left` is updated in place.
+    The matrix is built a block of rows at a time: the squared distances of
+    all rows at once took 12.5 GB for a 30-cell capsule."""
+    blocks = np.array_split(points, max(1, len(points) // 1024))
+    m = np.concatenate([cdist(b, centres, "sqeuclidean") <= radii**2 for b in blocks])
     chosen = []
     while left.any():
         gains = m[left].sum(axis=0)
