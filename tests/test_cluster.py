@@ -17,6 +17,7 @@ import yaml
 from powderbed.cluster import SLURM_KEYS, missing_slurm_settings
 from powderbed.fidelity import load_config
 from tests.conftest import ROOT
+from tests.workflow_run import job_counts
 
 # tests/cluster/slurm.sh's account and partition
 ACCOUNT, PARTITION = "powderbed-test", "powderbed"
@@ -48,8 +49,7 @@ def workflow(workdir: Path, *args: str, overlays=()) -> subprocess.CompletedProc
 def planned_jobs(workdir: Path) -> dict[str, int]:
     proc = workflow(workdir, "--dry-run", "--cores", "2")
     assert proc.returncode == 0, proc.stderr + proc.stdout
-    table = (proc.stdout + proc.stderr).split("Job stats:")[1]
-    return {m[0]: int(m[1]) for m in re.findall(r"^(\w+)\s+(\d+)$", table, re.M) if m[0] != "total"}
+    return job_counts(proc.stdout + proc.stderr)
 
 
 def cluster_profile(directory: Path, **set_resources: dict) -> Path:

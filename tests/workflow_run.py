@@ -50,8 +50,12 @@ def planned_jobs(
     """Job counts by rule of a dry run (`env`: of another environment) of `targets` (all)."""
     proc = snakemake(workdir, config, "--dry-run", "--cores", "2", *targets, env=env)
     assert proc.returncode == 0, proc.stderr + proc.stdout
-    text = proc.stdout + proc.stderr
-    if "Nothing to be done" in text:
+    return job_counts(proc.stdout + proc.stderr)
+
+
+def job_counts(dry_run: str) -> dict[str, int]:
+    """Job counts by rule from a dry run's output ("Job stats")."""
+    if "Nothing to be done" in dry_run:
         return {}
-    table = text.split("Job stats:")[1]
+    table = dry_run.split("Job stats:")[1]
     return {m[0]: int(m[1]) for m in re.findall(r"^(\w+)\s+(\d+)$", table, re.M) if m[0] != "total"}
