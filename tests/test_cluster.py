@@ -7,7 +7,6 @@ refused before anything is submitted."""
 
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
@@ -17,7 +16,7 @@ import yaml
 from powderbed.cluster import SLURM_KEYS, missing_slurm_settings
 from powderbed.fidelity import load_config
 from tests.conftest import ROOT
-from tests.workflow_run import job_counts
+from tests.workflow_run import SNAKEMAKE_COMMAND, job_counts, snakemake
 
 # tests/cluster/slurm.sh's account and partition
 ACCOUNT, PARTITION = "powderbed-test", "powderbed"
@@ -36,10 +35,9 @@ TIMING = re.compile(r"second|hour|minute|throughput|wall|elapsed|resumed_from")
 
 def workflow(workdir: Path, *args: str, overlays=()) -> subprocess.CompletedProcess:
     """Snakemake on the test config's overlays (and `overlays`), in `workdir`."""
-    command = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
     configs = [*OVERLAYS, *overlays]
     return subprocess.run(
-        [*command, "--directory", str(workdir), "--configfile", *configs, *args],
+        [*SNAKEMAKE_COMMAND, "--directory", str(workdir), "--configfile", *configs, *args],
         capture_output=True,
         text=True,
         cwd=ROOT,
@@ -246,17 +244,9 @@ def test_a_profile_without_an_account_or_partition_is_refused_before_any_submiss
 def test_a_whole_config_that_replaces_the_default_is_refused_before_any_submission(tmp_path):
     """As the other workflow tests run a whole config: valid, but its jobs
     on a cluster would not see it."""
-    whole = tmp_path / "whole.yaml"
-    whole.write_text(yaml.safe_dump(load_config(ROOT / "config/config.yaml", *OVERLAYS)))
     profile = cluster_profile(tmp_path / "profile")
-    command = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
-    proc = subprocess.run(
-        [*command, "--directory", str(tmp_path), "--configfile", str(whole)]
-        + ["--replace-workflow-config", "--workflow-profile", str(profile)],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+    whole = load_config(ROOT / "config/config.yaml", *OVERLAYS)
+    proc = snakemake(tmp_path, whole, "--workflow-profile", str(profile))
     assert proc.returncode != 0 and "--replace-workflow-config does not reach" in proc.stderr
     assert "submitted with SLURM jobid" not in proc.stderr + proc.stdout
 

@@ -12,16 +12,10 @@ from powderbed.config import blade_runs
 from powderbed.fidelity import load_config
 from tests.conftest import ROOT, TEST_CONFIG
 
+SNAKEMAKE_COMMAND = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
 # the tests pass whole configs (TEST_CONFIG, or one merged from the overlays):
 # each replaces the default the Snakefile would merge it over
-SNAKEMAKE = [
-    sys.executable,
-    "-m",
-    "snakemake",
-    "--snakefile",
-    str(ROOT / "Snakefile"),
-    "--replace-workflow-config",
-]
+SNAKEMAKE = [*SNAKEMAKE_COMMAND, "--replace-workflow-config"]
 # the paper's scale as Snakemake builds it: its overlay over the default
 PAPER_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/paper.yaml")
 # the rod sweep's runs: every blade (the sweep's rows, the straight edge at

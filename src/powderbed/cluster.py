@@ -16,8 +16,8 @@ PROFILE = "workflow/profiles/slurm/config.yaml"
 
 def missing_slurm_settings(jobs: Iterable[tuple[str, Mapping]]) -> list[str]:
     """One message per key of SLURM_KEYS that some job to run (rule name,
-    resources) leaves unset or empty, naming the key, a rule that lacks it
-    and where to set it."""
+    resources) leaves unset or empty, naming the key, how many jobs and which
+    rules lack it, and where to set it."""
     lacking: dict[str, list[str]] = {key: [] for key in SLURM_KEYS}
     for rule, resources in jobs:
         for key in SLURM_KEYS:

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A one-node Slurm on this machine, for `make test-cluster`: munge, MariaDB,
 # slurmdbd, slurmctld and slurmd, started as plain daemons (no systemd, as in a
-# container), with an account and a partition the test config's overlay names.
+# container), with the account and partition tests/test_cluster.py gives its
+# copy of the workflow's Slurm profile.
 #
 #   tests/cluster/slurm.sh start   install what is missing, start what is not running
 #   tests/cluster/slurm.sh stop    end the daemons this script started (by their pids)
@@ -192,10 +193,11 @@ stop() { # the daemons in the reverse order of their start, each by the pid it w
             local pid
             pid="$(cat "$pidfile")"
             kill "$pid"
-            for ((i = 0; i < 60 && $(kill -0 "$pid" 2>/dev/null && echo 1 || echo 0); i++)); do
+            for ((i = 0; i < 60; i++)); do # 30 s to end, then killed
+                kill -0 "$pid" 2>/dev/null || break
                 sleep 0.5
             done
-            kill -0 "$pid" 2>/dev/null && kill -9 "$pid"
+            if kill -0 "$pid" 2>/dev/null; then kill -9 "$pid"; fi
             log "stopped $daemon ($pid)"
         fi
         rm -f "$pidfile"
