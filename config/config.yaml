@@ -153,3 +153,4 @@ finite_size:                # `snakemake finite_size`, the scene study: blades o
   blades:                   # besides the straight edge
     - {n_s: 5.0, a_s: 10.0, b_s: 10.0}
   seeds: [101, 102, 103]    # replicate beds of every length and floor
+  frames: 48                # dumps along each run: the heap at the box, the bed's motion ahead of the blade

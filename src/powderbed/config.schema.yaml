@@ -802,8 +802,18 @@ properties:
       there is no `finite_size` target)
     type: object
     additionalProperties: false
-    required: [lengths, floors, reference_floor, velocities, blades, seeds]
+    required: [lengths, floors, reference_floor, velocities, blades, seeds, frames]
     properties:
+      frames:
+        description: >-
+          frames each of the study's runs dumps along the way (`frames/frame.{step}.dump`,
+          evenly over its steps): the heap's height as its front crosses the box, and how far
+          the bed's bottom layer moved before the blade reached it, are measured on them.
+          The more frames, the closer the frame to the crossing (the heap's front moves
+          about bed_length / frames between two)
+        x-unit: "-"
+        type: integer
+        minimum: 10
       lengths:
         description: >-
           bed lengths at the default width; `analysis.box.y` scales with length /

@@ -51,6 +51,12 @@ def frames_output(run):
     return {"frames": directory(f"{run}/frames")} if SNAPSHOTS else {}
 
 
+def frames_input(run):
+    """A spreading run's frames as the input of its analysis, when it has any:
+    the heap's measures (powderbed.analysis.heap) are taken on them."""
+    return {"frames": f"{run}/frames"} if SNAPSHOTS else {}
+
+
 # every row of the sweep table, and the straight edge at each of its V, is one
 # blade run on every rod bed
 BLADE_RUNS = Paramspace(blade_runs(config).astype(float))

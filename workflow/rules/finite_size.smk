@@ -41,6 +41,7 @@ rule finite_size_spread:
         bed_dump=f"{FINITE_SIZE_RUN}/bed.dump",
         bed=f"{FINITE_SIZE_RUN}/bed.json",
     output:
+        frames=directory(f"{FINITE_SIZE_BLADE}/frames"),
         dump=f"{FINITE_SIZE_BLADE}/final.dump",
         summary=f"{FINITE_SIZE_BLADE}/run.json",
     log:
@@ -59,7 +60,7 @@ rule finite_size_spread:
         domain=finite_size_scene("domain"),
         spreading=finite_size_scene("spreading"),
         blade=config["blade"],
-        run=RUN_SETTINGS,
+        run={**RUN_SETTINGS, "snapshots": config["finite_size"]["frames"]},
         active_window=active_window(finite_size_scene("analysis")),
         row=lambda w: {
             k: float(getattr(w, k)) for k in ("n_s", "a_s", "b_s", "velocity")
@@ -69,11 +70,13 @@ rule finite_size_spread:
 
 
 rule finite_size_analyse:
-    """phi_s, epsilon, the layer packing and the floor slip of one run, in its scene's box."""
+    """phi_s, epsilon, the layer packing, the floor slip and the heap (on the
+    run's frames) of one run, in its scene's box."""
     input:
         dump=f"{FINITE_SIZE_BLADE}/final.dump",
         summary=f"{FINITE_SIZE_BLADE}/run.json",
         bed=f"{FINITE_SIZE_RUN}/bed.dump",
+        frames=f"{FINITE_SIZE_BLADE}/frames",
     output:
         f"{FINITE_SIZE_BLADE}/metrics.json",
     log:

@@ -81,6 +81,7 @@ rule spread_roller:
 rule analyse_run:
     """phi_s (radical Voronoi) and epsilon (Eq. 11) of one spread bed."""
     input:
+        **frames_input("results/spreading/{mix}/seed{seed}/{run}"),
         dump="results/spreading/{mix}/seed{seed}/{run}/final.dump",
         summary="results/spreading/{mix}/seed{seed}/{run}/run.json",
         # the poured bed: how far the run slid it along the floor

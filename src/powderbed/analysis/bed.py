@@ -21,7 +21,8 @@ CONTACT_GAP = 0.1
 IN_FLIGHT_LIMIT = 0.1
 
 
-def _period(bed: Bed) -> float | None:
+def period_x(bed: Bed) -> float | None:
+    """The bed's period along x (m), None if x is not periodic."""
     return float(bed.box[0][1] - bed.box[0][0]) if bed.periodic[0] else None
 
 
@@ -90,7 +91,7 @@ def analyse_bed(
         resting = everything.loc[~is_base, "body"].unique()
     else:
         tolerance = CONTACT_GAP * everything["radius"].mean()
-        resting = resting_bodies(everything, _period(bed), tolerance, floor)
+        resting = resting_bodies(everything, period_x(bed), tolerance, floor)
         resting = resting[~np.isin(resting, base_bodies)]
     base = everything[is_base]
     # the layer's heights count from the floor the bed lies on
@@ -125,7 +126,7 @@ def analyse_bed(
         trim = 0.15 * (y1 - y0)
         footprint = np.array([bed.box[0], [y0 + trim, y1 - trim]])
     xy = sample_grid(tuple(footprint[0]), tuple(footprint[1]), n_samples)
-    h = surface_heights(xyz, r, xy, _period(bed))
+    h = surface_heights(xyz, r, xy, period_x(bed))
     z_top = z_range[1]
     if z_top is None:
         z_top = h.mean() - (4.0 * r.max() if depth is None else depth)
@@ -143,8 +144,8 @@ def analyse_bed(
     by_body = pd.DataFrame({"body": s["body"], "cell": cells, "inside": inside}).groupby("body")
     wholly_inside = by_body["inside"].all()
     chosen = wholly_inside.index[wholly_inside.to_numpy()]
-    volumes = body_volumes(s, _period(bed), type_volumes)
-    unions = volumes if type_volumes is None else body_volumes(s, _period(bed), None)
+    volumes = body_volumes(s, period_x(bed), type_volumes)
+    unions = volumes if type_volumes is None else body_volumes(s, period_x(bed), None)
     if mean_volume is None:
         mean_volume = float(volumes.mean())
 
@@ -224,6 +225,20 @@ def layer_packing(
     }
 
 
+def floor_bodies(bed: Bed, floor: float, base_type: int | None) -> pd.Series:
+    """The centre y (m) of each body that lies on the floor: its lowest
+    sphere within CONTACT_GAP of radius of `floor` (the wall, or the rough
+    base's top), by body id; the base's spheres are not bodies."""
+    s = bed.spheres
+    if base_type is not None:
+        s = s[s["type"] != base_type]
+    s = s[s["body"] > 0]
+    lowest = (s["z"] - s["radius"]).groupby(s["body"]).min()
+    tolerance = CONTACT_GAP * s["radius"].mean()
+    centre = s.groupby("body")["y"].mean()
+    return centre[lowest < floor + tolerance]
+
+
 def floor_slip(
     poured: Bed, spread: Bed, box_y: tuple[float, float], floor: float, base_type: int | None
 ) -> dict:
@@ -235,17 +250,7 @@ def floor_slip(
     bed (issue 28); a floor that holds it keeps this near 0. NaN (with
     `n_floor_slip` 0) where no such body is left."""
 
-    def on_floor(bed: Bed) -> pd.DataFrame:
-        s = bed.spheres
-        if base_type is not None:
-            s = s[s["type"] != base_type]
-        s = s[s["body"] > 0]
-        lowest = (s["z"] - s["radius"]).groupby(s["body"]).min()
-        tolerance = CONTACT_GAP * s["radius"].mean()
-        centre = s.groupby("body")["y"].mean()
-        return centre[lowest < floor + tolerance]
-
-    before, after = on_floor(poured), on_floor(spread)
+    before, after = floor_bodies(poured, floor, base_type), floor_bodies(spread, floor, base_type)
     before = before[(before >= box_y[0]) & (before <= box_y[1])]
     both = before.index.intersection(after.index)
     moved = after.loc[both] - before.loc[both]
@@ -253,6 +258,14 @@ def floor_slip(
         "floor_slip": float(moved.median()) if len(both) else np.nan,
         "n_floor_slip": int(len(both)),
     }
+
+
+def run_floor(run: RunSummary, diameter: float) -> tuple[float, int | None]:
+    """What a run's bed rests on: the floor's height (m; the rough base's
+    top, or the wall at 0) and the base's atom type (None on the wall)."""
+    if run.inputs["domain.floor"] == "rough":
+        return BASE_HEIGHT * diameter, base_type(len(run.type_volumes))
+    return 0.0, None
 
 
 def measure_spread(
@@ -269,11 +282,9 @@ def measure_spread(
     bed = read_dump(Path(run_folder) / FINAL_DUMP)
     box = analysis["box"]
     pass_end = run.inputs["domain.bed_length"] + run.inputs["spreading.travel_beyond_bed"]
-    rough = run.inputs["domain.floor"] == "rough"
-    base = base_type(len(run.type_volumes)) if rough else None
+    floor, base = run_floor(run, diameter)
     slip = {}
     if bed_dump is not None:
-        floor = BASE_HEIGHT * diameter if rough else 0.0
         y = np.array(box["y"]) * diameter
         slip = floor_slip(read_dump(bed_dump), bed, (y[0], y[1]), floor, base)
     return slip | analyse_bed(

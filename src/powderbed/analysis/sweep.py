@@ -50,7 +50,11 @@ MEASURES = (
     "phi_layer_gap",
     "phi_layer_surface",
     "layer_solid_height",
+    "n_overflow",
     "floor_slip",
+    # measured on runs with frames (powderbed.analysis.heap)
+    "heap_height",
+    "slip_ahead",
 )
 # the 95 % half-width of phi_s a blade should be known to (issue 16's target):
 # the summary says how many beds its measured spread needs for it

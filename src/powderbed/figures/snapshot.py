@@ -12,6 +12,7 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
+from powderbed.analysis.heap import spreader_travel  # noqa: E402
 from powderbed.dem.dump import Bed, read_dump  # noqa: E402
 from powderbed.spreaders.blade import BladeProfile  # noqa: E402
 
@@ -215,10 +216,9 @@ def plot_frames(dumps: list[Path], metrics: dict, path: Path | str) -> None:
     beds = [read_dump(dump) for dump in dumps]
     dt = metrics["timestep"]
     first = beds[-1].step - metrics["steps"]
-    pass_steps = int(np.ceil(metrics["duration"] / dt))
     rows = []
     for bed in beds:
-        moved = min(bed.step - first, pass_steps) * dt * metrics["velocity"]
+        moved = spreader_travel(metrics, bed.step - first)
         at = {k: v for k, v in metrics.items() if k not in ("box", "mean_height")}
         rows.append(
             (bed, {**at, "spreader_travel": moved}, f"t = {1e3 * (bed.step - first) * dt:.2f} ms")
