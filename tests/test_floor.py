@@ -3,9 +3,10 @@
 
 import numpy as np
 import pytest
-from conftest import ROD_SCENE, D, pour_rod_bed, rod_blade_run
+from conftest import ROD_SCENE, TEST_CONFIG, D, pour_rod_bed, rod_blade_run
 
 from powderbed.analysis.bed import measure_spread
+from powderbed.analysis.heap import measure_heap
 from powderbed.dem.base import rough_base
 from powderbed.dem.dump import read_dump
 from powderbed.dem.summaries import BedSummary
@@ -54,21 +55,32 @@ def test_a_rough_base_holds_the_bottom_layer_the_smooth_wall_lets_slide(
     """The same pour and blade on both floors: on the smooth wall the heap
     pushes the bottom layer of the box along it by D or more; on the rough
     base it moves less than 0.5 D (issue 28's bound for the default scene).
-    The base is still where it was placed when the run ends."""
+    Seen on the runs' frames, the smooth wall lets the bottom layer slide
+    before the blade reaches it, the base holds it, and the heap runs ahead
+    of the blade into the box. The base is still where it was placed when
+    the run ends."""
     from powderbed.spreaders.blade import blade_run
 
-    slip = {}
+    slip, ahead = {}, {}
     for name, bed, domain in (
         ("smooth", rod_bed, ROD_SCENE["domain"]),
         ("rough", rough_bed, ROUGH),
     ):
         run = tmp_path / name
-        blade_run(**rod_blade_run(bed, run, domain=domain))
+        frames = {**TEST_CONFIG["run"], "snapshots": 12}
+        blade_run(**rod_blade_run(bed, run, domain=domain, run=frames))
         measured = measure_spread(run, ANALYSIS, D, bed / "bed.dump")
         assert measured["n_floor_slip"] >= 10
         slip[name] = measured["floor_slip"] / D
+        heap = measure_heap(run, ANALYSIS, D, bed / "bed.dump")
+        assert heap["n_slip_ahead"] >= 10
+        ahead[name] = heap["slip_ahead"] / D
+        box_start = ANALYSIS["box"]["y"][0] * D
+        assert heap["heap_front_y"] >= box_start > heap["heap_spreader_y"]
+        print(name, slip[name], heap)
     assert slip["smooth"] > 1.0
     assert abs(slip["rough"]) < 0.5
+    assert ahead["smooth"] > ahead["rough"] and abs(ahead["rough"]) < 0.5
     summary = BedSummary.read(rough_bed / "bed.json")
     np.testing.assert_array_equal(
         _base_centres(tmp_path / "rough" / "final.dump", summary.base_type),

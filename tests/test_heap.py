@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from powderbed.analysis.heap import heap_at_box, heap_front, slip_ahead, spreader_travel
+from powderbed.analysis.heap import heap_at_box, heap_span, slip_ahead, spreader_travel
 from powderbed.dem.dump import Bed
 
 D = 1e-4
@@ -42,24 +42,27 @@ def test_the_spreader_moves_at_v_through_the_pass_then_stands():
     assert spreader_travel(SUMMARY, 10**6) == pytest.approx(0.04 * V)
 
 
-def test_the_front_is_where_the_surface_ahead_comes_down_to_the_level():
+def test_the_heap_is_the_first_run_of_high_surface_ahead_of_the_spreader():
     y = np.arange(20.0)
-    profile = np.where((y >= 5) & (y < 9), 6.0, 2.0)
-    assert heap_front(y, profile, spreader_y=4.5, level=3.0) == 9.0
+    # under the head (5-6) the surface is low, the heap leans on its front (7-10)
+    profile = np.where((y >= 7) & (y < 11), 6.0, 2.0)
+    assert heap_span(y, profile, spreader_y=4.5, level=3.0) == (7.0, 10.0)
     # a heap over the whole bed ahead ends at its last point
-    assert heap_front(y, np.full(20, 6.0), spreader_y=4.5, level=3.0) == 19.0
+    assert heap_span(y, np.full(20, 6.0), spreader_y=4.5, level=3.0) == (5.0, 19.0)
+    # behind the spreader is not the heap; no heap yet
+    assert heap_span(y, np.where(y < 4, 6.0, 2.0), spreader_y=4.5, level=3.0) is None
 
 
 def heap_frames() -> tuple[Bed, list[Bed]]:
     """A bed 3 D thick; frames every 20,000 steps (2 D of the spreader's
-    travel) with a heap 4 D higher than the bed over the 6 D ahead of the
-    spreader, and a layer 1 D thick behind it."""
+    travel) with the layer 1 D thick behind and under the spreader's head
+    (to 2 D ahead of it) and a heap 4 D higher than the bed over the next 4 D."""
     poured = bed([lattice(0, LENGTH, 3)], 0)
     frames = []
     for step in range(0, 200_001, 20_000):
-        at = spreader_travel(SUMMARY, step) / D
-        parts = [lattice(0, int(at), 1), lattice(int(at), int(at) + 6, 7)]
-        parts.append(lattice(int(at) + 6, LENGTH, 3))
+        at = round(spreader_travel(SUMMARY, step) / D)
+        parts = [lattice(0, at + 2, 1), lattice(at + 2, at + 6, 7)]
+        parts.append(lattice(at + 6, LENGTH, 3))
         frames.append(bed(parts, step))
     return poured, frames
 

@@ -22,9 +22,9 @@ from powderbed.dem.summaries import RunSummary
 # the spheres' caps
 PROFILE_STEP = 0.5
 ACROSS, ALONG = 8, 2
-# the heap's front is where the surface ahead of the spreader comes down to
-# within this of the poured bed's mean surface, in D: a body's height, so
-# that the bed's own roughness (epsilon about 0.7 D) is not taken for a heap
+# the heap is the surface ahead of the spreader at least this above the
+# poured bed's mean surface, in D: a body's height, so that the bed's own
+# roughness (epsilon about 0.7 D) is not taken for a heap
 HEAP_RISE = 1.0
 
 
@@ -51,13 +51,21 @@ def surface_profile(bed: Bed, y: np.ndarray, step: float) -> np.ndarray:
     return heights.reshape(len(y), ALONG * ACROSS).mean(axis=1)
 
 
-def heap_front(y: np.ndarray, profile: np.ndarray, spreader_y: float, level: float) -> float:
-    """The heap's front (m): the first cell `y` ahead of the spreader's
-    lowest point where the surface `profile` is below `level`; the last `y`
-    if it never is (the heap spans the bed)."""
-    ahead = y > spreader_y
-    below = ahead & (profile < level)
-    return float(y[np.argmax(below)]) if below.any() else float(y[-1])
+def heap_span(
+    y: np.ndarray, profile: np.ndarray, spreader_y: float, level: float
+) -> tuple[float, float] | None:
+    """The heap (its first and last cell `y`, m): the first run of cells
+    ahead of the spreader's lowest point whose surface `profile` is at or
+    above `level`. Under the spreader's head, just ahead of its lowest
+    point, the surface lies lower; the heap leans on the head's front. None
+    if no cell ahead reaches the level (no heap yet)."""
+    high = (y > spreader_y) & (profile >= level)
+    if not high.any():
+        return None
+    start = int(np.argmax(high))
+    low = ~high[start:]
+    end = start + (int(np.argmax(low)) if low.any() else len(low)) - 1
+    return float(y[start]), float(y[end])
 
 
 def heap_at_box(
@@ -69,13 +77,13 @@ def heap_at_box(
     floor: float,
     diameter: float,
 ) -> dict:
-    """The heap at the first frame whose heap front has reached the box's
-    near end `box_y[0]`: its height (`heap_height`, m above `floor`: the
-    highest point of the surface profile from the spreader's lowest point to
-    the front), where its front and the spreader were (`heap_front_y`,
-    `heap_spreader_y`, m) and the frame's step. The front is where the
-    surface comes down to `HEAP_RISE` D above the poured bed's mean surface
-    over the box. NaN if no frame shows the front there."""
+    """The heap (`heap_span`) at the first frame whose heap front has
+    reached the box's near end `box_y[0]`: its height (`heap_height`, m
+    above `floor`: the highest point of its surface profile), where its
+    front (its last cell) and the spreader's lowest point were
+    (`heap_front_y`, `heap_spreader_y`, m) and the frame's step. The heap is
+    the surface ahead of the spreader `HEAP_RISE` D or more above the poured
+    bed's mean surface over the box. NaN if no frame shows it there."""
     step = PROFILE_STEP * diameter
     y = np.arange(poured.box[1][0], poured.box[1][1], step)
     in_box = (y >= box_y[0]) & (y + step <= box_y[1])
@@ -88,12 +96,12 @@ def heap_at_box(
     for frame in sorted(frames, key=lambda b: b.step):
         at = start_y + spreader_travel(summary, frame.step - first_step)
         profile = surface_profile(frame, y, step)
-        front = heap_front(y, profile, at, level)
-        if front >= box_y[0]:
-            under = (y >= at) & (y <= front)
+        span = heap_span(y, profile, at, level)
+        if span is not None and span[1] >= box_y[0]:
+            heap = (y >= span[0]) & (y <= span[1])
             return {
-                "heap_height": float(profile[under].max()) - floor,
-                "heap_front_y": front,
+                "heap_height": float(profile[heap].max()) - floor,
+                "heap_front_y": span[1],
                 "heap_spreader_y": at,
                 "heap_step": int(frame.step),
             }
