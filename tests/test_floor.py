@@ -72,6 +72,9 @@ def test_a_rough_base_holds_the_bottom_layer_the_smooth_wall_lets_slide(
         measured = measure_spread(run, ANALYSIS, D, bed / "bed.dump")
         assert measured["n_floor_slip"] >= 10
         slip[name] = measured["floor_slip"] / D
+        # the lifted box is the box less its bottom layer (on this thin
+        # layer it may hold no whole body)
+        assert measured["n_bodies_lifted"] <= measured["n_bodies"]
         heap = measure_heap(run, ANALYSIS, D, bed / "bed.dump")
         assert heap["n_slip_ahead"] >= 10
         ahead[name] = heap["slip_ahead"] / D

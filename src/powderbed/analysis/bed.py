@@ -17,6 +17,13 @@ from powderbed.dem.summaries import RunSummary, base_type
 # mean sphere radius (a settled contact overlaps; a flowing one may just part)
 CONTACT_GAP = 0.1
 # more of the bodies over the layer than this in flight when the bed is
+# [D]: `phi_s_lifted`'s box starts this far above the floor, leaving the
+# bottom layer out. On a flat wall the void between the wall and the bottom
+# layer lies wholly in that layer's cells; on the rough base the base's cells
+# (not measured) take part of it. The paper's box starts at the wall, so
+# phi_s does; phi_s_lifted is how floors compare alike (docs/results.md: the
+# wall layer lowers the smooth wall's phi_s by about 0.03 on the 24 D bed).
+WALL_LAYER = 1.0
 # measured: the layer has not come to rest (spreading.settle_time)
 IN_FLIGHT_LIMIT = 0.1
 
@@ -277,7 +284,8 @@ def measure_spread(
     over the mix, the floor the scene's wall at z = 0 (under the rough base,
     if the run has one), the layer packing over the run's gap, the overflow
     beyond where the pass ended; with the poured bed's `bed_dump`, how far
-    the bed slid along the floor (`floor_slip`)."""
+    the bed slid along the floor (`floor_slip`); and phi_s again with the
+    box's bottom WALL_LAYER above the floor (`phi_s_lifted`)."""
     run = RunSummary.read(Path(run_folder) / RUN_SUMMARY)
     bed = read_dump(Path(run_folder) / FINAL_DUMP)
     box = analysis["box"]
@@ -287,17 +295,31 @@ def measure_spread(
     if bed_dump is not None:
         y = np.array(box["y"]) * diameter
         slip = floor_slip(read_dump(bed_dump), bed, (y[0], y[1]), floor, base)
-    return slip | analyse_bed(
-        bed,
-        footprint=np.array([bed.box[0], np.array(box["y"]) * diameter]),
-        depth=box["depth_below_surface"] * diameter,
-        n_samples=analysis["height_samples"],
-        type_volumes=run.type_volumes,
-        mean_volume=run.mean_body_volume,
-        floor=0.0,
-        gap=run.inputs["spreading.gap"] * diameter,
-        bed_end=pass_end * diameter,
-        base_type=base,
+
+    def in_box(bottom: float) -> dict:
+        return analyse_bed(
+            bed,
+            footprint=np.array([bed.box[0], np.array(box["y"]) * diameter]),
+            z_range=(bottom, None),
+            depth=box["depth_below_surface"] * diameter,
+            n_samples=analysis["height_samples"],
+            type_volumes=run.type_volumes,
+            mean_volume=run.mean_body_volume,
+            floor=0.0,
+            gap=run.inputs["spreading.gap"] * diameter,
+            bed_end=pass_end * diameter,
+            base_type=base,
+        )
+
+    lifted = in_box(floor + WALL_LAYER * diameter)
+    return (
+        slip
+        | in_box(0.0)
+        | {
+            "phi_s_lifted": lifted["phi_s"],
+            "phi_s_lifted_missing": lifted["phi_s_missing"],
+            "n_bodies_lifted": lifted["n_bodies"],
+        }
     )
 
 

@@ -46,6 +46,7 @@ SHAPE = ["n_s", "a_s", "b_s", "velocity"]
 # layer's solid height, and how far the bottom layer slid along the floor
 MEASURES = (
     "phi_s",
+    "phi_s_lifted",
     "epsilon",
     "phi_layer_gap",
     "phi_layer_surface",

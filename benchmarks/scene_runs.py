@@ -1,0 +1,98 @@
+"""The scene study's record across machines: every analysed run of
+`snakemake finite_size` (its `metrics.json`) as a row of
+docs/scene_study/runs.csv, then the study's tables from every row recorded.
+
+The study takes more core-hours than one sitting on one machine has, and a
+new machine starts with an empty `results/`. So each sitting records the
+runs it finished, a row each, with the date and the commit. A later row of
+the same scene, bed and blade replaces the earlier one. The tables are those
+`finite_size_table` writes (powderbed.finite_size), over every scene
+recorded, against the longest bed on `--reference-floor`.
+
+Usage: python benchmarks/scene_runs.py [--results results/finite_size]
+       [--record docs/scene_study/runs.csv] [--reference-floor smooth] [--print-only]
+"""
+
+import argparse
+import json
+import subprocess
+from datetime import date
+from pathlib import Path
+
+import pandas as pd
+
+from powderbed.analysis.sweep import MEASURES
+from powderbed.finite_size import against_reference, finite_size_table
+
+KEY = ["bed_length", "floor", "seed", "n_s", "a_s", "b_s", "velocity"]
+# what the tables read of a run, besides its measures: the bodies measured,
+# the run's cost, the window's share, the run's own warnings
+KEPT = [
+    *KEY,
+    *MEASURES,
+    "n_floor_slip",
+    "n_slip_ahead",
+    "heap_front_y",
+    "heap_spreader_y",
+    "n_bodies",
+    "n_bodies_layer",
+    "wall_seconds",
+    "ranks",
+    "steps",
+    "frozen_fraction",
+    "frozen_hits",
+    "material.sphere_diameter",
+    "warnings",
+]
+
+
+def collect(results: Path) -> pd.DataFrame:
+    """Every analysed run under `results`, its KEPT columns (NaN for a
+    measure a run has not: heap measures need frames), dated and with the
+    commit of the code that measured it."""
+    commit = subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
+    ).stdout.strip()
+    rows = [json.loads(p.read_text()) for p in sorted(results.glob("L*/*/seed*/**/metrics.json"))]
+    runs = pd.DataFrame(rows).reindex(columns=KEPT)
+    return runs.assign(recorded=date.today().isoformat(), commit=commit)
+
+
+def merged(record: Path, new: pd.DataFrame) -> pd.DataFrame:
+    """The record with `new`'s rows, each replacing a recorded row of the
+    same KEY."""
+    if not record.exists():
+        return new
+    old = pd.read_csv(record)
+    both = pd.concat([old, new], ignore_index=True)
+    return both.drop_duplicates(subset=KEY, keep="last").sort_values(KEY, ignore_index=True)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--results", type=Path, default=Path("results/finite_size"))
+    parser.add_argument("--record", type=Path, default=Path("docs/scene_study/runs.csv"))
+    parser.add_argument("--reference-floor", default="smooth")
+    parser.add_argument("--print-only", action="store_true", help="do not write the record")
+    args = parser.parse_args()
+    runs = merged(args.record, collect(args.results))
+    if not args.print_only:
+        args.record.parent.mkdir(parents=True, exist_ok=True)
+        runs.to_csv(args.record, index=False)
+        print(f"{args.record}: {len(runs)} runs")
+    d = runs["material.sphere_diameter"]
+    lengths = ("floor_slip", "slip_ahead", "heap_height", "layer_solid_height")
+    in_d = runs.assign(**{k: runs[k] / d for k in lengths})
+    shown = ["bed_length", "floor", "n_s", "beds", "phi_s_mean", "phi_s_ci95"]
+    shown += [f"{m}_mean" for m in ("epsilon", "layer_solid_height", "n_overflow")]
+    shown += [f"{m}_mean" for m in ("floor_slip", "slip_ahead", "heap_height")]
+    table = finite_size_table(in_d)
+    print("per scene and blade (lengths in D):")
+    print(table.reindex(columns=[*shown, "core_seconds_mean"]).to_string(index=False))
+    reference = (float(runs["bed_length"].max()), args.reference_floor)
+    print(f"against the {reference[0]:g} D bed on the {reference[1]} floor:")
+    print(against_reference(in_d, reference).to_string(index=False))
+
+
+if __name__ == "__main__":
+    main()
