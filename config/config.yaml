@@ -152,5 +152,9 @@ finite_size:                # `snakemake finite_size`, the scene study: blades o
   velocities: [0.1]         # m/s
   blades:                   # besides the straight edge
     - {n_s: 5.0, a_s: 10.0, b_s: 10.0}
+    # the paper's optimum: 200 D thick. Every pass ends with the blade's rear 2 D past the
+    # bed's end, so its flat crosses the whole box at any length; its travel is the bed's
+    # plus 200 D, 2.5x that of the blade above at 96 D and 4.8x at 24 D
+    - {n_s: 5.0, a_s: 100.0, b_s: 10.0}
   seeds: [101, 102, 103]    # replicate beds of every length and floor
   frames: 48                # dumps along each run: the heap at the box, the bed's motion ahead of the blade
