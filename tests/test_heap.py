@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from powderbed.analysis.heap import heap_at_box, heap_span, slip_ahead, spreader_travel
+from powderbed.analysis.heap import PassFrames, heap_at_box, heap_span, slip_ahead, spreader_travel
 from powderbed.dem.dump import Bed
 
 D = 1e-4
@@ -69,7 +69,7 @@ def heap_frames() -> tuple[Bed, list[Bed]]:
 
 def test_the_heap_is_measured_at_the_first_frame_its_front_reaches_the_box():
     poured, frames = heap_frames()
-    heap = heap_at_box(frames, 0, SUMMARY, poured, (15 * D, 30 * D), 0.0, D)
+    heap = heap_at_box(PassFrames(frames, 0, SUMMARY, poured), (15 * D, 30 * D), 0.0, D)
     # the front (6 D ahead of the spreader) reaches y = 15 D with the spreader at 10 D
     assert heap["heap_spreader_y"] == pytest.approx(10 * D)
     assert heap["heap_front_y"] == pytest.approx(16 * D, abs=0.5 * D)
@@ -78,10 +78,10 @@ def test_the_heap_is_measured_at_the_first_frame_its_front_reaches_the_box():
     assert 6.5 * D < heap["heap_height"] <= 7 * D
     # a box the front never reaches in these frames (the spreader stops at 20 D)
     assert np.isnan(
-        heap_at_box(frames, 0, SUMMARY, poured, (30 * D, 38 * D), 0.0, D)["heap_height"]
+        heap_at_box(PassFrames(frames, 0, SUMMARY, poured), (30 * D, 38 * D), 0.0, D)["heap_height"]
     )
     with pytest.raises(ValueError, match="box"):
-        heap_at_box(frames, 0, SUMMARY, poured, (80 * D, 90 * D), 0.0, D)
+        heap_at_box(PassFrames(frames, 0, SUMMARY, poured), (80 * D, 90 * D), 0.0, D)
 
 
 def test_the_slip_ahead_is_the_bottom_layers_before_the_spreader_reaches_it():
@@ -97,6 +97,6 @@ def test_the_slip_ahead_is_the_bottom_layers_before_the_spreader_reaches_it():
         s.loc[~passed, "y"] += 0.3 * D if step else 0.0
         s.loc[passed, "y"] += 2.3 * D
         frames.append(bed([s], step))
-    slip = slip_ahead(frames, 0, SUMMARY, poured, (10 * D, 30 * D), 0.0, None)
+    slip = slip_ahead(PassFrames(frames, 0, SUMMARY, poured), (10 * D, 30 * D), 0.0, None)
     assert slip["slip_ahead"] == pytest.approx(0.3 * D)
     assert slip["n_slip_ahead"] == 20 * WIDTH

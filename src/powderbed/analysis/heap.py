@@ -5,6 +5,8 @@ its front crosses the measurement box, and for how far the bed's bottom layer
 slid before the spreader reached it: a floor that holds the bed keeps that
 near 0, the smooth wall lets the heap push the whole bed."""
 
+from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +35,23 @@ def spreader_travel(summary: dict, steps_since_start: int) -> float:
     run (`run.json`): at V through the pass, then it stands for the settle."""
     pass_steps = int(np.ceil(summary["duration"] / summary["timestep"]))
     return min(steps_since_start, pass_steps) * summary["timestep"] * summary["velocity"]
+
+
+@dataclass(frozen=True)
+class PassFrames:
+    """A run's frames, with what places its spreader in each: the run's
+    summary (`run.json`) and first step, and the poured bed it started from."""
+
+    frames: list[Bed]
+    first_step: int
+    summary: dict
+    poured: Bed
+
+    def along(self) -> Iterator[tuple[Bed, float]]:
+        """Each frame in order, with where the spreader's lowest point was (m)."""
+        start_y = self.summary["spreader_start_y"]
+        for frame in sorted(self.frames, key=lambda b: b.step):
+            yield frame, start_y + spreader_travel(self.summary, frame.step - self.first_step)
 
 
 def surface_profile(bed: Bed, y: np.ndarray, step: float) -> np.ndarray:
@@ -68,15 +87,7 @@ def heap_span(
     return float(y[start]), float(y[end])
 
 
-def heap_at_box(
-    frames: list[Bed],
-    first_step: int,
-    summary: dict,
-    poured: Bed,
-    box_y: tuple[float, float],
-    floor: float,
-    diameter: float,
-) -> dict:
+def heap_at_box(run: PassFrames, box_y: tuple[float, float], floor: float, diameter: float) -> dict:
     """The heap (`heap_span`) at the first frame whose heap front has
     reached the box's near end `box_y[0]`: its height (`heap_height`, m
     above `floor`: the highest point of its surface profile), where its
@@ -85,16 +96,14 @@ def heap_at_box(
     the surface ahead of the spreader `HEAP_RISE` D or more above the poured
     bed's mean surface over the box. NaN if no frame shows it there."""
     step = PROFILE_STEP * diameter
-    y = np.arange(poured.box[1][0], poured.box[1][1], step)
+    y = np.arange(run.poured.box[1][0], run.poured.box[1][1], step)
     in_box = (y >= box_y[0]) & (y + step <= box_y[1])
     if not in_box.any():
         raise ValueError(
             f"the box along y, {box_y[0]:g}-{box_y[1]:g} m, holds no cell of the poured bed's box"
         )
-    level = surface_profile(poured, y, step)[in_box].mean() + HEAP_RISE * diameter
-    start_y = summary["spreader_start_y"]
-    for frame in sorted(frames, key=lambda b: b.step):
-        at = start_y + spreader_travel(summary, frame.step - first_step)
+    level = surface_profile(run.poured, y, step)[in_box].mean() + HEAP_RISE * diameter
+    for frame, at in run.along():
         profile = surface_profile(frame, y, step)
         span = heap_span(y, profile, at, level)
         if span is not None and span[1] >= box_y[0]:
@@ -110,13 +119,7 @@ def heap_at_box(
 
 
 def slip_ahead(
-    frames: list[Bed],
-    first_step: int,
-    summary: dict,
-    poured: Bed,
-    box_y: tuple[float, float],
-    floor: float,
-    base_type: int | None,
+    run: PassFrames, box_y: tuple[float, float], floor: float, base_type: int | None
 ) -> dict:
     """How far the bed's bottom layer slid along the floor before the
     spreader reached it: for each body on the floor when poured with its
@@ -126,12 +129,10 @@ def slip_ahead(
     stay ahead); the median over them (`slip_ahead`) and their number.
     `floor_slip` is the same bodies' slip to the end of the run, the
     spreader's pass included."""
-    before = floor_bodies(poured, floor, base_type)
+    before = floor_bodies(run.poured, floor, base_type)
     before = before[(before >= box_y[0]) & (before <= box_y[1])]
     last = pd.Series(np.nan, index=before.index)
-    start_y = summary["spreader_start_y"]
-    for frame in sorted(frames, key=lambda b: b.step):
-        at = start_y + spreader_travel(summary, frame.step - first_step)
+    for frame, at in run.along():
         now = floor_bodies(frame, floor, base_type)
         ahead = before.index[before > at].intersection(now.index)
         last.loc[ahead] = now.loc[ahead] - before.loc[ahead]
@@ -155,9 +156,7 @@ def measure_heap(
         raise ValueError(f"{folder / FRAMES}: no frames to see the heap on (run.snapshots 0?)")
     summary = run.to_dict()
     first_step = read_dump(folder / FINAL_DUMP).step - summary["steps"]
-    poured = read_dump(bed_dump)
+    seen = PassFrames(frames, first_step, summary, read_dump(bed_dump))
     box_y = tuple(np.array(analysis["box"]["y"]) * diameter)
     floor, base = run_floor(run, diameter)
-    return heap_at_box(frames, first_step, summary, poured, box_y, floor, diameter) | slip_ahead(
-        frames, first_step, summary, poured, box_y, floor, base
-    )
+    return heap_at_box(seen, box_y, floor, diameter) | slip_ahead(seen, box_y, floor, base)
