@@ -268,6 +268,8 @@ def test_a_scene_is_the_reference_s_only_when_its_interval_lies_within_0_01():
     rng = np.random.default_rng(3)
     noisy["phi_s"] += 0.02 * rng.standard_normal(len(noisy))
     runs = pd.concat([runs, noisy.assign(floor="noisy")])
+    # the lifted box's phi_s is reported, and differs, but is not the rule
+    runs["phi_s_lifted"] = runs["phi_s"] + np.where(runs["floor"] == "rough", 0.03, 0.0)
     compared = (
         against_reference(runs, (20.0, "smooth"))
         .set_index(["bed_length", "floor", "n_s"])
@@ -275,6 +277,7 @@ def test_a_scene_is_the_reference_s_only_when_its_interval_lies_within_0_01():
     )
     assert compared.loc[(20.0, "rough"), "same_as_reference"].all()
     assert compared.loc[(20.0, "rough", 5.0), "phi_s_vs_reference"] == pytest.approx(0.0)
+    assert compared.loc[(20.0, "rough", 5.0), "phi_s_lifted_vs_reference"] == pytest.approx(0.03)
     short_edge = compared.loc[(10.0, "smooth", np.inf)]
     assert short_edge["phi_s_vs_reference"] == pytest.approx(-0.09)
     assert not short_edge["same_as_reference"]

@@ -25,6 +25,11 @@ from powderbed.spreaders.runs import SWEEP_COLUMNS
 SAME_PHI_S = 0.01
 SAME_LAYER = 0.01
 COMPARED = ("phi_s", "layer_solid_height")
+# reported against the reference too, but not part of `same_as_reference`:
+# phi_s without the bottom layer, which compares floors alike (the wall's
+# void lies in the bottom layer's cells on a flat wall, in the base's on the
+# rough base), where the paper's phi_s carries each floor's wall layer
+ALSO_COMPARED = ("phi_s_lifted",)
 
 
 def study_scene(config: dict, length: float, floor: str, seed: int | None = None) -> dict:
@@ -73,7 +78,8 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
     scene (bed length, floor): the difference of each COMPARED measure with
     its 95 % interval (Welch's: the beds of two scenes are different pours),
     and `same` where every interval lies within SAME_PHI_S (phi_s) and
-    SAME_LAYER of the reference's value (the layer). With three beds a side
+    SAME_LAYER of the reference's value (the layer); and the difference of
+    each of ALSO_COMPARED the table holds, outside `same`. With three beds a side
     and the spread of +/- 0.02 a bed, a phi_s interval is about +/- 0.04:
     `same` then needs more beds, and says so by being False."""
     blade = ["n_s", "a_s", "b_s", "velocity"]
@@ -85,17 +91,18 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
         mine = ref[(ref[blade] == key).all(axis=1)]
         row = {"bed_length": length, "floor": floor, **dict(zip(blade, key))}
         same = len(mine) > 0
-        for measure in COMPARED:
+        for measure in (*COMPARED, *(m for m in ALSO_COMPARED if m in table)):
             d = difference(
                 runs.set_index("seed")[measure], mine.set_index("seed")[measure], paired=False
             )
-            bound = SAME_PHI_S if measure == "phi_s" else SAME_LAYER * mine[measure].mean()
             row |= {
                 f"{measure}_vs_reference": d["difference"],
                 f"{measure}_vs_reference_lo": d["lo"],
                 f"{measure}_vs_reference_hi": d["hi"],
             }
-            same &= bool(np.isfinite(d["lo"]) and -bound <= d["lo"] and d["hi"] <= bound)
+            if measure in COMPARED:
+                bound = SAME_PHI_S if measure == "phi_s" else SAME_LAYER * mine[measure].mean()
+                same &= bool(np.isfinite(d["lo"]) and -bound <= d["lo"] and d["hi"] <= bound)
         rows.append(row | {"same_as_reference": same})
     return pd.DataFrame(rows)
 
