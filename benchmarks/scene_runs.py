@@ -7,10 +7,12 @@ new machine starts with an empty `results/`. So each sitting records the
 runs it finished, a row each, with the date and the commit. A later row of
 the same scene, bed and blade replaces the earlier one. The tables are those
 `finite_size_table` writes (powderbed.finite_size), over every scene
-recorded, against the longest bed on `--reference-floor`.
+recorded, against the longest bed on `--reference-floor`, and the study's
+figure (powderbed.figures.finite_size) from them.
 
 Usage: python benchmarks/scene_runs.py [--results results/finite_size]
-       [--record docs/scene_study/runs.csv] [--reference-floor smooth] [--print-only]
+       [--record docs/scene_study/runs.csv] [--figure docs/scene_study/scene_study.png]
+       [--reference-floor smooth] [--print-only]
 """
 
 import argparse
@@ -22,6 +24,7 @@ from pathlib import Path
 import pandas as pd
 
 from powderbed.analysis.sweep import MEASURES
+from powderbed.figures.finite_size import plot_finite_size
 from powderbed.finite_size import against_reference, finite_size_table
 
 KEY = ["bed_length", "floor", "seed", "n_s", "a_s", "b_s", "velocity"]
@@ -55,16 +58,19 @@ def collect(results: Path) -> pd.DataFrame:
     ).stdout.strip()
     rows = [json.loads(p.read_text()) for p in sorted(results.glob("L*/*/seed*/**/metrics.json"))]
     runs = pd.DataFrame(rows).reindex(columns=KEPT)
+    # no warnings is "" in metrics.json and empty (NaN) in the record
+    runs["warnings"] = runs["warnings"].replace("", None)
     return runs.assign(recorded=date.today().isoformat(), commit=commit)
 
 
 def merged(record: Path, new: pd.DataFrame) -> pd.DataFrame:
     """The record with `new`'s rows, each replacing a recorded row of the
-    same KEY."""
+    same KEY whose measures differ. A run recorded again unchanged keeps
+    its row: its date and commit stay those of the sitting that measured it."""
     if not record.exists():
         return new
-    old = pd.read_csv(record)
-    both = pd.concat([old, new], ignore_index=True)
+    old = pd.read_csv(record, dtype={"commit": str, "recorded": str, "warnings": str})
+    both = pd.concat([old, new], ignore_index=True).drop_duplicates(subset=KEPT, keep="first")
     return both.drop_duplicates(subset=KEY, keep="last").sort_values(KEY, ignore_index=True)
 
 
@@ -72,8 +78,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--results", type=Path, default=Path("results/finite_size"))
     parser.add_argument("--record", type=Path, default=Path("docs/scene_study/runs.csv"))
+    parser.add_argument("--figure", type=Path, default=Path("docs/scene_study/scene_study.png"))
     parser.add_argument("--reference-floor", default="smooth")
-    parser.add_argument("--print-only", action="store_true", help="do not write the record")
+    parser.add_argument(
+        "--print-only", action="store_true", help="write neither the record nor the figure"
+    )
     args = parser.parse_args()
     runs = merged(args.record, collect(args.results))
     if not args.print_only:
@@ -87,6 +96,9 @@ def main() -> None:
     shown += [f"{m}_mean" for m in ("epsilon", "layer_solid_height", "n_overflow")]
     shown += [f"{m}_mean" for m in ("floor_slip", "slip_ahead", "heap_height")]
     table = finite_size_table(in_d)
+    if not args.print_only:
+        plot_finite_size(table, args.figure, diameter=1.0)
+        print(f"{args.figure}: the figure")
     print("per scene and blade (lengths in D):")
     print(table.reindex(columns=[*shown, "core_seconds_mean"]).to_string(index=False))
     reference = (float(runs["bed_length"].max()), args.reference_floor)

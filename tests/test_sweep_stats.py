@@ -285,6 +285,28 @@ def test_a_scene_is_the_reference_s_only_when_its_interval_lies_within_0_01():
     assert (20.0, "smooth", 5.0) not in compared.index
 
 
+def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound():
+    """Runs in metres with D = 1e-4 m: the smooth floor's bottom layer slid
+    3 D, the rough base's 0.2 D; the figure's slip row says so in D, beside
+    the issue's bound."""
+    from powderbed.figures.finite_size import SLIP_BOUND, finite_size_figure
+
+    runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "rough"): 0.05})
+    runs["floor_slip"] = np.where(runs["floor"] == "smooth", 3e-4, 2e-5)
+    fig = finite_size_figure(finite_size_table(runs), diameter=1e-4)
+    axes = np.array(fig.axes).reshape(4, 2)
+    for column, slip in ((0, 3.0), (1, 0.2)):
+        ax = axes[2][column]
+        drawn = [line.get_ydata() for line in ax.get_lines() if len(line.get_xdata()) > 0]
+        blades = [y for y in drawn if not np.allclose(y, SLIP_BOUND)]
+        assert blades and all(np.allclose(y, slip) for y in blades)
+        assert any(np.allclose(y, SLIP_BOUND) for y in drawn)
+    assert [ax.get_title() for ax in axes[0]] == [
+        "smooth floor, V = 0.1 m/s",
+        "rough floor, V = 0.1 m/s",
+    ]
+
+
 def test_fig6_shows_one_panel_for_a_sweep_of_n_s_and_the_papers_panels_for_its_grid(tmp_path):
     from PIL import Image
 

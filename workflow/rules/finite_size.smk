@@ -133,7 +133,8 @@ rule finite_size_table:
 
 
 rule finite_size_figure:
-    """phi_s and the layer packing against the bed's length, per blade and V."""
+    """phi_s, the layer's solid height and the floor slip against the bed's
+    length, per floor, blade and V."""
     input:
         "results/tables/finite_size.csv",
     output:
@@ -148,6 +149,7 @@ rule finite_size_figure:
         "../envs/powderbed.yaml"
     params:
         code=code("finite_size_figure"),
+        diameter=config["material"]["sphere_diameter"],
     script:
         "../scripts/finite_size_figure.py"
 

@@ -1,4 +1,4 @@
-"""Rule finite_size_figure: the blade contrasts against the bed's size."""
+"""Rule finite_size_figure: the scene study's measures against the bed's length."""
 
 import sys
 
@@ -8,4 +8,4 @@ from powderbed.figures.finite_size import plot_finite_size
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
-plot_finite_size(pd.read_csv(sm.input[0]), sm.output[0])
+plot_finite_size(pd.read_csv(sm.input[0]), sm.output[0], sm.params.diameter)

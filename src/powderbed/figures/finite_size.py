@@ -9,6 +9,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+# issue 28's bound on the bottom layer's slide along the floor, in D
+SLIP_BOUND = 0.5
+# (measure, axis label, divided by the sphere diameter)
+ROWS = (
+    ("phi_s", r"$\phi_s$ (box)", False),
+    ("layer_solid_height", "layer solid height (D)", True),
+    ("floor_slip", "bottom layer's slip (D)", True),
+)
+
 
 def _label(row) -> str:
     if np.isinf(row.n_s):
@@ -16,16 +25,17 @@ def _label(row) -> str:
     return f"$n_s$={row.n_s:g}, $a_s$={row.a_s:g}D, $b_s$={row.b_s:g}D"
 
 
-def plot_finite_size(table: pd.DataFrame, path: Path | str) -> None:
-    """One column per floor and V: (top) the box's phi_s, (middle) the layer
-    packing by the gap, (bottom) each blade's phi_s minus the straight
-    edge's, against the bed's length; error bars the 95 % intervals
-    (finite_size_table's)."""
+def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
+    """One column per floor and V, against the bed's length: the box's
+    phi_s, the layer's solid height and the bottom layer's slip along the
+    floor (lengths over `diameter`; 1 for a table already in D, with the
+    slip's bound), and each blade's phi_s minus the straight edge's.
+    Error bars are the 95 % intervals of finite_size_table."""
     panels = list(table.groupby(["floor", "velocity"], sort=False))
     fig, axes = plt.subplots(
-        3,
+        len(ROWS) + 1,
         len(panels),
-        figsize=(4.2 * len(panels), 8.0),
+        figsize=(4.2 * len(panels), 10.5),
         squeeze=False,
         sharex=True,
         constrained_layout=True,
@@ -34,18 +44,19 @@ def plot_finite_size(table: pd.DataFrame, path: Path | str) -> None:
         for _, g in panel.groupby(["n_s", "a_s", "b_s"]):
             g = g.sort_values("bed_length")
             label = _label(g.iloc[0])
-            for ax, column in ((axes[0][k], "phi_s"), (axes[1][k], "phi_layer_gap")):
+            for ax, (column, _, in_d) in zip(axes[:, k], ROWS):
+                scale = diameter if in_d else 1.0
                 ax.errorbar(
                     g["bed_length"],
-                    g[f"{column}_mean"],
-                    yerr=g[f"{column}_ci95"].fillna(0.0),
+                    g[f"{column}_mean"] / scale,
+                    yerr=g[f"{column}_ci95"].fillna(0.0) / scale,
                     marker="o",
                     capsize=3,
                     label=label,
                 )
             if not np.isinf(g.iloc[0].n_s):
                 d = g["phi_s_vs_straight_edge"]
-                axes[2][k].errorbar(
+                axes[-1][k].errorbar(
                     g["bed_length"],
                     d,
                     yerr=[d - g["phi_s_vs_straight_edge_lo"], g["phi_s_vs_straight_edge_hi"] - d],
@@ -53,11 +64,19 @@ def plot_finite_size(table: pd.DataFrame, path: Path | str) -> None:
                     capsize=3,
                     label=label,
                 )
-        axes[0][k].set(title=f"{floor} floor, V = {v:g} m/s", ylabel=r"$\phi_s$ (box)")
-        axes[1][k].set(ylabel=r"$\phi_{layer}$ (by the gap)")
-        axes[2][k].axhline(0.0, color="grey", lw=1)
-        axes[2][k].set(xlabel="bed length (D)", ylabel=r"$\Delta\phi_s$ vs straight edge")
+        for ax, (_, ylabel, _) in zip(axes[:, k], ROWS):
+            ax.set(ylabel=ylabel)
+        axes[0][k].set(title=f"{floor} floor, V = {v:g} m/s")
+        axes[2][k].axhline(SLIP_BOUND, color="grey", lw=1, ls="--")
+        axes[-1][k].axhline(0.0, color="grey", lw=1)
+        axes[-1][k].set(xlabel="bed length (D)", ylabel=r"$\Delta\phi_s$ vs straight edge")
     axes[0][0].legend(fontsize=7)
-    axes[2][0].legend(fontsize=7)
+    axes[-1][0].legend(fontsize=7)
+    return fig
+
+
+def plot_finite_size(table: pd.DataFrame, path: Path | str, diameter: float) -> None:
+    """finite_size_figure, written to `path`."""
+    fig = finite_size_figure(table, diameter)
     fig.savefig(path, dpi=150)
     plt.close(fig)
