@@ -7,8 +7,8 @@ new machine starts with an empty `results/`. So each sitting records the
 runs it finished, a row each, with the date and the commit. A later row of
 the same scene, bed and blade replaces the earlier one. The tables are those
 `finite_size_table` writes (powderbed.finite_size), over every scene
-recorded, against the longest bed on `--reference-floor`, and the study's
-figure (powderbed.figures.finite_size) from them.
+recorded, against the longest bed on `--reference-floor`, the rule for
+the default scene (`scene_decision`), and the study's figure (powderbed.figures.finite_size) from them.
 
 Usage: python benchmarks/scene_runs.py [--results results/finite_size]
        [--record docs/scene_study/runs.csv] [--figure docs/scene_study/scene_study.png]
@@ -25,7 +25,7 @@ import pandas as pd
 
 from powderbed.analysis.sweep import MEASURES
 from powderbed.figures.finite_size import plot_finite_size
-from powderbed.finite_size import against_reference, finite_size_table
+from powderbed.finite_size import against_reference, finite_size_table, scene_decision
 
 KEY = ["bed_length", "floor", "seed", "n_s", "a_s", "b_s", "velocity"]
 # what the tables read of a run, besides its measures: the bodies measured,
@@ -104,6 +104,8 @@ def main() -> None:
     reference = (float(runs["bed_length"].max()), args.reference_floor)
     print(f"against the {reference[0]:g} D bed on the {reference[1]} floor:")
     print(against_reference(in_d, reference).to_string(index=False))
+    print("the default scene's rule (each floor against its own longest bed):")
+    print(scene_decision(runs).to_string(index=False))
 
 
 if __name__ == "__main__":

@@ -285,11 +285,44 @@ def test_a_scene_is_the_reference_s_only_when_its_interval_lies_within_0_01():
     assert (20.0, "smooth", 5.0) not in compared.index
 
 
+def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_floor_s_longest_answer():
+    """The smooth floor's 10 D bed gives its 20 D bed's answer at half the
+    cost, but its layer slides 2 D; on the rough base (0.2 D) the 10 D
+    blade's lead differs from the 40 D bed's, the 20 D bed's does not: the
+    rough 20 D bed is chosen. With every floor sliding, nothing is."""
+    from powderbed.finite_size import scene_decision
+
+    scenes = {
+        (10.0, "smooth"): 0.05,
+        (20.0, "smooth"): 0.05,
+        (10.0, "rough"): 0.14,
+        (20.0, "rough"): 0.05,
+        (40.0, "rough"): 0.05,
+    }
+    runs = _scene_runs(scenes).assign(**{"material.sphere_diameter": 1e-4})
+    runs["floor_slip"] = np.where(runs["floor"] == "smooth", 2e-4, 2e-5)
+    decision = scene_decision(runs).set_index(["bed_length", "floor"])
+    assert decision["chosen"].sum() == 1 and decision.loc[(20.0, "rough"), "chosen"]
+    assert decision.loc[(10.0, "smooth"), "converged"]
+    assert not decision.loc[(10.0, "smooth"), "holds"]
+    assert decision.loc[(10.0, "smooth"), "floor_slip_max"] == pytest.approx(2.0)
+    assert not decision.loc[(10.0, "rough"), "converged"]
+    assert decision.loc[(40.0, "rough"), "qualifies"]
+    assert (decision["beds"] == 3).all()
+    # one bed's runs of the two blades: 10 D x 2 ranks each
+    assert decision.loc[(10.0, "rough"), "core_seconds"] == pytest.approx(
+        2 * 10.0 * runs["n_s"].nunique()
+    )
+    sliding = scene_decision(runs.assign(floor_slip=2e-4))
+    assert not sliding["qualifies"].any() and not sliding["chosen"].any()
+
+
 def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound():
     """Runs in metres with D = 1e-4 m: the smooth floor's bottom layer slid
     3 D, the rough base's 0.2 D; the figure's slip row says so in D, beside
     the issue's bound."""
-    from powderbed.figures.finite_size import SLIP_BOUND, finite_size_figure
+    from powderbed.figures.finite_size import finite_size_figure
+    from powderbed.finite_size import SLIP_BOUND
 
     runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "rough"): 0.05})
     runs["floor_slip"] = np.where(runs["floor"] == "smooth", 3e-4, 2e-5)

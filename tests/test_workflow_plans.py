@@ -198,6 +198,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                             "phi_layer_surface": phi,
                             "layer_solid_height": 2e-4 * phi,
                             "floor_slip": 1e-4 if floor == "smooth" else 0.0,
+                            "material.sphere_diameter": TEST_CONFIG["material"]["sphere_diameter"],
                             "n_bodies": 40,
                             "n_bodies_layer": 120,
                             "wall_seconds": 10.0 * length,
@@ -228,6 +229,11 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     assert (long_rough["phi_s_vs_reference_lo"] < 0).all()
     assert (long_rough["phi_s_vs_reference_hi"] > 0).all()
     assert (tmp_path / "results/figures/finite_size.png").stat().st_size > 10_000
+    # the smooth floor slides its layer 1e-4 m; on the rough base the short
+    # bed's lead (0.1) is not the long bed's (0.04): the long rough bed is chosen
+    decision = pd.read_csv(tmp_path / "results/tables/finite_size_decision.csv")
+    chosen = decision[decision["chosen"]]
+    assert list(zip(chosen["bed_length"], chosen["floor"])) == [(20.0, "rough")]
 
 
 def test_sweep_paths_are_stable_for_float_values(tmp_path):

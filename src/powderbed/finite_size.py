@@ -30,6 +30,9 @@ COMPARED = ("phi_s", "layer_solid_height")
 # void lies in the bottom layer's cells on a flat wall, in the base's on the
 # rough base), where the paper's phi_s carries each floor's wall layer
 ALSO_COMPARED = ("phi_s_lifted",)
+# issue 28: on the default scene the bottom layer of the box slides at most
+# this far along the floor (each run's median, pour to end) [D]
+SLIP_BOUND = 0.5
 
 
 def study_scene(config: dict, length: float, floor: str, seed: int | None = None) -> dict:
@@ -111,3 +114,45 @@ def reference_scene(config: dict) -> tuple[float, str]:
     """The study's reference: its longest bed on its `reference_floor`."""
     study = config["finite_size"]
     return float(max(study["lengths"])), study["reference_floor"]
+
+
+def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
+    """The rule for the default scene, applied to the analysed runs: a row
+    per scene (bed length, floor). A scene *holds* when no run's bottom
+    layer slid more than SLIP_BOUND D along the floor (`floor_slip_max`, in
+    D), and *converged* when every blade gives the longest bed's answer on
+    the same floor (`against_reference`'s `same_as_reference`; the longest
+    bed is its own answer). It qualifies when both hold; `core_seconds` is
+    what one bed of its blade runs costs (the sum of the blades' means), and
+    `chosen` marks the cheapest that qualifies (none, when none does). The
+    floor is compared with its own longest bed so that a floor that holds
+    is not judged by one that slides; the study's tables still compare
+    every scene with the reference floor's."""
+    blade = ["n_s", "a_s", "b_s", "velocity"]
+    slip = runs["floor_slip"] / runs["material.sphere_diameter"]
+    core_s = runs["wall_seconds"] * runs["ranks"]
+    runs = runs.assign(slip_d=slip, core_s=core_s)
+    rows = []
+    for floor, on_floor in runs.groupby("floor", sort=False):
+        longest = float(on_floor["bed_length"].max())
+        converged = against_reference(on_floor, (longest, floor))
+        for length, scene_runs in on_floor.groupby("bed_length"):
+            same = converged.loc[converged["bed_length"] == length, "same_as_reference"]
+            rows.append(
+                {
+                    "bed_length": length,
+                    "floor": floor,
+                    "longest_on_floor": longest,
+                    "beds": int(scene_runs.groupby(blade)["seed"].nunique().min()),
+                    "floor_slip_max": float(scene_runs["slip_d"].max()),
+                    "holds": bool(scene_runs["slip_d"].max() <= SLIP_BOUND),
+                    "converged": bool(length == longest or (len(same) and same.all())),
+                    "core_seconds": float(scene_runs.groupby(blade)["core_s"].mean().sum()),
+                }
+            )
+    out = pd.DataFrame(rows)
+    out["qualifies"] = out["holds"] & out["converged"]
+    out["chosen"] = False
+    if out["qualifies"].any():
+        out.loc[out.loc[out["qualifies"], "core_seconds"].idxmin(), "chosen"] = True
+    return out.sort_values(["core_seconds"], ignore_index=True)

@@ -99,8 +99,9 @@ rule finite_size_analyse:
 
 rule finite_size_table:
     """Every blade on every scene over its beds: the measures and the
-    contrasts with the straight edge, and each scene against the reference
-    (the longest bed on the reference floor), with 95 % intervals."""
+    contrasts with the straight edge, each scene against the reference
+    (the longest bed on the reference floor), with 95 % intervals, and the
+    rule for the default scene applied to them."""
     input:
         expand(
             f"{FINITE_SIZE_RUN}/blade/{{params}}/metrics.json",
@@ -117,6 +118,11 @@ rule finite_size_table:
         ),
         reference=report(
             "results/tables/finite_size_vs_reference.csv",
+            caption="../report/finite_size.rst",
+            category="Scene study",
+        ),
+        decision=report(
+            "results/tables/finite_size_decision.csv",
             caption="../report/finite_size.rst",
             category="Scene study",
         ),
@@ -159,4 +165,5 @@ rule finite_size:
     input:
         "results/tables/finite_size.csv",
         "results/tables/finite_size_vs_reference.csv",
+        "results/tables/finite_size_decision.csv",
         "results/figures/finite_size.png",

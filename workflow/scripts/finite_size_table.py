@@ -1,11 +1,11 @@
-"""Rule finite_size_table: every blade on every scene over its beds, and each scene against the reference."""
+"""Rule finite_size_table: every blade on every scene over its beds, and each scene against the reference, and the default scene's rule."""
 
 import json
 import sys
 
 import pandas as pd
 
-from powderbed.finite_size import against_reference, finite_size_table
+from powderbed.finite_size import against_reference, finite_size_table, scene_decision
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
@@ -20,3 +20,6 @@ length, floor = sm.params.reference
 reference = against_reference(runs, (float(length), floor))
 reference.to_csv(sm.output.reference, index=False)
 print(reference.to_string(), file=sys.stderr)
+decision = scene_decision(runs)
+decision.to_csv(sm.output.decision, index=False)
+print(decision.to_string(), file=sys.stderr)

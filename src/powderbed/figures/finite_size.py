@@ -9,8 +9,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-# issue 28's bound on the bottom layer's slide along the floor, in D
-SLIP_BOUND = 0.5
+from powderbed.finite_size import SLIP_BOUND  # noqa: E402
+
 # (measure, axis label, divided by the sphere diameter)
 ROWS = (
     ("phi_s", r"$\phi_s$ (box)", False),
