@@ -289,7 +289,8 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     """The smooth floor's 10 D bed gives its 20 D bed's answer at half the
     cost, but its layer slides 2 D; on the rough base (0.2 D) the 10 D
     blade's lead differs from the 40 D bed's, the 20 D bed's does not: the
-    rough 20 D bed is chosen. With every floor sliding, nothing is."""
+    rough 20 D bed is chosen. A 30 D rough bed of noisy beds is neither the
+    same nor shown to differ. With every floor sliding, nothing is chosen."""
     from powderbed.finite_size import scene_decision
 
     scenes = {
@@ -301,12 +302,20 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     }
     runs = _scene_runs(scenes).assign(**{"material.sphere_diameter": 1e-4})
     runs["floor_slip"] = np.where(runs["floor"] == "smooth", 2e-4, 2e-5)
+    # a 30 D rough bed like the 40 D one but for beds of +/- 0.02: it can be told from neither
+    noisy = runs[(runs["bed_length"] == 40.0)].assign(bed_length=30.0)
+    noisy["phi_s"] += 0.02 * np.random.default_rng(3).standard_normal(len(noisy))
+    runs = pd.concat([runs, noisy], ignore_index=True)
     decision = scene_decision(runs).set_index(["bed_length", "floor"])
     assert decision["chosen"].sum() == 1 and decision.loc[(20.0, "rough"), "chosen"]
     assert decision.loc[(10.0, "smooth"), "converged"]
     assert not decision.loc[(10.0, "smooth"), "holds"]
     assert decision.loc[(10.0, "smooth"), "floor_slip_max"] == pytest.approx(2.0)
     assert not decision.loc[(10.0, "rough"), "converged"]
+    assert decision.loc[(10.0, "rough"), "differs"]
+    assert not decision.loc[(20.0, "rough"), "differs"]
+    assert not decision.loc[(30.0, "rough"), "converged"]
+    assert not decision.loc[(30.0, "rough"), "differs"]
     assert decision.loc[(40.0, "rough"), "qualifies"]
     assert (decision["beds"] == 3).all()
     # one bed's runs of the two blades: 10 D x 2 ranks each

@@ -15,7 +15,7 @@ import copy
 import numpy as np
 import pandas as pd
 
-from powderbed.analysis.sweep import SHAPE, blade_summary, difference
+from powderbed.analysis.sweep import SHAPE, blade_summary, difference, holm
 from powderbed.config import scene, straight_edge
 from powderbed.spreaders.runs import SWEEP_COLUMNS
 
@@ -102,6 +102,7 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
                 f"{measure}_vs_reference": d["difference"],
                 f"{measure}_vs_reference_lo": d["lo"],
                 f"{measure}_vs_reference_hi": d["hi"],
+                f"{measure}_vs_reference_p": d["p"],
             }
             if measure in COMPARED:
                 bound = SAME_PHI_S if measure == "phi_s" else SAME_LAYER * mine[measure].mean()
@@ -124,8 +125,11 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     the same floor (`against_reference`'s `same_as_reference`; the longest
     bed is its own answer). It qualifies when both hold; `core_seconds` is
     what one bed of its blade runs costs (the sum of the blades' means), and
-    `chosen` marks the cheapest that qualifies (none, when none does). The
-    floor is compared with its own longest bed so that a floor that holds
+    `chosen` marks the cheapest that qualifies (none, when none does).
+    `differs` marks a scene the beds show to differ: some blade's phi_s or
+    layer differs at 5 % for the scene's family of comparisons (Holm's
+    adjustment over its blades and COMPARED). A scene that has neither
+    `converged` nor `differs` has too few beds to tell. The floor is compared with its own longest bed so that a floor that holds
     is not judged by one that slides; the study's tables still compare
     every scene with the reference floor's."""
     blade = ["n_s", "a_s", "b_s", "velocity"]
@@ -137,7 +141,9 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
         longest = float(on_floor["bed_length"].max())
         converged = against_reference(on_floor, (longest, floor))
         for length, scene_runs in on_floor.groupby("bed_length"):
-            same = converged.loc[converged["bed_length"] == length, "same_as_reference"]
+            mine = converged[converged["bed_length"] == length]
+            same = mine["same_as_reference"]
+            p = mine[[f"{m}_vs_reference_p" for m in COMPARED]].to_numpy().ravel()
             rows.append(
                 {
                     "bed_length": length,
@@ -147,6 +153,7 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                     "floor_slip_max": float(scene_runs["slip_d"].max()),
                     "holds": bool(scene_runs["slip_d"].max() <= SLIP_BOUND),
                     "converged": bool(length == longest or (len(same) and same.all())),
+                    "differs": bool((holm(p) < 0.05).any()),
                     "core_seconds": float(scene_runs.groupby(blade)["core_s"].mean().sum()),
                 }
             )
