@@ -322,6 +322,11 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     assert decision.loc[(10.0, "rough"), "core_seconds"] == pytest.approx(
         2 * 10.0 * runs["n_s"].nunique()
     )
+    unmeasured = runs.copy()
+    unmeasured.loc[unmeasured.index[-1], "floor_slip"] = np.nan
+    assert not scene_decision(unmeasured).set_index(["bed_length", "floor"]).loc[
+        (30.0, "rough"), "holds"
+    ]
     sliding = scene_decision(runs.assign(floor_slip=2e-4))
     assert not sliding["qualifies"].any() and not sliding["chosen"].any()
 

@@ -151,7 +151,11 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                     "longest_on_floor": longest,
                     "beds": int(scene_runs.groupby(blade)["seed"].nunique().min()),
                     "floor_slip_max": float(scene_runs["slip_d"].max()),
-                    "holds": bool(scene_runs["slip_d"].max() <= SLIP_BOUND),
+                    # a run with no slip measured (no bottom layer in its box) holds nothing
+                    "holds": bool(
+                        scene_runs["slip_d"].notna().all()
+                        and scene_runs["slip_d"].max() <= SLIP_BOUND
+                    ),
                     "converged": bool(length == longest or (len(same) and same.all())),
                     "differs": bool((holm(p) < 0.05).any()),
                     "core_seconds": float(scene_runs.groupby(blade)["core_s"].mean().sum()),
