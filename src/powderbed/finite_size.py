@@ -129,9 +129,10 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     `differs` marks a scene the beds show to differ: some blade's phi_s or
     layer differs at 5 % for the scene's family of comparisons (Holm's
     adjustment over its blades and COMPARED). A scene that has neither
-    `converged` nor `differs` has too few beds to tell. The floor is compared with its own longest bed so that a floor that holds
-    is not judged by one that slides; the study's tables still compare
-    every scene with the reference floor's."""
+    `converged` nor `differs` has too few beds to tell. Each floor is
+    compared with its own longest bed, so that a floor that holds is not
+    judged by one that slides; the study's tables still compare every scene
+    with the reference floor's."""
     blade = ["n_s", "a_s", "b_s", "velocity"]
     slip = runs["floor_slip"] / runs["material.sphere_diameter"]
     core_s = runs["wall_seconds"] * runs["ranks"]
