@@ -335,8 +335,8 @@ def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound()
     """Runs in metres with D = 1e-4 m: the smooth floor's bottom layer slid
     3 D, the rough base's 0.2 D; the figure's slip row says so in D, beside
     the issue's bound."""
+    from powderbed.analysis.bed import SLIP_BOUND
     from powderbed.figures.finite_size import finite_size_figure
-    from powderbed.finite_size import SLIP_BOUND
 
     runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "rough"): 0.05})
     runs["floor_slip"] = np.where(runs["floor"] == "smooth", 3e-4, 2e-5)

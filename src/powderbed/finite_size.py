@@ -15,6 +15,7 @@ import copy
 import numpy as np
 import pandas as pd
 
+from powderbed.analysis.bed import SLIP_BOUND
 from powderbed.analysis.sweep import SHAPE, blade_summary, difference, holm
 from powderbed.config import scene, straight_edge
 from powderbed.spreaders.runs import SWEEP_COLUMNS
@@ -30,9 +31,6 @@ COMPARED = ("phi_s", "layer_solid_height")
 # void lies in the bottom layer's cells on a flat wall, in the base's on the
 # rough base), where the paper's phi_s carries each floor's wall layer
 ALSO_COMPARED = ("phi_s_lifted",)
-# issue 28: on the default scene the bottom layer of the box slides at most
-# this far along the floor (each run's median, pour to end) [D]
-SLIP_BOUND = 0.5
 
 
 def study_scene(config: dict, length: float, floor: str, seed: int | None = None) -> dict:

@@ -24,6 +24,9 @@ CONTACT_GAP = 0.1
 # phi_s does; phi_s_lifted is how floors compare alike (docs/results.md: the
 # wall layer lowers the smooth wall's phi_s by about 0.03 on the 24 D bed).
 WALL_LAYER = 1.0
+# [D], issue 28: on the default scene the bottom layer of the box slides at
+# most this far along the floor (floor_slip, each run's median, pour to end)
+SLIP_BOUND = 0.5
 # measured: the layer has not come to rest (spreading.settle_time)
 IN_FLIGHT_LIMIT = 0.1
 

@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from powderbed.finite_size import SLIP_BOUND  # noqa: E402
+from powderbed.analysis.bed import SLIP_BOUND  # noqa: E402
 
 # (measure, axis label, divided by the sphere diameter)
 ROWS = (
