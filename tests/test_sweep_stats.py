@@ -305,8 +305,12 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     # a 30 D rough bed like the 40 D one but for beds of +/- 0.02: it can be told from neither
     noisy = runs[(runs["bed_length"] == 40.0)].assign(bed_length=30.0)
     noisy["phi_s"] += 0.02 * np.random.default_rng(3).standard_normal(len(noisy))
-    runs = pd.concat([runs, noisy], ignore_index=True)
+    # a dam measured at one length only (its own longest bed, nothing to compare), dearer
+    dam = runs[(runs["bed_length"] == 20.0) & (runs["floor"] == "rough")]
+    dam = dam.assign(floor="dam", wall_seconds=3 * dam["wall_seconds"])
+    runs = pd.concat([runs, noisy, dam], ignore_index=True)
     decision = scene_decision(runs).set_index(["bed_length", "floor"])
+    assert decision.loc[(20.0, "dam"), "qualifies"] and not decision.loc[(20.0, "dam"), "differs"]
     assert decision["chosen"].sum() == 1 and decision.loc[(20.0, "rough"), "chosen"]
     assert decision.loc[(10.0, "smooth"), "converged"]
     assert not decision.loc[(10.0, "smooth"), "holds"]
@@ -323,7 +327,7 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
         2 * 10.0 * runs["n_s"].nunique()
     )
     unmeasured = runs.copy()
-    unmeasured.loc[unmeasured.index[-1], "floor_slip"] = np.nan
+    unmeasured.loc[unmeasured.index[unmeasured["bed_length"] == 30.0][0], "floor_slip"] = np.nan
     assert not scene_decision(unmeasured).set_index(["bed_length", "floor"]).loc[
         (30.0, "rough"), "holds"
     ]

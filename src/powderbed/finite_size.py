@@ -138,11 +138,12 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for floor, on_floor in runs.groupby("floor", sort=False):
         longest = float(on_floor["bed_length"].max())
-        converged = against_reference(on_floor, (longest, floor))
+        compared = against_reference(on_floor, (longest, floor))
         for length, scene_runs in on_floor.groupby("bed_length"):
-            mine = converged[converged["bed_length"] == length]
-            same = mine["same_as_reference"]
-            p = mine[[f"{m}_vs_reference_p" for m in COMPARED]].to_numpy().ravel()
+            # a floor measured at one length has nothing to compare
+            mine = compared[compared["bed_length"] == length] if len(compared) else compared
+            same = mine.get("same_as_reference", pd.Series(dtype=bool))
+            p = mine.reindex(columns=[f"{m}_vs_reference_p" for m in COMPARED]).to_numpy().ravel()
             rows.append(
                 {
                     "bed_length": length,
