@@ -83,14 +83,13 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
     each of ALSO_COMPARED the table holds, outside `same`. With three beds a side
     and the spread of +/- 0.02 a bed, a phi_s interval is about +/- 0.04:
     `same` then needs more beds, and says so by being False."""
-    blade = ["n_s", "a_s", "b_s", "velocity"]
     ref = table[(table["bed_length"] == reference[0]) & (table["floor"] == reference[1])]
     rows = []
-    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *blade], sort=False):
+    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *SHAPE], sort=False):
         if (length, floor) == reference:
             continue
-        mine = ref[(ref[blade] == key).all(axis=1)]
-        row = {"bed_length": length, "floor": floor, **dict(zip(blade, key))}
+        mine = ref[(ref[SHAPE] == key).all(axis=1)]
+        row = {"bed_length": length, "floor": floor, **dict(zip(SHAPE, key))}
         same = len(mine) > 0
         for measure in (*COMPARED, *(m for m in ALSO_COMPARED if m in table)):
             d = difference(
@@ -131,7 +130,6 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     compared with its own longest bed, so that a floor that holds is not
     judged by one that slides; the study's tables still compare every scene
     with the reference floor's."""
-    blade = ["n_s", "a_s", "b_s", "velocity"]
     slip = runs["floor_slip"] / runs["material.sphere_diameter"]
     core_s = runs["wall_seconds"] * runs["ranks"]
     runs = runs.assign(slip_d=slip, core_s=core_s)
@@ -149,7 +147,7 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                     "bed_length": length,
                     "floor": floor,
                     "longest_on_floor": longest,
-                    "beds": int(scene_runs.groupby(blade)["seed"].nunique().min()),
+                    "beds": int(scene_runs.groupby(SHAPE)["seed"].nunique().min()),
                     "floor_slip_max": float(scene_runs["slip_d"].max()),
                     # a run with no slip measured (no bottom layer in its box) holds nothing
                     "holds": bool(
@@ -158,7 +156,7 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                     ),
                     "converged": bool(length == longest or (len(same) and same.all())),
                     "differs": bool((holm(p) < 0.05).any()),
-                    "core_seconds": float(scene_runs.groupby(blade)["core_s"].mean().sum()),
+                    "core_seconds": float(scene_runs.groupby(SHAPE)["core_s"].mean().sum()),
                 }
             )
     out = pd.DataFrame(rows)
