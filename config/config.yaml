@@ -35,7 +35,7 @@ bed:
   seeds: [4242, 4243, 4244]  # one poured bed per seed: every sweep blade runs on each
 
 domain:                     # width and bed_length come from the fidelity level
-  floor: smooth             # smooth: the paper's wall; rough: fixed spheres of D on it (gap and dam count from their top)
+  floor: rough              # rough: fixed spheres of D on the wall (gap and dam count from their top); smooth: the paper's wall, on which the heap slides the bed (docs/results.md)
 
 spreading:                  # both spreaders
   gap: 5.0                  # [D], delta: lowest point above the floor
@@ -146,7 +146,7 @@ tradeoff:                   # `snakemake tradeoff`: what each fidelity knob cost
 finite_size:                # `snakemake finite_size`, the scene study: blades on beds of each length and floor (not in `all`)
   lengths: [24.0, 48.0, 96.0]   # [D], 6 D wide; analysis.box.y scales with the length
   floors:                   # named sets of scene overrides
-    smooth: {}
+    smooth: {domain.floor: smooth}
     rough: {domain.floor: rough}
   reference_floor: smooth   # every scene is compared with the longest bed on it
   velocities: [0.1]         # m/s

@@ -12,6 +12,8 @@
 # Fig. 5) is its 60 runs: 20^3 rods, 10 volume fractions across 0.58 and 6
 # shear rates (gamma-dot* ~ 1.3e-4 .. 6.5e-3). Keys and units: config/README.md.
 fidelity: paper             # Table 1's domain, S_F 5, 20^3 rods: config/fidelity.yaml's paper level
+domain:
+  floor: smooth             # the paper's wall (its bed slides along it: docs/results.md); rough for the default's base
 bed:
   max_settle_time: 0.5      # s
   # one bed: a 400 D run measures ~70 times the default's bodies, and every

@@ -227,9 +227,7 @@ def test_a_job_slurm_ends_at_its_walltime_resumes_and_ends_as_an_unbroken_run(tm
 
 @pytest.mark.cluster
 @pytest.mark.parametrize("key", SLURM_KEYS)
-def test_a_profile_without_an_account_or_partition_is_refused_before_any_submission(
-    key, tmp_path
-):
+def test_a_profile_without_an_account_or_partition_is_refused_before_any_submission(key, tmp_path):
     profile = cluster_profile(tmp_path / "profile")
     settings = yaml.safe_load((profile / "config.yaml").read_text())
     settings["default-resources"][key] = ""

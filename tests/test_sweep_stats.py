@@ -114,6 +114,34 @@ def test_beds_needed_for_a_half_width_follow_students_t():
     assert math.isnan(beds_needed(float("nan"))) and math.isnan(beds_needed(1.0, 0.01, most=50))
 
 
+def _with_spread(mean: float, sd: float, n: int) -> np.ndarray:
+    """n values of exactly this mean and sample standard deviation."""
+    x = np.random.default_rng(n).standard_normal(n)
+    return mean + sd * (x - x.mean()) / x.std(ddof=1)
+
+
+def test_beds_to_bound_a_difference_are_where_welch_s_interval_first_fits():
+    """Two scenes of spreads 0.012 and 0.006 whose means differ by 0.004:
+    at the beds returned scipy's Welch interval of samples with exactly those
+    spreads lies within +/- 0.01, with one bed fewer it does not."""
+    from powderbed.analysis.sweep import beds_to_bound
+
+    n = beds_to_bound(0.004, 0.012, 0.006, 0.01)
+    assert n > 5
+
+    def fits(beds):
+        a, b = _with_spread(0.584, 0.012, int(beds)), _with_spread(0.58, 0.006, int(beds))
+        ci = stats.ttest_ind(a, b, equal_var=False).confidence_interval(0.95)
+        return -0.01 <= ci.low and ci.high <= 0.01
+
+    assert fits(n) and not fits(n - 1)
+    # many beds: the normal limit, 2 (1.96 sd / bound)^2 = 123 a side here
+    assert 123 < beds_to_bound(0.0, 0.04, 0.04, 0.01) < 1.05 * 123
+    # a difference as large as the bound, or an unknown spread, no beds show the same
+    assert math.isnan(beds_to_bound(0.01, 0.001, 0.001, 0.01))
+    assert math.isnan(beds_to_bound(0.0, float("nan"), 0.01, 0.01))
+
+
 def test_summary_compares_each_blade_with_the_straight_edge_and_the_best():
     summary = blade_summary(_sweep_table(best_margin=0.02, noise=0.002))
     assert (
@@ -328,11 +356,29 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     )
     unmeasured = runs.copy()
     unmeasured.loc[unmeasured.index[unmeasured["bed_length"] == 30.0][0], "floor_slip"] = np.nan
-    assert not scene_decision(unmeasured).set_index(["bed_length", "floor"]).loc[
-        (30.0, "rough"), "holds"
-    ]
+    assert (
+        not scene_decision(unmeasured)
+        .set_index(["bed_length", "floor"])
+        .loc[(30.0, "rough"), "holds"]
+    )
     sliding = scene_decision(runs.assign(floor_slip=2e-4))
     assert not sliding["qualifies"].any() and not sliding["chosen"].any()
+    assert not sliding["provisional"].any()
+    # the beds a side to show a scene converged: a few for the quiet 20 D bed
+    # (more at the spreads' upper bounds); none for the noisy 30 D bed, one
+    # of whose blades is 0.009 off (over 1000 beds), nor for the 10 D bed
+    # whose lead is 0.09 off, nor for the longest bed
+    beds = decision["beds_to_converge"]
+    assert 2 <= beds[(20.0, "rough")] < decision.loc[(20.0, "rough"), "beds_to_converge_upper"]
+    assert beds[[(10.0, "rough"), (30.0, "rough"), (40.0, "rough")]].isna().all()
+    assert decision["provisional"].sum() == 1 and decision.loc[(20.0, "rough"), "provisional"]
+    # with one 40 D bed only the longest bed is known to give its own answer:
+    # it is chosen; and one bed cannot show even the 10 D bed to differ, so
+    # that cheapest bed is the provisional one, with no count of beds yet
+    one_bed = runs[~((runs["bed_length"] == 40.0) & (runs["seed"] != runs["seed"].min()))]
+    few = scene_decision(one_bed).set_index(["bed_length", "floor"])
+    assert few.loc[(40.0, "rough"), "chosen"] and few.loc[(10.0, "rough"), "provisional"]
+    assert few.xs("rough", level="floor")["beds_to_converge"].isna().all()
 
 
 def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound():

@@ -16,7 +16,14 @@ import numpy as np
 import pandas as pd
 
 from powderbed.analysis.bed import SLIP_BOUND
-from powderbed.analysis.sweep import SHAPE, blade_summary, difference, holm
+from powderbed.analysis.sweep import (
+    SHAPE,
+    beds_to_bound,
+    blade_summary,
+    difference,
+    holm,
+    upper_sd,
+)
 from powderbed.config import scene, straight_edge
 from powderbed.spreaders.runs import SWEEP_COLUMNS
 
@@ -82,7 +89,9 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
     SAME_LAYER of the reference's value (the layer); and the difference of
     each of ALSO_COMPARED the table holds, outside `same`. With three beds a side
     and the spread of +/- 0.02 a bed, a phi_s interval is about +/- 0.04:
-    `same` then needs more beds, and says so by being False."""
+    `same` then needs more beds, and says so by being False; `{measure}_beds_to_same`
+    says how many a side (beds_to_bound, were the difference and the spreads
+    the measured ones), `_upper` at the 95 % upper bound of each spread."""
     ref = table[(table["bed_length"] == reference[0]) & (table["floor"] == reference[1])]
     rows = []
     for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *SHAPE], sort=False):
@@ -104,6 +113,13 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
             if measure in COMPARED:
                 bound = SAME_PHI_S if measure == "phi_s" else SAME_LAYER * mine[measure].mean()
                 same &= bool(np.isfinite(d["lo"]) and -bound <= d["lo"] and d["hi"] <= bound)
+                sides = [(x[measure].std(ddof=1), x[measure].count()) for x in (runs, mine)]
+                row[f"{measure}_beds_to_same"] = beds_to_bound(
+                    d["difference"], *(sd for sd, _ in sides), bound
+                )
+                row[f"{measure}_beds_to_same_upper"] = beds_to_bound(
+                    d["difference"], *(upper_sd(sd, n) for sd, n in sides), bound
+                )
         rows.append(row | {"same_as_reference": same})
     return pd.DataFrame(rows)
 
@@ -129,7 +145,16 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     `converged` nor `differs` has too few beds to tell. Each floor is
     compared with its own longest bed, so that a floor that holds is not
     judged by one that slides; the study's tables still compare every scene
-    with the reference floor's."""
+    with the reference floor's.
+
+    `beds_to_converge` is how many beds a side the scene and its longest
+    bed would need to show it converged, were the differences and spreads
+    the measured ones (`_upper`: at the upper bounds of the spreads; NaN
+    when no number would, and for the longest bed). `provisional` marks the
+    cheapest scene that holds and is not shown to differ: where it is not
+    the chosen one, the beds cannot yet tell whether it gives the longest
+    bed's answer, and `beds_to_converge` says how many would.
+    """
     slip = runs["floor_slip"] / runs["material.sphere_diameter"]
     core_s = runs["wall_seconds"] * runs["ranks"]
     runs = runs.assign(slip_d=slip, core_s=core_s)
@@ -157,11 +182,30 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                     "converged": bool(length == longest or (len(same) and same.all())),
                     "differs": bool((holm(p) < 0.05).any()),
                     "core_seconds": float(scene_runs.groupby(SHAPE)["core_s"].mean().sum()),
+                    **{
+                        f"beds_to_converge{bound}": _most_beds(mine, bound)
+                        for bound in ("", "_upper")
+                    },
                 }
             )
     out = pd.DataFrame(rows)
     out["qualifies"] = out["holds"] & out["converged"]
-    out["chosen"] = False
-    if out["qualifies"].any():
-        out.loc[out.loc[out["qualifies"], "core_seconds"].idxmin(), "chosen"] = True
+    out["chosen"] = _cheapest(out, out["qualifies"])
+    out["provisional"] = _cheapest(out, out["holds"] & ~out["differs"])
     return out.sort_values(["core_seconds"], ignore_index=True)
+
+
+def _most_beds(compared: pd.DataFrame, bound: str) -> float:
+    """The beds a side a scene needs for every blade's COMPARED measures to be
+    shown the same as its longest bed's (`_beds_to_same{bound}`); NaN when
+    one of them cannot be, or for the longest bed itself."""
+    beds = compared.reindex(columns=[f"{m}_beds_to_same{bound}" for m in COMPARED]).to_numpy()
+    return float(beds.max()) if beds.size and np.isfinite(beds).all() else np.nan
+
+
+def _cheapest(scenes: pd.DataFrame, allowed: pd.Series) -> pd.Series:
+    """True on the cheapest of the `allowed` scenes (by `core_seconds`) alone."""
+    out = pd.Series(False, index=scenes.index)
+    if allowed.any():
+        out[scenes.loc[allowed, "core_seconds"].idxmin()] = True
+    return out

@@ -112,6 +112,26 @@ def beds_needed(sd: float, half_width: float = TARGET_HALF_WIDTH, most: int = 10
     return math.nan
 
 
+def beds_to_bound(
+    difference: float, sd_a: float, sd_b: float, bound: float, most: int = 1000
+) -> float:
+    """The fewest beds a side at which Welch's 95 % interval of a difference
+    of means lies within +/- `bound`, if the difference is `difference` and
+    the two sides' replicates spread by `sd_a` and `sd_b`: what two scenes
+    need to show that they agree. NaN when a spread is unknown, when
+    |`difference`| >= `bound` (no number of beds shows it), or when more than
+    `most` would be needed."""
+    if not (np.isfinite(sd_a) and np.isfinite(sd_b) and abs(difference) < bound):
+        return math.nan
+    va, vb = sd_a**2, sd_b**2
+    for n in range(2, most + 1):
+        # Welch's degrees of freedom with n beds a side
+        dof = (va + vb) ** 2 * (n - 1) / (va**2 + vb**2) if va + vb > 0 else 2.0 * (n - 1)
+        if abs(difference) + stats.t.ppf(QUANTILE, dof) * math.sqrt((va + vb) / n) <= bound:
+            return float(n)
+    return math.nan
+
+
 def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
     """a - b of two runs' measure, each indexed by seed: paired by bed when
     they share two beds or more (module docstring), else (or not `paired`)
