@@ -183,8 +183,8 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                     "differs": bool((holm(p) < 0.05).any()),
                     "core_seconds": float(scene_runs.groupby(SHAPE)["core_s"].mean().sum()),
                     **{
-                        f"beds_to_converge{bound}": _most_beds(mine, bound)
-                        for bound in ("", "_upper")
+                        f"beds_to_converge{suffix}": _most_beds(mine, suffix)
+                        for suffix in ("", "_upper")
                     },
                 }
             )
@@ -195,11 +195,11 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     return out.sort_values(["core_seconds"], ignore_index=True)
 
 
-def _most_beds(compared: pd.DataFrame, bound: str) -> float:
+def _most_beds(compared: pd.DataFrame, suffix: str) -> float:
     """The beds a side a scene needs for every blade's COMPARED measures to be
-    shown the same as its longest bed's (`_beds_to_same{bound}`); NaN when
+    shown the same as its longest bed's (`_beds_to_same{suffix}`); NaN when
     one of them cannot be, or for the longest bed itself."""
-    beds = compared.reindex(columns=[f"{m}_beds_to_same{bound}" for m in COMPARED]).to_numpy()
+    beds = compared.reindex(columns=[f"{m}_beds_to_same{suffix}" for m in COMPARED]).to_numpy()
     return float(beds.max()) if beds.size and np.isfinite(beds).all() else np.nan
 
 
