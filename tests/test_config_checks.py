@@ -30,7 +30,9 @@ def edit(config, dotted, value):
     return config
 
 
-@pytest.mark.parametrize("overlay", [None, "config/paper.yaml", ".test/config/config.yaml"])
+@pytest.mark.parametrize(
+    "overlay", [None, "config/paper.yaml", "config/grid.yaml", ".test/config/config.yaml"]
+)
 def test_the_default_and_each_overlay_on_it_are_valid_configs(overlay):
     files = [ROOT / "config/config.yaml"] + ([ROOT / overlay] if overlay else [])
     prepare_config(load_config(*files), LEVELS)

@@ -179,21 +179,28 @@ def test_report_holds_every_figure_with_captions_from_the_config(finished):
     assert f"({len(TEST_CONFIG['sweep'])} runs in the config" in html
 
 
-def test_cost_model_predicts_the_paper_config_and_its_own_run(finished):
-    cost = pd.read_csv(finished / "results/tables/cost_model.csv")
-    counts = cost["kind"].value_counts()
+def test_cost_model_predicts_the_paper_and_grid_configs_and_its_own_run(finished):
+    table = pd.read_csv(finished / "results/tables/cost_model.csv")
+    assert sorted(table["config"].unique()) == ["grid", "paper"]
+    counts = table.groupby("config")["kind"].value_counts()
     # the paper config: one rod bed; 48 sweep blades and the straight edge at
     # its one V, and 9 grain-study blade runs
-    assert counts["bed"] == 4 and counts["spread_blade"] == 58 and counts["spread_roller"] == 9
-    assert counts["shear_flow"] == 60 and counts["total"] == 1
-    runs = cost[cost["kind"] != "total"]
-    assert (runs["core_hours"] > 0).all()
-    for column in ("core_hours", "core_hours_window_bound"):
-        assert cost.loc[cost["kind"] == "total", column].item() == pytest.approx(runs[column].sum())
-    # the window saves at most on the spreading runs, and something on each
-    spread = runs["kind"].str.startswith("spread_")
-    saved = runs["core_hours"] - runs["core_hours_window_bound"]
-    assert (saved[spread] > 0).all() and (saved[~spread] == 0).all()
+    paper = counts["paper"]
+    assert paper["bed"] == 4 and paper["spread_blade"] == 58 and paper["spread_roller"] == 9
+    assert paper["shear_flow"] == 60 and paper["total"] == 1
+    # the grid: the same 49 blades on each of the default's three rod beds
+    grid = table[table["config"] == "grid"]
+    assert grid["run"].str.startswith("rods/").sum() == 49 * 3 + 3  # the runs and the beds
+    for _, cost in table.groupby("config"):
+        runs = cost[cost["kind"] != "total"]
+        assert (runs["core_hours"] > 0).all()
+        for column in ("core_hours", "core_hours_window_bound"):
+            total = cost.loc[cost["kind"] == "total", column].item()
+            assert total == pytest.approx(runs[column].sum())
+        # the window saves at most on the spreading runs, and something on each
+        spread = runs["kind"].str.startswith("spread_")
+        saved = runs["core_hours"] - runs["core_hours_window_bound"]
+        assert (saved[spread] > 0).all() and (saved[~spread] == 0).all()
     # the model predicts the test config's own runs from their own throughput:
     # each kind's total within 10 % of what they cost
     spreading = pd.read_parquet(finished / "results/tables/spreading.parquet")

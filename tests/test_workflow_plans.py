@@ -19,7 +19,14 @@ import yaml
 from powderbed.analysis.sweep import replicate_stats
 from tests.conftest import ROOT, TEST_CONFIG
 from tests.test_config_checks import edit
-from tests.workflow_run import PAPER_CONFIG, ROD_RUNS, SNAKEMAKE, planned_jobs, snakemake
+from tests.workflow_run import (
+    GRID_CONFIG,
+    PAPER_CONFIG,
+    ROD_RUNS,
+    SNAKEMAKE,
+    planned_jobs,
+    snakemake,
+)
 
 pytestmark = pytest.mark.slow  # every test runs Snakemake
 
@@ -48,6 +55,15 @@ def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
     assert jobs["spread_blade"] == 48 + 1 + seeds * speeds
     assert jobs["spread_roller"] == seeds * speeds
     assert jobs["shear_flow"] == 60
+
+
+def test_grid_config_plans_the_fig6_grid_on_the_default_beds(tmp_path):
+    jobs = planned_jobs(tmp_path, GRID_CONFIG)
+    rod_seeds, grain_seeds, speeds = 3, 3, 3
+    assert jobs["rainfall_bed"] == rod_seeds + grain_seeds
+    # the 48 of Fig. 6 and the straight edge on each of the default's rod beds
+    assert jobs["spread_blade"] == (48 + 1) * rod_seeds + grain_seeds * speeds
+    assert jobs["spread_roller"] == grain_seeds * speeds
 
 
 def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):

@@ -18,6 +18,8 @@ SNAKEMAKE_COMMAND = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT 
 SNAKEMAKE = [*SNAKEMAKE_COMMAND, "--replace-workflow-config"]
 # the paper's scale as Snakemake builds it: its overlay over the default
 PAPER_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/paper.yaml")
+# the paper's Fig. 6 grid on the default scene: its overlay over the default
+GRID_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/grid.yaml")
 # the rod sweep's runs: every blade (the sweep's rows, the straight edge at
 # each V) on every rod bed
 ROD_SEEDS = TEST_CONFIG["bed"]["seeds"]

@@ -153,7 +153,9 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     when no number would, and for the longest bed). `provisional` marks the
     cheapest scene that holds and is not shown to differ: where it is not
     the chosen one, the beds cannot yet tell whether it gives the longest
-    bed's answer, and `beds_to_converge` says how many would.
+    bed's answer, and `beds_to_converge` says how many would. Only the
+    blades the floor's longest bed has are compared, counted and costed
+    (`_blades_of_longest`).
     """
     slip = runs["floor_slip"] / runs["material.sphere_diameter"]
     core_s = runs["wall_seconds"] * runs["ranks"]
@@ -161,10 +163,12 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for floor, on_floor in runs.groupby("floor", sort=False):
         longest = float(on_floor["bed_length"].max())
-        compared = against_reference(on_floor, (longest, floor))
+        ruled = _blades_of_longest(on_floor, longest)
+        compared = against_reference(ruled, (longest, floor))
         for length, scene_runs in on_floor.groupby("bed_length"):
             # a floor measured at one length has nothing to compare
             mine = compared[compared["bed_length"] == length] if len(compared) else compared
+            ruled_runs = ruled[ruled["bed_length"] == length]
             same = mine.get("same_as_reference", pd.Series(dtype=bool))
             p = mine.reindex(columns=[f"{m}_vs_reference_p" for m in COMPARED]).to_numpy().ravel()
             rows.append(
@@ -172,7 +176,7 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                     "bed_length": length,
                     "floor": floor,
                     "longest_on_floor": longest,
-                    "beds": int(scene_runs.groupby(SHAPE)["seed"].nunique().min()),
+                    "beds": int(ruled_runs.groupby(SHAPE)["seed"].nunique().min()),
                     "floor_slip_max": float(scene_runs["slip_d"].max()),
                     # a run with no slip measured (no bottom layer in its box) holds nothing
                     "holds": bool(
@@ -181,7 +185,7 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                     ),
                     "converged": bool(length == longest or (len(same) and same.all())),
                     "differs": bool((holm(p) < 0.05).any()),
-                    "core_seconds": float(scene_runs.groupby(SHAPE)["core_s"].mean().sum()),
+                    "core_seconds": float(ruled_runs.groupby(SHAPE)["core_s"].mean().sum()),
                     **{
                         f"beds_to_converge{suffix}": _most_beds(mine, suffix)
                         for suffix in ("", "_upper")
@@ -193,6 +197,15 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     out["chosen"] = _cheapest(out, out["qualifies"])
     out["provisional"] = _cheapest(out, out["holds"] & ~out["differs"])
     return out.sort_values(["core_seconds"], ignore_index=True)
+
+
+def _blades_of_longest(on_floor: pd.DataFrame, longest: float) -> pd.DataFrame:
+    """The runs of the blades that the floor's longest bed has: a blade run
+    only on shorter beds (the 200 D thick optimum, say) has no answer to be
+    compared with, so it is left out of the rule's comparisons, beds and cost
+    (not out of `holds`: every run's layer must stay put)."""
+    blades = on_floor.loc[on_floor["bed_length"] == longest, SHAPE].drop_duplicates()
+    return on_floor.merge(blades, on=SHAPE)
 
 
 def _most_beds(compared: pd.DataFrame, suffix: str) -> float:

@@ -229,14 +229,18 @@ def snapshots():
 # inputs users bring live beside the Snakefile, whatever --directory says
 RESOURCES = Path(workflow.main_snakefile).parent / "resources"
 
-# the paper's scale, whose cost the cost model predicts (its values are params:
-# an edit of that file re-runs the prediction)
-PAPER_CONFIG = load_config(
-    *(
-        Path(workflow.main_snakefile).parent / f"config/{name}.yaml"
-        for name in ("config", "paper")
+# the overlays whose cost the cost model predicts, each merged over the
+# default: the paper's scale, and the paper's Fig. 6 grid on the default scene
+# (their values are params: an edit of either file re-runs the prediction)
+PREDICTED_CONFIGS = {
+    name: load_config(
+        *(
+            Path(workflow.main_snakefile).parent / f"config/{f}.yaml"
+            for f in ("config", name)
+        )
     )
-)
+    for name in ("paper", "grid")
+}
 
 
 def depth_map(grain):

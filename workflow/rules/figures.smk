@@ -151,8 +151,8 @@ rule fig11_roller_vs_blade:
 
 
 rule cost_model:
-    """Core-hours of every run of config/paper.yaml, predicted from the
-    throughput this run measured."""
+    """Core-hours of every run of config/paper.yaml and config/grid.yaml,
+    predicted from the throughput this run measured."""
     input:
         spreading="results/tables/spreading.parquet",
         flow_curves="results/tables/flow_curves.parquet",
@@ -171,6 +171,6 @@ rule cost_model:
         "../envs/powderbed.yaml"
     params:
         code=code("cost_model"),
-        target=PAPER_CONFIG,
+        targets=PREDICTED_CONFIGS,
     script:
         "../scripts/cost_model.py"

@@ -1,4 +1,5 @@
-"""Rule cost_model: predicted core-hours of the paper config, run by run."""
+"""Rule cost_model: predicted core-hours of each overlay it is given (the
+paper's scale, the Fig. 6 grid), run by run, a `config` column naming it."""
 
 import json
 import sys
@@ -15,23 +16,25 @@ beds = {
 }
 spreading = pd.read_parquet(sm.input.spreading)
 rates = throughputs(spreading, pd.read_parquet(sm.input.flow_curves), beds)
-runs = predicted_runs(sm.params.target, beds, rates)
 shares = layer_shares(spreading, beds, sm.config)
-runs["core_hours_window_bound"] = window_bound(runs, shares)
-total = pd.DataFrame(
-    [
-        {
-            "kind": "total",
-            "run": "all",
-            "core_hours": runs["core_hours"].sum(),
-            "core_hours_window_bound": runs["core_hours_window_bound"].sum(),
-        }
-    ]
-)
-pd.concat([runs, total], ignore_index=True).to_csv(sm.output.table, index=False)
+parts = []
+for name, target in sm.params.targets.items():
+    runs = predicted_runs(target, beds, rates)
+    runs["core_hours_window_bound"] = window_bound(runs, shares)
+    total = {
+        "kind": "total",
+        "run": "all",
+        "core_hours": runs["core_hours"].sum(),
+        "core_hours_window_bound": runs["core_hours_window_bound"].sum(),
+    }
+    table = pd.concat([runs, pd.DataFrame([total])], ignore_index=True)
+    table.insert(0, "config", name)
+    parts.append(table)
+    print(f"config/{name}.yaml:", file=sys.stderr)
+    print(runs.groupby("kind")[["core_hours", "core_hours_window_bound"]].sum(), file=sys.stderr)
+pd.concat(parts, ignore_index=True).to_csv(sm.output.table, index=False)
 # what another config's jobs need to predict their walltimes (`run.throughputs`)
 with open(sm.output.throughputs, "w") as f:
     json.dump({"rates": rates, "beds": beds}, f, indent=2)
 print(json.dumps(rates, indent=2), file=sys.stderr)
 print(f"layer shares {shares}", file=sys.stderr)
-print(runs.groupby("kind")[["core_hours", "core_hours_window_bound"]].sum(), file=sys.stderr)
