@@ -6,8 +6,9 @@
 # and the blade's top differ. Its predicted cost is in the main job's
 # results/tables/cost_model.csv (config "grid"): the a_s = 100 D blades are
 # 200 D thick and travel 4.8 times as far as the a_s = 10 D ones on this bed.
-# The rows: Fig. 6's a_s x b_s x n_s (45 runs) and Fig. 6f's n_s 7.5/10/15 at
-# the paper's optimum (a_s, b_s) = (100, 10) D, at the default's V = 0.1 m/s.
+# The rows: config/paper.yaml's, Fig. 6's a_s x b_s x n_s (45 runs) and Fig.
+# 6f's n_s 7.5/10/15 at the paper's optimum (a_s, b_s) = (100, 10) D, at the
+# default's V = 0.1 m/s instead of 0.03 m/s.
 blade:
   # above the b_s = 50 D heads (the gap, 5 D, and the base, 1 D, below them);
   # every blade run of this config, the default's own rows too, is therefore

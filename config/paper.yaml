@@ -69,10 +69,11 @@ sweep:                      # Fig. 6: a_s x b_s x n_s (45 runs), and n_s 7.5/10/
   - {n_s: 1.5, a_s: 100.0, b_s: 50.0, velocity: 0.03}
   - {n_s: 2.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
   - {n_s: 5.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
-  # Fig. 6f: the paper's best (a_s, b_s) = (100, 50) D; if this sweep finds another, add rows there
-  - {n_s: 7.5, a_s: 100.0, b_s: 50.0, velocity: 0.03}
-  - {n_s: 10.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
-  - {n_s: 15.0, a_s: 100.0, b_s: 50.0, velocity: 0.03}
+  # Fig. 6f: at the paper's optimum (a_s, b_s) = (100, 10) D (Section 3.2; the text
+  # does not name Fig. 6f's a_s, b_s); if this sweep finds another, add rows there
+  - {n_s: 7.5, a_s: 100.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 10.0, a_s: 100.0, b_s: 10.0, velocity: 0.03}
+  - {n_s: 15.0, a_s: 100.0, b_s: 10.0, velocity: 0.03}
 run: {ranks_bed: 8, ranks_spreading: 4, ranks_shear: 8, checkpoint_steps: 100000}
 
 shear:
