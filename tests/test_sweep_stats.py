@@ -372,15 +372,15 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     assert 2 <= beds[(20.0, "rough")] < decision.loc[(20.0, "rough"), "beds_to_converge_upper"]
     assert beds[[(10.0, "rough"), (30.0, "rough"), (40.0, "rough")]].isna().all()
     assert decision["provisional"].sum() == 1 and decision.loc[(20.0, "rough"), "provisional"]
-    # with one 40 D bed only the longest bed is known to give its own answer:
-    # it is chosen; and one bed cannot show even the 10 D bed to differ, so
-    # that cheapest bed is the provisional one, with no count of beds yet
     # a blade run on the 20 D rough beds alone (no 40 D answer to compare)
     # leaves the rule as it was: not in the beds, the cost or the comparisons
     wide = runs[(runs["bed_length"] == 20.0) & (runs["floor"] == "rough")]
     wide = wide[wide["n_s"] == 5.0].assign(a_s=100.0, wall_seconds=50.0, phi_s=0.3)
     with_wide = scene_decision(pd.concat([runs, wide], ignore_index=True))
     pd.testing.assert_frame_equal(with_wide, scene_decision(runs))
+    # with one 40 D bed only the longest bed is known to give its own answer:
+    # it is chosen; and one bed cannot show even the 10 D bed to differ, so
+    # that cheapest bed is the provisional one, with no count of beds yet
     one_bed = runs[~((runs["bed_length"] == 40.0) & (runs["seed"] != runs["seed"].min()))]
     few = scene_decision(one_bed).set_index(["bed_length", "floor"])
     assert few.loc[(40.0, "rough"), "chosen"] and few.loc[(10.0, "rough"), "provisional"]
