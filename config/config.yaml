@@ -52,17 +52,17 @@ roller:                     # counter-rotating roller (grain study)
   radius: 6.0               # [D], at least the gap
   angular_velocity: 125.0   # rad/s, >= 0: front face up, lowest point moving forward (omega R = 0.075 m/s)
 
-sweep:                      # the rod sweep, one row per blade run: Eq. 6's n_s, a_s [D], b_s [D]; V m/s
-  - {n_s: 0.5, a_s: 10.0, b_s: 10.0, velocity: 0.1}
-  - {n_s: 1.0, a_s: 10.0, b_s: 10.0, velocity: 0.1}
-  - {n_s: 2.0, a_s: 10.0, b_s: 10.0, velocity: 0.1}
+# the rod sweep, one row per blade run: Eq. 6's n_s, a_s [D], b_s [D]; V m/s.
+# Only what fits the main job's 60 min beside the grain study (README, "Run
+# it"); the paper's whole grid on this scene is config/grid.yaml
+sweep:
   - {n_s: 5.0, a_s: 10.0, b_s: 10.0, velocity: 0.1}
 
 analysis:
   height_samples: 5000      # surface heights for epsilon (Eq. 11)
 
 run:
-  ranks_bed: 2              # MPI ranks for the rainfall (the bed is one job)
+  ranks_bed: 1              # MPI ranks for the rainfall: a default bed (2-3 k spheres) is no faster on 2 (docs/performance.md), and the beds pour side by side
   ranks_spreading: 1        # MPI ranks per spreading run (runs go in parallel)
   ranks_shear: 1            # MPI ranks per shear-flow run
   thermo_interval: 1.0e-3   # s of simulated time between thermo lines
@@ -119,7 +119,7 @@ grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, g
     n_s: 5.0
     a_s: 100.0              # [D]
     b_s: 50.0               # [D]
-  velocities: [0.1, 0.15, 0.2]  # m/s, V of both spreaders (the paper's 0.03-0.09: config/paper.yaml)
+  velocities: [0.1]         # m/s, V of both spreaders (0.1-0.2: config/grid.yaml; the paper's 0.03-0.09: config/paper.yaml)
   seeds: [4242, 4243, 4244] # one poured bed per seed: the replicates
 
 tradeoff:                   # `snakemake tradeoff`: what each fidelity knob costs in accuracy (not in `all`)

@@ -1,8 +1,9 @@
-# The paper's Fig. 6 grid on the default scene (the rough base, 6 D x 24 D),
-# for when the main job's rod sweep (config/config.yaml: the straight edge and
-# the blades that fit its 60 minutes) is not enough:
+# The paper's sweeps on the default scene: Fig. 6's grid on the rough base,
+# 6 D x 24 D, and Fig. 11's grain study at three V, for when the main job's
+# (config/config.yaml: the straight edge and n_s = 5, the grains at one V, so
+# that it fits its 60 minutes) is not enough:
 #   snakemake --cores N --configfile config/grid.yaml   (or a cluster profile)
-# An overlay on config/config.yaml, like config/paper.yaml: only the sweep
+# An overlay on config/config.yaml, like config/paper.yaml: only the sweeps
 # and the blade's top differ. Its predicted cost is in the main job's
 # results/tables/cost_model.csv (config "grid"): the a_s = 100 D blades are
 # 200 D thick and travel 4.8 times as far as the a_s = 10 D ones on this bed.
@@ -12,9 +13,11 @@
 blade:
   # above the b_s = 50 D heads (the gap, 5 D, and the base, 1 D, below them);
   # every blade run of this config, the default's own rows too, is therefore
-  # a run of its own: only the beds, the grain study and the jamming study
+  # a run of its own: only the beds, the grain study at V = 0.1 m/s and the jamming study
   # are the main job's
   top: 60.0                 # [D]
+grain_study:
+  velocities: [0.1, 0.15, 0.2]  # m/s, the default's 0.1 and two faster
 sweep:
   - {n_s: 0.5, a_s: 10.0, b_s: 10.0, velocity: 0.1}
   - {n_s: 1.0, a_s: 10.0, b_s: 10.0, velocity: 0.1}

@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from powderbed.analysis.sweep import replicate_stats
+from powderbed.analysis.sweep import MEASURES, replicate_stats
 from tests.conftest import ROOT, TEST_CONFIG
 from tests.test_config_checks import edit
 from tests.workflow_run import (
@@ -413,3 +413,43 @@ def test_frames_are_asked_for_by_the_config_and_off_by_default(tmp_path):
     )
     assert "heap_strip" not in planned_jobs(tmp_path, TEST_CONFIG)
     assert planned_jobs(tmp_path, edit(TEST_CONFIG, "run.snapshots", 3))["heap_strip"] == runs
+
+
+def test_a_one_blade_sweep_still_gives_every_table_and_figure(tmp_path):
+    """The default's sweep is one row (n_s = 5) and the straight edge, its
+    grain study one V: the comparisons that remain are the blade against the
+    straight edge, and the roller against the blade."""
+    rng = np.random.default_rng(3)
+    rods = [
+        {"mix": "rods", "spreader": "blade", "n_s": n, "a_s": a, "b_s": b, "phi_s": p}
+        for n, a, b, p in [(5.0, 10.0, 10.0, 0.57), (np.inf, 1.0, 1.0, 0.55)]
+    ]
+    grains = [
+        {"mix": "grains", "spreader": s, "n_s": n, "a_s": 2.0, "b_s": 1.0, "phi_s": p}
+        for s, n, p in [("blade", 5.0, 0.47), ("roller", np.nan, 0.45)]
+    ]
+    rows = [
+        {**{m: 1.0 for m in MEASURES}, **run, "seed": seed, "velocity": 0.1,
+         "phi_s": run["phi_s"] + 0.003 * rng.standard_normal()}
+        for run in rods + grains
+        for seed in (1, 2, 3)
+    ]
+    table = tmp_path / "results/tables/spreading.parquet"
+    table.parent.mkdir(parents=True)
+    pd.DataFrame(rows).to_parquet(table)
+    targets = [
+        "results/figures/fig06_blade_sweep.png",
+        "results/figures/fig11_roller_vs_blade.png",
+        "results/tables/optimum.json",
+        "results/tables/readme_tables.md",
+    ]
+    rules = ["fig06_blade_sweep", "fig11_roller_vs_blade", "optimum", "blade_summary"]
+    proc = snakemake(
+        tmp_path, TEST_CONFIG, "--cores", "1", *targets, "--allowed-rules", *rules, "readme_tables"
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    best = json.loads((tmp_path / targets[2]).read_text())
+    assert best["n_s"] == 5.0 and best["blades_compared"] == 1
+    assert best["straight_edge"]["difference"]["ci95"][0] > 0
+    tables = (tmp_path / targets[3]).read_text()
+    assert "roller" in tables and "inf" not in tables.split("roller")[-1]

@@ -96,7 +96,7 @@ def value_text(value) -> str:
         return str(value).lower()
     if isinstance(value, list):
         if value and all(isinstance(v, dict) for v in value):
-            return f"{len(value)} rows"
+            return f"{len(value)} row{'' if len(value) == 1 else 's'}"
         return "[" + ", ".join(value_text(v) for v in value) + "]"
     if isinstance(value, dict):
         return "{" + ", ".join(f"{k}: {value_text(v)}" for k, v in value.items()) + "}"
