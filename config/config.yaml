@@ -148,6 +148,7 @@ finite_size:                # `snakemake finite_size`, the scene study: blades o
   floors:                   # named sets of scene overrides
     smooth: {domain.floor: smooth}
     rough: {domain.floor: rough}
+    dam: {domain.floor: smooth, spreading.dam_height: 3.0}   # the paper's wall, the bed's far end walled up to 3 D (the gap is 5 D)
   reference_floor: smooth   # every scene is compared with the longest bed on it
   velocities: [0.1]         # m/s
   blades:                   # besides the straight edge

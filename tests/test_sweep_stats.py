@@ -314,16 +314,18 @@ def test_a_scene_is_the_reference_s_only_when_its_interval_lies_within_0_01():
 
 
 def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_floor_s_longest_answer():
-    """The smooth floor's 10 D bed gives its 20 D bed's answer at half the
+    """The smooth floor's 20 D bed gives its 40 D bed's answer at half the
     cost, but its layer slides 2 D; on the rough base (0.2 D) the 10 D
     blade's lead differs from the 40 D bed's, the 20 D bed's does not: the
     rough 20 D bed is chosen. A 30 D rough bed of noisy beds is neither the
-    same nor shown to differ. With every floor sliding, nothing is chosen."""
+    same nor shown to differ. A dam run on the 20 D bed alone holds, but has
+    no longer bed of its own to show its answer: it does not qualify, however
+    cheap. With every floor sliding, nothing is chosen."""
     from powderbed.finite_size import scene_decision
 
     scenes = {
-        (10.0, "smooth"): 0.05,
         (20.0, "smooth"): 0.05,
+        (40.0, "smooth"): 0.05,
         (10.0, "rough"): 0.14,
         (20.0, "rough"): 0.05,
         (40.0, "rough"): 0.05,
@@ -331,18 +333,26 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     runs = _scene_runs(scenes).assign(**{"material.sphere_diameter": 1e-4})
     runs["floor_slip"] = np.where(runs["floor"] == "smooth", 2e-4, 2e-5)
     # a 30 D rough bed like the 40 D one but for beds of +/- 0.02: it can be told from neither
-    noisy = runs[(runs["bed_length"] == 40.0)].assign(bed_length=30.0)
+    noisy = runs[(runs["bed_length"] == 40.0) & (runs["floor"] == "rough")]
+    noisy = noisy.assign(bed_length=30.0)
     noisy["phi_s"] += 0.02 * np.random.default_rng(3).standard_normal(len(noisy))
-    # a dam measured at one length only (its own longest bed, nothing to compare), dearer
+    # a dam measured at one length only, short of the study's longest, dearer
     dam = runs[(runs["bed_length"] == 20.0) & (runs["floor"] == "rough")]
     dam = dam.assign(floor="dam", wall_seconds=3 * dam["wall_seconds"])
     runs = pd.concat([runs, noisy, dam], ignore_index=True)
     decision = scene_decision(runs).set_index(["bed_length", "floor"])
-    assert decision.loc[(20.0, "dam"), "qualifies"] and not decision.loc[(20.0, "dam"), "differs"]
+    assert decision.loc[(20.0, "dam"), "holds"] and not decision.loc[(20.0, "dam"), "differs"]
+    assert not decision.loc[(20.0, "dam"), "converged"]
+    # and were it the cheapest scene of all
+    on_dam = runs["floor"] == "dam"
+    cheap_dam = runs.assign(wall_seconds=runs["wall_seconds"].where(~on_dam, 0.1))
+    assert (
+        scene_decision(cheap_dam).set_index(["bed_length", "floor"]).loc[(20.0, "rough"), "chosen"]
+    )
     assert decision["chosen"].sum() == 1 and decision.loc[(20.0, "rough"), "chosen"]
-    assert decision.loc[(10.0, "smooth"), "converged"]
-    assert not decision.loc[(10.0, "smooth"), "holds"]
-    assert decision.loc[(10.0, "smooth"), "floor_slip_max"] == pytest.approx(2.0)
+    assert decision.loc[(20.0, "smooth"), "converged"]
+    assert not decision.loc[(20.0, "smooth"), "holds"]
+    assert decision.loc[(20.0, "smooth"), "floor_slip_max"] == pytest.approx(2.0)
     assert not decision.loc[(10.0, "rough"), "converged"]
     assert decision.loc[(10.0, "rough"), "differs"]
     assert not decision.loc[(20.0, "rough"), "differs"]

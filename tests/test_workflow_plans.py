@@ -429,8 +429,13 @@ def test_a_one_blade_sweep_still_gives_every_table_and_figure(tmp_path):
         for s, n, p in [("blade", 5.0, 0.47), ("roller", np.nan, 0.45)]
     ]
     rows = [
-        {**{m: 1.0 for m in MEASURES}, **run, "seed": seed, "velocity": 0.1,
-         "phi_s": run["phi_s"] + 0.003 * rng.standard_normal()}
+        {
+            **{m: 1.0 for m in MEASURES},
+            **run,
+            "seed": seed,
+            "velocity": 0.1,
+            "phi_s": run["phi_s"] + 0.003 * rng.standard_normal(),
+        }
         for run in rods + grains
         for seed in (1, 2, 3)
     ]

@@ -136,7 +136,9 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     layer slid more than SLIP_BOUND D along the floor (`floor_slip_max`, in
     D), and *converged* when every blade gives the longest bed's answer on
     the same floor (`against_reference`'s `same_as_reference`; the longest
-    bed is its own answer). It qualifies when both hold; `core_seconds` is
+    bed is its own answer), provided that floor has been run on the study's
+    longest bed: a floor measured on shorter beds only cannot show that its
+    answer has stopped changing with the length. It qualifies when both hold; `core_seconds` is
     what one bed of its blade runs costs (the sum of the blades' means), and
     `chosen` marks the cheapest that qualifies (none, when none does).
     `differs` marks a scene the beds show to differ: some blade's phi_s or
@@ -161,6 +163,7 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     core_s = runs["wall_seconds"] * runs["ranks"]
     runs = runs.assign(slip_d=slip, core_s=core_s)
     rows = []
+    study_longest = float(runs["bed_length"].max())
     for floor, on_floor in runs.groupby("floor", sort=False):
         longest = float(on_floor["bed_length"].max())
         ruled = _blades_of_longest(on_floor, longest)
@@ -183,7 +186,10 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                         scene_runs["slip_d"].notna().all()
                         and scene_runs["slip_d"].max() <= SLIP_BOUND
                     ),
-                    "converged": bool(length == longest or (len(same) and same.all())),
+                    "converged": bool(
+                        longest == study_longest
+                        and (length == longest or (len(same) and same.all()))
+                    ),
                     "differs": bool((holm(p) < 0.05).any()),
                     "core_seconds": float(ruled_runs.groupby(SHAPE)["core_s"].mean().sum()),
                     **{
