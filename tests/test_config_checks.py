@@ -80,7 +80,7 @@ def test_the_raw_test_config_prepares_to_what_the_tests_use():
         ("spreading.dam_height", -1.0, "dam_height"),
         ("active_window.rest_speed", 0.0, "rest_speed"),
         ("domain.floor", "rugged", "'rugged' is not one of ['smooth', 'rough']"),
-        ("finite_size.reference_floor", "dam", "finite_size.reference_floor = 'dam'"),
+        ("finite_size.reference_floor", "glass", "finite_size.reference_floor = 'glass'"),
         ("finite_size.floors", {"smooth": {"domain.flor": "rough"}}, "'domain.flor' is not a key"),
         ("finite_size.floors", {"smooth": {"domain.floor": "x"}}, "domain.floor = 'x' is neither"),
         ("finite_size.floors", {"smooth": {"spreading.dam_height": 2.5}}, "floors.smooth: spread"),

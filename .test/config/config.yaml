@@ -83,6 +83,7 @@ finite_size:                # planned and tabled from synthetic runs in the test
   floors:
     smooth: {}
     rough: {domain.floor: rough}
+    dam: {spreading.dam_height: 2.0}   # the gap less one D
   velocities: [0.25]
   blades:
     - {n_s: 5.0, a_s: 4.0, b_s: 4.0}
