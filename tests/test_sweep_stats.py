@@ -1,6 +1,7 @@
 """The intervals every comparison of the rod sweep carries (powderbed.analysis.sweep),
 on synthetic tables whose answer is known; and the straight edge in the sweep."""
 
+import copy
 import math
 
 import numpy as np
@@ -22,6 +23,7 @@ from powderbed.analysis.sweep import (
 from powderbed.config import blade_runs
 from powderbed.finite_size import (
     against_reference,
+    bed_floor,
     finite_size_table,
     reference_scene,
     study_blades,
@@ -257,6 +259,23 @@ def test_a_scene_of_the_study_has_its_length_its_floor_and_the_box_scaled_with_i
     assert len(blades) == (len(study["blades"]) + 1) * len(study["velocities"])
     assert np.isinf(blades["n_s"]).sum() == len(study["velocities"])
     assert reference_scene(TEST_CONFIG) == (20.0, "smooth")
+
+
+def test_a_floor_that_differs_only_in_its_spreading_spreads_another_floor_s_beds():
+    """The dam (a wall in the spreading run only) spreads the smooth floor's
+    pours; the rough base is a pour of its own; so does a dam on the rough
+    base, and a floor written as the default's own (`{}` is `rough` there)."""
+    config = copy.deepcopy(TEST_CONFIG)
+    floors = config["finite_size"]["floors"]
+    assert [bed_floor(config, 10.0, f) for f in floors] == ["smooth", "rough", "smooth"]
+    floors["rough_dam"] = {"domain.floor": "rough", "spreading.dam_height": 1.0}
+    floors["thicker"] = {"bed.thickness": 12.0}
+    assert bed_floor(config, 10.0, "rough_dam") == "rough"
+    assert bed_floor(config, 10.0, "thicker") == "thicker"
+    default = copy.deepcopy(config)
+    default["domain"]["floor"] = "rough"
+    default["finite_size"]["floors"] = {"base": {}, "rough": {"domain.floor": "rough"}}
+    assert bed_floor(default, 10.0, "rough") == "base"
 
 
 def _scene_runs(margins: dict) -> pd.DataFrame:

@@ -169,8 +169,11 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
 
 def test_the_scene_study_plans_every_blade_on_every_length_and_floor(tmp_path):
     study = TEST_CONFIG["finite_size"]
-    beds = len(study["lengths"]) * len(study["floors"]) * len(study["seeds"])
-    runs = beds * (len(study["blades"]) + 1) * len(study["velocities"])
+    # the dam spreads the smooth floor's beds: two pours a length and seed
+    assert list(study["floors"]) == ["smooth", "rough", "dam"]
+    beds = len(study["lengths"]) * 2 * len(study["seeds"])
+    runs = len(study["lengths"]) * 3 * len(study["seeds"])
+    runs *= (len(study["blades"]) + 1) * len(study["velocities"])
     jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("finite_size",))
     assert jobs["finite_size_bed"] == beds and jobs["finite_size_spread"] == runs
     assert jobs["finite_size_analyse"] == runs and jobs["finite_size_table"] == 1
@@ -181,7 +184,7 @@ def test_the_scene_study_plans_every_blade_on_every_length_and_floor(tmp_path):
 def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     """Synthetic analysed runs in every folder the study plans: the blade's
     lead over the straight edge shrinks from 0.1 on the short beds to 0.04
-    on the long ones, on both floors; the long rough beds repeat the long
+    on the long ones, on every floor; the long rough beds repeat the long
     smooth ones (the reference) but for their noise."""
     study = TEST_CONFIG["finite_size"]
     rng = np.random.default_rng(5)
@@ -213,7 +216,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                             "phi_layer_gap": 0.8 * phi,
                             "phi_layer_surface": phi,
                             "layer_solid_height": 2e-4 * phi,
-                            "floor_slip": 1e-4 if floor == "smooth" else 0.0,
+                            "floor_slip": 0.0 if floor == "rough" else 1e-4,
                             "material.sphere_diameter": TEST_CONFIG["material"]["sphere_diameter"],
                             "n_bodies": 40,
                             "n_bodies_layer": 120,
@@ -239,13 +242,19 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     assert blade.loc[("rough", 20.0), "core_seconds_mean"] == pytest.approx(200.0)
     compared = pd.read_csv(tmp_path / "results/tables/finite_size_vs_reference.csv")
     scenes = set(zip(compared["bed_length"], compared["floor"]))
-    assert scenes == {(10.0, "smooth"), (10.0, "rough"), (20.0, "rough")}
+    assert scenes == {
+        (10.0, "smooth"),
+        (20.0, "dam"),
+        (10.0, "dam"),
+        (10.0, "rough"),
+        (20.0, "rough"),
+    }
     long_rough = compared[(compared["bed_length"] == 20.0) & (compared["floor"] == "rough")]
     # different pours of the same scene: the interval holds 0 and spans the beds' spread
     assert (long_rough["phi_s_vs_reference_lo"] < 0).all()
     assert (long_rough["phi_s_vs_reference_hi"] > 0).all()
     assert (tmp_path / "results/figures/finite_size.png").stat().st_size > 10_000
-    # the smooth floor slides its layer 1e-4 m; on the rough base the short
+    # the smooth floor slides its layer 1e-4 m, and the dam on it here; on the rough base the short
     # bed's lead (0.1) is not the long bed's (0.04): the long rough bed is chosen
     decision = pd.read_csv(tmp_path / "results/tables/finite_size_decision.csv")
     chosen = decision[decision["chosen"]]

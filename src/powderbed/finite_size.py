@@ -55,6 +55,19 @@ def study_scene(config: dict, length: float, floor: str, seed: int | None = None
     return out
 
 
+def bed_floor(config: dict, length: float, floor: str) -> str:
+    """The floor whose beds `floor`'s runs spread at `length`: the first of
+    the study's floors with the same bed (domain and bed sections), so that
+    floors that differ only in the spreading (a dam) spread the same pours,
+    and their difference is paired by bed."""
+
+    def bed(name: str) -> tuple:
+        s = study_scene(config, length, name)
+        return s["domain"], s["bed"]
+
+    return next(f for f in config["finite_size"]["floors"] if bed(f) == bed(floor))
+
+
 def study_blades(config: dict) -> pd.DataFrame:
     """Every blade run on each bed: the study's blades and the straight
     edge (powderbed.config.straight_edge), each at every velocity of the study."""

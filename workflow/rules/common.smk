@@ -15,7 +15,7 @@ from powderbed.config import (
 )
 from powderbed.cost import predicted_core_minutes, walltime_minutes
 from powderbed.fidelity import load_config
-from powderbed.finite_size import reference_scene, study_blades, study_scene
+from powderbed.finite_size import bed_floor, reference_scene, study_blades, study_scene
 from powderbed.fingerprint import fingerprint
 from powderbed.grains.depth import DEPTH_SUFFIXES
 from powderbed.tradeoff import bed_of, run_of, setting_config
@@ -329,6 +329,19 @@ FINITE_SIZE_BLADE = (
 FINITE_SIZE_BLADES = (
     Paramspace(study_blades(config)) if config.get("finite_size") else None
 )
+
+
+def finite_size_bed(name):
+    """An input function: the file `name` of the bed a run of the study
+    spreads, its floor's or the first floor's with the same bed (bed_floor)."""
+    return (
+        lambda w: FINITE_SIZE_RUN.format(
+            length=w.length,
+            floor=bed_floor(config, float(w.length), w.floor),
+            seed=w.seed,
+        )
+        + f"/{name}"
+    )
 
 
 def finite_size_scene(part):

@@ -34,12 +34,13 @@ rule finite_size_bed:
 
 
 rule finite_size_spread:
-    """One blade of the study on a length's and floor's bed."""
+    """One blade of the study on a length's and floor's bed (a dam's on the
+    smooth floor's: the same pour)."""
     input:
-        restart=f"{FINITE_SIZE_RUN}/bed.restart",
-        rigid=f"{FINITE_SIZE_RUN}/bed.restart.rigid",
-        bed_dump=f"{FINITE_SIZE_RUN}/bed.dump",
-        bed=f"{FINITE_SIZE_RUN}/bed.json",
+        restart=finite_size_bed("bed.restart"),
+        rigid=finite_size_bed("bed.restart.rigid"),
+        bed_dump=finite_size_bed("bed.dump"),
+        bed=finite_size_bed("bed.json"),
     output:
         frames=directory(f"{FINITE_SIZE_BLADE}/frames"),
         dump=f"{FINITE_SIZE_BLADE}/final.dump",
@@ -75,7 +76,7 @@ rule finite_size_analyse:
     input:
         dump=f"{FINITE_SIZE_BLADE}/final.dump",
         summary=f"{FINITE_SIZE_BLADE}/run.json",
-        bed=f"{FINITE_SIZE_RUN}/bed.dump",
+        bed=finite_size_bed("bed.dump"),
         frames=f"{FINITE_SIZE_BLADE}/frames",
     output:
         f"{FINITE_SIZE_BLADE}/metrics.json",
