@@ -334,13 +334,8 @@ FINITE_SIZE_BLADES = (
 def finite_size_bed(name):
     """An input function: the file `name` of the bed a run of the study
     spreads, its floor's or the first floor's with the same bed (bed_floor)."""
-    return (
-        lambda w: FINITE_SIZE_RUN.format(
-            length=w.length,
-            floor=bed_floor(config, float(w.length), w.floor),
-            seed=w.seed,
-        )
-        + f"/{name}"
+    return lambda w: f"{FINITE_SIZE_RUN}/{name}".format(
+        length=w.length, floor=bed_floor(config, float(w.length), w.floor), seed=w.seed
     )
 
 
