@@ -14,6 +14,9 @@ rule rainfall_bed:
         rule="results/logs/rainfall_bed/{mix}_seed{seed}.log",
     benchmark:
         "results/benchmarks/rainfall_bed/{mix}_seed{seed}.tsv"
+    # before other jobs: every spreading run waits on a bed, and Snakemake
+    # otherwise picks the jobs with the larger inputs first (the runs)
+    priority: 1
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_bed"]

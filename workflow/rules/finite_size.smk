@@ -15,6 +15,9 @@ rule finite_size_bed:
     log:
         lammps=f"{FINITE_SIZE_RUN}/log.lammps",
         rule="results/logs/finite_size_bed/L{length}_{floor}_seed{seed}.log",
+    # before other jobs: every spreading run waits on a bed, and Snakemake
+    # otherwise picks the jobs with the larger inputs first (the runs)
+    priority: 1
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_bed"]

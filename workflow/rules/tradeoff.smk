@@ -12,6 +12,8 @@ rule tradeoff_bed:
     log:
         lammps=f"{TRADEOFF_RUN}/log.lammps",
         rule="results/logs/tradeoff_bed/{setting}_seed{seed}.log",
+    # before other jobs, as the main job's beds (rainfall_bed)
+    priority: 1
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
