@@ -249,24 +249,32 @@ def floor_bodies(bed: Bed, floor: float, base_type: int | None) -> pd.Series:
     return centre[lowest < floor + tolerance]
 
 
+def floor_displacements(
+    poured: Bed, spread: Bed, floor: float, base_type: int | None
+) -> pd.DataFrame:
+    """The bodies that lie on the floor (their lowest sphere within
+    CONTACT_GAP of radius of `floor`, the wall or the rough base's top) both
+    when poured and after the run: by body id, the centre's y when poured
+    (`y`, m) and how far it moved along y since (`dy`, m)."""
+    before, after = floor_bodies(poured, floor, base_type), floor_bodies(spread, floor, base_type)
+    both = before.index.intersection(after.index)
+    return pd.DataFrame({"y": before.loc[both], "dy": after.loc[both] - before.loc[both]})
+
+
 def floor_slip(
     poured: Bed, spread: Bed, box_y: tuple[float, float], floor: float, base_type: int | None
 ) -> dict:
     """How far the spreader pushed the bed along the floor: the median y
-    displacement (m), from the pour to the end of the run, of the bodies
-    that lie on the floor (their lowest sphere within CONTACT_GAP of radius of
-    `floor`, the wall or the rough base's top) in both, and whose centre was
-    inside `box_y` when poured. On the smooth wall the heap slides the whole
-    bed (issue 28); a floor that holds it keeps this near 0. NaN (with
-    `n_floor_slip` 0) where no such body is left."""
-
-    before, after = floor_bodies(poured, floor, base_type), floor_bodies(spread, floor, base_type)
-    before = before[(before >= box_y[0]) & (before <= box_y[1])]
-    both = before.index.intersection(after.index)
-    moved = after.loc[both] - before.loc[both]
+    displacement (m), from the pour to the end of the run, of the
+    `floor_displacements` bodies whose centre was inside `box_y` when poured.
+    On the smooth wall the heap slides the whole bed (issue 28); a floor that
+    holds it keeps this near 0. NaN (with `n_floor_slip` 0) where no such
+    body is left."""
+    moved = floor_displacements(poured, spread, floor, base_type)
+    moved = moved[moved["y"].between(*box_y)]
     return {
-        "floor_slip": float(moved.median()) if len(both) else np.nan,
-        "n_floor_slip": int(len(both)),
+        "floor_slip": float(moved["dy"].median()) if len(moved) else np.nan,
+        "n_floor_slip": int(len(moved)),
     }
 
 
