@@ -8,7 +8,9 @@ runs it finished, a row each, with the date and the commit. A later row of
 the same scene, bed and blade replaces the earlier one. The tables are those
 `finite_size_table` writes (powderbed.finite_size), over every scene
 recorded, against the longest bed on `--reference-floor`, the rule for
-the default scene (`scene_decision`), and the study's figure (powderbed.figures.finite_size) from them.
+the default scene (`scene_decision`), each floor that spreads another's
+pours (the dam) against it, paired by bed (`on_same_pours`), and the
+study's figure (powderbed.figures.finite_size) from them.
 
 Usage: python benchmarks/scene_runs.py [--results results/finite_size]
        [--record docs/scene_study/runs.csv] [--figure docs/scene_study/scene_study.png]
@@ -25,13 +27,19 @@ import pandas as pd
 
 from powderbed.analysis.sweep import MEASURES
 from powderbed.figures.finite_size import plot_finite_size
-from powderbed.finite_size import against_reference, finite_size_table, scene_decision
+from powderbed.finite_size import (
+    against_reference,
+    finite_size_table,
+    on_same_pours,
+    scene_decision,
+)
 
 KEY = ["bed_length", "floor", "seed", "n_s", "a_s", "b_s", "velocity"]
 # what the tables read of a run, besides its measures: the bodies measured,
 # the run's cost, the window's share, the run's own warnings
 KEPT = [
     *KEY,
+    "bed_floor",
     *MEASURES,
     "n_floor_slip",
     "n_slip_ahead",
@@ -106,6 +114,8 @@ def main() -> None:
     print(against_reference(in_d, reference).to_string(index=False))
     print("the default scene's rule (each floor against its own longest bed):")
     print(scene_decision(runs).to_string(index=False))
+    print("floors on another floor's pours against it, paired by bed (lengths in D):")
+    print(on_same_pours(in_d).to_string(index=False))
 
 
 if __name__ == "__main__":

@@ -25,6 +25,7 @@ from powderbed.finite_size import (
     against_reference,
     bed_floor,
     finite_size_table,
+    on_same_pours,
     reference_scene,
     study_blades,
     study_scene,
@@ -276,6 +277,48 @@ def test_a_floor_that_differs_only_in_its_spreading_spreads_another_floor_s_beds
     default["domain"]["floor"] = "rough"
     default["finite_size"]["floors"] = {"base": {}, "rough": {"domain.floor": "rough"}}
     assert bed_floor(default, 10.0, "rough") == "base"
+
+
+def _pour_runs(floor: str, pours: str, shift: float, noise_seed: int) -> pd.DataFrame:
+    """The straight edge on three pours of 24 D whose phi_s differ by 0.03
+    from bed to bed, spread on `floor`: `shift` above the pours' own values,
+    and a run noise of 0.001 drawn with `noise_seed`."""
+    rng = np.random.default_rng(noise_seed)
+    seeds = (1, 2, 3)
+    pour = {seed: 0.55 + 0.03 * (seed - 2) for seed in seeds}
+    rows = [
+        _run(seed, np.inf, 1.0, pour[seed] + shift + 0.001 * rng.standard_normal())
+        for seed in seeds
+    ]
+    runs = pd.DataFrame(rows).assign(bed_length=24.0, floor=floor, bed_floor=pours)
+    runs["phi_s_lifted"] = runs["phi_s"]
+    runs["layer_solid_height"] = 2e-4 * runs["phi_s"]
+    return runs.assign(floor_slip=1e-5 * (1 + 100 * shift))
+
+
+def test_a_floor_on_another_s_pours_is_compared_with_it_bed_by_bed():
+    """The dam raises phi_s by 0.01 on each of the smooth floor's three pours,
+    whose phi_s spread by 0.03 from bed to bed: paired by bed the 0.01 is
+    resolved (Welch's interval over the same numbers is not); a dam that
+    changes nothing is not resolved from 0; a floor with pours of its own (the
+    rough base), and runs recorded before the dam (no `bed_floor`), are no rows."""
+    smooth = _pour_runs("smooth", "smooth", 0.0, noise_seed=1)
+    runs = pd.concat(
+        [smooth, _pour_runs("dam", "smooth", 0.01, 2), _pour_runs("rough", "rough", 0.03, 3)]
+    )
+    (row,) = on_same_pours(runs).to_dict("records")
+    assert (row["floor"], row["on_pours_of"], row["pairs"]) == ("dam", "smooth", 3)
+    assert row["phi_s_vs_pours"] == pytest.approx(0.01, abs=0.002)
+    assert 0.0 < row["phi_s_vs_pours_lo"] < 0.01 < row["phi_s_vs_pours_hi"] < 0.012
+    assert row["layer_solid_height_vs_pours_lo"] > 0.0
+    dam = runs[runs["floor"] == "dam"]
+    welch = difference(dam.set_index("seed")["phi_s"], smooth.set_index("seed")["phi_s"], paired=False)
+    assert welch["lo"] < 0.0 < welch["hi"]
+
+    null = pd.concat([smooth, _pour_runs("dam", "smooth", 0.0, noise_seed=4)])
+    (row,) = on_same_pours(null).to_dict("records")
+    assert row["phi_s_vs_pours_lo"] < 0.0 < row["phi_s_vs_pours_hi"]
+    assert on_same_pours(runs.drop(columns="bed_floor")).empty
 
 
 def _scene_runs(margins: dict) -> pd.DataFrame:

@@ -17,6 +17,7 @@ import pytest
 import yaml
 
 from powderbed.analysis.sweep import MEASURES, replicate_stats
+from powderbed.finite_size import bed_floor
 from tests.conftest import ROOT, TEST_CONFIG
 from tests.test_config_checks import edit
 from tests.workflow_run import (
@@ -208,6 +209,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                             "mix": "rods",
                             "bed_length": float(length),
                             "floor": floor,
+                            "bed_floor": bed_floor(TEST_CONFIG, float(length), floor),
                             "seed": seed,
                             **shape,
                             "velocity": float(v),
@@ -259,6 +261,13 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     decision = pd.read_csv(tmp_path / "results/tables/finite_size_decision.csv")
     chosen = decision[decision["chosen"]]
     assert list(zip(chosen["bed_length"], chosen["floor"])) == [(20.0, "rough")]
+    # the dam spreads the smooth floor's pours: its runs pair with theirs bed by bed
+    same_pours = pd.read_csv(tmp_path / "results/tables/finite_size_same_pours.csv")
+    assert set(zip(same_pours["bed_length"], same_pours["floor"], same_pours["on_pours_of"])) == {
+        (10.0, "dam", "smooth"),
+        (20.0, "dam", "smooth"),
+    }
+    assert (same_pours["pairs"] == len(study["seeds"])).all()
 
 
 def test_sweep_paths_are_stable_for_float_values(tmp_path):

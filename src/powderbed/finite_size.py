@@ -137,6 +137,46 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
     return pd.DataFrame(rows)
 
 
+# what a floor that spreads another's pours is compared on, bed by bed
+ON_SAME_POURS = (*COMPARED, *ALSO_COMPARED, "floor_slip")
+
+
+def on_same_pours(table: pd.DataFrame) -> pd.DataFrame:
+    """Each scene whose runs spread another floor's pours (`bed_floor` in the
+    runs, bed_floor's: a dam on the smooth floor's beds) against that floor's
+    runs of the same blade at the same length, paired by bed: what the
+    scene's own spreading (the dam's wall) changes, without the spread
+    between pours. A row per scene and blade: each of ON_SAME_POURS's (those
+    the table holds) difference, its 95 % interval and p, and the beds paired (`pairs`; with
+    fewer than two shared beds the interval is Welch's and `pairs` is 0). A
+    run without `bed_floor` (recorded before the dam) spread its own floor's
+    pour."""
+    own = table["floor"]
+    table = table.assign(bed_floor=table["bed_floor"].fillna(own) if "bed_floor" in table else own)
+    rows = []
+    for (length, floor, pours, *key), runs in table.groupby(
+        ["bed_length", "floor", "bed_floor", *SHAPE], sort=False
+    ):
+        if pours == floor:
+            continue
+        on = table[
+            (table["bed_length"] == length)
+            & (table["floor"] == pours)
+            & (table[SHAPE] == key).all(axis=1)
+        ]
+        row = {"bed_length": length, "floor": floor, "on_pours_of": pours, **dict(zip(SHAPE, key))}
+        for measure in (m for m in ON_SAME_POURS if m in table):
+            d = difference(runs.set_index("seed")[measure], on.set_index("seed")[measure])
+            row |= {
+                f"{measure}_vs_pours": d["difference"],
+                f"{measure}_vs_pours_lo": d["lo"],
+                f"{measure}_vs_pours_hi": d["hi"],
+                f"{measure}_vs_pours_p": d["p"],
+            }
+        rows.append(row | {"pairs": d["pairs"]})
+    return pd.DataFrame(rows)
+
+
 def reference_scene(config: dict) -> tuple[float, str]:
     """The study's reference: its longest bed on its `reference_floor`."""
     study = config["finite_size"]

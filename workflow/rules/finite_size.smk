@@ -95,6 +95,7 @@ rule finite_size_analyse:
             "mix": "rods",
             "bed_length": float(w.length),
             "floor": w.floor,
+            "bed_floor": bed_floor(config, float(w.length), w.floor),
             "seed": int(w.seed),
         },
     script:
@@ -104,8 +105,9 @@ rule finite_size_analyse:
 rule finite_size_table:
     """Every blade on every scene over its beds: the measures and the
     contrasts with the straight edge, each scene against the reference
-    (the longest bed on the reference floor), with 95 % intervals, and the
-    rule for the default scene applied to them."""
+    (the longest bed on the reference floor), with 95 % intervals, the
+    rule for the default scene applied to them, and each floor that
+    spreads another's pours (the dam) against it, paired by bed."""
     input:
         expand(
             f"{FINITE_SIZE_RUN}/blade/{{params}}/metrics.json",
@@ -127,6 +129,11 @@ rule finite_size_table:
         ),
         decision=report(
             "results/tables/finite_size_decision.csv",
+            caption="../report/finite_size.rst",
+            category="Scene study",
+        ),
+        same_pours=report(
+            "results/tables/finite_size_same_pours.csv",
             caption="../report/finite_size.rst",
             category="Scene study",
         ),

@@ -1,11 +1,16 @@
-"""Rule finite_size_table: every blade on every scene over its beds, and each scene against the reference, and the default scene's rule."""
+"""Rule finite_size_table: every blade on every scene over its beds, each scene against the reference, the default scene's rule, and the floors on another's pours against it."""
 
 import json
 import sys
 
 import pandas as pd
 
-from powderbed.finite_size import against_reference, finite_size_table, scene_decision
+from powderbed.finite_size import (
+    against_reference,
+    finite_size_table,
+    on_same_pours,
+    scene_decision,
+)
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
@@ -23,3 +28,6 @@ print(reference.to_string(), file=sys.stderr)
 decision = scene_decision(runs)
 decision.to_csv(sm.output.decision, index=False)
 print(decision.to_string(), file=sys.stderr)
+same_pours = on_same_pours(runs)
+same_pours.to_csv(sm.output.same_pours, index=False)
+print(same_pours.to_string(), file=sys.stderr)
