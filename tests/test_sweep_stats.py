@@ -482,6 +482,30 @@ def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound()
     ]
 
 
+def test_the_scene_figure_keeps_a_blade_s_colour_on_a_floor_that_ran_fewer_blades():
+    """The smooth floor ran only the straight edge, the rough base n_s = 5
+    too: the straight edge's colour is the same in both columns."""
+    from matplotlib.colors import to_hex
+
+    from powderbed.figures.finite_size import finite_size_figure
+
+    runs = _scene_runs({(20.0, "rough"): 0.05, (10.0, "rough"): 0.05, (20.0, "smooth"): 0.05})
+    runs = runs[(runs["floor"] == "rough") | np.isinf(runs["n_s"])].assign(floor_slip=2e-5)
+    fig = finite_size_figure(finite_size_table(runs), diameter=1e-4)
+    axes = np.array(fig.axes).reshape(4, 2)
+
+    def colours(ax) -> dict:
+        return {
+            c.get_label(): to_hex(c.lines[0].get_color())
+            for c in ax.containers
+            if c.get_label().startswith(("straight", "$n_s$"))
+        }
+
+    rough, smooth = colours(axes[0][0]), colours(axes[0][1])
+    assert set(smooth) == {"straight edge 2 D"} and len(rough) == 4
+    assert smooth["straight edge 2 D"] == rough["straight edge 2 D"]
+
+
 def test_fig6_shows_one_panel_for_a_sweep_of_n_s_and_the_papers_panels_for_its_grid(tmp_path):
     from PIL import Image
 

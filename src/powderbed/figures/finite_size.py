@@ -30,8 +30,12 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
     phi_s, the layer's solid height and the bottom layer's slip along the
     floor (lengths over `diameter`; 1 for a table already in D, with the
     slip's bound), and each blade's phi_s minus the straight edge's.
-    Error bars are the 95 % intervals of finite_size_table."""
+    Error bars are the 95 % intervals of finite_size_table; each blade has
+    one colour throughout, the legend of the first column naming them."""
     panels = list(table.groupby(["floor", "velocity"], sort=False))
+    # a blade keeps its colour in every column, whichever blades a floor ran
+    shapes = table[["n_s", "a_s", "b_s"]].drop_duplicates().sort_values(["n_s", "a_s", "b_s"])
+    colour = {tuple(shape): f"C{i}" for i, shape in enumerate(shapes.itertuples(index=False))}
     fig, axes = plt.subplots(
         len(ROWS) + 1,
         len(panels),
@@ -41,7 +45,7 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
         constrained_layout=True,
     )
     for k, ((floor, v), panel) in enumerate(panels):
-        for _, g in panel.groupby(["n_s", "a_s", "b_s"]):
+        for shape, g in panel.groupby(["n_s", "a_s", "b_s"]):
             g = g.sort_values("bed_length")
             label = _label(g.iloc[0])
             for ax, (column, _, in_d) in zip(axes[:, k], ROWS):
@@ -52,6 +56,7 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
                     yerr=g[f"{column}_ci95"].fillna(0.0) / scale,
                     marker="o",
                     capsize=3,
+                    color=colour[shape],
                     label=label,
                 )
             if not np.isinf(g.iloc[0].n_s):
@@ -62,6 +67,7 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
                     yerr=[d - g["phi_s_vs_straight_edge_lo"], g["phi_s_vs_straight_edge_hi"] - d],
                     marker="s",
                     capsize=3,
+                    color=colour[shape],
                     label=label,
                 )
         for ax, (_, ylabel, _) in zip(axes[:, k], ROWS):
