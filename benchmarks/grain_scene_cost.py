@@ -54,7 +54,9 @@ def main() -> None:
     args = parser.parse_args()
     measured = json.loads(args.throughputs.read_text())
     config = load_config(ROOT / "config/config.yaml")
-    print("scene, blade: predicted core-s of the grain study (beds / blade runs / roller runs / all)")
+    print(
+        "scene, blade: predicted core-s of the grain study (beds / blade runs / roller runs / all)"
+    )
     for text in args.scenes:
         size, _, floor = text.partition(":")
         width, length = (float(x) for x in size.split("x"))

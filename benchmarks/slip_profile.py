@@ -75,7 +75,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("pairs", nargs="+", help="RUN_FOLDER BED_DUMP, repeated")
     parser.add_argument("--box", nargs=2, type=float, default=[5.0, 20.0], help="[D]")
-    parser.add_argument("--diameter", type=float, default=1e-4, help="the rods' sphere diameter D (m)")
+    parser.add_argument(
+        "--diameter", type=float, default=1e-4, help="the rods' sphere diameter D (m)"
+    )
     args = parser.parse_args()
     if len(args.pairs) % 2:
         parser.error("give a BED_DUMP after each RUN_FOLDER")

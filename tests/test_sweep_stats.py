@@ -312,7 +312,9 @@ def test_a_floor_on_another_s_pours_is_compared_with_it_bed_by_bed():
     assert 0.0 < row["phi_s_vs_pours_lo"] < 0.01 < row["phi_s_vs_pours_hi"] < 0.012
     assert row["layer_solid_height_vs_pours_lo"] > 0.0
     dam = runs[runs["floor"] == "dam"]
-    welch = difference(dam.set_index("seed")["phi_s"], smooth.set_index("seed")["phi_s"], paired=False)
+    welch = difference(
+        dam.set_index("seed")["phi_s"], smooth.set_index("seed")["phi_s"], paired=False
+    )
     assert welch["lo"] < 0.0 < welch["hi"]
 
     null = pd.concat([smooth, _pour_runs("dam", "smooth", 0.0, noise_seed=4)])
@@ -483,13 +485,14 @@ def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound()
 
 
 def test_the_scene_figure_keeps_a_blade_s_colour_on_a_floor_that_ran_fewer_blades():
-    """The smooth floor ran only the straight edge, the rough base n_s = 5
-    too: the straight edge's colour is the same in both columns."""
+    """The smooth floor ran only the straight edge, the rough base three
+    blades too: the straight edge's colour is the same in both columns, and
+    the first column's legend names all four."""
     from matplotlib.colors import to_hex
 
     from powderbed.figures.finite_size import finite_size_figure
 
-    runs = _scene_runs({(20.0, "rough"): 0.05, (10.0, "rough"): 0.05, (20.0, "smooth"): 0.05})
+    runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "rough"): 0.05})
     runs = runs[(runs["floor"] == "rough") | np.isinf(runs["n_s"])].assign(floor_slip=2e-5)
     fig = finite_size_figure(finite_size_table(runs), diameter=1e-4)
     axes = np.array(fig.axes).reshape(4, 2)
@@ -501,9 +504,15 @@ def test_the_scene_figure_keeps_a_blade_s_colour_on_a_floor_that_ran_fewer_blade
             if c.get_label().startswith(("straight", "$n_s$"))
         }
 
-    rough, smooth = colours(axes[0][0]), colours(axes[0][1])
+    smooth, rough = colours(axes[0][0]), colours(axes[0][1])
     assert set(smooth) == {"straight edge 2 D"} and len(rough) == 4
     assert smooth["straight edge 2 D"] == rough["straight edge 2 D"]
+    # the legend, in the first column (the smooth floor's), names every blade in its colour
+    legend = axes[0][0].get_legend()
+    named = {
+        t.get_text(): to_hex(h.get_color()) for t, h in zip(legend.texts, legend.legend_handles)
+    }
+    assert named == rough
 
 
 def test_fig6_shows_one_panel_for_a_sweep_of_n_s_and_the_papers_panels_for_its_grid(tmp_path):

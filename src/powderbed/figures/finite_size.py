@@ -8,6 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from powderbed.analysis.bed import SLIP_BOUND  # noqa: E402
 
@@ -31,11 +32,12 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
     floor (lengths over `diameter`; 1 for a table already in D, with the
     slip's bound), and each blade's phi_s minus the straight edge's.
     Error bars are the 95 % intervals of finite_size_table; each blade has
-    one colour throughout, the legend of the first column naming them."""
+    one colour throughout, and the first panel's legend names every blade."""
     panels = list(table.groupby(["floor", "velocity"], sort=False))
     # a blade keeps its colour in every column, whichever blades a floor ran
     shapes = table[["n_s", "a_s", "b_s"]].drop_duplicates().sort_values(["n_s", "a_s", "b_s"])
-    colour = {tuple(shape): f"C{i}" for i, shape in enumerate(shapes.itertuples(index=False))}
+    shapes = list(shapes.itertuples(index=False))
+    colour = {tuple(shape): f"C{i}" for i, shape in enumerate(shapes)}
     fig, axes = plt.subplots(
         len(ROWS) + 1,
         len(panels),
@@ -76,8 +78,11 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
         axes[2][k].axhline(SLIP_BOUND, color="grey", lw=1, ls="--")
         axes[-1][k].axhline(0.0, color="grey", lw=1)
         axes[-1][k].set(xlabel="bed length (D)", ylabel=r"$\Delta\phi_s$ vs straight edge")
-    axes[0][0].legend(fontsize=7)
-    axes[-1][0].legend(fontsize=7)
+    legend = [
+        Line2D([], [], color=colour[tuple(shape)], marker="o", label=_label(shape))
+        for shape in shapes
+    ]
+    axes[0][0].legend(handles=legend, fontsize=7)
     return fig
 
 
