@@ -78,6 +78,8 @@ def merged(record: Path, new: pd.DataFrame) -> pd.DataFrame:
     if not record.exists():
         return new
     old = pd.read_csv(record, dtype={"commit": str, "recorded": str, "warnings": str})
+    # a column added to KEPT since (bed_floor) is empty in the rows before it
+    old = old.reindex(columns=new.columns)
     both = pd.concat([old, new], ignore_index=True).drop_duplicates(subset=KEPT, keep="first")
     return both.drop_duplicates(subset=KEY, keep="last").sort_values(KEY, ignore_index=True)
 
