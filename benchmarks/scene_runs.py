@@ -9,12 +9,12 @@ the same scene, bed and blade replaces the earlier one. The tables are those
 `finite_size_table` writes (powderbed.finite_size), over every scene
 recorded, against the longest bed on `--reference-floor`, the rule for
 the default scene (`scene_decision`), each floor that spreads another's
-pours (the dam) against it, paired by bed (`on_same_pours`), and the
-study's figure (powderbed.figures.finite_size) from them.
+pours (the dam) against it and each other V against `--velocity`, both
+paired by bed (`on_same_pours`, `against_velocity`), and the study's figure (powderbed.figures.finite_size) from them.
 
 Usage: python benchmarks/scene_runs.py [--results results/finite_size]
        [--record docs/scene_study/runs.csv] [--figure docs/scene_study/scene_study.png]
-       [--reference-floor smooth] [--print-only]
+       [--reference-floor smooth] [--velocity 0.1] [--print-only]
 """
 
 import argparse
@@ -29,6 +29,7 @@ from powderbed.analysis.sweep import MEASURES
 from powderbed.figures.finite_size import plot_finite_size
 from powderbed.finite_size import (
     against_reference,
+    against_velocity,
     finite_size_table,
     on_same_pours,
     scene_decision,
@@ -91,6 +92,9 @@ def main() -> None:
     parser.add_argument("--figure", type=Path, default=Path("docs/scene_study/scene_study.png"))
     parser.add_argument("--reference-floor", default="smooth")
     parser.add_argument(
+        "--velocity", type=float, default=0.1, help="m/s, the V others are compared with"
+    )
+    parser.add_argument(
         "--print-only", action="store_true", help="write neither the record nor the figure"
     )
     args = parser.parse_args()
@@ -118,6 +122,8 @@ def main() -> None:
     print(scene_decision(runs).to_string(index=False))
     print("floors on another floor's pours against it, paired by bed (lengths in D):")
     print(on_same_pours(in_d).to_string(index=False))
+    print(f"other V against {args.velocity:g} m/s on the same beds, paired (lengths in D):")
+    print(against_velocity(in_d, args.velocity).to_string(index=False))
 
 
 if __name__ == "__main__":

@@ -23,6 +23,7 @@ from powderbed.analysis.sweep import (
 from powderbed.config import blade_runs
 from powderbed.finite_size import (
     against_reference,
+    against_velocity,
     bed_floor,
     finite_size_table,
     on_same_pours,
@@ -321,6 +322,18 @@ def test_a_floor_on_another_s_pours_is_compared_with_it_bed_by_bed():
     (row,) = on_same_pours(null).to_dict("records")
     assert row["phi_s_vs_pours_lo"] < 0.0 < row["phi_s_vs_pours_hi"]
     assert on_same_pours(runs.drop(columns="bed_floor")).empty
+
+
+def test_another_speed_on_the_same_beds_is_compared_with_it_bed_by_bed():
+    """V = 0.03 m/s leaves 0.01 more phi_s than 0.1 on each of three pours
+    spread 0.03 apart: paired by bed that is resolved; a study at one V has
+    nothing to compare."""
+    fast = _pour_runs("rough", "rough", 0.0, noise_seed=1)
+    slow = _pour_runs("rough", "rough", 0.01, noise_seed=2).assign(velocity=0.03)
+    (row,) = against_velocity(pd.concat([fast, slow]), 0.1).to_dict("records")
+    assert (row["velocity"], row["against_velocity"], row["pairs"]) == (0.03, 0.1, 3)
+    assert 0.0 < row["phi_s_vs_velocity_lo"] < 0.01 < row["phi_s_vs_velocity_hi"] < 0.015
+    assert against_velocity(fast, 0.1).empty
 
 
 def _scene_runs(margins: dict) -> pd.DataFrame:

@@ -268,6 +268,9 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
         (20.0, "dam", "smooth"),
     }
     assert (same_pours["pairs"] == len(study["seeds"])).all()
+    # one V in the study: the speed table is its header alone
+    speed = pd.read_csv(tmp_path / "results/tables/finite_size_speed.csv")
+    assert speed.empty and "against_velocity" in speed.columns
 
 
 def test_sweep_paths_are_stable_for_float_values(tmp_path):

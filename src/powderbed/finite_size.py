@@ -137,20 +137,41 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
     return pd.DataFrame(rows)
 
 
-# what a floor that spreads another's pours is compared on, bed by bed
-ON_SAME_POURS = (*COMPARED, *ALSO_COMPARED, "floor_slip")
+# what runs on the same beds (a dam on another floor's pours, another V on
+# the same pours) are compared on, bed by bed
+PAIRED = (*COMPARED, *ALSO_COMPARED, "floor_slip")
+
+
+def _paired(runs: pd.DataFrame, other: pd.DataFrame, suffix: str) -> dict:
+    """runs - other for each of PAIRED the runs hold, by seed: the
+    difference, its 95 % interval and p (`{measure}_{suffix}`, `_lo`, `_hi`,
+    `_p`), and the beds paired (`pairs`; with fewer than two shared beds the
+    interval is Welch's and `pairs` is 0)."""
+    row = {}
+    for measure in (m for m in PAIRED if m in runs):
+        d = difference(runs.set_index("seed")[measure], other.set_index("seed")[measure])
+        row |= {
+            f"{measure}_{suffix}": d["difference"],
+            f"{measure}_{suffix}_lo": d["lo"],
+            f"{measure}_{suffix}_hi": d["hi"],
+            f"{measure}_{suffix}_p": d["p"],
+        }
+    return row | {"pairs": d["pairs"]}
+
+
+def _rows(rows: list[dict], keys: list[str]) -> pd.DataFrame:
+    """The rows as a table; with none, a table of the key columns alone (a
+    CSV with a header, which pandas reads back)."""
+    return pd.DataFrame(rows) if rows else pd.DataFrame(columns=keys)
 
 
 def on_same_pours(table: pd.DataFrame) -> pd.DataFrame:
     """Each scene whose runs spread another floor's pours (`bed_floor` in the
     runs, bed_floor's: a dam on the smooth floor's beds) against that floor's
-    runs of the same blade at the same length, paired by bed: what the
-    scene's own spreading (the dam's wall) changes, without the spread
-    between pours. A row per scene and blade: each of ON_SAME_POURS's (those
-    the table holds) difference, its 95 % interval and p, and the beds paired (`pairs`; with
-    fewer than two shared beds the interval is Welch's and `pairs` is 0). A
-    run without `bed_floor` (recorded before the dam) spread its own floor's
-    pour."""
+    runs of the same blade at the same length, paired by bed (`_paired`,
+    suffix `vs_pours`): what the scene's own spreading (the dam's wall)
+    changes, without the spread between pours. A run without `bed_floor`
+    (recorded before the dam) spread its own floor's pour."""
     own = table["floor"]
     table = table.assign(bed_floor=table["bed_floor"].fillna(own) if "bed_floor" in table else own)
     rows = []
@@ -165,16 +186,29 @@ def on_same_pours(table: pd.DataFrame) -> pd.DataFrame:
             & (table[SHAPE] == key).all(axis=1)
         ]
         row = {"bed_length": length, "floor": floor, "on_pours_of": pours, **dict(zip(SHAPE, key))}
-        for measure in (m for m in ON_SAME_POURS if m in table):
-            d = difference(runs.set_index("seed")[measure], on.set_index("seed")[measure])
-            row |= {
-                f"{measure}_vs_pours": d["difference"],
-                f"{measure}_vs_pours_lo": d["lo"],
-                f"{measure}_vs_pours_hi": d["hi"],
-                f"{measure}_vs_pours_p": d["p"],
-            }
-        rows.append(row | {"pairs": d["pairs"]})
-    return pd.DataFrame(rows)
+        rows.append(row | _paired(runs, on, "vs_pours"))
+    return _rows(rows, ["bed_length", "floor", "on_pours_of", *SHAPE])
+
+
+def against_velocity(table: pd.DataFrame, velocity: float) -> pd.DataFrame:
+    """Each scene's blade runs at another V against the same blade's at
+    `velocity` on the same beds, paired by bed (`_paired`, suffix
+    `vs_velocity`): what the spreader's speed changes, without the spread
+    between pours."""
+    blade = [k for k in SHAPE if k != "velocity"]
+    rows = []
+    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *SHAPE], sort=False):
+        if key[-1] == velocity:
+            continue
+        at = table[
+            (table["bed_length"] == length)
+            & (table["floor"] == floor)
+            & (table[blade] == key[:-1]).all(axis=1)
+            & (table["velocity"] == velocity)
+        ]
+        row = {"bed_length": length, "floor": floor, **dict(zip(SHAPE, key))}
+        rows.append(row | {"against_velocity": velocity} | _paired(runs, at, "vs_velocity"))
+    return _rows(rows, ["bed_length", "floor", *SHAPE, "against_velocity"])
 
 
 def reference_scene(config: dict) -> tuple[float, str]:

@@ -106,8 +106,9 @@ rule finite_size_table:
     """Every blade on every scene over its beds: the measures and the
     contrasts with the straight edge, each scene against the reference
     (the longest bed on the reference floor), with 95 % intervals, the
-    rule for the default scene applied to them, and each floor that
-    spreads another's pours (the dam) against it, paired by bed."""
+    rule for the default scene applied to them, each floor that spreads
+    another's pours (the dam) against it, and each other V against the
+    study's first, both paired by bed."""
     input:
         expand(
             f"{FINITE_SIZE_RUN}/blade/{{params}}/metrics.json",
@@ -137,6 +138,11 @@ rule finite_size_table:
             caption="../report/finite_size.rst",
             category="Scene study",
         ),
+        speed=report(
+            "results/tables/finite_size_speed.csv",
+            caption="../report/finite_size.rst",
+            category="Scene study",
+        ),
         runs="results/tables/finite_size_runs.parquet",
     log:
         "results/logs/finite_size_table.log",
@@ -145,6 +151,7 @@ rule finite_size_table:
     params:
         code=code("finite_size_table"),
         reference=reference_scene(config),
+        velocity=float(config["finite_size"]["velocities"][0]),
     script:
         "../scripts/finite_size_table.py"
 

@@ -1,4 +1,4 @@
-"""Rule finite_size_table: every blade on every scene over its beds, each scene against the reference, the default scene's rule, and the floors on another's pours against it."""
+"""Rule finite_size_table: every blade on every scene over its beds, each scene against the reference, the default scene's rule, the floors on another's pours and the other V against them."""
 
 import json
 import sys
@@ -7,6 +7,7 @@ import pandas as pd
 
 from powderbed.finite_size import (
     against_reference,
+    against_velocity,
     finite_size_table,
     on_same_pours,
     scene_decision,
@@ -31,3 +32,6 @@ print(decision.to_string(), file=sys.stderr)
 same_pours = on_same_pours(runs)
 same_pours.to_csv(sm.output.same_pours, index=False)
 print(same_pours.to_string(), file=sys.stderr)
+speed = against_velocity(runs, sm.params.velocity)
+speed.to_csv(sm.output.speed, index=False)
+print(speed.to_string(), file=sys.stderr)
