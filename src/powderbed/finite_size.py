@@ -94,6 +94,17 @@ def finite_size_table(table: pd.DataFrame) -> pd.DataFrame:
     return pd.concat(parts, ignore_index=True)
 
 
+def _interval_columns(name: str, d: dict) -> dict:
+    """A `difference`'s value, 95 % interval and p as the columns `name`,
+    `name_lo`, `name_hi` and `name_p` of a table's row."""
+    return {
+        name: d["difference"],
+        f"{name}_lo": d["lo"],
+        f"{name}_hi": d["hi"],
+        f"{name}_p": d["p"],
+    }
+
+
 def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.DataFrame:
     """Each scene's blade runs against the same blade's on the `reference`
     scene (bed length, floor): the difference of each COMPARED measure with
@@ -117,12 +128,7 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
             d = difference(
                 runs.set_index("seed")[measure], mine.set_index("seed")[measure], paired=False
             )
-            row |= {
-                f"{measure}_vs_reference": d["difference"],
-                f"{measure}_vs_reference_lo": d["lo"],
-                f"{measure}_vs_reference_hi": d["hi"],
-                f"{measure}_vs_reference_p": d["p"],
-            }
+            row |= _interval_columns(f"{measure}_vs_reference", d)
             if measure in COMPARED:
                 bound = SAME_PHI_S if measure == "phi_s" else SAME_LAYER * mine[measure].mean()
                 same &= bool(np.isfinite(d["lo"]) and -bound <= d["lo"] and d["hi"] <= bound)
@@ -150,12 +156,7 @@ def _paired(runs: pd.DataFrame, other: pd.DataFrame, suffix: str) -> dict:
     row = {}
     for measure in (m for m in PAIRED if m in runs):
         d = difference(runs.set_index("seed")[measure], other.set_index("seed")[measure])
-        row |= {
-            f"{measure}_{suffix}": d["difference"],
-            f"{measure}_{suffix}_lo": d["lo"],
-            f"{measure}_{suffix}_hi": d["hi"],
-            f"{measure}_{suffix}_p": d["p"],
-        }
+        row |= _interval_columns(f"{measure}_{suffix}", d)
     return row | {"pairs": d["pairs"]}
 
 
