@@ -31,7 +31,14 @@ def edit(config, dotted, value):
 
 
 @pytest.mark.parametrize(
-    "overlay", [None, "config/paper.yaml", "config/grid.yaml", ".test/config/config.yaml"]
+    "overlay",
+    [
+        None,
+        "config/paper.yaml",
+        "config/grid.yaml",
+        "config/scene_study.yaml",
+        ".test/config/config.yaml",
+    ],
 )
 def test_the_default_and_each_overlay_on_it_are_valid_configs(overlay):
     files = [ROOT / "config/config.yaml"] + ([ROOT / overlay] if overlay else [])

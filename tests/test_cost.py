@@ -1,11 +1,66 @@
-"""The cost model's bound on what the active window saves (powderbed.cost)."""
+"""The cost model (powderbed.cost): the scene study's runs, and the bound on
+what the active window saves."""
+
+import copy
 
 import pandas as pd
 import pytest
 from conftest import TEST_CONFIG
 
 from powderbed.config import scene
-from powderbed.cost import layer_shares, window_bound
+from powderbed.cost import layer_shares, predicted_study_runs, window_bound
+
+# a measured rod bed and throughputs: any positive values
+BED = {
+    "mean_body_volume": 1.1e-12,
+    "atoms": 1800,
+    "n_bodies": 635,
+    "steps": 1.5e5,
+    "timestep": 1e-7,
+}
+RATES = {"bed_rods": 2e6, "spread_rods_blade": 4e6}
+
+
+def study_runs(config: dict) -> pd.DataFrame:
+    runs = predicted_study_runs(config, {"rods": [BED]}, RATES)
+    parts = runs["run"].str.split("/")
+    return runs.assign(length=parts.str[0], floor=parts.str[1], seed=parts.str[2])
+
+
+def test_the_scene_study_pours_a_bed_for_each_floor_but_the_one_sharing_another_s_pours():
+    study = TEST_CONFIG["finite_size"]
+    runs = study_runs(TEST_CONFIG)
+    beds = runs[runs["kind"] == "bed"]
+    # the dam spreads the smooth floor's pours (powderbed.finite_size.bed_floor)
+    assert sorted(beds["floor"].unique()) == ["rough", "smooth"]
+    assert len(beds) == len(study["lengths"]) * 2 * len(study["seeds"])
+    blades = runs[runs["kind"] == "spread_blade"]
+    per_bed = (len(study["blades"]) + 1) * len(study["velocities"])  # and the straight edge
+    assert (
+        len(blades) == len(study["lengths"]) * len(study["floors"]) * len(study["seeds"]) * per_bed
+    )
+    assert blades["run"].str.contains("/blade/n_s~inf/").sum() == len(blades) // per_bed
+
+
+def test_a_study_bed_twice_as_long_costs_twice_its_pour_and_more_than_twice_each_pass():
+    config = copy.deepcopy(TEST_CONFIG)
+    short, long_ = config["finite_size"]["lengths"] = [10.0, 20.0]
+    runs = study_runs(config).query("floor == 'rough' and seed == 'seed1'")
+    cost = {(r.length, r.kind, r.run.split("/blade/")[-1]): r for r in runs.itertuples()}
+    short_bed = cost[(f"L{short}", "bed", f"L{short}/rough/seed1")]
+    long_bed = cost[(f"L{long_}", "bed", f"L{long_}/rough/seed1")]
+    # the same drop height: the same settling steps, twice the bodies
+    assert long_bed.steps == short_bed.steps
+    assert long_bed.atoms == pytest.approx(2 * short_bed.atoms, rel=0.01)
+    assert long_bed.core_hours == pytest.approx(2 * short_bed.core_hours, rel=0.01)
+    blades = runs[runs["kind"] == "spread_blade"]
+    for name, pair in blades.groupby(blades["run"].str.split("/blade/").str[-1]):
+        by_length = pair.set_index("length")
+        # the blade travels the bed and its own thickness: more than half the
+        # long bed's steps, fewer than all of them, over twice the bodies
+        shorter, longer = by_length.loc[f"L{short}"], by_length.loc[f"L{long_}"]
+        assert 0.5 * longer["steps"] < shorter["steps"] < longer["steps"], name
+        assert longer["core_hours"] > 2 * shorter["core_hours"], name
 
 
 def test_a_layer_as_thick_as_the_poured_bed_holds_all_of_its_spheres():
@@ -24,6 +79,7 @@ def test_the_bound_freezes_half_the_layer_over_the_pass_and_all_of_it_in_the_set
     runs = pd.DataFrame(
         {
             "kind": ["bed", "spread_blade", "spread_blade", "spread_roller"],
+            "mix": ["rods", "rods", "grains", "grains"],
             "run": ["rods/seed1", "rods/seed1/blade", "grains/seed1/blade", "grains/seed1/roller"],
             "steps": [500, 1000, 1000, 1000],
             "settle_steps": [0, 200, 0, 1000],

@@ -383,8 +383,8 @@ def test_another_config_s_checkpoint_survives_a_run_and_goes_only_when_asked(tmp
 
 def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_path):
     """With a finished run's throughputs (synthetic here) every bed, spreading
-    and shear job asks for twice its predicted core-hours over its ranks;
-    without, the fixed fallback."""
+    and shear job, the main job's and the scene study's, asks for twice its
+    predicted core-hours over its ranks; without, the fixed fallback."""
     from powderbed.cost import predicted_core_minutes, walltime_minutes
 
     bed = {
@@ -400,30 +400,46 @@ def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_p
     (tmp_path / "throughputs.json").write_text(json.dumps(measured))
     config = copy.deepcopy(TEST_CONFIG)
     config["run"]["throughputs"] = str(tmp_path / "throughputs.json")
+    # as the workflow reads it: the config file's keys are sorted, and the
+    # first of the study's floors that share a bed pours it
+    config = yaml.safe_load(yaml.safe_dump(config))
     expected = predicted_core_minutes(config, measured)
 
-    def runtimes(config: dict) -> dict[str, int]:
-        plan = snakemake(tmp_path, config, "--dry-run", "--cores", "2")
+    def runtimes(config: dict) -> dict[str, tuple[str, int]]:
+        plan = snakemake(tmp_path, config, "--dry-run", "--cores", "2", "all", "finite_size")
         assert plan.returncode == 0, plan.stderr[-3000:]
         found = {}
         for job in plan.stdout.split("\nrule ")[1:]:
+            rule = job.split(":")[0]
             output = re.search(r"output: (\S+?)(,|\n)", job)
             runtime = re.search(r"runtime=(\d+)", job)
-            if output and runtime and job.split(":")[0] in DEM_RULES:
-                found[str(Path(output.group(1)).parent)] = int(runtime.group(1))
+            if output and runtime and rule in DEM_RULES:
+                found[str(Path(output.group(1)).parent)] = (rule, int(runtime.group(1)))
         return found
 
     predicted = runtimes(config)
     assert len(predicted) == len(expected)  # every bed, spreading and shear run
-    threads = {"beds": config["run"]["ranks_bed"], "shear": config["run"]["ranks_shear"]}
-    for folder, minutes in predicted.items():
-        ranks = threads.get(folder.split("/")[1], config["run"]["ranks_spreading"])
-        assert minutes == walltime_minutes(expected[folder], ranks), folder
+    assert any(folder.startswith("results/finite_size/") for folder in predicted)
+    ranks = {
+        "rainfall_bed": "ranks_bed",
+        "finite_size_bed": "ranks_bed",
+        "shear_flow": "ranks_shear",
+    }
+    for folder, (rule, minutes) in predicted.items():
+        threads = config["run"][ranks.get(rule, "ranks_spreading")]
+        assert minutes == walltime_minutes(expected[folder], threads), folder
     config["run"]["throughputs"] = None
-    assert set(runtimes(config).values()) == {720, 2880, 4320}
+    assert {minutes for _, minutes in runtimes(config).values()} == {720, 2880, 4320}
 
 
-DEM_RULES = ("rainfall_bed", "spread_blade", "spread_roller", "shear_flow")
+DEM_RULES = (
+    "rainfall_bed",
+    "spread_blade",
+    "spread_roller",
+    "shear_flow",
+    "finite_size_bed",
+    "finite_size_spread",
+)
 
 
 def test_frames_are_asked_for_by_the_config_and_off_by_default(tmp_path):

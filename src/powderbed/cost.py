@@ -35,6 +35,7 @@ from powderbed.config import (
 from powderbed.dem.packing import bodies_for_thickness
 from powderbed.dem.shear import lattice_assembly
 from powderbed.dem.spreading import Pass, Spreader
+from powderbed.finite_size import bed_floor, study_blades, study_scene
 from powderbed.spreaders.blade import SuperEllipseBlade
 from powderbed.spreaders.roller import Roller
 
@@ -65,8 +66,8 @@ def throughputs(spreading: pd.DataFrame, flow_curves: pd.DataFrame, beds: dict) 
     return out
 
 
-def _bed(config: dict, mix: str, measured_bed: dict) -> dict:
-    s = scene(config, mix)
+def _bed(config: dict, s: dict, measured_bed: dict) -> dict:
+    """Atoms and steps of a bed of scene `s` (powderbed.config.scene's sections)."""
     n_bodies = bodies_for_thickness(
         s["bed"]["thickness"],
         s["domain"]["width"],
@@ -74,23 +75,23 @@ def _bed(config: dict, mix: str, measured_bed: dict) -> dict:
         s["bed"]["packing_guess"],
         measured_bed["mean_body_volume"] / config["material"]["sphere_diameter"] ** 3,
     )
+    # the rough base's spheres are among a bed's atoms, and in proportion to
+    # its bodies, since both scale with the floor's area
     spheres_per_body = measured_bed["atoms"] / measured_bed["n_bodies"]
     return {"atoms": int(round(n_bodies * spheres_per_body)), "steps": measured_bed["steps"]}
 
 
 def _spreader_steps(
-    config: dict, mix: str, spreader: Spreader, timestep: float
+    config: dict, s: dict, spreader: Spreader, timestep: float
 ) -> tuple[float, float]:
-    """Steps of the spreader's pass over a bed of `mix` (its rear taken at y = 0),
-    and of the settle after it."""
-    s = scene(config, mix)
+    """Steps of the spreader's pass over a bed of scene `s` (its rear taken at
+    y = 0), and of the settle after it."""
     travel = Pass.from_config(s["spreading"], s["domain"], config["material"]["sphere_diameter"])
     duration = (spreader.end_y(travel) - spreader.start_y(0.0, travel)) / spreader.velocity
     return duration / timestep, travel.settle / timestep
 
 
-def _blade(config: dict, mix: str, row: dict) -> SuperEllipseBlade:
-    s = scene(config, mix)
+def _blade(config: dict, s: dict, row: dict) -> SuperEllipseBlade:
     return SuperEllipseBlade.from_config(
         row,
         config["blade"],
@@ -100,54 +101,88 @@ def _blade(config: dict, mix: str, row: dict) -> SuperEllipseBlade:
     )
 
 
-def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
-    """One row per run of `config`: kind, run, atoms, steps, core-hours."""
-    rows = []
-    d = config["material"]["sphere_diameter"]
+class _Runs:
+    """The rows of a prediction: one per run, its core-hours from the
+    throughput of its kind."""
+
+    def __init__(self, rates: dict):
+        self.rates = rates
+        self.rows = []
 
     def add(
-        kind: str, run: str, atoms: int, steps: float, rate_key: str, settle_steps: float = 0.0
+        self,
+        kind: str,
+        mix: str | None,
+        run: str,
+        atoms: int,
+        steps: float,
+        rate_key: str,
+        settle_steps: float = 0.0,
     ) -> None:
-        core_seconds = atoms * steps / rates[rate_key]
-        rows.append(
+        core_seconds = atoms * steps / self.rates[rate_key]
+        self.rows.append(
             {
                 "kind": kind,
+                "mix": mix,
                 "run": run,
                 "atoms": int(atoms),
                 "steps": int(math.ceil(steps)),
                 "settle_steps": int(math.ceil(settle_steps)),
-                "atom_steps_per_core_second": rates[rate_key],
+                "atom_steps_per_core_second": self.rates[rate_key],
                 "core_hours": core_seconds / 3600.0,
             }
         )
 
-    seeds = {"rods": config["bed"]["seeds"], "grains": config["grain_study"]["seeds"]}
-    beds = {mix: _bed(config, mix, measured_beds[mix][0]) for mix in seeds}
-    for mix, mix_seeds in seeds.items():
-        for seed in mix_seeds:
-            add("bed", f"{mix}/seed{seed}", beds[mix]["atoms"], beds[mix]["steps"], f"bed_{mix}")
-    dt = {mix: measured_beds[mix][0]["timestep"] for mix in seeds}
-
-    def add_spread(mix: str, seed: int, spreader: Spreader) -> None:
-        pass_steps, settle_steps = _spreader_steps(config, mix, spreader, dt[mix])
-        add(
+    def add_spread(
+        self, config: dict, s: dict, mix: str, run: str, bed: dict, spreader: Spreader, dt: float
+    ) -> None:
+        pass_steps, settle_steps = _spreader_steps(config, s, spreader, dt)
+        self.add(
             f"spread_{spreader.kind}",
-            f"{mix}/seed{seed}/{spreader.run_name()}",
-            beds[mix]["atoms"] + spreader.atom_count(),
+            mix,
+            f"{run}/{spreader.run_name()}",
+            bed["atoms"] + spreader.atom_count(),
             pass_steps + settle_steps,
             f"spread_{mix}_{spreader.kind}",
             settle_steps,
         )
 
+    def table(self) -> pd.DataFrame:
+        return pd.DataFrame(self.rows)
+
+
+def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
+    """One row per run of `config`'s main job (`snakemake all`): kind, mix,
+    run, atoms, steps, core-hours."""
+    runs = _Runs(rates)
+    d = config["material"]["sphere_diameter"]
+    seeds = {"rods": config["bed"]["seeds"], "grains": config["grain_study"]["seeds"]}
+    scenes = {mix: scene(config, mix) for mix in seeds}
+    beds = {mix: _bed(config, scenes[mix], measured_beds[mix][0]) for mix in seeds}
+    for mix, mix_seeds in seeds.items():
+        for seed in mix_seeds:
+            runs.add(
+                "bed",
+                mix,
+                f"{mix}/seed{seed}",
+                beds[mix]["atoms"],
+                beds[mix]["steps"],
+                f"bed_{mix}",
+            )
+    dt = {mix: measured_beds[mix][0]["timestep"] for mix in seeds}
+
+    def add_spread(mix: str, seed: int, spreader: Spreader) -> None:
+        runs.add_spread(config, scenes[mix], mix, f"{mix}/seed{seed}", beds[mix], spreader, dt[mix])
+
     for seed in seeds["rods"]:
         for r in blade_runs(config).itertuples(index=False):
-            add_spread("rods", seed, _blade(config, "rods", r._asdict()))
+            add_spread("rods", seed, _blade(config, scenes["rods"], r._asdict()))
     blade = grain_study_blade(config)
     study = config["grain_study"]
     for seed in seeds["grains"]:
         for v in study["velocities"]:
             v = float(v)
-            grain_blade = _blade(config, "grains", {**blade, "velocity": v})
+            grain_blade = _blade(config, scenes["grains"], {**blade, "velocity": v})
             add_spread("grains", seed, grain_blade)
             roller = Roller.from_config(v, config["roller"], study["gap"], d)
             add_spread("grains", seed, roller)
@@ -162,14 +197,40 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
         compression = math.log(lattice.box / (lattice.volume_solid / phi) ** (1.0 / 3.0))
         for rate in shear["shear_rates"]:
             steps = (shear["strain"] + compression) / (rate * dt_shear)
-            add(
+            runs.add(
                 "shear_flow",
+                None,
                 f"phi~{float(phi)}/rate~{float(rate)}",
                 len(lattice.positions),
                 steps,
                 "shear",
             )
-    return pd.DataFrame(rows)
+    return runs.table()
+
+
+def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
+    """One row per run of `config`'s scene study (`snakemake finite_size`),
+    as `predicted_runs`' rows, each run named by its folder under
+    results/finite_size/: a bed of each length, floor that pours its own
+    (powderbed.finite_size.bed_floor) and seed, and every study blade on each
+    length, floor and seed. The rod beds' and blade runs' throughputs are the
+    main job's, whatever the length and floor."""
+    runs = _Runs(rates)
+    study = config["finite_size"]
+    measured = measured_beds["rods"][0]
+    for length in study["lengths"]:
+        for floor in study["floors"]:
+            s = study_scene(config, float(length), floor)
+            bed = _bed(config, s, measured)
+            pours = bed_floor(config, float(length), floor) == floor
+            for seed in study["seeds"]:
+                run = f"L{float(length)}/{floor}/seed{seed}"
+                if pours:
+                    runs.add("bed", "rods", run, bed["atoms"], bed["steps"], "bed_rods")
+                for row in study_blades(config).to_dict("records"):
+                    blade = _blade(config, s, row)
+                    runs.add_spread(config, s, "rods", run, bed, blade, measured["timestep"])
+    return runs.table()
 
 
 def layer_shares(spreading: pd.DataFrame, beds: dict, config: dict) -> dict[str, float]:
@@ -193,7 +254,7 @@ def window_bound(runs: pd.DataFrame, shares: dict[str, float]) -> pd.Series:
     spheres) frozen as the spreader lays it, so over the pass half of it on
     average and during the settle all of it, at no cost; other runs as they are."""
     spread = runs["kind"].str.startswith("spread_")
-    share = runs["run"].str.split("/").str[0].map(shares).where(spread, 0.0)
+    share = runs["mix"].map(shares).where(spread, 0.0)
     passing = runs["steps"] - runs["settle_steps"]
     frozen = share * (0.5 * passing + runs["settle_steps"]) / runs["steps"]
     return runs["core_hours"] * (1.0 - frozen)
@@ -213,12 +274,17 @@ def run_folder(kind: str, run: str) -> str:
 
 
 def predicted_core_minutes(config: dict, measured: dict) -> dict[str, float]:
-    """Core-minutes of every run of `config` by its results folder, from
-    `measured` (a finished run's `throughputs.json`: rates and beds)."""
+    """Core-minutes of every run of `config`, its main job's and its scene
+    study's, by its results folder, from `measured` (a finished run's
+    `throughputs.json`: rates and beds)."""
     runs = predicted_runs(config, measured["beds"], measured["rates"])
+    study = predicted_study_runs(config, measured["beds"], measured["rates"])
     return {
         run_folder(kind, run): 60.0 * hours
         for kind, run, hours in zip(runs["kind"], runs["run"], runs["core_hours"])
+    } | {
+        f"results/finite_size/{run}": 60.0 * hours
+        for run, hours in zip(study["run"], study["core_hours"])
     }
 
 

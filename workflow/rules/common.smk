@@ -230,8 +230,11 @@ def snapshots():
 RESOURCES = Path(workflow.main_snakefile).parent / "resources"
 
 # the overlays whose cost the cost model predicts, each merged over the
-# default: the paper's scale, and the paper's Fig. 6 grid on the default scene
-# (their values are params: an edit of either file re-runs the prediction)
+# default, and the target it predicts of each: the paper's scale and the
+# paper's Fig. 6 grid on the default scene (the main job), and the scene
+# study at its full extent (their values are params: an edit of any re-runs
+# the prediction)
+PREDICTED_TARGETS = {"paper": "all", "grid": "all", "scene_study": "finite_size"}
 PREDICTED_CONFIGS = {
     name: load_config(
         *(
@@ -239,7 +242,7 @@ PREDICTED_CONFIGS = {
             for f in ("config", name)
         )
     )
-    for name in ("paper", "grid")
+    for name in PREDICTED_TARGETS
 }
 
 

@@ -151,8 +151,9 @@ rule fig11_roller_vs_blade:
 
 
 rule cost_model:
-    """Core-hours of every run of config/paper.yaml and config/grid.yaml,
-    predicted from the throughput this run measured."""
+    """Core-hours of every run of config/paper.yaml's and config/grid.yaml's
+    main job and of config/scene_study.yaml's scene study, predicted from the
+    throughput this run measured."""
     input:
         spreading="results/tables/spreading.parquet",
         flow_curves="results/tables/flow_curves.parquet",
@@ -171,6 +172,7 @@ rule cost_model:
         "../envs/powderbed.yaml"
     params:
         code=code("cost_model"),
-        targets=PREDICTED_CONFIGS,
+        configs=PREDICTED_CONFIGS,
+        targets=PREDICTED_TARGETS,
     script:
         "../scripts/cost_model.py"

@@ -24,6 +24,7 @@ rule finite_size_bed:
     resources:
         tasks=config["run"]["ranks_bed"],
         mpi=MPI_LAUNCHER,
+        runtime=predicted_runtime(FINITE_SIZE_RUN, 720),
     params:
         code=code("rainfall_bed"),
         fractions=config["rods"]["fractions"],
@@ -57,6 +58,7 @@ rule finite_size_spread:
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
+        runtime=predicted_runtime(FINITE_SIZE_BLADE, 2880),
     params:
         code=code("spread_blade"),
         material=config["material"],

@@ -1,12 +1,20 @@
 """Rule cost_model: predicted core-hours of each overlay it is given (the
-paper's scale, the Fig. 6 grid), run by run, a `config` column naming it."""
+paper's scale and the Fig. 6 grid: their main jobs; the scene study at its
+full extent: its `finite_size` target), run by run, a `config` column naming
+the overlay."""
 
 import json
 import sys
 
 import pandas as pd
 
-from powderbed.cost import layer_shares, predicted_runs, throughputs, window_bound
+from powderbed.cost import (
+    layer_shares,
+    predicted_runs,
+    predicted_study_runs,
+    throughputs,
+    window_bound,
+)
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
@@ -18,8 +26,9 @@ spreading = pd.read_parquet(sm.input.spreading)
 rates = throughputs(spreading, pd.read_parquet(sm.input.flow_curves), beds)
 shares = layer_shares(spreading, beds, sm.config)
 parts = []
-for name, target in sm.params.targets.items():
-    runs = predicted_runs(target, beds, rates)
+predict = {"all": predicted_runs, "finite_size": predicted_study_runs}
+for name, target in sm.params.configs.items():
+    runs = predict[sm.params.targets[name]](target, beds, rates)
     runs["core_hours_window_bound"] = window_bound(runs, shares)
     total = {
         "kind": "total",

@@ -1,0 +1,16 @@
+# The scene study at issue 28's full extent, for a cluster:
+#   snakemake finite_size --configfile config/scene_study.yaml --workflow-profile workflow/profiles/slurm
+# An overlay on config/config.yaml, like config/paper.yaml: only the lengths
+# differ. The default's study (24, 48 and 96 D) is what a 2-core machine
+# affords; this adds the 192 D beds, so that every floor's and blade's
+# answer at 96 D is compared with a longer bed's. Every floor and blade of
+# the default's study runs on every length and seed: what a finished run
+# already holds is not run again. Its predicted cost, run by run, is in the
+# main job's results/tables/cost_model.csv (config "scene_study"), and each
+# of its DEM jobs asks for the walltime the cost model gives it when
+# `run.throughputs` names that job's results/tables/throughputs.json. The
+# model predicts the 24 and 48 D runs to within 20 % and the 96 D runs 1.5-2.6
+# times too cheap (benchmarks/study_cost.py, docs/performance.md): a job that
+# runs out of walltime resumes from its checkpoint (the profile's retries).
+finite_size:
+  lengths: [24.0, 48.0, 96.0, 192.0]   # [D]
