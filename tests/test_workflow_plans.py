@@ -24,6 +24,7 @@ from tests.workflow_run import (
     GRID_CONFIG,
     PAPER_CONFIG,
     ROD_RUNS,
+    SCENE_STUDY_CONFIG,
     SNAKEMAKE,
     planned_jobs,
     snakemake,
@@ -82,6 +83,29 @@ def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
     dem = [j for j in jobs if j.split(":")[0] in ("rainfall_bed", "spread_blade", "shear_flow")]
     assert len(dem) == 4 + 58 + 60
     assert all("mpi=srun" in j and "tasks=" in j and "runtime=" in j for j in dem)
+
+
+def test_the_scene_study_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
+    """config/scene_study.yaml's `finite_size`: a bed for each length, seed
+    and floor but the dam (it spreads the smooth floor's pours), three blades
+    on each length, floor and seed, every DEM job on srun with its ranks."""
+    proc = snakemake(
+        tmp_path,
+        SCENE_STUDY_CONFIG,
+        "--dry-run",
+        "--workflow-profile",
+        str(ROOT / "workflow/profiles/slurm"),
+        "finite_size",
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    jobs = proc.stdout.split("\nrule ")[1:]
+    study = SCENE_STUDY_CONFIG["finite_size"]
+    assert 192.0 in study["lengths"]
+    scenes = len(study["lengths"]) * len(study["seeds"])
+    beds = [j for j in jobs if j.startswith("finite_size_bed:")]
+    runs = [j for j in jobs if j.startswith("finite_size_spread:")]
+    assert len(beds) == scenes * 2 and len(runs) == scenes * 3 * 3
+    assert all("mpi=srun" in j and "tasks=4" in j and "runtime=" in j for j in beds + runs)
 
 
 def test_fig11_is_drawn_from_the_table_alone(tmp_path):

@@ -20,6 +20,8 @@ SNAKEMAKE = [*SNAKEMAKE_COMMAND, "--replace-workflow-config"]
 PAPER_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/paper.yaml")
 # the paper's Fig. 6 grid on the default scene: its overlay over the default
 GRID_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/grid.yaml")
+# the scene study at its full extent (192 D): its overlay over the default
+SCENE_STUDY_CONFIG = load_config(ROOT / "config/config.yaml", ROOT / "config/scene_study.yaml")
 # the rod sweep's runs: every blade (the sweep's rows, the straight edge at
 # each V) on every rod bed
 ROD_SEEDS = TEST_CONFIG["bed"]["seeds"]

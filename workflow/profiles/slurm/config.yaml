@@ -43,6 +43,11 @@ set-threads:
   spread_blade: 8
   spread_roller: 8
   shear_flow: 16
+  # the scene study (config/scene_study.yaml): beds of 2,500-16,000 spheres,
+  # cut along the bed's length (two ranks sped a 51,000-sphere run 1.9x; four
+  # not measured)
+  finite_size_bed: 4
+  finite_size_spread: 4
 set-resources:
   rainfall_bed:
     tasks: 16
@@ -61,6 +66,16 @@ set-resources:
     mem_mb: 8000
   shear_flow:
     tasks: 16
+    cpus_per_task: 1
+    mpi: srun --mpi=pmi2
+    mem_mb: 4000
+  finite_size_bed:
+    tasks: 4
+    cpus_per_task: 1
+    mpi: srun --mpi=pmi2
+    mem_mb: 4000
+  finite_size_spread:
+    tasks: 4
     cpus_per_task: 1
     mpi: srun --mpi=pmi2
     mem_mb: 4000
