@@ -8,7 +8,12 @@ import pytest
 from conftest import TEST_CONFIG
 
 from powderbed.config import scene
-from powderbed.cost import layer_shares, predicted_study_runs, window_bound
+from powderbed.cost import (
+    layer_shares,
+    predicted_core_minutes,
+    predicted_study_runs,
+    window_bound,
+)
 
 # a measured rod bed and throughputs: any positive values
 BED = {
@@ -40,6 +45,26 @@ def test_the_scene_study_pours_a_bed_for_each_floor_but_the_one_sharing_another_
         len(blades) == len(study["lengths"]) * len(study["floors"]) * len(study["seeds"]) * per_bed
     )
     assert blades["run"].str.contains("/blade/n_s~inf/").sum() == len(blades) // per_bed
+
+
+def test_the_walltimes_cover_the_scene_study_only_where_the_config_has_one():
+    measured = {
+        "beds": {"rods": [BED], "grains": [BED]},
+        "rates": {
+            **RATES,
+            "bed_grains": 2e6,
+            "spread_grains_blade": 4e6,
+            "spread_grains_roller": 2e6,
+            "shear": 1e6,
+        },
+    }
+    with_study = predicted_core_minutes(TEST_CONFIG, measured)
+    config = copy.deepcopy(TEST_CONFIG)
+    del config["finite_size"]  # an optional section
+    without = predicted_core_minutes(config, measured)
+    study = {k for k in with_study if k.startswith("results/finite_size/")}
+    assert len(study) == len(study_runs(TEST_CONFIG))
+    assert set(with_study) - study == set(without)
 
 
 def test_a_study_bed_twice_as_long_costs_twice_its_pour_and_more_than_twice_each_pass():

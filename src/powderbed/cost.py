@@ -276,16 +276,20 @@ def run_folder(kind: str, run: str) -> str:
 def predicted_core_minutes(config: dict, measured: dict) -> dict[str, float]:
     """Core-minutes of every run of `config`, its main job's and its scene
     study's, by its results folder, from `measured` (a finished run's
-    `throughputs.json`: rates and beds)."""
+    `throughputs.json`: rates and beds; a config without the optional study
+    section has only its main job's)."""
     runs = predicted_runs(config, measured["beds"], measured["rates"])
-    study = predicted_study_runs(config, measured["beds"], measured["rates"])
-    return {
+    minutes = {
         run_folder(kind, run): 60.0 * hours
         for kind, run, hours in zip(runs["kind"], runs["run"], runs["core_hours"])
-    } | {
-        f"results/finite_size/{run}": 60.0 * hours
-        for run, hours in zip(study["run"], study["core_hours"])
     }
+    if config.get("finite_size"):
+        study = predicted_study_runs(config, measured["beds"], measured["rates"])
+        minutes |= {
+            f"results/finite_size/{run}": 60.0 * hours
+            for run, hours in zip(study["run"], study["core_hours"])
+        }
+    return minutes
 
 
 def walltime_minutes(core_minutes: float, ranks: int) -> int:
