@@ -37,22 +37,12 @@ def main() -> None:
     config["finite_size"]["velocities"] = sorted(record["velocity"].unique(), reverse=True)
     predicted = predicted_study_runs(config, measured["beds"], measured["rates"])
     predicted["predicted_s"] = predicted["core_hours"] * 3600
-    folder = (
-        "L"
-        + record["bed_length"].astype(str)
-        + "/"
-        + record["floor"]
-        + "/seed"
-        + record["seed"].astype(str)
-        + "/blade/n_s~"
-        + record["n_s"].astype(str)
-        + "/a_s~"
-        + record["a_s"].astype(str)
-        + "/b_s~"
-        + record["b_s"].astype(str)
-        + "/velocity~"
-        + record["velocity"].astype(str)
-    )
+    # each run's folder under results/finite_size/, as predicted_study_runs names it
+    folder = [
+        f"L{r.bed_length}/{r.floor}/seed{r.seed}/blade/n_s~{r.n_s}/a_s~{r.a_s}/b_s~{r.b_s}"
+        f"/velocity~{r.velocity}"
+        for r in record.itertuples()
+    ]
     runs = record.assign(run=folder).merge(predicted, on="run", suffixes=("", "_predicted"))
     runs["measured_s"] = runs["wall_seconds"] * runs["ranks"]
     runs["ratio"] = runs["measured_s"] / runs["predicted_s"]
