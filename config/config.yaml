@@ -159,3 +159,8 @@ finite_size:                # `snakemake finite_size`, the scene study: blades o
     - {n_s: 5.0, a_s: 100.0, b_s: 10.0}
   seeds: [101, 102, 103]    # replicate beds of every length and floor
   frames: 48                # dumps along each run: the heap at the box, the bed's motion ahead of the blade
+  grains:                   # `snakemake finite_size_grains`: the grain study's scene by the same rule (not in `all`; a cluster's: docs/results.md)
+    lengths: [8.0, 24.0, 48.0]   # [D], at grain_study.domain.width; grain_study.analysis_y scales with the length
+    floors: [smooth, rough]      # of finite_size.floors
+    seeds: [101, 102, 103]
+    blade_top: 61.0         # [D], the paper's blade (grain_study.blade, b_s = 50 D) unscaled: its head reaches 56 D on the rough base

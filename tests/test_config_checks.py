@@ -91,6 +91,12 @@ def test_the_raw_test_config_prepares_to_what_the_tests_use():
         ("finite_size.floors", {"smooth": {"domain.flor": "rough"}}, "'domain.flor' is not a key"),
         ("finite_size.floors", {"smooth": {"domain.floor": "x"}}, "domain.floor = 'x' is neither"),
         ("finite_size.floors", {"smooth": {"spreading.dam_height": 2.5}}, "floors.smooth: spread"),
+        ("finite_size.grains.floors", ["smooth", "glass"], "grains.floors: glass not among"),
+        ("finite_size.grains.floors", ["rough"], "lacks the reference floor"),
+        # the test grain study's gap is 4 D: the head reaches 54 D, 55 D on the rough base
+        ("finite_size.grains.blade_top", 55.0, "head on the rough floor"),
+        ("finite_size.grains.lengths", [], "['finite_size']['grains']['lengths']"),
+        ("roller.radius", 4.5, "grain scene study's rough floor (5 D)"),
     ],
 )
 def test_bad_config_is_refused_naming_the_key(dotted, value, named):

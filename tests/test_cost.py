@@ -1,4 +1,4 @@
-"""The cost model (powderbed.cost): the scene study's runs, and the bound on
+"""The cost model (powderbed.cost): the scene studies' runs, and the bound on
 what the active window saves."""
 
 import copy
@@ -23,13 +23,22 @@ BED = {
     "steps": 1.5e5,
     "timestep": 1e-7,
 }
-RATES = {"bed_rods": 2e6, "spread_rods_blade": 4e6}
+RATES = {
+    "bed_rods": 2e6,
+    "spread_rods_blade": 4e6,
+    "bed_grains": 2e6,
+    "spread_grains_blade": 4e6,
+    "spread_grains_roller": 2e6,
+}
 
 
-def study_runs(config: dict) -> pd.DataFrame:
-    runs = predicted_study_runs(config, {"rods": [BED]}, RATES)
+def study_runs(config: dict, mix: str = "rods") -> pd.DataFrame:
+    """The predicted runs of `mix`'s study, with the parts of their names."""
+    runs = predicted_study_runs(config, {"rods": [BED], "grains": [BED]}, RATES)
     parts = runs["run"].str.split("/")
-    return runs.assign(length=parts.str[0], floor=parts.str[1], seed=parts.str[2])
+    runs = runs.assign(length=parts.str[1], floor=parts.str[2], seed=parts.str[3])
+    assert (parts.str[0] == runs["mix"]).all()
+    return runs[runs["mix"] == mix]
 
 
 def test_the_scene_study_pours_a_bed_for_each_floor_but_the_one_sharing_another_s_pours():
@@ -63,8 +72,15 @@ def test_the_walltimes_cover_the_scene_study_only_where_the_config_has_one():
     del config["finite_size"]  # an optional section
     without = predicted_core_minutes(config, measured)
     study = {k for k in with_study if k.startswith("results/finite_size/")}
-    assert len(study) == len(study_runs(TEST_CONFIG))
+    assert len(study) == len(study_runs(TEST_CONFIG)) + len(study_runs(TEST_CONFIG, "grains"))
     assert set(with_study) - study == set(without)
+    # without the grains' part, only the rods' study
+    config = copy.deepcopy(TEST_CONFIG)
+    del config["finite_size"]["grains"]
+    rods_only = predicted_core_minutes(config, measured)
+    assert {k for k in rods_only if k.startswith("results/finite_size/")} == {
+        k for k in study if k.startswith("results/finite_size/rods/")
+    }
 
 
 def test_a_study_bed_twice_as_long_costs_twice_its_pour_and_more_than_twice_each_pass():
@@ -72,8 +88,8 @@ def test_a_study_bed_twice_as_long_costs_twice_its_pour_and_more_than_twice_each
     short, long_ = config["finite_size"]["lengths"] = [10.0, 20.0]
     runs = study_runs(config).query("floor == 'rough' and seed == 'seed1'")
     cost = {(r.length, r.kind, r.run.split("/blade/")[-1]): r for r in runs.itertuples()}
-    short_bed = cost[(f"L{short}", "bed", f"L{short}/rough/seed1")]
-    long_bed = cost[(f"L{long_}", "bed", f"L{long_}/rough/seed1")]
+    short_bed = cost[(f"L{short}", "bed", f"rods/L{short}/rough/seed1")]
+    long_bed = cost[(f"L{long_}", "bed", f"rods/L{long_}/rough/seed1")]
     # the same drop height: the same settling steps, twice the bodies
     assert long_bed.steps == short_bed.steps
     assert long_bed.atoms == pytest.approx(2 * short_bed.atoms, rel=0.01)
@@ -86,6 +102,24 @@ def test_a_study_bed_twice_as_long_costs_twice_its_pour_and_more_than_twice_each
         shorter, longer = by_length.loc[f"L{short}"], by_length.loc[f"L{long_}"]
         assert 0.5 * longer["steps"] < shorter["steps"] < longer["steps"], name
         assert longer["core_hours"] > 2 * shorter["core_hours"], name
+
+
+def test_the_grain_scene_study_runs_the_paper_s_blade_and_the_roller_on_each_grain_bed():
+    study = TEST_CONFIG["finite_size"]["grains"]
+    runs = study_runs(TEST_CONFIG, "grains")
+    scenes = len(study["lengths"]) * len(study["floors"]) * len(study["seeds"])
+    velocities = len(TEST_CONFIG["finite_size"]["velocities"])
+    kinds = runs["kind"].value_counts()
+    assert kinds["bed"] == scenes
+    assert kinds["spread_blade"] == kinds["spread_roller"] == scenes * velocities
+    blade = TEST_CONFIG["grain_study"]["blade"]
+    name = f"/blade/n_s~{float(blade['n_s'])}/a_s~{float(blade['a_s'])}/b_s~{float(blade['b_s'])}/"
+    # not scaled with the bed: the same blade on every length
+    assert runs.loc[runs["kind"] == "spread_blade", "run"].str.contains(name).all()
+    # the 200 D blade travels far past a short bed: its pass dwarfs the roller's
+    one = runs[(runs["length"] == f"L{min(study['lengths'])}") & (runs["seed"] == "seed1")]
+    steps = one.groupby("kind")["steps"].max()
+    assert steps["spread_blade"] > 5 * steps["spread_roller"]
 
 
 def test_a_layer_as_thick_as_the_poured_bed_holds_all_of_its_spheres():

@@ -26,9 +26,12 @@ from powderbed.finite_size import (
     against_velocity,
     bed_floor,
     finite_size_table,
+    grain_blades,
     on_same_pours,
     reference_scene,
+    study_blade_settings,
     study_blades,
+    study_of,
     study_scene,
 )
 from tests.conftest import TEST_CONFIG
@@ -261,6 +264,33 @@ def test_a_scene_of_the_study_has_its_length_its_floor_and_the_box_scaled_with_i
     assert len(blades) == (len(study["blades"]) + 1) * len(study["velocities"])
     assert np.isinf(blades["n_s"]).sum() == len(study["velocities"])
     assert reference_scene(TEST_CONFIG) == (20.0, "smooth")
+
+
+def test_a_grain_scene_is_the_grain_study_s_at_its_length_on_the_floor_it_names():
+    """The grain study's width, bed thickness, gap and settle stay; its box
+    scales with its own bed length (not the rods'); the floors are those the
+    grains' section names; the blade is the grain study's, not scaled."""
+    grains = TEST_CONFIG["grain_study"]
+    scene = study_scene(TEST_CONFIG, 16.0, "rough", seed=3, mix="grains")
+    scale = 16.0 / grains["domain"]["bed_length"]
+    assert scene["domain"] == {**grains["domain"], "bed_length": 16.0, "floor": "rough"}
+    assert scene["analysis"]["box"]["y"] == [scale * y for y in grains["analysis_y"]]
+    assert scene["bed"]["thickness"] == grains["bed_thickness"] and scene["bed"]["seed"] == 3
+    assert scene["spreading"]["gap"] == grains["gap"]
+    assert scene["spreading"]["settle_time"] == grains["settle_time"]
+    study = study_of(TEST_CONFIG, "grains")
+    assert list(study["floors"]) == TEST_CONFIG["finite_size"]["grains"]["floors"]
+    assert study["lengths"] == [8.0, 16.0] and "blades" not in study
+    assert [bed_floor(TEST_CONFIG, 8.0, f, "grains") for f in study["floors"]] == list(
+        study["floors"]
+    )
+    assert reference_scene(TEST_CONFIG, "grains") == (16.0, "smooth")
+    blade = grain_blades(TEST_CONFIG)
+    assert blade[["n_s", "a_s", "b_s"]].to_dict("records") == [
+        {k: float(v) for k, v in grains["blade"].items()}
+    ]
+    assert study_blade_settings(TEST_CONFIG, "grains")["top"] == 61.0
+    assert study_blade_settings(TEST_CONFIG)["top"] == TEST_CONFIG["blade"]["top"]
 
 
 def test_a_floor_that_differs_only_in_its_spreading_spreads_another_floor_s_beds():

@@ -86,26 +86,39 @@ def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
 
 
 def test_the_scene_study_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
-    """config/scene_study.yaml's `finite_size`: a bed for each length, seed
-    and floor but the dam (it spreads the smooth floor's pours), three blades
-    on each length, floor and seed, every DEM job on srun with its ranks."""
+    """config/scene_study.yaml's `scene_study`: for the rods a bed for each
+    length, seed and floor but the dam (it spreads the smooth floor's
+    pours), three blades on each length, floor and seed; for the grains a
+    bed, the paper's blade and the roller on each of their lengths, floors
+    and seeds; every DEM job on srun with its ranks."""
     proc = snakemake(
         tmp_path,
         SCENE_STUDY_CONFIG,
         "--dry-run",
         "--workflow-profile",
         str(ROOT / "workflow/profiles/slurm"),
-        "finite_size",
+        "scene_study",
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = proc.stdout.split("\nrule ")[1:]
     study = SCENE_STUDY_CONFIG["finite_size"]
-    assert 192.0 in study["lengths"]
-    scenes = len(study["lengths"]) * len(study["seeds"])
-    beds = [j for j in jobs if j.startswith("finite_size_bed:")]
-    runs = [j for j in jobs if j.startswith("finite_size_spread:")]
-    assert len(beds) == scenes * 2 and len(runs) == scenes * 3 * 3
-    assert all("mpi=srun" in j and "tasks=4" in j and "runtime=" in j for j in beds + runs)
+    assert 192.0 in study["lengths"] and 96.0 in study["grains"]["lengths"]
+    rods = len(study["lengths"]) * len(study["seeds"])
+    grains = len(study["grains"]["lengths"]) * len(study["grains"]["seeds"]) * 2
+
+    def of(rule: str, mix: str) -> list[str]:
+        return [j for j in jobs if j.startswith(f"{rule}:") and f"mix={mix}," in j]
+
+    assert len(of("finite_size_bed", "rods")) == rods * 2
+    assert len(of("finite_size_spread", "rods")) == rods * 3 * 3
+    assert len(of("finite_size_bed", "grains")) == grains
+    assert len(of("finite_size_spread", "grains")) == grains
+    assert len(of("finite_size_roll", "grains")) == grains
+    # the paper's blade at every length, not scaled with the bed
+    assert all("a_s=100.0, b_s=50.0" in j for j in of("finite_size_spread", "grains"))
+    dem = [j for j in jobs if j.split(":")[0] in DEM_RULES]
+    assert len(dem) == rods * (2 + 9) + grains * 3
+    assert all("mpi=srun" in j and "tasks=4" in j and "runtime=" in j for j in dem)
 
 
 def test_fig11_is_drawn_from_the_table_alone(tmp_path):
@@ -206,6 +219,98 @@ def test_the_scene_study_plans_every_blade_on_every_length_and_floor(tmp_path):
     assert not any(rule.startswith("finite_size") for rule in planned_jobs(tmp_path, TEST_CONFIG))
 
 
+def test_the_grain_scene_study_plans_the_paper_s_blade_and_the_roller_on_every_grain_bed(tmp_path):
+    study = TEST_CONFIG["finite_size"]["grains"]
+    scenes = len(study["lengths"]) * len(study["floors"]) * len(study["seeds"])
+    jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("finite_size_grains",))
+    assert jobs["finite_size_bed"] == scenes
+    assert jobs["finite_size_spread"] == jobs["finite_size_roll"] == scenes
+    assert jobs["finite_size_analyse"] == 2 * scenes and jobs["finite_size_table"] == 1
+    # grain beds: the grains' templates are made first, the rods' not
+    assert jobs["grain_msa"] == len(TEST_CONFIG["grains"]["sizes"])
+    assert "rod_template" not in jobs and "rainfall_bed" not in jobs
+    both = planned_jobs(tmp_path, TEST_CONFIG, targets=("scene_study",))
+    assert both["finite_size_table"] == 2
+
+
+def grain_study_runs(root: Path, config: dict, lead: dict, slip: dict) -> None:
+    """Synthetic analysed runs in every folder the grain scene study plans:
+    the blade's phi_s over the roller's by `lead[length]`, a bed's spread of
+    0.02 shared by its two runs, the bottom layer slid `slip[floor]` m."""
+    study = config["finite_size"]["grains"]
+    rng = np.random.default_rng(11)
+    v = float(config["finite_size"]["velocities"][0])
+    blade = {k: float(x) for k, x in config["grain_study"]["blade"].items()}
+    blade_run = "blade/n_s~{n_s}/a_s~{a_s}/b_s~{b_s}".format(**blade)
+    for length in study["lengths"]:
+        for floor in study["floors"]:
+            for seed in study["seeds"]:
+                bed = 0.02 * rng.standard_normal()
+                for run, spreader, gain in ((blade_run, "blade", lead[length]), ("roller", "roller", 0.0)):
+                    folder = root / f"results/finite_size/grains/L{float(length)}/{floor}/seed{seed}"
+                    folder = folder / run / f"velocity~{v}"
+                    folder.mkdir(parents=True)
+                    phi = 0.40 + bed + gain + 0.001 * rng.standard_normal()
+                    shape = blade if spreader == "blade" else {}
+                    metrics = {
+                        "mix": "grains",
+                        "spreader": spreader,
+                        "bed_length": float(length),
+                        "floor": floor,
+                        "bed_floor": floor,
+                        "seed": seed,
+                        **shape,
+                        "velocity": v,
+                        "phi_s": phi,
+                        "epsilon": 0.5,
+                        "layer_solid_height": 2e-4,
+                        "floor_slip": slip[floor],
+                        "material.sphere_diameter": config["material"]["sphere_diameter"],
+                        "n_bodies": 20,
+                        "wall_seconds": 10.0 * length,
+                        "ranks": 1,
+                        "box": [],
+                        "type_volumes": {},
+                        "type_union_volumes": {},
+                    }
+                    (folder / "metrics.json").write_text(json.dumps(metrics))
+
+
+def test_the_grain_scene_tables_compare_blade_with_roller_and_choose_a_scene(tmp_path):
+    """The blade's lead over the roller is 0.05 on the short grain beds and
+    0 on the long ones, on both floors; the smooth floor slides its layer
+    1 D, the rough base 0.1 D: the long rough bed is chosen, and the tables
+    say the short beds' lead, the long beds' null, by bed."""
+    study = TEST_CONFIG["finite_size"]["grains"]
+    short, long_ = study["lengths"]
+    d = TEST_CONFIG["material"]["sphere_diameter"]
+    grain_study_runs(
+        tmp_path, TEST_CONFIG, {short: 0.05, long_: 0.0}, {"smooth": 1.0 * d, "rough": 0.1 * d}
+    )
+    rules = ("finite_size_table", "finite_size_figure", "finite_size_grains")
+    proc = snakemake(
+        tmp_path, TEST_CONFIG, "--cores", "1", "finite_size_grains", "--allowed-rules", *rules
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    table = pd.read_csv(tmp_path / "results/tables/finite_size_grains.csv")
+    assert set(table["spreader"]) == {"blade", "roller"}
+    blade = table[table["spreader"] == "blade"].set_index(["floor", "bed_length"])
+    for floor in study["floors"]:
+        assert blade.loc[(floor, short), "phi_s_vs_roller"] == pytest.approx(0.05, abs=0.005)
+        assert blade.loc[(floor, short), "phi_s_vs_roller_lo"] > 0  # resolved, paired by bed
+        lo, hi = blade.loc[(floor, long_), ["phi_s_vs_roller_lo", "phi_s_vs_roller_hi"]]
+        assert lo < 0 < hi  # the null is not
+    compared = pd.read_csv(tmp_path / "results/tables/finite_size_grains_vs_reference.csv")
+    assert set(zip(compared["floor"], compared["bed_length"], compared["spreader"])) == {
+        (f, x, s) for f, x in [("smooth", short), ("rough", short), ("rough", long_)]
+        for s in ("blade", "roller")
+    }
+    decision = pd.read_csv(tmp_path / "results/tables/finite_size_grains_decision.csv")
+    chosen = decision[decision["chosen"]]
+    assert list(zip(chosen["bed_length"], chosen["floor"])) == [(long_, "rough")]
+    assert (tmp_path / "results/figures/finite_size_grains.png").stat().st_size > 10_000
+
+
 def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     """Synthetic analysed runs in every folder the study plans: the blade's
     lead over the straight edge shrinks from 0.1 on the short beds to 0.04
@@ -223,7 +328,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                         edge = blade["n_s"] == "inf"
                         shape = {k: float(blade[k]) for k in ("n_s", "a_s", "b_s")}
                         folder = tmp_path / (
-                            f"results/finite_size/L{float(length)}/{floor}/seed{seed}/blade/"
+                            f"results/finite_size/rods/L{float(length)}/{floor}/seed{seed}/blade/"
                             f"n_s~{shape['n_s']}/a_s~{shape['a_s']}/b_s~{shape['b_s']}"
                             f"/velocity~{float(v)}"
                         )
@@ -430,7 +535,7 @@ def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_p
     expected = predicted_core_minutes(config, measured)
 
     def runtimes(config: dict) -> dict[str, tuple[str, int]]:
-        plan = snakemake(tmp_path, config, "--dry-run", "--cores", "2", "all", "finite_size")
+        plan = snakemake(tmp_path, config, "--dry-run", "--cores", "2", "all", "scene_study")
         assert plan.returncode == 0, plan.stderr[-3000:]
         found = {}
         for job in plan.stdout.split("\nrule ")[1:]:
@@ -443,7 +548,8 @@ def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_p
 
     predicted = runtimes(config)
     assert len(predicted) == len(expected)  # every bed, spreading and shear run
-    assert any(folder.startswith("results/finite_size/") for folder in predicted)
+    assert any(folder.startswith("results/finite_size/rods/") for folder in predicted)
+    assert any(folder.startswith("results/finite_size/grains/") for folder in predicted)
     ranks = {
         "rainfall_bed": "ranks_bed",
         "finite_size_bed": "ranks_bed",
@@ -463,6 +569,7 @@ DEM_RULES = (
     "shear_flow",
     "finite_size_bed",
     "finite_size_spread",
+    "finite_size_roll",
 )
 
 

@@ -88,3 +88,7 @@ finite_size:                # planned and tabled from synthetic runs in the test
   blades:
     - {n_s: 5.0, a_s: 4.0, b_s: 4.0}
   seeds: [1, 2]
+  grains:                   # the grain study's: its blade (the default's, a_s = 100 D) and the roller
+    lengths: [8.0, 16.0]
+    floors: [smooth, rough]
+    seeds: [1, 2]

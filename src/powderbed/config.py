@@ -156,6 +156,43 @@ def _check_floors(config: dict) -> None:
             "spreading.gap",
             f"finite_size.floors.{name}: ",
         )
+    if "grains" in study:
+        _check_grain_floors(config)
+
+
+def _check_grain_floors(config: dict) -> None:
+    """The grain study's scene study names floors of `finite_size.floors`,
+    its reference floor among them, and on each its blade (the grain
+    study's, unscaled) and the roller fit the scene: the blade's top above
+    its head, the roller's radius at least the height it spreads at."""
+    study, grains = config["finite_size"], config["finite_size"]["grains"]
+    unknown = [f for f in grains["floors"] if f not in study["floors"]]
+    if unknown:
+        raise ConfigError(
+            f"finite_size.grains.floors: {', '.join(unknown)} not among "
+            f"finite_size.floors ({', '.join(study['floors'])})"
+        )
+    if study["reference_floor"] not in grains["floors"]:
+        raise ConfigError(
+            f"finite_size.grains.floors ({', '.join(grains['floors'])}) lacks the "
+            f"reference floor finite_size.reference_floor = {study['reference_floor']!r}"
+        )
+    head = config["grain_study"]["blade"]["b_s"]
+    for name in grains["floors"]:
+        overrides = study["floors"][name]
+        domain = {"floor": overrides.get("domain.floor", config["grain_study"]["domain"]["floor"])}
+        height = floor_height(domain) + overrides.get("spreading.gap", config["grain_study"]["gap"])
+        if not grains["blade_top"] > height + head:
+            raise ConfigError(
+                f"finite_size.grains.blade_top = {grains['blade_top']} D is not above the "
+                f"grain study's blade head on the {name} floor (floor + gap + "
+                f"grain_study.blade.b_s = {height + head:g} D)"
+            )
+        if config["roller"]["radius"] < height:
+            raise ConfigError(
+                f"roller.radius = {config['roller']['radius']} D is smaller than the height "
+                f"it spreads at on the grain scene study's {name} floor ({height:g} D)"
+            )
 
 
 def _check_window(config: dict) -> None:

@@ -865,3 +865,39 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: integer, minimum: 1}
+      grains:
+        description: >-
+          the `finite_size_grains` target, the grain study's scene study: the grain study's
+          blade as configured (`grain_study.blade`, not scaled with the bed) and the roller on
+          grain beds of each length and floor, at the study's velocities, against the longest
+          bed on `reference_floor` (optional: without it there is no such target)
+        type: object
+        additionalProperties: false
+        required: [lengths, floors, seeds, blade_top]
+        properties:
+          lengths:
+            description: >-
+              bed lengths at `grain_study.domain.width`; `grain_study.analysis_y` scales
+              with length / `grain_study.domain.bed_length`, the bed's thickness and the gap stay
+            x-unit: "[D]"
+            $ref: "#/definitions/positive_list"
+          floors:
+            description: names of `finite_size.floors` the grain beds are poured and spread on
+            x-unit: "-"
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: string}
+          seeds:
+            description: replicate beds of every length and floor; blade and roller run on each
+            x-unit: "-"
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 1}
+          blade_top:
+            description: >-
+              `blade.top` of the study's blade: above floor + gap + `grain_study.blade.b_s`
+              (the paper's b_s = 50 D)
+            x-unit: "[D]"
+            $ref: "#/definitions/positive"

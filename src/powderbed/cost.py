@@ -35,7 +35,14 @@ from powderbed.config import (
 from powderbed.dem.packing import bodies_for_thickness
 from powderbed.dem.shear import lattice_assembly
 from powderbed.dem.spreading import Pass, Spreader
-from powderbed.finite_size import bed_floor, study_blades, study_scene
+from powderbed.finite_size import (
+    bed_floor,
+    grain_blades,
+    study_blade_settings,
+    study_blades,
+    study_of,
+    study_scene,
+)
 from powderbed.spreaders.blade import SuperEllipseBlade
 from powderbed.spreaders.roller import Roller
 
@@ -91,10 +98,12 @@ def _spreader_steps(
     return duration / timestep, travel.settle / timestep
 
 
-def _blade(config: dict, s: dict, row: dict) -> SuperEllipseBlade:
+def _blade(config: dict, s: dict, row: dict, settings: dict | None = None) -> SuperEllipseBlade:
+    """The blade of `row` (n_s, a_s, b_s, V) in scene `s`, of `config`'s
+    `blade` settings or `settings`."""
     return SuperEllipseBlade.from_config(
         row,
-        config["blade"],
+        config["blade"] if settings is None else settings,
         s["spreading"]["gap"],
         s["domain"],
         config["material"]["sphere_diameter"],
@@ -209,27 +218,40 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
 
 
 def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
-    """One row per run of `config`'s scene study (`snakemake finite_size`),
+    """One row per run of `config`'s scene studies (`snakemake scene_study`),
     as `predicted_runs`' rows, each run named by its folder under
-    results/finite_size/: a bed of each length, floor that pours its own
-    (powderbed.finite_size.bed_floor) and seed, and every study blade on each
-    length, floor and seed. The rod beds' and blade runs' throughputs are the
-    main job's, whatever the length and floor."""
+    results/finite_size/: for each mix studied (the rods; the grains where
+    the config has `finite_size.grains`), a bed of each length, floor that
+    pours its own (powderbed.finite_size.bed_floor) and seed, and every
+    spreader of the mix's study on each length, floor and seed (the rods'
+    blades; the grain study's blade and the roller). A mix's beds' and
+    runs' throughputs are the main job's, whatever the length and floor."""
     runs = _Runs(rates)
-    study = config["finite_size"]
-    measured = measured_beds["rods"][0]
-    for length in study["lengths"]:
-        for floor in study["floors"]:
-            s = study_scene(config, float(length), floor)
-            bed = _bed(config, s, measured)
-            pours = bed_floor(config, float(length), floor) == floor
-            for seed in study["seeds"]:
-                run = f"L{float(length)}/{floor}/seed{seed}"
-                if pours:
-                    runs.add("bed", "rods", run, bed["atoms"], bed["steps"], "bed_rods")
-                for row in study_blades(config).to_dict("records"):
-                    blade = _blade(config, s, row)
-                    runs.add_spread(config, s, "rods", run, bed, blade, measured["timestep"])
+    d = config["material"]["sphere_diameter"]
+    mixes = ["rods", "grains"] if "grains" in config["finite_size"] else ["rods"]
+    for mix in mixes:
+        study = study_of(config, mix)
+        measured = measured_beds[mix][0]
+        blades = (study_blades if mix == "rods" else grain_blades)(config).to_dict("records")
+        settings = study_blade_settings(config, mix)
+        for length in study["lengths"]:
+            for floor in study["floors"]:
+                s = study_scene(config, float(length), floor, mix=mix)
+                bed = _bed(config, s, measured)
+                pours = bed_floor(config, float(length), floor, mix) == floor
+                for seed in study["seeds"]:
+                    run = f"{mix}/L{float(length)}/{floor}/seed{seed}"
+                    if pours:
+                        runs.add("bed", mix, run, bed["atoms"], bed["steps"], f"bed_{mix}")
+                    spreaders = [_blade(config, s, row, settings) for row in blades]
+                    if mix == "grains":
+                        gap = s["spreading"]["gap"]
+                        spreaders += [
+                            Roller.from_config(float(v), config["roller"], gap, d)
+                            for v in study["velocities"]
+                        ]
+                    for spreader in spreaders:
+                        runs.add_spread(config, s, mix, run, bed, spreader, measured["timestep"])
     return runs.table()
 
 

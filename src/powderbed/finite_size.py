@@ -2,9 +2,12 @@
 straight edge and the study's blades on beds of each length and floor, with
 replicates, at each of its velocities. It says from which length on, and on
 which floor, the answer stops changing, and so which scene the default can
-be (issue 28).
+be (issue 28). Its `grains` section does the same for the grain study's scene
+(`snakemake finite_size_grains`): the grain study's blade as configured (the
+paper's, not scaled with the bed) and the roller on grain beds of each of its
+lengths and floors, judged by the same rule.
 
-A scene is the rod scene with the bed `length` D long (the width stays) and
+A scene is the rod scene (or the grain study's) with the bed `length` D long (the width stays) and
 the measurement box along y scaled with it, and a floor's overrides applied:
 named sets of dotted keys of the scene's sections (`domain.floor: rough`,
 `spreading.dam_height: 3.0`). Each scene is compared with the reference:
@@ -17,11 +20,13 @@ import pandas as pd
 
 from powderbed.analysis.bed import SLIP_BOUND
 from powderbed.analysis.sweep import (
+    MEASURES,
     SHAPE,
     beds_to_bound,
     blade_summary,
     difference,
     holm,
+    mean_interval,
     upper_sd,
 )
 from powderbed.config import scene, straight_edge
@@ -40,14 +45,35 @@ COMPARED = ("phi_s", "layer_solid_height")
 ALSO_COMPARED = ("phi_s_lifted",)
 
 
-def study_scene(config: dict, length: float, floor: str, seed: int | None = None) -> dict:
-    """The rod scene of a bed `length` D long on the study's `floor`: the
-    box along y times length / the default bed length, then the floor's
-    overrides (the bed's thickness, the gap and the blades stay)."""
-    out = copy.deepcopy(scene(config, "rods", seed))
-    scale = length / config["domain"]["bed_length"]
+# what tells one spreader of a study from another in its runs: the rods'
+# blades by their shape and V, the grain study's blade and roller by kind and V
+STUDY_KEYS = {"rods": SHAPE, "grains": ["spreader", "velocity"]}
+
+
+def study_of(config: dict, mix: str = "rods") -> dict:
+    """The study's settings for `mix`: the rods' are `finite_size`'s; the
+    grains' are its `grains` section's lengths and seeds, with the floors it
+    names (their overrides `finite_size.floors`') and the rest shared."""
+    study = config["finite_size"]
+    if mix == "rods":
+        return study
+    grains = study["grains"]
+    floors = {name: study["floors"][name] for name in grains["floors"]}
+    shared = {k: v for k, v in study.items() if k not in ("blades", "grains")}
+    return {**shared, **grains, "floors": floors}
+
+
+def study_scene(
+    config: dict, length: float, floor: str, seed: int | None = None, mix: str = "rods"
+) -> dict:
+    """The scene of `mix` (powderbed.config.scene) with a bed `length` D long
+    on the study's `floor`: the box along y times length / the mix's own bed
+    length, then the floor's overrides (the width, the bed's thickness, the
+    gap and the spreaders stay)."""
+    out = copy.deepcopy(scene(config, mix, seed))
+    scale = length / out["domain"]["bed_length"]
     out["domain"]["bed_length"] = length
-    out["analysis"]["box"]["y"] = [y * scale for y in config["analysis"]["box"]["y"]]
+    out["analysis"]["box"]["y"] = [y * scale for y in out["analysis"]["box"]["y"]]
     # check_config has checked every floor's keys
     for dotted, value in config["finite_size"]["floors"][floor].items():
         section, _, key = dotted.partition(".")
@@ -55,17 +81,17 @@ def study_scene(config: dict, length: float, floor: str, seed: int | None = None
     return out
 
 
-def bed_floor(config: dict, length: float, floor: str) -> str:
+def bed_floor(config: dict, length: float, floor: str, mix: str = "rods") -> str:
     """The floor whose beds `floor`'s runs spread at `length`: the first of
     the study's floors with the same bed (domain and bed sections), so that
     floors that differ only in the spreading (a dam) spread the same pours,
     and their difference is paired by bed."""
 
     def bed(name: str) -> tuple:
-        s = study_scene(config, length, name)
+        s = study_scene(config, length, name, mix=mix)
         return s["domain"], s["bed"]
 
-    return next(f for f in config["finite_size"]["floors"] if bed(f) == bed(floor))
+    return next(f for f in study_of(config, mix)["floors"] if bed(f) == bed(floor))
 
 
 def study_blades(config: dict) -> pd.DataFrame:
@@ -77,19 +103,62 @@ def study_blades(config: dict) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=SWEEP_COLUMNS).astype(float)
 
 
-def finite_size_table(table: pd.DataFrame) -> pd.DataFrame:
-    """`blade_summary` of each scene (the analysed runs, with `bed_length`
-    and `floor`), and what a run of each blade cost there (`core_seconds_mean`:
-    LAMMPS's wall time times its ranks, over the beds): the default scene is
-    the cheapest that gives the reference's answer."""
+def grain_blades(config: dict) -> pd.DataFrame:
+    """The blade runs on each grain bed of the study: the grain study's
+    blade as configured (`grain_study.blade`, the paper's, the same at every
+    length) at each of the study's velocities; the roller runs at the same."""
+    blade = {k: float(v) for k, v in config["grain_study"]["blade"].items()}
+    rows = [{**blade, "velocity": v} for v in config["finite_size"]["velocities"]]
+    return pd.DataFrame(rows, columns=SWEEP_COLUMNS).astype(float)
+
+
+def study_blade_settings(config: dict, mix: str = "rods") -> dict:
+    """`blade` of the study's blade runs of `mix`: the grains' top is their
+    section's `blade_top`, above the paper's head."""
+    if mix == "rods":
+        return config["blade"]
+    return {**config["blade"], "top": config["finite_size"]["grains"]["blade_top"]}
+
+
+def spreader_summary(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
+    """One row per spreader (`keys`) over its beds: each of MEASURES as
+    mean, standard error and 95 % half-width (mean_interval), the runs and
+    the beds with a phi_s; and, for a blade, its phi_s minus the roller's at
+    the same V, paired by bed (`phi_s_vs_roller`, `_lo`, `_hi`, `_p`): the
+    grain study's question (Fig. 11)."""
+    rows = []
+    for key, group in runs.groupby(keys, sort=False):
+        row = {**dict(zip(keys, key)), "runs": len(group), "beds": int(group["phi_s"].notna().sum())}
+        for column in (m for m in MEASURES if m in group):
+            m = mean_interval(group[column])
+            row |= {f"{column}_{k}": m[k] for k in ("mean", "se", "ci95")}
+        if row.get("spreader") == "blade":
+            roller = runs[(runs["spreader"] == "roller") & (runs["velocity"] == row["velocity"])]
+            d = difference(group.set_index("seed")["phi_s"], roller.set_index("seed")["phi_s"])
+            row |= _interval_columns("phi_s_vs_roller", d)
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def finite_size_table(table: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
+    """The summary of each scene (the analysed runs, with `bed_length` and
+    `floor`): `blade_summary` of the rods' blades, `spreader_summary` of
+    other spreaders (`keys`: STUDY_KEYS); and what a run of each cost there
+    (`core_seconds_mean`: LAMMPS's wall time times its ranks, over the
+    beds): the default scene is the cheapest that gives the reference's
+    answer."""
     parts = []
     for (length, floor), runs in table.groupby(["bed_length", "floor"], sort=False):
-        summary = blade_summary(runs, f"the scene study's {length:g} D bed on the {floor} floor")
+        summary = (
+            blade_summary(runs, f"the scene study's {length:g} D bed on the {floor} floor")
+            if keys == SHAPE
+            else spreader_summary(runs, keys)
+        )
         summary.insert(0, "bed_length", length)
         summary.insert(1, "floor", floor)
-        cost = (runs["wall_seconds"] * runs["ranks"]).groupby([runs[k] for k in SHAPE]).mean()
-        keys = pd.MultiIndex.from_frame(summary[SHAPE])
-        summary["core_seconds_mean"] = cost.reindex(keys).to_numpy()
+        cost = (runs["wall_seconds"] * runs["ranks"]).groupby([runs[k] for k in keys]).mean()
+        keys_index = pd.MultiIndex.from_frame(summary[keys])
+        summary["core_seconds_mean"] = cost.reindex(keys_index).to_numpy()
         parts.append(summary)
     return pd.concat(parts, ignore_index=True)
 
@@ -105,7 +174,9 @@ def _interval_columns(name: str, d: dict) -> dict:
     }
 
 
-def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.DataFrame:
+def against_reference(
+    table: pd.DataFrame, reference: tuple[float, str], keys: list[str] = SHAPE
+) -> pd.DataFrame:
     """Each scene's blade runs against the same blade's on the `reference`
     scene (bed length, floor): the difference of each COMPARED measure with
     its 95 % interval (Welch's: the beds of two scenes are different pours),
@@ -118,11 +189,11 @@ def against_reference(table: pd.DataFrame, reference: tuple[float, str]) -> pd.D
     the measured ones), `_upper` at the 95 % upper bound of each spread."""
     ref = table[(table["bed_length"] == reference[0]) & (table["floor"] == reference[1])]
     rows = []
-    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *SHAPE], sort=False):
+    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *keys], sort=False):
         if (length, floor) == reference:
             continue
-        mine = ref[(ref[SHAPE] == key).all(axis=1)]
-        row = {"bed_length": length, "floor": floor, **dict(zip(SHAPE, key))}
+        mine = ref[(ref[keys] == key).all(axis=1)]
+        row = {"bed_length": length, "floor": floor, **dict(zip(keys, key))}
         same = len(mine) > 0
         for measure in (*COMPARED, *(m for m in ALSO_COMPARED if m in table)):
             d = difference(
@@ -166,7 +237,7 @@ def _rows(rows: list[dict], keys: list[str]) -> pd.DataFrame:
     return pd.DataFrame(rows) if rows else pd.DataFrame(columns=keys)
 
 
-def on_same_pours(table: pd.DataFrame) -> pd.DataFrame:
+def on_same_pours(table: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
     """Each scene whose runs spread another floor's pours (`bed_floor` in the
     runs, bed_floor's: a dam on the smooth floor's beds) against that floor's
     runs of the same blade at the same length, paired by bed (`_paired`,
@@ -177,28 +248,30 @@ def on_same_pours(table: pd.DataFrame) -> pd.DataFrame:
     table = table.assign(bed_floor=table["bed_floor"].fillna(own) if "bed_floor" in table else own)
     rows = []
     for (length, floor, pours, *key), runs in table.groupby(
-        ["bed_length", "floor", "bed_floor", *SHAPE], sort=False
+        ["bed_length", "floor", "bed_floor", *keys], sort=False
     ):
         if pours == floor:
             continue
         on = table[
             (table["bed_length"] == length)
             & (table["floor"] == pours)
-            & (table[SHAPE] == key).all(axis=1)
+            & (table[keys] == key).all(axis=1)
         ]
-        row = {"bed_length": length, "floor": floor, "on_pours_of": pours, **dict(zip(SHAPE, key))}
+        row = {"bed_length": length, "floor": floor, "on_pours_of": pours, **dict(zip(keys, key))}
         rows.append(row | _paired(runs, on, "vs_pours"))
-    return _rows(rows, ["bed_length", "floor", "on_pours_of", *SHAPE])
+    return _rows(rows, ["bed_length", "floor", "on_pours_of", *keys])
 
 
-def against_velocity(table: pd.DataFrame, velocity: float) -> pd.DataFrame:
+def against_velocity(
+    table: pd.DataFrame, velocity: float, keys: list[str] = SHAPE
+) -> pd.DataFrame:
     """Each scene's blade runs at another V against the same blade's at
     `velocity` on the same beds, paired by bed (`_paired`, suffix
     `vs_velocity`): what the spreader's speed changes, without the spread
     between pours."""
-    blade = [k for k in SHAPE if k != "velocity"]
+    blade = [k for k in keys if k != "velocity"]
     rows = []
-    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *SHAPE], sort=False):
+    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *keys], sort=False):
         if key[-1] == velocity:
             continue
         at = table[
@@ -207,18 +280,18 @@ def against_velocity(table: pd.DataFrame, velocity: float) -> pd.DataFrame:
             & (table[blade] == key[:-1]).all(axis=1)
             & (table["velocity"] == velocity)
         ]
-        row = {"bed_length": length, "floor": floor, **dict(zip(SHAPE, key))}
+        row = {"bed_length": length, "floor": floor, **dict(zip(keys, key))}
         rows.append(row | {"against_velocity": velocity} | _paired(runs, at, "vs_velocity"))
-    return _rows(rows, ["bed_length", "floor", *SHAPE, "against_velocity"])
+    return _rows(rows, ["bed_length", "floor", *keys, "against_velocity"])
 
 
-def reference_scene(config: dict) -> tuple[float, str]:
+def reference_scene(config: dict, mix: str = "rods") -> tuple[float, str]:
     """The study's reference: its longest bed on its `reference_floor`."""
-    study = config["finite_size"]
+    study = study_of(config, mix)
     return float(max(study["lengths"])), study["reference_floor"]
 
 
-def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
+def scene_decision(runs: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
     """The rule for the default scene, applied to the analysed runs: a row
     per scene (bed length, floor). A scene *holds* when no run's bottom
     layer slid more than SLIP_BOUND D along the floor (`floor_slip_max`, in
@@ -254,8 +327,8 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     study_longest = float(runs["bed_length"].max())
     for floor, on_floor in runs.groupby("floor", sort=False):
         longest = float(on_floor["bed_length"].max())
-        ruled = _blades_of_longest(on_floor, longest)
-        compared = against_reference(ruled, (longest, floor))
+        ruled = _blades_of_longest(on_floor, longest, keys)
+        compared = against_reference(ruled, (longest, floor), keys)
         for length, scene_runs in on_floor.groupby("bed_length"):
             # a floor measured at one length has nothing to compare
             mine = compared[compared["bed_length"] == length] if len(compared) else compared
@@ -267,7 +340,7 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                     "bed_length": length,
                     "floor": floor,
                     "longest_on_floor": longest,
-                    "beds": int(ruled_runs.groupby(SHAPE)["seed"].nunique().min()),
+                    "beds": int(ruled_runs.groupby(keys)["seed"].nunique().min()),
                     "floor_slip_max": float(scene_runs["slip_d"].max()),
                     # a run with no slip measured (no bottom layer in its box) holds nothing
                     "holds": bool(
@@ -279,7 +352,7 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
                         and (length == longest or (len(same) and same.all()))
                     ),
                     "differs": bool((holm(p) < 0.05).any()),
-                    "core_seconds": float(ruled_runs.groupby(SHAPE)["core_s"].mean().sum()),
+                    "core_seconds": float(ruled_runs.groupby(keys)["core_s"].mean().sum()),
                     **{
                         f"beds_to_converge{suffix}": _most_beds(mine, suffix)
                         for suffix in ("", "_upper")
@@ -293,13 +366,13 @@ def scene_decision(runs: pd.DataFrame) -> pd.DataFrame:
     return out.sort_values(["core_seconds"], ignore_index=True)
 
 
-def _blades_of_longest(on_floor: pd.DataFrame, longest: float) -> pd.DataFrame:
+def _blades_of_longest(on_floor: pd.DataFrame, longest: float, keys: list[str]) -> pd.DataFrame:
     """The runs of the blades that the floor's longest bed has: a blade run
     only on shorter beds (the 200 D thick optimum, say) has no answer to be
     compared with, so it is left out of the rule's comparisons, beds and cost
     (not out of `holds`: every run's layer must stay put)."""
-    blades = on_floor.loc[on_floor["bed_length"] == longest, SHAPE].drop_duplicates()
-    return on_floor.merge(blades, on=SHAPE)
+    blades = on_floor.loc[on_floor["bed_length"] == longest, keys].drop_duplicates()
+    return on_floor.merge(blades, on=keys)
 
 
 def _most_beds(compared: pd.DataFrame, suffix: str) -> float:

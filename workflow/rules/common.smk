@@ -15,7 +15,16 @@ from powderbed.config import (
 )
 from powderbed.cost import predicted_core_minutes, walltime_minutes
 from powderbed.fidelity import load_config
-from powderbed.finite_size import bed_floor, reference_scene, study_blades, study_scene
+from powderbed.finite_size import (
+    STUDY_KEYS,
+    bed_floor,
+    grain_blades,
+    reference_scene,
+    study_blade_settings,
+    study_blades,
+    study_of,
+    study_scene,
+)
 from powderbed.fingerprint import fingerprint
 from powderbed.grains.depth import DEPTH_SUFFIXES
 from powderbed.tradeoff import bed_of, run_of, setting_config
@@ -176,10 +185,10 @@ def live_run_folders():
             for s in TRADEOFF_SETTINGS
             for k in seeds
         ]
-    if config.get("finite_size"):
-        study = config["finite_size"]
+    for mix in STUDY_MIXES:
+        study = study_of(config, mix)
         folders += [
-            Path(FINITE_SIZE_RUN.format(length=float(x), floor=f, seed=k))
+            Path(FINITE_SIZE_RUN.format(mix=mix, length=float(x), floor=f, seed=k))
             for x in study["lengths"]
             for f in study["floors"]
             for k in study["seeds"]
@@ -234,7 +243,7 @@ RESOURCES = Path(workflow.main_snakefile).parent / "resources"
 # paper's Fig. 6 grid on the default scene (the main job), and the scene
 # study at its full extent (their values are params: an edit of any re-runs
 # the prediction)
-PREDICTED_TARGETS = {"paper": "all", "grid": "all", "scene_study": "finite_size"}
+PREDICTED_TARGETS = {"paper": "all", "grid": "all", "scene_study": "scene_study"}
 PREDICTED_CONFIGS = {
     name: load_config(
         *(
@@ -324,24 +333,69 @@ def tradeoff_spread(w):
 
 # the scene study (workflow/rules/finite_size.smk), for configs that define
 # it: the rod sweep's scripts on beds of each of `finite_size.lengths` and
-# `finite_size.floors`
-FINITE_SIZE_RUN = "results/finite_size/L{length}/{floor}/seed{seed}"
+# `finite_size.floors`, and the grain study's on its `grains` section's
+FINITE_SIZE_RUN = "results/finite_size/{mix}/L{length}/{floor}/seed{seed}"
 FINITE_SIZE_BLADE = (
     f"{FINITE_SIZE_RUN}/blade/n_s~{{n_s}}/a_s~{{a_s}}/b_s~{{b_s}}/velocity~{{velocity}}"
 )
-FINITE_SIZE_BLADES = (
-    Paramspace(study_blades(config)) if config.get("finite_size") else None
-)
+FINITE_SIZE_ROLLER = f"{FINITE_SIZE_RUN}/roller/velocity~{{velocity}}"
+STUDY = config.get("finite_size")
+STUDY_MIXES = [] if not STUDY else ["rods", "grains"] if "grains" in STUDY else ["rods"]
+# each mix's blade runs on a bed of the study
+FINITE_SIZE_BLADES = {
+    mix: Paramspace(study_blades(config) if mix == "rods" else grain_blades(config))
+    for mix in STUDY_MIXES
+}
+# a table's name (results/tables/{name}.csv, ...) and the mix it sums up
+STUDY_TABLES = {"finite_size": "rods", "finite_size_grains": "grains"}
+
+
+def finite_size_metrics(mix):
+    """Every run of the study of `mix`: its blades, and for the grains the
+    roller, on every length, floor and seed."""
+    study = study_of(config, mix)
+    scenes = dict(
+        mix=mix,
+        length=[float(x) for x in study["lengths"]],
+        floor=list(study["floors"]),
+        seed=study["seeds"],
+    )
+    runs = expand(
+        f"{FINITE_SIZE_RUN}/blade/{{params}}/metrics.json",
+        **scenes,
+        params=FINITE_SIZE_BLADES[mix].instance_patterns,
+    )
+    if mix == "grains":
+        velocities = [float(v) for v in study["velocities"]]
+        runs += expand(
+            f"{FINITE_SIZE_ROLLER}/metrics.json", **scenes, velocity=velocities
+        )
+    return runs
+
+
+def study_outputs(name):
+    """The tables and figure of the study `name` (STUDY_TABLES)."""
+    return [
+        f"results/tables/{name}.csv",
+        f"results/tables/{name}_vs_reference.csv",
+        f"results/tables/{name}_decision.csv",
+        f"results/figures/{name}.png",
+    ]
 
 
 def finite_size_bed(name):
     """An input function: the file `name` of the bed a run of the study
     spreads, its floor's or the first floor's with the same bed (bed_floor)."""
     return lambda w: f"{FINITE_SIZE_RUN}/{name}".format(
-        length=w.length, floor=bed_floor(config, float(w.length), w.floor), seed=w.seed
+        mix=w.mix,
+        length=w.length,
+        floor=bed_floor(config, float(w.length), w.floor, w.mix),
+        seed=w.seed,
     )
 
 
 def finite_size_scene(part):
     """A param function: one section of a length's and floor's scene."""
-    return lambda w: study_scene(config, float(w.length), w.floor, int(w.seed))[part]
+    return lambda w: study_scene(config, float(w.length), w.floor, int(w.seed), w.mix)[
+        part
+    ]

@@ -1,12 +1,13 @@
 # The scene study (`snakemake finite_size`, not in `all`): the same scripts
-# as the rod sweep's, on beds of each of `finite_size.lengths` and `.floors`.
+# as the rod sweep's, on beds of each of `finite_size.lengths` and `.floors`;
+# and the grain study's (`snakemake finite_size_grains`), the grain study's
+# scripts on grain beds of each of `finite_size.grains.lengths` and `.floors`.
 
 
 rule finite_size_bed:
-    """A rod bed of a length and floor."""
+    """A bed of a mix, length and floor."""
     input:
-        templates=rod_template_files(),
-        stls=[],
+        unpack(bed_inputs),
     output:
         restart=f"{FINITE_SIZE_RUN}/bed.restart",
         rigid=f"{FINITE_SIZE_RUN}/bed.restart.rigid",
@@ -14,7 +15,7 @@ rule finite_size_bed:
         summary=f"{FINITE_SIZE_RUN}/bed.json",
     log:
         lammps=f"{FINITE_SIZE_RUN}/log.lammps",
-        rule="results/logs/finite_size_bed/L{length}_{floor}_seed{seed}.log",
+        rule="results/logs/finite_size_bed/{mix}/L{length}_{floor}_seed{seed}.log",
     # before other jobs: every spreading run waits on a bed, and Snakemake
     # otherwise picks the jobs with the larger inputs first (the runs)
     priority: 1
@@ -27,7 +28,7 @@ rule finite_size_bed:
         runtime=predicted_runtime(FINITE_SIZE_RUN, 720),
     params:
         code=code("rainfall_bed"),
-        fractions=config["rods"]["fractions"],
+        fractions=bed_fractions,
         material=config["material"],
         contact=config["contact"],
         domain=finite_size_scene("domain"),
@@ -38,8 +39,8 @@ rule finite_size_bed:
 
 
 rule finite_size_spread:
-    """One blade of the study on a length's and floor's bed (a dam's on the
-    smooth floor's: the same pour)."""
+    """One blade of the study on a mix's, length's and floor's bed (a dam's
+    on the smooth floor's: the same pour)."""
     input:
         restart=finite_size_bed("bed.restart"),
         rigid=finite_size_bed("bed.restart.rigid"),
@@ -65,7 +66,7 @@ rule finite_size_spread:
         contact=config["contact"],
         domain=finite_size_scene("domain"),
         spreading=finite_size_scene("spreading"),
-        blade=config["blade"],
+        blade=lambda w: study_blade_settings(config, w.mix),
         run={**RUN_SETTINGS, "snapshots": config["finite_size"]["frames"]},
         active_window=active_window(finite_size_scene("analysis")),
         row=lambda w: {
@@ -75,18 +76,54 @@ rule finite_size_spread:
         "../scripts/spread_blade.py"
 
 
+rule finite_size_roll:
+    """The roller of the grain study on a length's and floor's grain bed."""
+    input:
+        restart=finite_size_bed("bed.restart"),
+        rigid=finite_size_bed("bed.restart.rigid"),
+        bed_dump=finite_size_bed("bed.dump"),
+        bed=finite_size_bed("bed.json"),
+    output:
+        frames=directory(f"{FINITE_SIZE_ROLLER}/frames"),
+        dump=f"{FINITE_SIZE_ROLLER}/final.dump",
+        summary=f"{FINITE_SIZE_ROLLER}/run.json",
+    log:
+        lammps=f"{FINITE_SIZE_ROLLER}/log.lammps",
+        rule=f"results/logs/finite_size_roll/{FINITE_SIZE_ROLLER.removeprefix('results/finite_size/')}.log",
+    conda:
+        "../envs/powderbed.yaml"
+    threads: config["run"]["ranks_spreading"]
+    resources:
+        tasks=config["run"]["ranks_spreading"],
+        mpi=MPI_LAUNCHER,
+        runtime=predicted_runtime(FINITE_SIZE_ROLLER, 2880),
+    params:
+        code=code("spread_roller"),
+        material=config["material"],
+        contact=config["contact"],
+        domain=finite_size_scene("domain"),
+        spreading=finite_size_scene("spreading"),
+        roller=config["roller"],
+        run={**RUN_SETTINGS, "snapshots": config["finite_size"]["frames"]},
+        active_window=active_window(finite_size_scene("analysis")),
+    script:
+        "../scripts/spread_roller.py"
+
+
 rule finite_size_analyse:
     """phi_s, epsilon, the layer packing, the floor slip and the heap (on the
     run's frames) of one run, in its scene's box."""
     input:
-        dump=f"{FINITE_SIZE_BLADE}/final.dump",
-        summary=f"{FINITE_SIZE_BLADE}/run.json",
+        dump=f"{FINITE_SIZE_RUN}/{{run}}/final.dump",
+        summary=f"{FINITE_SIZE_RUN}/{{run}}/run.json",
         bed=finite_size_bed("bed.dump"),
-        frames=f"{FINITE_SIZE_BLADE}/frames",
+        frames=f"{FINITE_SIZE_RUN}/{{run}}/frames",
     output:
-        f"{FINITE_SIZE_BLADE}/metrics.json",
+        f"{FINITE_SIZE_RUN}/{{run}}/metrics.json",
     log:
-        f"results/logs/finite_size_analyse/{FINITE_SIZE_BLADE.removeprefix('results/finite_size/')}.log",
+        f"results/logs/finite_size_analyse/{FINITE_SIZE_RUN.removeprefix('results/finite_size/')}/{{run}}.log",
+    wildcard_constraints:
+        run=r"(blade|roller)/.+",
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -94,10 +131,10 @@ rule finite_size_analyse:
         diameter=config["material"]["sphere_diameter"],
         analysis=finite_size_scene("analysis"),
         labels=lambda w: {
-            "mix": "rods",
+            "mix": w.mix,
             "bed_length": float(w.length),
             "floor": w.floor,
-            "bed_floor": bed_floor(config, float(w.length), w.floor),
+            "bed_floor": bed_floor(config, float(w.length), w.floor, w.mix),
             "seed": int(w.seed),
         },
     script:
@@ -105,72 +142,72 @@ rule finite_size_analyse:
 
 
 rule finite_size_table:
-    """Every blade on every scene over its beds: the measures and the
-    contrasts with the straight edge, each scene against the reference
-    (the longest bed on the reference floor), with 95 % intervals, the
-    rule for the default scene applied to them, each floor that spreads
-    another's pours (the dam) against it, and each other V against the
-    study's first, both paired by bed."""
+    """Every spreader on every scene of a mix's study over its beds: the
+    measures and the contrasts (the rods' blades with the straight edge, the
+    grains' blade with the roller), each scene against the reference (the
+    longest bed on the reference floor), with 95 % intervals, the rule for
+    the default scene applied to them, each floor that spreads another's
+    pours (the dam) against it, and each other V against the study's first,
+    both paired by bed."""
     input:
-        expand(
-            f"{FINITE_SIZE_RUN}/blade/{{params}}/metrics.json",
-            length=[float(x) for x in config["finite_size"]["lengths"]],
-            floor=list(config["finite_size"]["floors"]),
-            seed=config["finite_size"]["seeds"],
-            params=FINITE_SIZE_BLADES.instance_patterns,
-        ),
+        lambda w: finite_size_metrics(STUDY_TABLES[w.study]),
     output:
         csv=report(
-            "results/tables/finite_size.csv",
+            "results/tables/{study}.csv",
             caption="../report/finite_size.rst",
             category="Scene study",
         ),
         reference=report(
-            "results/tables/finite_size_vs_reference.csv",
+            "results/tables/{study}_vs_reference.csv",
             caption="../report/finite_size.rst",
             category="Scene study",
         ),
         decision=report(
-            "results/tables/finite_size_decision.csv",
+            "results/tables/{study}_decision.csv",
             caption="../report/finite_size.rst",
             category="Scene study",
         ),
         same_pours=report(
-            "results/tables/finite_size_same_pours.csv",
+            "results/tables/{study}_same_pours.csv",
             caption="../report/finite_size.rst",
             category="Scene study",
         ),
         speed=report(
-            "results/tables/finite_size_speed.csv",
+            "results/tables/{study}_speed.csv",
             caption="../report/finite_size.rst",
             category="Scene study",
         ),
-        runs="results/tables/finite_size_runs.parquet",
+        runs="results/tables/{study}_runs.parquet",
     log:
-        "results/logs/finite_size_table.log",
+        "results/logs/{study}_table.log",
+    wildcard_constraints:
+        study="|".join(STUDY_TABLES),
     conda:
         "../envs/powderbed.yaml"
     params:
         code=code("finite_size_table"),
-        reference=reference_scene(config),
+        reference=lambda w: reference_scene(config, STUDY_TABLES[w.study]),
         velocity=float(config["finite_size"]["velocities"][0]),
+        spreader_keys=lambda w: STUDY_KEYS[STUDY_TABLES[w.study]],
     script:
         "../scripts/finite_size_table.py"
 
 
 rule finite_size_figure:
     """phi_s, the layer's solid height and the floor slip against the bed's
-    length, per floor, blade and V."""
+    length, per floor, spreader and V."""
     input:
-        "results/tables/finite_size.csv",
+        "results/tables/{study}.csv",
     output:
         report(
-            "results/figures/finite_size.png",
+            "results/figures/{study}.png",
             caption="../report/finite_size.rst",
             category="Scene study",
         ),
     log:
-        "results/logs/finite_size_figure.log",
+        "results/logs/{study}_figure.log",
+    wildcard_constraints:
+        study="|".join(STUDY_TABLES),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -181,9 +218,24 @@ rule finite_size_figure:
 
 
 rule finite_size:
-    """The scene study (not part of `all`)."""
+    """The scene study of the rods (not part of `all`)."""
     input:
-        "results/tables/finite_size.csv",
-        "results/tables/finite_size_vs_reference.csv",
-        "results/tables/finite_size_decision.csv",
-        "results/figures/finite_size.png",
+        study_outputs("finite_size"),
+
+
+if "grains" in STUDY_MIXES:
+
+    rule finite_size_grains:
+        """The grain study's scene study (not part of `all`)."""
+        input:
+            study_outputs("finite_size_grains"),
+
+
+rule scene_study:
+    """Every scene study the config defines."""
+    input:
+        [
+            study_outputs(name)
+            for name, mix in STUDY_TABLES.items()
+            if mix in STUDY_MIXES
+        ],

@@ -1,6 +1,6 @@
 """Rule cost_model: predicted core-hours of each overlay it is given (the
 paper's scale and the Fig. 6 grid: their main jobs; the scene study at its
-full extent: its `finite_size` target), run by run, a `config` column naming
+full extent: its `scene_study` target), run by run, a `config` column naming
 the overlay."""
 
 import json
@@ -26,7 +26,7 @@ spreading = pd.read_parquet(sm.input.spreading)
 rates = throughputs(spreading, pd.read_parquet(sm.input.flow_curves), beds)
 shares = layer_shares(spreading, beds, sm.config)
 parts = []
-predict = {"all": predicted_runs, "finite_size": predicted_study_runs}
+predict = {"all": predicted_runs, "scene_study": predicted_study_runs}
 for name, target in sm.params.configs.items():
     runs = predict[sm.params.targets[name]](target, beds, rates)
     runs["core_hours_window_bound"] = window_bound(runs, shares)

@@ -1,4 +1,4 @@
-"""Rule finite_size_table: every blade on every scene over its beds, each scene against the reference, the default scene's rule, the floors on another's pours and the other V against them."""
+"""Rule finite_size_table: every spreader of a mix's study on every scene over its beds, each scene against the reference, the default scene's rule, the floors on another's pours and the other V against them."""
 
 import json
 import sys
@@ -19,19 +19,20 @@ runs = pd.DataFrame([json.loads(open(path).read()) for path in sm.input])
 for nested in ("box", "type_volumes", "type_union_volumes"):
     runs[nested] = runs[nested].map(json.dumps)
 runs.to_parquet(sm.output.runs, index=False)
-table = finite_size_table(runs)
+keys = list(sm.params.spreader_keys)
+table = finite_size_table(runs, keys)
 table.to_csv(sm.output.csv, index=False)
 print(table.to_string(), file=sys.stderr)
 length, floor = sm.params.reference
-reference = against_reference(runs, (float(length), floor))
+reference = against_reference(runs, (float(length), floor), keys)
 reference.to_csv(sm.output.reference, index=False)
 print(reference.to_string(), file=sys.stderr)
-decision = scene_decision(runs)
+decision = scene_decision(runs, keys)
 decision.to_csv(sm.output.decision, index=False)
 print(decision.to_string(), file=sys.stderr)
-same_pours = on_same_pours(runs)
+same_pours = on_same_pours(runs, keys)
 same_pours.to_csv(sm.output.same_pours, index=False)
 print(same_pours.to_string(), file=sys.stderr)
-speed = against_velocity(runs, sm.params.velocity)
+speed = against_velocity(runs, sm.params.velocity, keys)
 speed.to_csv(sm.output.speed, index=False)
 print(speed.to_string(), file=sys.stderr)

@@ -1,4 +1,4 @@
-"""The scene study's figure: the measures and the blade contrasts against the bed's length, per floor."""
+"""The scene study's figure: the measures and the spreader contrasts against the bed's length, per floor."""
 
 from pathlib import Path
 
@@ -20,7 +20,20 @@ ROWS = (
 )
 
 
+def _kinds(table: pd.DataFrame) -> tuple[list[str], str]:
+    """The columns that tell the table's spreaders apart, and the one the
+    others are contrasted with: the rods' blades by shape against the
+    straight edge; the grain study's blade and roller by kind, the blade
+    against the roller."""
+    if "n_s" in table:
+        return ["n_s", "a_s", "b_s"], "straight_edge"
+    return ["spreader"], "roller"
+
+
 def _label(row) -> str:
+    # the grain study's spreaders are named by kind
+    if getattr(row, "spreader", None) is not None:
+        return row.spreader
     if np.isinf(row.n_s):
         return f"straight edge {2 * row.a_s:g} D"
     return f"$n_s$={row.n_s:g}, $a_s$={row.a_s:g}D, $b_s$={row.b_s:g}D"
@@ -30,12 +43,14 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
     """One column per floor and V, against the bed's length: the box's
     phi_s, the layer's solid height and the bottom layer's slip along the
     floor (lengths over `diameter`; 1 for a table already in D, with the
-    slip's bound), and each blade's phi_s minus the straight edge's.
-    Error bars are the 95 % intervals of finite_size_table; each blade has
-    one colour throughout, and the first panel's legend names every blade."""
+    slip's bound), and each blade's phi_s minus the straight edge's (the
+    grain study's: the blade's minus the roller's). Error bars are the 95 %
+    intervals of finite_size_table; each spreader has one colour throughout,
+    and the first panel's legend names every spreader."""
     panels = list(table.groupby(["floor", "velocity"], sort=False))
     # a blade keeps its colour in every column, whichever blades a floor ran
-    shapes = table[["n_s", "a_s", "b_s"]].drop_duplicates().sort_values(["n_s", "a_s", "b_s"])
+    kinds, baseline = _kinds(table)
+    shapes = table[kinds].drop_duplicates().sort_values(kinds)
     shapes = list(shapes.itertuples(index=False))
     colour = {tuple(shape): f"C{i}" for i, shape in enumerate(shapes)}
     fig, axes = plt.subplots(
@@ -47,7 +62,7 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
         constrained_layout=True,
     )
     for k, ((floor, v), panel) in enumerate(panels):
-        for shape, g in panel.groupby(["n_s", "a_s", "b_s"]):
+        for shape, g in panel.groupby(kinds):
             g = g.sort_values("bed_length")
             label = _label(g.iloc[0])
             for ax, (column, _, in_d) in zip(axes[:, k], ROWS):
@@ -61,12 +76,13 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
                     color=colour[shape],
                     label=label,
                 )
-            if not np.isinf(g.iloc[0].n_s):
-                d = g["phi_s_vs_straight_edge"]
+            contrast = f"phi_s_vs_{baseline}"
+            if contrast in g and g[contrast].notna().any():
+                d = g[contrast]
                 axes[-1][k].errorbar(
                     g["bed_length"],
                     d,
-                    yerr=[d - g["phi_s_vs_straight_edge_lo"], g["phi_s_vs_straight_edge_hi"] - d],
+                    yerr=[d - g[f"{contrast}_lo"], g[f"{contrast}_hi"] - d],
                     marker="s",
                     capsize=3,
                     color=colour[shape],
@@ -77,7 +93,8 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
         axes[0][k].set(title=f"{floor} floor, V = {v:g} m/s")
         axes[2][k].axhline(SLIP_BOUND, color="grey", lw=1, ls="--")
         axes[-1][k].axhline(0.0, color="grey", lw=1)
-        axes[-1][k].set(xlabel="bed length (D)", ylabel=r"$\Delta\phi_s$ vs straight edge")
+        ylabel = rf"$\Delta\phi_s$ vs {baseline.replace('_', ' ')}"
+        axes[-1][k].set(xlabel="bed length (D)", ylabel=ylabel)
     legend = [
         Line2D([], [], color=colour[tuple(shape)], marker="o", label=_label(shape))
         for shape in shapes

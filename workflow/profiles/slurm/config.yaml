@@ -43,11 +43,12 @@ set-threads:
   spread_blade: 8
   spread_roller: 8
   shear_flow: 16
-  # the scene study (config/scene_study.yaml): beds of 2,500-16,000 spheres,
+  # the scene studies (config/scene_study.yaml): beds of 2,500-16,000 spheres,
   # cut along the bed's length (two ranks sped a 51,000-sphere run 1.9x; four
-  # not measured)
+  # not measured, nor any on the grains' 4 D wide beds)
   finite_size_bed: 4
   finite_size_spread: 4
+  finite_size_roll: 4
 set-resources:
   rainfall_bed:
     tasks: 16
@@ -75,6 +76,11 @@ set-resources:
     mpi: srun --mpi=pmi2
     mem_mb: 4000
   finite_size_spread:
+    tasks: 4
+    cpus_per_task: 1
+    mpi: srun --mpi=pmi2
+    mem_mb: 4000
+  finite_size_roll:
     tasks: 4
     cpus_per_task: 1
     mpi: srun --mpi=pmi2
