@@ -36,7 +36,7 @@ def along(run: Path, pieces: int, config: dict) -> pd.DataFrame:
     metrics = json.loads((run / "metrics.json").read_text())
     diameter = config["material"]["sphere_diameter"]
     analysis = study_scene(config, metrics["bed_length"], metrics["floor"])["analysis"]
-    # results/finite_size/L{length}/{floor}/seed{seed}/blade/n_s~/a_s~/b_s~/velocity~
+    # results/finite_size/rods/L{length}/{floor}/seed{seed}/blade/n_s~/a_s~/b_s~/velocity~
     bed_dump = run.parents[4] / "bed.dump"
     edges = np.linspace(*analysis["box"]["y"], pieces + 1)
     rows = []

@@ -12,7 +12,7 @@ the default scene (`scene_decision`), each floor that spreads another's
 pours (the dam) against it and each other V against `--velocity`, both
 paired by bed (`on_same_pours`, `against_velocity`), and the study's figure (powderbed.figures.finite_size) from them.
 
-Usage: python benchmarks/scene_runs.py [--results results/finite_size]
+Usage: python benchmarks/scene_runs.py [--results results/finite_size/rods]
        [--record docs/scene_study/runs.csv] [--figure docs/scene_study/scene_study.png]
        [--reference-floor smooth] [--velocity 0.1] [--print-only]
 """
@@ -87,7 +87,7 @@ def merged(record: Path, new: pd.DataFrame) -> pd.DataFrame:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--results", type=Path, default=Path("results/finite_size"))
+    parser.add_argument("--results", type=Path, default=Path("results/finite_size/rods"))
     parser.add_argument("--record", type=Path, default=Path("docs/scene_study/runs.csv"))
     parser.add_argument("--figure", type=Path, default=Path("docs/scene_study/scene_study.png"))
     parser.add_argument("--reference-floor", default="smooth")

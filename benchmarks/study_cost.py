@@ -39,7 +39,7 @@ def main() -> None:
     predicted["predicted_s"] = predicted["core_hours"] * 3600
     # each run's folder under results/finite_size/, as predicted_study_runs names it
     folder = [
-        f"L{r.bed_length}/{r.floor}/seed{r.seed}/blade/n_s~{r.n_s}/a_s~{r.a_s}/b_s~{r.b_s}"
+        f"rods/L{r.bed_length}/{r.floor}/seed{r.seed}/blade/n_s~{r.n_s}/a_s~{r.a_s}/b_s~{r.b_s}"
         f"/velocity~{r.velocity}"
         for r in record.itertuples()
     ]
