@@ -183,11 +183,15 @@ def test_cost_model_predicts_the_paper_and_grid_configs_and_its_own_run(finished
     table = pd.read_csv(finished / "results/tables/cost_model.csv")
     assert sorted(table["config"].unique()) == ["grid", "paper", "scene_study"]
     counts = table.groupby("config")["kind"].value_counts()
-    # the scene study at its full extent: 4 lengths x 3 seeds, a bed for each
-    # floor but the dam (it spreads the smooth floor's), and 3 blades on each
-    # length, floor and seed
+    # the scene studies at their full extent: the rods' 4 lengths x 3 seeds,
+    # a bed for each floor but the dam (it spreads the smooth floor's), and 3
+    # blades on each length, floor and seed; the grains' 4 lengths x 2 floors
+    # x 3 seeds, a bed, the paper's blade and the roller on each
     study = counts["scene_study"]
-    assert study["bed"] == 4 * 3 * 2 and study["spread_blade"] == 4 * 3 * 3 * 3
+    grains = 4 * 2 * 3
+    assert study["bed"] == 4 * 3 * 2 + grains
+    assert study["spread_blade"] == 4 * 3 * 3 * 3 + grains
+    assert study["spread_roller"] == grains
     # the paper config: one rod bed; 48 sweep blades and the straight edge at
     # its one V, and 9 grain-study blade runs
     paper = counts["paper"]
