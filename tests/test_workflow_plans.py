@@ -233,6 +233,10 @@ def test_the_grain_scene_study_plans_the_paper_s_blade_and_the_roller_on_every_g
     assert both["finite_size_table"] == 2
 
 
+# what finite_size_table reads of an analysed run besides its measures
+RUN_TABLE_FIELDS = {"ranks": 1, "box": [], "type_volumes": {}, "type_union_volumes": {}}
+
+
 def grain_study_runs(root: Path, config: dict, lead: dict, slip: dict) -> None:
     """Synthetic analysed runs in every folder the grain scene study plans:
     the blade's phi_s over the roller's by `lead[length]`, a bed's spread of
@@ -246,8 +250,13 @@ def grain_study_runs(root: Path, config: dict, lead: dict, slip: dict) -> None:
         for floor in study["floors"]:
             for seed in study["seeds"]:
                 bed = 0.02 * rng.standard_normal()
-                for run, spreader, gain in ((blade_run, "blade", lead[length]), ("roller", "roller", 0.0)):
-                    folder = root / f"results/finite_size/grains/L{float(length)}/{floor}/seed{seed}"
+                for run, spreader, gain in (
+                    (blade_run, "blade", lead[length]),
+                    ("roller", "roller", 0.0),
+                ):
+                    folder = (
+                        root / f"results/finite_size/grains/L{float(length)}/{floor}/seed{seed}"
+                    )
                     folder = folder / run / f"velocity~{v}"
                     folder.mkdir(parents=True)
                     phi = 0.40 + bed + gain + 0.001 * rng.standard_normal()
@@ -268,10 +277,7 @@ def grain_study_runs(root: Path, config: dict, lead: dict, slip: dict) -> None:
                         "material.sphere_diameter": config["material"]["sphere_diameter"],
                         "n_bodies": 20,
                         "wall_seconds": 10.0 * length,
-                        "ranks": 1,
-                        "box": [],
-                        "type_volumes": {},
-                        "type_union_volumes": {},
+                        **RUN_TABLE_FIELDS,
                     }
                     (folder / "metrics.json").write_text(json.dumps(metrics))
 
@@ -302,7 +308,8 @@ def test_the_grain_scene_tables_compare_blade_with_roller_and_choose_a_scene(tmp
         assert lo < 0 < hi  # the null is not
     compared = pd.read_csv(tmp_path / "results/tables/finite_size_grains_vs_reference.csv")
     assert set(zip(compared["floor"], compared["bed_length"], compared["spreader"])) == {
-        (f, x, s) for f, x in [("smooth", short), ("rough", short), ("rough", long_)]
+        (f, x, s)
+        for f, x in [("smooth", short), ("rough", short), ("rough", long_)]
         for s in ("blade", "roller")
     }
     decision = pd.read_csv(tmp_path / "results/tables/finite_size_grains_decision.csv")
@@ -352,10 +359,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                             "n_bodies": 40,
                             "n_bodies_layer": 120,
                             "wall_seconds": 10.0 * length,
-                            "ranks": 1,
-                            "box": [],
-                            "type_volumes": {},
-                            "type_union_volumes": {},
+                            **RUN_TABLE_FIELDS,
                         }
                         (folder / "metrics.json").write_text(json.dumps(metrics))
     rules = ("finite_size_table", "finite_size_figure", "finite_size")

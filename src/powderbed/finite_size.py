@@ -128,7 +128,11 @@ def spreader_summary(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
     grain study's question (Fig. 11)."""
     rows = []
     for key, group in runs.groupby(keys, sort=False):
-        row = {**dict(zip(keys, key)), "runs": len(group), "beds": int(group["phi_s"].notna().sum())}
+        row = {
+            **dict(zip(keys, key)),
+            "runs": len(group),
+            "beds": int(group["phi_s"].notna().sum()),
+        }
         for column in (m for m in MEASURES if m in group):
             m = mean_interval(group[column])
             row |= {f"{column}_{k}": m[k] for k in ("mean", "se", "ci95")}
@@ -262,9 +266,7 @@ def on_same_pours(table: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
     return _rows(rows, ["bed_length", "floor", "on_pours_of", *keys])
 
 
-def against_velocity(
-    table: pd.DataFrame, velocity: float, keys: list[str] = SHAPE
-) -> pd.DataFrame:
+def against_velocity(table: pd.DataFrame, velocity: float, keys: list[str] = SHAPE) -> pd.DataFrame:
     """Each scene's blade runs at another V against the same blade's at
     `velocity` on the same beds, paired by bed (`_paired`, suffix
     `vs_velocity`): what the spreader's speed changes, without the spread
