@@ -37,9 +37,9 @@ from powderbed.dem.shear import lattice_assembly
 from powderbed.dem.spreading import Pass, Spreader
 from powderbed.finite_size import (
     bed_floor,
-    grain_blades,
+    study_blade_runs,
     study_blade_settings,
-    study_blades,
+    study_mixes,
     study_of,
     study_scene,
 )
@@ -228,11 +228,10 @@ def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
     runs' throughputs are the main job's, whatever the length and floor."""
     runs = _Runs(rates)
     d = config["material"]["sphere_diameter"]
-    mixes = ["rods", "grains"] if "grains" in config["finite_size"] else ["rods"]
-    for mix in mixes:
+    for mix in study_mixes(config):
         study = study_of(config, mix)
         measured = measured_beds[mix][0]
-        blades = (study_blades if mix == "rods" else grain_blades)(config).to_dict("records")
+        blades = study_blade_runs(config, mix).to_dict("records")
         settings = study_blade_settings(config, mix)
         for length in study["lengths"]:
             for floor in study["floors"]:

@@ -50,6 +50,15 @@ ALSO_COMPARED = ("phi_s_lifted",)
 STUDY_KEYS = {"rods": SHAPE, "grains": ["spreader", "velocity"]}
 
 
+def study_mixes(config: dict) -> list[str]:
+    """The mixes the config has a study of: the rods' with a `finite_size`
+    section, the grains' too with its `grains` section."""
+    study = config.get("finite_size")
+    if not study:
+        return []
+    return ["rods", "grains"] if "grains" in study else ["rods"]
+
+
 def study_of(config: dict, mix: str = "rods") -> dict:
     """The study's settings for `mix`: the rods' are `finite_size`'s; the
     grains' are its `grains` section's lengths and seeds, with the floors it
@@ -110,6 +119,11 @@ def grain_blades(config: dict) -> pd.DataFrame:
     blade = {k: float(v) for k, v in config["grain_study"]["blade"].items()}
     rows = [{**blade, "velocity": v} for v in config["finite_size"]["velocities"]]
     return pd.DataFrame(rows, columns=SWEEP_COLUMNS).astype(float)
+
+
+def study_blade_runs(config: dict, mix: str) -> pd.DataFrame:
+    """The blade runs on each bed of `mix`'s study (n_s, a_s, b_s, V)."""
+    return study_blades(config) if mix == "rods" else grain_blades(config)
 
 
 def study_blade_settings(config: dict, mix: str = "rods") -> dict:

@@ -18,10 +18,10 @@ from powderbed.fidelity import load_config
 from powderbed.finite_size import (
     STUDY_KEYS,
     bed_floor,
-    grain_blades,
     reference_scene,
+    study_blade_runs,
     study_blade_settings,
-    study_blades,
+    study_mixes,
     study_of,
     study_scene,
 )
@@ -339,12 +339,10 @@ FINITE_SIZE_BLADE = (
     f"{FINITE_SIZE_RUN}/blade/n_s~{{n_s}}/a_s~{{a_s}}/b_s~{{b_s}}/velocity~{{velocity}}"
 )
 FINITE_SIZE_ROLLER = f"{FINITE_SIZE_RUN}/roller/velocity~{{velocity}}"
-STUDY = config.get("finite_size")
-STUDY_MIXES = [] if not STUDY else ["rods", "grains"] if "grains" in STUDY else ["rods"]
+STUDY_MIXES = study_mixes(config)
 # each mix's blade runs on a bed of the study
 FINITE_SIZE_BLADES = {
-    mix: Paramspace(study_blades(config) if mix == "rods" else grain_blades(config))
-    for mix in STUDY_MIXES
+    mix: Paramspace(study_blade_runs(config, mix)) for mix in STUDY_MIXES
 }
 # a table's name (results/tables/{name}.csv, ...) and the mix it sums up
 STUDY_TABLES = {"finite_size": "rods", "finite_size_grains": "grains"}
