@@ -12,7 +12,11 @@ the default scene (`scene_decision`), each floor that spreads another's
 pours (the dam) against it and each other V against `--velocity`, both
 paired by bed (`on_same_pours`, `against_velocity`), and the study's figure (powderbed.figures.finite_size) from them.
 
-Usage: python benchmarks/scene_runs.py [--results results/finite_size/rods]
+With `--mix grains` the same for the grain study's scene study
+(`snakemake finite_size_grains`): its runs (results/finite_size/grains) in
+docs/scene_study/grain_runs.csv, blade and roller told apart by kind.
+
+Usage: python benchmarks/scene_runs.py [--mix rods] [--results results/finite_size/MIX]
        [--record docs/scene_study/runs.csv] [--figure docs/scene_study/scene_study.png]
        [--reference-floor smooth] [--velocity 0.1] [--print-only]
 """
@@ -28,6 +32,7 @@ import pandas as pd
 from powderbed.analysis.sweep import MEASURES
 from powderbed.figures.finite_size import plot_finite_size
 from powderbed.finite_size import (
+    STUDY_KEYS,
     against_reference,
     against_velocity,
     finite_size_table,
@@ -35,7 +40,8 @@ from powderbed.finite_size import (
     scene_decision,
 )
 
-KEY = ["bed_length", "floor", "seed", "n_s", "a_s", "b_s", "velocity"]
+# a run of the record: its scene and bed, its spreader (a roller has no n_s, a_s, b_s)
+KEY = ["bed_length", "floor", "seed", "spreader", "n_s", "a_s", "b_s", "velocity"]
 # what the tables read of a run, besides its measures: the bodies measured,
 # the run's cost, the window's share, the run's own warnings
 KEPT = [
@@ -79,17 +85,25 @@ def merged(record: Path, new: pd.DataFrame) -> pd.DataFrame:
     if not record.exists():
         return new
     old = pd.read_csv(record, dtype={"commit": str, "recorded": str, "warnings": str})
-    # a column added to KEPT since (bed_floor) is empty in the rows before it
+    # a column added to KEPT since (bed_floor, spreader) is empty in the rows before it
     old = old.reindex(columns=new.columns)
+    old["spreader"] = old["spreader"].astype(object).fillna("blade")
     both = pd.concat([old, new], ignore_index=True).drop_duplicates(subset=KEPT, keep="first")
     return both.drop_duplicates(subset=KEY, keep="last").sort_values(KEY, ignore_index=True)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--results", type=Path, default=Path("results/finite_size/rods"))
-    parser.add_argument("--record", type=Path, default=Path("docs/scene_study/runs.csv"))
-    parser.add_argument("--figure", type=Path, default=Path("docs/scene_study/scene_study.png"))
+    parser.add_argument("--mix", choices=list(STUDY_KEYS), default="rods")
+    parser.add_argument("--results", type=Path, help="default results/finite_size/MIX")
+    parser.add_argument(
+        "--record", type=Path, help="default docs/scene_study/runs.csv (grains: grain_runs.csv)"
+    )
+    parser.add_argument(
+        "--figure",
+        type=Path,
+        help="default docs/scene_study/scene_study.png (grains: grain_scene_study.png)",
+    )
     parser.add_argument("--reference-floor", default="smooth")
     parser.add_argument(
         "--velocity", type=float, default=0.1, help="m/s, the V others are compared with"
@@ -98,6 +112,14 @@ def main() -> None:
         "--print-only", action="store_true", help="write neither the record nor the figure"
     )
     args = parser.parse_args()
+    grains = args.mix == "grains"
+    args.results = args.results or Path("results/finite_size") / args.mix
+    args.record = args.record or Path("docs/scene_study") / (
+        "grain_runs.csv" if grains else "runs.csv"
+    )
+    name = "grain_scene_study.png" if grains else "scene_study.png"
+    args.figure = args.figure or Path("docs/scene_study") / name
+    keys = STUDY_KEYS[args.mix]
     runs = merged(args.record, collect(args.results))
     if not args.print_only:
         args.record.parent.mkdir(parents=True, exist_ok=True)
@@ -106,10 +128,10 @@ def main() -> None:
     d = runs["material.sphere_diameter"]
     lengths = ("floor_slip", "slip_ahead", "heap_height", "layer_solid_height")
     in_d = runs.assign(**{k: runs[k] / d for k in lengths})
-    shown = ["bed_length", "floor", "n_s", "beds", "phi_s_mean", "phi_s_ci95"]
+    shown = ["bed_length", "floor", *keys[:-1], "beds", "phi_s_mean", "phi_s_ci95"]
     shown += [f"{m}_mean" for m in ("epsilon", "layer_solid_height", "n_overflow")]
     shown += [f"{m}_mean" for m in ("floor_slip", "slip_ahead", "heap_height")]
-    table = finite_size_table(in_d)
+    table = finite_size_table(in_d, keys)
     if not args.print_only:
         plot_finite_size(table, args.figure, diameter=1.0)
         print(f"{args.figure}: the figure")
@@ -117,13 +139,13 @@ def main() -> None:
     print(table.reindex(columns=[*shown, "core_seconds_mean"]).to_string(index=False))
     reference = (float(runs["bed_length"].max()), args.reference_floor)
     print(f"against the {reference[0]:g} D bed on the {reference[1]} floor:")
-    print(against_reference(in_d, reference).to_string(index=False))
+    print(against_reference(in_d, reference, keys).to_string(index=False))
     print("the default scene's rule (each floor against its own longest bed):")
-    print(scene_decision(runs).to_string(index=False))
+    print(scene_decision(runs, keys).to_string(index=False))
     print("floors on another floor's pours against it, paired by bed (lengths in D):")
-    print(on_same_pours(in_d).to_string(index=False))
+    print(on_same_pours(in_d, keys).to_string(index=False))
     print(f"other V against {args.velocity:g} m/s on the same beds, paired (lengths in D):")
-    print(against_velocity(in_d, args.velocity).to_string(index=False))
+    print(against_velocity(in_d, args.velocity, keys).to_string(index=False))
 
 
 if __name__ == "__main__":
