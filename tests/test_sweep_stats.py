@@ -150,35 +150,75 @@ def test_beds_to_bound_a_difference_are_where_welch_s_interval_first_fits():
 
 
 def test_summary_compares_each_blade_with_the_straight_edge_and_the_best():
-    summary = blade_summary(_sweep_table(best_margin=0.02, noise=0.002))
+    summary = blade_summary(_sweep_table(best_margin=0.02, noise=0.002), objective="phi_s")
     assert (
         summary["straight_edge"].sum() == 1
         and (summary["beds"] == 3).all()
         and (summary["runs"] == 3).all()
     )
     sweep = summary[~summary["straight_edge"]].set_index("n_s")
-    assert sweep.loc[5.0, "phi_s_vs_straight_edge"] == pytest.approx(0.14, abs=0.01)
+    assert sweep.loc[5.0, "vs_straight_edge"] == pytest.approx(0.14, abs=0.01)
     assert (sweep["vs_straight_edge_pairing"] == "paired by bed").all()
-    assert math.isnan(sweep.loc[5.0, "phi_s_vs_best"])  # the best itself
-    assert sweep.loc[2.0, "phi_s_vs_best"] == pytest.approx(-0.02, abs=0.01)
-    assert sweep.loc[2.0, "phi_s_vs_best_hi"] < 0
+    assert math.isnan(sweep.loc[5.0, "vs_best"])  # the best itself
+    assert sweep.loc[2.0, "vs_best"] == pytest.approx(-0.02, abs=0.01)
+    assert sweep.loc[2.0, "vs_best_hi"] < 0
     # the same draws ten times as noisy: every blade needs more beds for 0.01
-    noisy = blade_summary(_sweep_table(best_margin=0.02, noise=0.02))
-    assert (noisy["phi_s_beds_needed"] > summary["phi_s_beds_needed"]).all()
-    assert (summary["phi_s_beds_needed"] <= 5).all()
+    noisy = blade_summary(_sweep_table(best_margin=0.02, noise=0.02), objective="phi_s")
+    assert (noisy["objective_beds_needed"] > summary["objective_beds_needed"]).all()
+    assert (summary["objective_beds_needed"] <= 5).all()
 
 
 def test_optimum_says_whether_it_beats_the_runner_up():
-    clear = optimum(_sweep_table(best_margin=0.02, noise=0.002))
+    clear = optimum(_sweep_table(best_margin=0.02, noise=0.002), objective="phi_s")
     assert clear["n_s"] == 5.0 and clear["runner_up"]["n_s"] == 2.0
     assert clear["distinguishable_from_runner_up"]
     assert clear["straight_edge"]["distinguishable"] and clear["straight_edge"]["thickness"] == 2.0
     assert clear["paper_straight_edge_phi_s"] == 0.4
     # a margin well inside the run noise is not resolved
-    tied = optimum(_sweep_table(best_margin=0.001, noise=0.02))
+    tied = optimum(_sweep_table(best_margin=0.001, noise=0.02), objective="phi_s")
     assert not tied["distinguishable_from_runner_up"]
-    one_bed = optimum(_sweep_table(best_margin=0.02, noise=0.002, seeds=(1,)))
+    one_bed = optimum(_sweep_table(best_margin=0.02, noise=0.002, seeds=(1,)), objective="phi_s")
     assert one_bed["phi_s_ci95"] is None and not one_bed["distinguishable_from_runner_up"]
+
+
+def test_the_objective_decides_the_ranking_and_the_box_phi_s_stays_beside_it():
+    """The box's phi_s ranks n_s = 5 first, the deposited packing n_s = 2
+    (0.05 ahead, the straight edge 0.15 behind it): the summary's differences
+    and the optimum follow the objective named, and the optimum reports the
+    box's phi_s of the blade it chose."""
+    table = _sweep_table(best_margin=0.02, noise=0.002)
+    lead = table["n_s"].map({0.5: 0.0, 2.0: 0.05, 5.0: 0.0, np.inf: -0.10})
+    table["phi_layer_gap"] = 0.40 + lead + 0.001 * table["seed"]
+    by_box = optimum(table, objective="phi_s")
+    by_gap = optimum(table, objective="phi_layer_gap")
+    assert by_box["n_s"] == 5.0 and by_gap["n_s"] == 2.0
+    assert by_gap["objective"] == "phi_layer_gap"
+    assert by_gap["phi_layer_gap"] == pytest.approx(0.452)
+    assert by_gap["phi_s"] == pytest.approx(0.54, abs=0.005)
+    assert by_gap["straight_edge"]["difference"]["mean"] == pytest.approx(0.15)
+    summary = blade_summary(table, objective="phi_layer_gap").set_index("n_s")
+    assert (summary["objective"] == "phi_layer_gap").all()
+    assert summary.loc[5.0, "vs_best"] == pytest.approx(-0.05)
+    assert summary.loc[5.0, "phi_s_mean"] > summary.loc[2.0, "phi_s_mean"]
+
+
+def test_an_objective_that_is_no_ranking_measure_or_not_recorded_is_refused():
+    table = _sweep_table(best_margin=0.02, noise=0.002)
+    with pytest.raises(ValueError, match="'epsilon' is not a measure spreaders are ranked by"):
+        blade_summary(table, objective="epsilon")
+    with pytest.raises(ValueError, match="the runs record no 'phi_s_gap'.*analyse them again"):
+        optimum(table, objective="phi_s_gap")
+
+
+def test_the_schema_offers_exactly_the_ranking_measures():
+    import yaml
+
+    from powderbed.analysis.sweep import OBJECTIVES
+    from powderbed.fidelity import SCHEMA
+
+    schema = yaml.safe_load(SCHEMA.read_text())
+    enum = schema["properties"]["analysis"]["properties"]["objective"]["enum"]
+    assert enum == list(OBJECTIVES)
 
 
 NO_BODY = "no body lies wholly inside the box: z 0 to 2e-05 m, the mean surface at 8e-05 m"
@@ -197,7 +237,7 @@ def test_a_bed_without_phi_s_is_counted_named_and_warned_of():
     beds left; the other blades keep all three."""
     table = _one_bed_lost(_sweep_table(best_margin=0.02, noise=0.002), 2.0, 2)
     with pytest.warns(UserWarning, match=r"n_s = 2, .*phi_s measured on 2 of 3 beds") as said:
-        summary = blade_summary(table)
+        summary = blade_summary(table, objective="phi_s")
     assert f"seed 2 ({NO_BODY})" in str(said[0].message)
     by_n = summary.set_index("n_s")
     assert by_n.loc[2.0, "runs"] == 3 and by_n.loc[2.0, "beds_phi_s"] == by_n.loc[2.0, "beds"] == 2
@@ -210,7 +250,7 @@ def test_a_bed_without_phi_s_is_counted_named_and_warned_of():
     # the straight edge losing a bed: every blade's difference to it pairs two
     edge_lost = _one_bed_lost(_sweep_table(best_margin=0.02, noise=0.002), np.inf, 3)
     with pytest.warns(UserWarning, match=r"the straight edge \(2 D thick\) at V = 0.1 m/s"):
-        best = optimum(edge_lost)
+        best = optimum(edge_lost, objective="phi_s")
     assert best["straight_edge"]["replicates"] == 2
     assert best["straight_edge"]["missing_phi_s"] == f"seed 3 ({NO_BODY})"
     assert best["straight_edge"]["difference"]["pairs"] == 2 and best["missing_phi_s"] == ""
@@ -384,8 +424,8 @@ def test_the_scene_table_contrasts_each_scene_on_its_own_beds():
     bed, on the long one by 0.05: each scene's difference comes from its own runs."""
     table = finite_size_table(_scene_runs({(10.0, "smooth"): 0.14, (20.0, "smooth"): 0.05}))
     blade = table[table["n_s"] == 5.0].set_index("bed_length")
-    assert blade.loc[10.0, "phi_s_vs_straight_edge"] == pytest.approx(0.14)
-    assert blade.loc[20.0, "phi_s_vs_straight_edge"] == pytest.approx(0.05)
+    assert blade.loc[10.0, "vs_straight_edge"] == pytest.approx(0.14)
+    assert blade.loc[20.0, "vs_straight_edge"] == pytest.approx(0.05)
     assert list(table["floor"].unique()) == ["smooth"]
     assert (
         table.set_index("bed_length")["core_seconds_mean"] == 2 * table["bed_length"].to_numpy()
@@ -567,11 +607,11 @@ def test_fig6_shows_one_panel_for_a_sweep_of_n_s_and_the_papers_panels_for_its_g
     grid = pd.concat(
         [one_axis, one_axis[one_axis["n_s"] == 2.0].assign(a_s=25.0, b_s=25.0)], ignore_index=True
     )
-    assert fig6_layout(blade_summary(one_axis)) == "n_s"
-    assert fig6_layout(blade_summary(grid)) == "paper"
+    assert fig6_layout(blade_summary(one_axis, objective="phi_s")) == "n_s"
+    assert fig6_layout(blade_summary(grid, objective="phi_s")) == "paper"
     widths = {}
     for name, table in (("one", one_axis), ("grid", grid)):
-        plot_blade_sweep(table, tmp_path / f"{name}.png")
+        plot_blade_sweep(table, tmp_path / f"{name}.png", "phi_s")
         widths[name] = Image.open(tmp_path / f"{name}.png").size[0]
     # one panel; the grid's: a panel for its n_s of two blades, then phi_s against n_s
     assert widths["one"] == 750 and widths["grid"] == 780
@@ -595,15 +635,15 @@ def test_a_hidden_difference_is_resolved_and_its_equal_neighbours_are_not():
     level with it: after Holm only that one is resolved, and every joint
     interval holds its blade's true difference."""
     lead = {float(n): 0.0 for n in range(1, 9)} | {5.0: 0.05}
-    summary = blade_summary(_hidden_sweep(lead, 5, np.random.default_rng(8)))
+    summary = blade_summary(_hidden_sweep(lead, 5, np.random.default_rng(8)), objective="phi_s")
     sweep = summary[~summary["straight_edge"]].set_index("n_s")
     assert list(sweep.index[sweep["vs_straight_edge_resolved"]]) == [5.0]
     truth = pd.Series(lead)
-    assert (sweep["phi_s_vs_straight_edge_joint_lo"] <= truth).all()
-    assert (sweep["phi_s_vs_straight_edge_joint_hi"] >= truth).all()
+    assert (sweep["vs_straight_edge_joint_lo"] <= truth).all()
+    assert (sweep["vs_straight_edge_joint_hi"] >= truth).all()
     # the joint interval is wider than the single one
-    single = sweep["phi_s_vs_straight_edge_hi"] - sweep["phi_s_vs_straight_edge_lo"]
-    joint = sweep["phi_s_vs_straight_edge_joint_hi"] - sweep["phi_s_vs_straight_edge_joint_lo"]
+    single = sweep["vs_straight_edge_hi"] - sweep["vs_straight_edge_lo"]
+    joint = sweep["vs_straight_edge_joint_hi"] - sweep["vs_straight_edge_joint_lo"]
     assert (joint > single).all()
 
 

@@ -370,7 +370,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     table = pd.read_csv(tmp_path / "results/tables/finite_size.csv")
     blade = table[table["n_s"] == study["blades"][0]["n_s"]].set_index(["floor", "bed_length"])
     for floor in study["floors"]:
-        lead = blade.loc[floor, "phi_s_vs_straight_edge"].to_numpy()
+        lead = blade.loc[floor, "vs_straight_edge"].to_numpy()
         assert lead == pytest.approx([0.1, 0.04], abs=0.005)
     assert (blade["vs_straight_edge_pairing"] == "paired by bed").all()
     assert blade.loc[("smooth", 10.0), "floor_slip_mean"] == pytest.approx(1e-4)

@@ -293,6 +293,9 @@ def scene(config: dict, mix: str, seed: int | None = None) -> dict:
         raise ConfigError(f"unknown particle mix {mix!r}: expected one of {MIXES}")
     domain, bed = dict(config["domain"]), dict(config["bed"])
     spreading, analysis = dict(config["spreading"]), dict(config["analysis"])
+    # how spreaders are ranked is not how a run is measured: a changed
+    # objective re-runs no analysis
+    analysis.pop("objective", None)
     if mix == "grains":
         study = config["grain_study"]
         domain = dict(study["domain"])

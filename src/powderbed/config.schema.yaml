@@ -339,8 +339,17 @@ properties:
     description: the measurement of a spread layer
     type: object
     additionalProperties: false
-    required: [box, height_samples]
+    required: [box, height_samples, objective]
     properties:
+      objective:
+        description: >-
+          the measure every ranking of spreaders is by: the sweep's summary, its intervals and
+          Holm p, the optimum, Fig. 6, the sweep gallery, the README's tables and the paper's
+          claims (docs/model.md, "The layer measures"). phi_s is the box's interior packing,
+          phi_s_gap the paper's box with its top at the gap, phi_layer_gap the deposited packing
+          (solid per unit area over the gap); `_bed` over the whole bed less 2 D at each end
+        x-unit: "-"
+        enum: [phi_s, phi_s_lifted, phi_s_gap, phi_s_gap_bed, phi_layer_gap, phi_layer_gap_bed]
       box:
         description: the Voronoi measurement box of the rod sweep
         type: object

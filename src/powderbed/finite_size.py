@@ -168,7 +168,12 @@ def finite_size_table(table: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFr
     parts = []
     for (length, floor), runs in table.groupby(["bed_length", "floor"], sort=False):
         summary = (
-            blade_summary(runs, f"the scene study's {length:g} D bed on the {floor} floor")
+            blade_summary(
+                runs,
+                # the scene study's rule is on the box's phi_s (issue 28)
+                objective="phi_s",
+                study=f"the scene study's {length:g} D bed on the {floor} floor",
+            )
             if keys == SHAPE
             else spreader_summary(runs, keys)
         )

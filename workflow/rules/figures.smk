@@ -21,8 +21,9 @@ rule fig03_profiles:
 
 
 rule blade_summary:
-    """Each blade of the rod sweep over its beds: phi_s and epsilon with 95 %
-    intervals, and its difference to the straight edge and to the best blade."""
+    """Each blade of the rod sweep over its beds: every measure with 95 %
+    intervals, and its objective's (analysis.objective) difference to the
+    straight edge and to the best blade."""
     input:
         "results/tables/spreading.parquet",
     output:
@@ -37,6 +38,7 @@ rule blade_summary:
         "../envs/powderbed.yaml"
     params:
         code=code("blade_summary"),
+        objective=config["analysis"]["objective"],
     script:
         "../scripts/blade_summary.py"
 
@@ -55,13 +57,15 @@ rule readme_tables:
         "../envs/powderbed.yaml"
     params:
         code=code("readme_tables"),
+        objective=config["analysis"]["objective"],
     script:
         "../scripts/readme_tables.py"
 
 
 rule optimum:
-    """The blade of the sweep with the highest mean phi_s, whether it is
-    distinguishable from the runner-up, and the straight edge at its V."""
+    """The blade of the sweep with the highest mean objective
+    (analysis.objective), whether it is distinguishable from the runner-up,
+    and the straight edge at its V."""
     input:
         "results/tables/spreading.parquet",
     output:
@@ -76,13 +80,14 @@ rule optimum:
         "../envs/powderbed.yaml"
     params:
         code=code("optimum"),
+        objective=config["analysis"]["objective"],
     script:
         "../scripts/optimum.py"
 
 
 rule fig06_blade_sweep:
-    """phi_s over the sweep as the paper's Fig. 6: against b_s per n_s, and
-    against n_s at the optimum; the straight-edge blade for reference."""
+    """The objective over the sweep as the paper's Fig. 6: against b_s per
+    n_s, and against n_s at the optimum; the straight-edge blade for reference."""
     input:
         "results/tables/spreading.parquet",
     output:
@@ -97,6 +102,7 @@ rule fig06_blade_sweep:
         "../envs/powderbed.yaml"
     params:
         code=code("fig06_blade_sweep"),
+        objective=config["analysis"]["objective"],
     script:
         "../scripts/fig06_blade_sweep.py"
 
@@ -125,6 +131,7 @@ rule sweep_gallery:
         "../envs/powderbed.yaml"
     params:
         code=code("sweep_gallery"),
+        objective=config["analysis"]["objective"],
     script:
         "../scripts/sweep_gallery.py"
 

@@ -41,22 +41,44 @@ CONFIDENCE = 0.95
 QUANTILE = 0.5 + CONFIDENCE / 2
 
 SHAPE = ["n_s", "a_s", "b_s", "velocity"]
-# what the summary gives each blade over its beds: the box's phi_s, the
-# roughness, the layer packing by the gap and by the mean surface height, the
-# layer's solid height, and how far the bottom layer slid along the floor
+# what the summary gives each blade over its beds: the box's phi_s (the
+# layer's interior packing), the paper's box read literally (its top at the
+# gap), the roughness, the layer packing by the gap and by the mean surface
+# height, the layer's solid height and mass per unit area, its bare share,
+# the layer measures again over the whole bed less its ends (`_bed`), and
+# how far the bottom layer slid along the floor (docs/model.md defines each)
 MEASURES = (
     "phi_s",
     "phi_s_lifted",
+    "phi_s_gap",
     "epsilon",
     "phi_layer_gap",
     "phi_layer_surface",
     "layer_solid_height",
+    "layer_mass",
+    "bare_fraction",
+    "phi_s_gap_bed",
+    "phi_layer_gap_bed",
+    "layer_mass_bed",
+    "bare_fraction_bed",
     "n_overflow",
     "floor_slip",
     # measured on runs with frames (powderbed.analysis.heap)
     "heap_height",
     "slip_ahead",
 )
+# the measures a spreader can be ranked by (`analysis.objective`), each with
+# the name figures and tables give it: packing fractions, each better the
+# higher it is (the mass per unit area ranks as phi_layer_gap does: it is
+# that times the gap and the density)
+OBJECTIVES = {
+    "phi_s": "phi_s, the box's interior packing",
+    "phi_s_lifted": "phi_s of the box above the bottom layer",
+    "phi_s_gap": "phi_s_gap, the paper's box (top at the gap)",
+    "phi_s_gap_bed": "phi_s_gap over the whole bed",
+    "phi_layer_gap": "phi_layer_gap, the deposited packing (by the gap)",
+    "phi_layer_gap_bed": "phi_layer_gap over the whole bed",
+}
 # the 95 % half-width of phi_s a blade should be known to (issue 16's target):
 # the summary says how many beds its measured spread needs for it
 TARGET_HALF_WIDTH = 0.01
@@ -223,62 +245,83 @@ def distinguishable(d: dict) -> bool:
     return bool(np.isfinite(d["lo"]) and (d["lo"] > 0 or d["hi"] < 0))
 
 
-def _by_seed(table: pd.DataFrame, blade: tuple, column: str = "phi_s") -> pd.Series:
+def _by_seed(table: pd.DataFrame, blade: tuple, column: str) -> pd.Series:
     rows = table[(table[SHAPE] == list(blade)).all(axis=1)]
     return rows.set_index("seed")[column]
 
 
-def blade_summary(table: pd.DataFrame, study: str = "the rod sweep") -> pd.DataFrame:
+def check_objective(objective: str, table: pd.DataFrame | None = None) -> None:
+    """Refuse an objective that is not one of OBJECTIVES, or that `table`'s
+    runs do not record (runs analysed before the measure existed)."""
+    if objective not in OBJECTIVES:
+        raise ValueError(
+            f"analysis.objective: {objective!r} is not a measure spreaders are ranked by; "
+            f"choose one of {', '.join(OBJECTIVES)}"
+        )
+    if table is not None and objective not in table:
+        raise ValueError(
+            f"analysis.objective: the runs record no {objective!r} (analysed before it was "
+            "measured): analyse them again"
+        )
+
+
+def blade_summary(
+    table: pd.DataFrame, *, objective: str, study: str = "the rod sweep"
+) -> pd.DataFrame:
     """One row per blade of the rod sweep (the rods' rows of the spreading
     table): each of MEASURES as mean, standard error and 95 % half-width
     over its beds, the beds it was measured on and those it was not, named
     with why (missing_beds; the warnings name the blade and `study`); the
-    runs, the beds its spread of phi_s needs for a half-width of
-    TARGET_HALF_WIDTH (at the measured spread, and at its 95 % upper bound:
-    `_upper`), the bodies measured (in the box, in the layer); and, for each
-    sweep blade, its phi_s minus the straight edge's at the same V and minus
-    the best blade's, with their 95 % intervals, pairing and pairs, and each
-    family adjusted for the comparisons made (`_adjust`: Holm, Bonferroni's
-    joint intervals, beds needed at the upper bound of the spread). The best
-    blade is the argmax of the same means its intervals come from: only the
-    adjusted figures bound that selection."""
+    runs, the beds the spread of the `objective` (one of OBJECTIVES, named in
+    the `objective` column) needs for a half-width of TARGET_HALF_WIDTH (at
+    the measured spread, and at its 95 % upper bound: `_upper`), the bodies
+    measured (in the box, in the layer); and, for each sweep blade, its
+    objective minus the straight edge's at the same V (`vs_straight_edge`)
+    and minus the best blade's (`vs_best`), with their 95 % intervals,
+    pairing and pairs, and each family adjusted for the comparisons made
+    (`_adjust`: Holm, Bonferroni's joint intervals, beds needed at the upper
+    bound of the spread). The best blade is the argmax of the same means its
+    intervals come from: only the adjusted figures bound that selection."""
+    check_objective(objective, table)
     rows = []
     for blade, runs in table.groupby(SHAPE):
         # the straight edge is Eq. 6's n_s -> infinity (powderbed.config.blade_runs)
-        row = {**dict(zip(SHAPE, blade)), "straight_edge": bool(np.isinf(blade[0]))}
-        # runs: the beds it ran on; beds: those whose layer held a measured phi_s
+        row = {
+            **dict(zip(SHAPE, blade)),
+            "straight_edge": bool(np.isinf(blade[0])),
+            "objective": objective,
+        }
+        # runs: the beds it ran on; beds: those whose layer held a measured objective
         row["runs"] = len(runs)
-        row["beds"] = int(runs["phi_s"].notna().sum())
+        row["beds"] = int(runs[objective].notna().sum())
         for column in MEASURES:
             if column in runs:
                 m = mean_interval(runs[column])
                 row.update({f"{column}_{k}": m[k] for k in ("mean", "se", "ci95")})
                 row[f"beds_{column}"] = m["n"]
                 row[f"missing_{column}"] = missing_beds(runs, column, f"{study}, {_name(blade)}")
-        sd = row["phi_s_se"] * math.sqrt(row["beds"])
-        row["phi_s_beds_needed"] = beds_needed(sd)
-        row["phi_s_beds_needed_upper"] = beds_needed(upper_sd(sd, row["beds"]))
+        sd = row[f"{objective}_se"] * math.sqrt(row["beds"])
+        row["objective_beds_needed"] = beds_needed(sd)
+        row["objective_beds_needed_upper"] = beds_needed(upper_sd(sd, row["beds"]))
         for column in ("n_bodies", "n_bodies_layer"):
             row[f"{column}_mean"] = float(runs[column].mean()) if column in runs else np.nan
         rows.append(row)
     summary = pd.DataFrame(rows)
     sweep = summary[~summary["straight_edge"]]
-    best = sweep.loc[sweep["phi_s_mean"].idxmax()] if sweep["phi_s_mean"].notna().any() else None
+    ranked = f"{objective}_mean"
+    best = sweep.loc[sweep[ranked].idxmax()] if sweep[ranked].notna().any() else None
     for k, row in summary.iterrows():
         if row["straight_edge"]:
             continue
         blade = tuple(row[SHAPE])
         edge = summary[summary["straight_edge"] & (summary["velocity"] == row["velocity"])]
+        mine = _by_seed(table, blade, objective)
         if len(edge):
-            d = difference(_by_seed(table, blade), _by_seed(table, tuple(edge.iloc[0][SHAPE])))
+            d = difference(mine, _by_seed(table, tuple(edge.iloc[0][SHAPE]), objective))
             _put(summary, k, "vs_straight_edge", d)
         if best is not None and tuple(best[SHAPE]) != blade:
-            _put(
-                summary,
-                k,
-                "vs_best",
-                difference(_by_seed(table, blade), _by_seed(table, tuple(best[SHAPE]))),
-            )
+            d = difference(mine, _by_seed(table, tuple(best[SHAPE]), objective))
+            _put(summary, k, "vs_best", d)
     for name in ("vs_straight_edge", "vs_best"):
         _adjust(summary, name)
     # counts, with none where a row has no such comparison (the straight edge, the best)
@@ -295,103 +338,106 @@ def _name(blade: tuple) -> str:
 
 
 def _put(summary: pd.DataFrame, k, name: str, d: dict) -> None:
-    """Row k's columns phi_s_{name}, phi_s_{name}_lo, _hi, _p, _se, _dof,
-    _sd, {name}_pairing and {name}_pairs."""
-    summary.loc[k, f"phi_s_{name}"] = d["difference"]
-    for key in ("lo", "hi", "p", "se", "dof", "sd"):
-        summary.loc[k, f"phi_s_{name}_{key}"] = d[key]
-    summary.loc[k, f"{name}_pairing"] = d["pairing"]
-    summary.loc[k, f"{name}_pairs"] = d["pairs"]
+    """Row k's columns {name} (the difference of the objective), {name}_lo,
+    _hi, _p, _se, _dof, _sd, _pairing and _pairs."""
+    summary.loc[k, name] = d["difference"]
+    for key in ("lo", "hi", "p", "se", "dof", "sd", "pairing", "pairs"):
+        summary.loc[k, f"{name}_{key}"] = d[key]
 
 
 def _adjust(summary: pd.DataFrame, name: str) -> None:
     """The family of comparisons `name` (every row that has one) adjusted for
-    their number: Holm's p (`phi_s_{name}_holm_p`, and `{name}_resolved`
-    below 0.05), Bonferroni's simultaneous 95 % interval (`_joint_lo`,
+    their number: Holm's p (`{name}_holm_p`, and `{name}_resolved` below
+    0.05), Bonferroni's simultaneous 95 % interval (`_joint_lo`,
     `_joint_hi`), and the beds a half-width of TARGET_HALF_WIDTH needs at the
     95 % upper bound of the per-bed differences' spread (`{name}_beds_needed`)."""
-    if f"phi_s_{name}_p" not in summary:
+    if f"{name}_p" not in summary:
         return
-    p = summary[f"phi_s_{name}_p"]
+    p = summary[f"{name}_p"]
     family = int(p.notna().sum())
-    summary[f"phi_s_{name}_holm_p"] = holm(p)
-    summary[f"{name}_resolved"] = summary[f"phi_s_{name}_holm_p"] < 0.05
+    summary[f"{name}_holm_p"] = holm(p)
+    summary[f"{name}_resolved"] = summary[f"{name}_holm_p"] < 0.05
     joint = [
         simultaneous_interval(
-            {
-                "difference": r[f"phi_s_{name}"],
-                "se": r[f"phi_s_{name}_se"],
-                "dof": r[f"phi_s_{name}_dof"],
-            },
-            family,
+            {"difference": r[name], "se": r[f"{name}_se"], "dof": r[f"{name}_dof"]}, family
         )
-        if np.isfinite(r[f"phi_s_{name}_p"])
+        if np.isfinite(r[f"{name}_p"])
         else (math.nan, math.nan)
         for _, r in summary.iterrows()
     ]
-    summary[f"phi_s_{name}_joint_lo"] = [lo for lo, _ in joint]
-    summary[f"phi_s_{name}_joint_hi"] = [hi for _, hi in joint]
+    summary[f"{name}_joint_lo"] = [lo for lo, _ in joint]
+    summary[f"{name}_joint_hi"] = [hi for _, hi in joint]
     summary[f"{name}_beds_needed"] = [
-        beds_needed(upper_sd(r[f"phi_s_{name}_sd"], int(r[f"{name}_pairs"])))
-        if np.isfinite(r[f"phi_s_{name}_sd"])
+        beds_needed(upper_sd(r[f"{name}_sd"], int(r[f"{name}_pairs"])))
+        if np.isfinite(r[f"{name}_sd"])
         else math.nan
         for _, r in summary.iterrows()
     ]
 
 
-def optimum(table: pd.DataFrame) -> dict:
-    """The sweep blade of the highest mean phi_s (the straight edge is the
-    baseline, not a candidate): its phi_s with its interval; whether it is
-    distinguishable from the runner-up; the straight edge measured at its V,
-    and the difference to it."""
-    summary = blade_summary(table)
-    sweep = summary[~summary["straight_edge"]].dropna(subset=["phi_s_mean"])
+def optimum(table: pd.DataFrame, *, objective: str) -> dict:
+    """The sweep blade of the highest mean `objective` (the straight edge is
+    the baseline, not a candidate): its objective with its interval, and the
+    box's phi_s beside it; whether it is distinguishable from the runner-up;
+    the straight edge measured at its V, and the difference to it."""
+    summary = blade_summary(table, objective=objective)
+    ranked_by = f"{objective}_mean"
+    sweep = summary[~summary["straight_edge"]].dropna(subset=[ranked_by])
     if sweep.empty:
-        raise ValueError("the sweep has no run with a measured phi_s")
-    ranked = sweep.sort_values("phi_s_mean", ascending=False)
+        raise ValueError(f"the sweep has no run with a measured {objective}")
+    ranked = sweep.sort_values(ranked_by, ascending=False)
     best = ranked.iloc[0]
     blade = tuple(best[SHAPE])
     result = {
         **{k: float(best[k]) for k in SHAPE},
-        "phi_s": float(best["phi_s_mean"]),
+        "objective": objective,
+        objective: float(best[ranked_by]),
+        f"{objective}_ci95": _number(best[f"{objective}_ci95"]),
+        # the box's phi_s stays beside the objective
+        "phi_s": _number(best["phi_s_mean"]),
         "phi_s_ci95": _number(best["phi_s_ci95"]),
         "epsilon": float(best["epsilon_mean"]),
         "replicates": int(best["beds"]),
         "runs": int(best["runs"]),
-        "missing_phi_s": best["missing_phi_s"],
+        f"missing_{objective}": best[f"missing_{objective}"],
         "blades_compared": len(sweep),
         "paper_straight_edge_phi_s": PAPER_STRAIGHT_EDGE_PHI,
     }
     if len(ranked) > 1:
         second = ranked.iloc[1]
-        d = difference(_by_seed(table, blade), _by_seed(table, tuple(second[SHAPE])))
+        d = difference(
+            _by_seed(table, blade, objective), _by_seed(table, tuple(second[SHAPE]), objective)
+        )
         result["runner_up"] = {k: float(second[k]) for k in SHAPE} | {
-            "phi_s": float(second["phi_s_mean"]),
+            objective: float(second[ranked_by]),
             "difference": _interval(d),
             "distinguishable": distinguishable(d),
             # the best was picked by these means: against every other blade
             # (Holm over the family vs the best), the runner-up's p
-            "holm_p": _number(second.get("phi_s_vs_best_holm_p", math.nan)),
+            "holm_p": _number(second.get("vs_best_holm_p", math.nan)),
         }
         result["distinguishable_from_runner_up"] = distinguishable(d)
     edge = summary[summary["straight_edge"] & (summary["velocity"] == best["velocity"])]
     if len(edge):
         e = edge.iloc[0]
-        d = difference(_by_seed(table, blade), _by_seed(table, tuple(e[SHAPE])))
+        d = difference(
+            _by_seed(table, blade, objective), _by_seed(table, tuple(e[SHAPE]), objective)
+        )
         result["straight_edge"] = {
             "thickness": 2.0 * float(e["a_s"]),
+            objective: _number(e[ranked_by]),
+            f"{objective}_ci95": _number(e[f"{objective}_ci95"]),
             "phi_s": _number(e["phi_s_mean"]),
-            "phi_s_ci95": _number(e["phi_s_ci95"]),
             "replicates": int(e["beds"]),
-            "missing_phi_s": e["missing_phi_s"],
+            f"missing_{objective}": e[f"missing_{objective}"],
             "difference": _interval(d),
             "distinguishable": distinguishable(d),
             # adjusted for every blade compared with the straight edge
             "difference_joint_ci95": [
-                _number(best["phi_s_vs_straight_edge_joint_lo"]),
-                _number(best["phi_s_vs_straight_edge_joint_hi"]),
+                _number(best["vs_straight_edge_joint_lo"]),
+                _number(best["vs_straight_edge_joint_hi"]),
             ],
-            "holm_p": _number(best["phi_s_vs_straight_edge_holm_p"]),
+            "holm_p": _number(best["vs_straight_edge_holm_p"]),
             "beds_needed_upper": _number(best["vs_straight_edge_beds_needed"]),
         }
     return result
@@ -412,17 +458,17 @@ def _number(x) -> float | None:
     return None if x is None or not np.isfinite(x) else float(x)
 
 
-def replicate_stats(table: pd.DataFrame) -> pd.DataFrame:
+def replicate_stats(table: pd.DataFrame, measures: tuple = ("phi_s", "epsilon")) -> pd.DataFrame:
     """Mean, standard deviation, count (the beds measured) and 95 %
-    half-width of phi_s and epsilon over the replicates (seeds) of each
+    half-width of each of `measures` over the replicates (seeds) of each
     (spreader, V) point of the grain study, and the beds missing, named with
     why (missing_beds)."""
     grains = table[table["mix"] == "grains"]
     if grains.empty:
         raise ValueError("the spreading table holds no grain-study run (mix == 'grains')")
     groups = grains.groupby(["spreader", "velocity"])
-    out = groups[["phi_s", "epsilon"]].agg(["mean", "std", "count"])
-    for column in ("phi_s", "epsilon"):
+    out = groups[list(measures)].agg(["mean", "std", "count"])
+    for column in measures:
         out[(column, "ci95")] = groups[column].apply(lambda x: mean_interval(x)["ci95"])
         out[(column, "missing")] = [
             missing_beds(runs, column, f"the grain study, the {spreader} at V = {v:g} m/s")

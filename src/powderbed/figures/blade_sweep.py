@@ -10,7 +10,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from powderbed.analysis.sweep import PAPER_STRAIGHT_EDGE_PHI, blade_summary, optimum  # noqa: E402
+from powderbed.analysis.sweep import (  # noqa: E402
+    OBJECTIVES,
+    PAPER_STRAIGHT_EDGE_PHI,
+    blade_summary,
+    optimum,
+)
 from powderbed.spreaders.blade import BladeProfile  # noqa: E402
 
 LETTERS = "abcdefghijklmnop"
@@ -31,43 +36,54 @@ def fig6_layout(summary: pd.DataFrame) -> str:
     return "paper" if _shapes(summary[~summary["straight_edge"]]) else "n_s"
 
 
-def _errorbars(ax, rows: pd.DataFrame, x: str, **style) -> None:
-    """phi_s of `rows` against column `x`, error bars the 95 % interval of the mean."""
+def _errorbars(ax, rows: pd.DataFrame, x: str, measure: str, **style) -> None:
+    """`measure` of `rows` against column `x`, error bars the 95 % interval of the mean."""
     rows = rows.sort_values(x)
     ax.errorbar(
-        rows[x], rows["phi_s_mean"], yerr=rows["phi_s_ci95"].fillna(0.0), capsize=3, **style
+        rows[x],
+        rows[f"{measure}_mean"],
+        yerr=rows[f"{measure}_ci95"].fillna(0.0),
+        capsize=3,
+        **style,
     )
 
 
-def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
-    """Fig. 6 (`fig6_layout`): with the paper's grid, one panel per n_s with
-    phi_s against b_s, a line per (a_s, V) (the paper's (a)-(e)), and a last
-    panel with phi_s against n_s at the best (a_s, b_s, V) (the paper's (f));
-    a sweep of n_s alone is the last panel only, a line per (a_s, b_s, V).
-    Error bars: the 95 % interval of the mean over the beds. On each panel the
-    straight edge measured on the same beds (mean and 95 % band, per V) and
-    the paper's straight-edge value."""
-    summary = blade_summary(table)
+def plot_blade_sweep(table: pd.DataFrame, path: Path | str, objective: str) -> None:
+    """Fig. 6 (`fig6_layout`) of the `objective` (the paper's phi_s axis,
+    labelled with the measure shown): with the paper's grid, one panel per
+    n_s against b_s, a line per (a_s, V) (the paper's (a)-(e)), and a last
+    panel against n_s at the best (a_s, b_s, V) (the paper's (f)); a sweep of
+    n_s alone is the last panel only, a line per (a_s, b_s, V). Error bars:
+    the 95 % interval of the mean over the beds. On each panel the straight
+    edge measured on the same beds (mean and 95 % band, per V) and the
+    paper's straight-edge value."""
+    summary = blade_summary(table, objective=objective)
+    label = OBJECTIVES[objective]
     means = summary[~summary["straight_edge"]]
     edges = summary[summary["straight_edge"]]
     if fig6_layout(summary) == "n_s":
         fig, ax = plt.subplots(figsize=(5.0, 3.6), constrained_layout=True)
         for (a_s, b_s, v), g in means.groupby(["a_s", "b_s", "velocity"]):
             _errorbars(
-                ax, g, "n_s", marker="s", label=f"$a_s$={a_s:g}D, $b_s$={b_s:g}D, V={v:g} m/s"
+                ax,
+                g,
+                "n_s",
+                objective,
+                marker="s",
+                label=f"$a_s$={a_s:g}D, $b_s$={b_s:g}D, V={v:g} m/s",
             )
-        ax.set(xscale="log", xlabel="$n_s$ (Eq. 6)", ylabel=r"$\phi_s$")
+        ax.set(xscale="log", xlabel="$n_s$ (Eq. 6)", ylabel=label)
         ax.set_xticks(
             sorted(means["n_s"].unique()), [f"{n:g}" for n in sorted(means["n_s"].unique())]
         )
         ax.minorticks_off()
-        _straight_edges(ax, edges)
+        _straight_edges(ax, edges, objective)
         ax.legend(fontsize=6)
-        ax.set_title("phi_s against the head's shape (95 % intervals over the beds)", fontsize=9)
+        ax.set_title(f"{label} against the head's shape (95 % intervals)", fontsize=8)
         fig.savefig(path, dpi=150)
         plt.close(fig)
         return
-    best = optimum(table)
+    best = optimum(table, objective=objective)
     shapes = _shapes(means)
     fig, axes = plt.subplots(
         1,
@@ -78,7 +94,7 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
     )
     for ax, n_s, letter in zip(axes, shapes, LETTERS):
         for (a_s, v), g in means[means["n_s"] == n_s].groupby(["a_s", "velocity"]):
-            _errorbars(ax, g, "b_s", marker="o", label=f"$a_s$={a_s:g}D, V={v:g} m/s")
+            _errorbars(ax, g, "b_s", objective, marker="o", label=f"$a_s$={a_s:g}D, V={v:g} m/s")
         ax.set(title=f"({letter}) $n_s$ = {n_s:g}", xlabel="$b_s$ (D)")
     at_best = means[
         (means["a_s"] == best["a_s"])
@@ -86,30 +102,31 @@ def plot_blade_sweep(table: pd.DataFrame, path: Path | str) -> None:
         & (means["velocity"] == best["velocity"])
     ]
     last = axes[-1]
-    _errorbars(last, at_best, "n_s", marker="s", color="k")
+    _errorbars(last, at_best, "n_s", objective, marker="s", color="k")
     last.set(
         title=f"({LETTERS[len(shapes)]}) $a_s$={best['a_s']:g}D, $b_s$={best['b_s']:g}D",
         xlabel="$n_s$ (Eq. 6)",
     )
     for ax in axes:
-        _straight_edges(ax, edges)
-    axes[0].set_ylabel(r"$\phi_s$")
+        _straight_edges(ax, edges, objective)
+    axes[0].set_ylabel(label)
     axes[0].legend(fontsize=6)
     fig.savefig(path, dpi=150)
     plt.close(fig)
 
 
-def _straight_edges(ax, edges: pd.DataFrame) -> None:
-    """The straight edge measured on the same beds (mean and 95 % band, per
-    V) and the paper's straight-edge value."""
-    for e in edges.dropna(subset=["phi_s_mean"]).itertuples():
-        half = 0.0 if np.isnan(e.phi_s_ci95) else e.phi_s_ci95
-        ax.axhspan(e.phi_s_mean - half, e.phi_s_mean + half, color="tab:red", alpha=0.12, lw=0)
+def _straight_edges(ax, edges: pd.DataFrame, measure: str) -> None:
+    """The straight edge measured on the same beds (mean and 95 % band of
+    `measure`, per V) and the paper's straight-edge value."""
+    for _, e in edges.dropna(subset=[f"{measure}_mean"]).iterrows():
+        mean, half = e[f"{measure}_mean"], e[f"{measure}_ci95"]
+        half = 0.0 if np.isnan(half) else half
+        ax.axhspan(mean - half, mean + half, color="tab:red", alpha=0.12, lw=0)
         ax.axhline(
-            e.phi_s_mean,
+            mean,
             color="tab:red",
             lw=1,
-            label=f"straight edge {2 * e.a_s:g}D, V={e.velocity:g} m/s (measured)",
+            label=f"straight edge {2 * e['a_s']:g}D, V={e['velocity']:g} m/s (measured)",
         )
     ax.axhline(PAPER_STRAIGHT_EDGE_PHI, color="grey", ls="--", lw=1, label="straight edge (paper)")
 

@@ -13,6 +13,7 @@ from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 from powderbed.analysis.heap import spreader_travel  # noqa: E402
+from powderbed.analysis.sweep import OBJECTIVES  # noqa: E402
 from powderbed.dem.dump import Bed, read_dump  # noqa: E402
 from powderbed.spreaders.blade import BladeProfile  # noqa: E402
 
@@ -174,22 +175,26 @@ def _rows(rows: list[tuple[Bed, dict, str]], d: float, path: Path | str) -> None
     plt.close(fig)
 
 
-def plot_gallery(runs: list[tuple[Path, dict]], path: Path | str) -> None:
+def plot_gallery(runs: list[tuple[Path, dict]], path: Path | str, objective: str) -> None:
     """The side views of a sweep's runs on one bed, a row per spreader, on
-    one scale, each titled with its spreader and bed quality."""
-    rows = [(read_dump(dump), metrics, run_title(metrics)) for dump, metrics in runs]
+    one scale, best first by the `objective` (analysis.objective), each
+    titled with it, its spreader and bed quality."""
+    runs = sorted(runs, key=lambda run: -run[1][objective])
+    rows = [(read_dump(dump), metrics, run_title(metrics, objective)) for dump, metrics in runs]
     _rows(rows, runs[0][1]["material.sphere_diameter"], path)
 
 
-def run_title(metrics: dict) -> str:
-    """A spreading run's spreader and bed quality, for its snapshot."""
+def run_title(metrics: dict, objective: str | None = None) -> str:
+    """A spreading run's spreader and bed quality, for its snapshot; led by
+    the `objective` its sweep is ranked by, when given."""
     if metrics["spreader"] == "roller":
         spreader = f"roller R = {metrics['roller.radius']:g} D"
     else:
         spreader = f"blade n_s = {metrics['n_s']:g}, a_s = {metrics['a_s']:g} D, b_s = {metrics['b_s']:g} D"
+    ranked = f"{OBJECTIVES[objective]} = {metrics[objective]:.3f}; " if objective else ""
     return (
         f"{metrics.get('mix', '')} seed {metrics.get('seed', '')}: {spreader} at {metrics['velocity']:g} m/s\n"
-        f"phi_s = {metrics['phi_s']:.3f} ({metrics['n_bodies']} bodies in the box), layer packing "
+        f"{ranked}phi_s = {metrics['phi_s']:.3f} ({metrics['n_bodies']} bodies in the box), layer packing "
         f"{metrics['phi_layer_surface']:.3f}, epsilon = {metrics['epsilon']:.3f}; "
         f"{metrics['n_overflow']} pushed off, {metrics['n_airborne_layer']} in flight over the layer"
     )
