@@ -46,6 +46,12 @@ if "finite_size" in config:
     include: "workflow/rules/finite_size.smk"
 
 
+# the paper's Fig. 6 claims, on the scene study's runs
+if "paper_claims" in config:
+
+    include: "workflow/rules/claims.smk"
+
+
 onstart:
     # before the first job is submitted: Snakemake 9 does not pass
     # --replace-workflow-config on to the jobs a cluster executor starts, so each

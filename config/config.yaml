@@ -165,3 +165,10 @@ finite_size:                # `snakemake finite_size`, the scene study: blades o
     floors: [smooth, rough]      # of finite_size.floors
     seeds: [101, 102, 103]
     blade_top: 61.0         # [D], the paper's blade (grain_study.blade, b_s = 50 D) unscaled: its head reaches 56 D on the rough base
+
+paper_claims:               # `snakemake paper_claims`: the paper's Fig. 6 claims on the default scene, on analysis.objective (not in `all`; powderbed.claims)
+  claims: ["1", "2", "3", "5a", "5b", "5c"]   # ten spreaders, about 13 core-h; "4a" (b_s 50 D) and "4b" (n_s 7.5-15) add 12 runs of a_s 100 D (about 10 core-h)
+  floor: rough              # of finite_size.floors: the scene study's runs of the default's bed length serve both
+  seeds: [101, 102, 103]    # the scene study's beds
+  velocity: 0.1             # m/s
+  same_bound: 0.01          # "the same" / "agrees" only where each 95 % interval lies within +/- this

@@ -105,6 +105,24 @@ def test_bad_config_is_refused_naming_the_key(dotted, value, named):
     assert named in str(refused.value)
 
 
+@pytest.mark.parametrize(
+    "dotted, value, named",
+    [
+        ("paper_claims.claims", ["1", "6"], "paper_claims.claims: ['6'] are not claims"),
+        ("paper_claims.floor", "glass", "paper_claims.floor = 'glass' is not one of"),
+        # claim 4a's b_s = 50 D blade stands above the default's top (21 D)
+        ("paper_claims.claims", ["4a"], "largest b_s = 56 D"),
+        ("paper_claims.seeds", [101], "paper_claims"),
+        ("analysis.objective", "epsilon", "analysis"),
+    ],
+)
+def test_bad_claims_or_objective_are_refused_naming_the_key(dotted, value, named):
+    default = load_config(ROOT / "config/config.yaml")
+    with pytest.raises(Exception) as refused:
+        prepare_config(edit(default, dotted, value), LEVELS)
+    assert named in str(refused.value)
+
+
 def test_an_active_window_margin_short_of_a_spreader_s_travel_between_regroups_is_refused():
     window = edit(TEST_CONFIG, "active_window.enabled", True)
     assert prepare_config(window, LEVELS)["active_window"]["enabled"]

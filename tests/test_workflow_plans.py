@@ -17,6 +17,7 @@ import pytest
 import yaml
 
 from powderbed.analysis.sweep import MEASURES, replicate_stats
+from powderbed.fidelity import load_config
 from powderbed.finite_size import bed_floor
 from tests.conftest import ROOT, TEST_CONFIG
 from tests.test_config_checks import edit
@@ -31,6 +32,9 @@ from tests.workflow_run import (
 )
 
 pytestmark = pytest.mark.slow  # every test runs Snakemake
+
+# the measure the workflow's summaries rank by
+OBJECTIVE = TEST_CONFIG["analysis"]["objective"]
 
 
 @pytest.mark.parametrize(
@@ -83,6 +87,34 @@ def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
     dem = [j for j in jobs if j.split(":")[0] in ("rainfall_bed", "spread_blade", "shear_flow")]
     assert len(dem) == 4 + 58 + 60
     assert all("mpi=srun" in j and "tasks=" in j and "runtime=" in j for j in dem)
+
+
+def test_the_paper_claims_plan_their_ten_spreaders_on_the_study_s_beds_on_slurm_too(tmp_path):
+    """The default's `paper_claims`: the scene study's three 24 D rough beds,
+    the claims' ten spreaders on each (the scene study's two among them, the
+    same folders), their analyses and the claims' table; under the Slurm
+    profile every DEM job on srun with its ranks."""
+    default = load_config(ROOT / "config/config.yaml")
+    claims = default["paper_claims"]
+    assert claims["claims"] == ["1", "2", "3", "5a", "5b", "5c"]
+    jobs = planned_jobs(tmp_path, default, targets=("paper_claims",))
+    beds = len(claims["seeds"])
+    assert jobs["finite_size_bed"] == beds and jobs["finite_size_spread"] == 10 * beds
+    assert jobs["finite_size_analyse"] == 10 * beds and jobs["paper_claims_table"] == 1
+    assert not {"rainfall_bed", "spread_blade", "shear_flow"} & set(jobs)
+    assert "paper_claims" not in planned_jobs(tmp_path, default)
+    proc = snakemake(
+        tmp_path,
+        default,
+        "--dry-run",
+        "--workflow-profile",
+        str(ROOT / "workflow/profiles/slurm"),
+        "paper_claims",
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    spreads = [j for j in proc.stdout.split("\nrule ")[1:] if j.startswith("finite_size_spread:")]
+    assert len(spreads) == 10 * beds
+    assert all("L24.0/rough/seed10" in j and "mpi=srun" in j and "tasks=" in j for j in spreads)
 
 
 def test_the_scene_study_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
@@ -173,6 +205,8 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
                     "velocity": 0.03,
                     "epsilon": 0.5,
                     "phi_s": peak + 0.002 * rng.standard_normal(),
+                    # the objective ranks; here it peaks where phi_s does
+                    OBJECTIVE: peak - 0.05 + 0.002 * rng.standard_normal(),
                 }
             )
     table = tmp_path / "results/tables/spreading.parquet"
@@ -607,6 +641,7 @@ def test_a_one_blade_sweep_still_gives_every_table_and_figure(tmp_path):
             "seed": seed,
             "velocity": 0.1,
             "phi_s": run["phi_s"] + 0.003 * rng.standard_normal(),
+            OBJECTIVE: run["phi_s"] - 0.1 + 0.001 * rng.standard_normal(),
         }
         for run in rods + grains
         for seed in (1, 2, 3)

@@ -78,6 +78,8 @@ tradeoff:                   # the tradeoff target on the tiny scene: a bed knob,
     bed.ke_per_body: null
   smoothing: [3.0, 5.0]
 
+paper_claims: null          # the paper's blades (b_s 10 D) stand above the test scene's top; tests plan the default's
+
 finite_size:                # planned and tabled from synthetic runs in the tests; not run
   lengths: [10.0, 20.0]
   floors:

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from powderbed.claims import chosen_claims, claim_blades
 from powderbed.dem import shear
 from powderbed.dem.base import floor_height
 from powderbed.dem.contact import contact_model
@@ -91,6 +92,8 @@ def check_config(config: dict) -> None:
     _check_window(config)
     _check_dam(config)
     _check_floors(config)
+    if "paper_claims" in config:
+        _check_claims(config)
     roller, gap = config["roller"], config["grain_study"]["gap"]
     if roller["radius"] < grains_floor + gap:
         raise ConfigError(
@@ -102,6 +105,32 @@ def check_config(config: dict) -> None:
             f"roller.angular_velocity = {roller['angular_velocity']} rad/s: a negative spin "
             "rolls the roller forward like a wheel; a counter-rotating roller needs >= 0 "
             "(its front face moves up)"
+        )
+
+
+def _check_claims(config: dict) -> None:
+    """The claims' ids are the package's, and their scene a floor of the
+    scene study, whose runs they share."""
+    claims = config["paper_claims"]
+    try:
+        chosen_claims(claims["claims"])
+    except ValueError as err:
+        raise ConfigError(str(err)) from err
+    floors = config.get("finite_size", {}).get("floors", {})
+    if claims["floor"] not in floors:
+        raise ConfigError(
+            f"paper_claims.floor = {claims['floor']!r} is not one of finite_size.floors "
+            f"({', '.join(floors) or 'no finite_size section'}): the claims' runs are the "
+            "scene study's"
+        )
+    overrides = floors[claims["floor"]]
+    floor = {"floor": overrides.get("domain.floor", config["domain"]["floor"])}
+    head = floor_height(floor) + overrides.get("spreading.gap", config["spreading"]["gap"])
+    head += claim_blades(claims["claims"], straight_edge(config), claims["velocity"])["b_s"].max()
+    if not config["blade"]["top"] > head:
+        raise ConfigError(
+            f"blade.top = {config['blade']['top']} D is not above the head of the blades of "
+            f"paper_claims.claims (floor + gap + their largest b_s = {head:g} D)"
         )
 
 

@@ -910,3 +910,47 @@ properties:
               (the paper's b_s = 50 D)
             x-unit: "[D]"
             $ref: "#/definitions/positive"
+
+  paper_claims:
+    x-removable: true
+    description: >-
+      the `paper_claims` target: the paper's Fig. 6 claims (powderbed.claims), each answered
+      on `analysis.objective` over replicate beds, paired by bed, with Holm's adjustment over
+      each claim's comparisons. Its runs are the scene study's on the default's bed length
+      (needs `finite_size`; optional section: without it there is no such target)
+    type: object
+    additionalProperties: false
+    required: [claims, floor, seeds, velocity, same_bound]
+    properties:
+      claims:
+        description: >-
+          ids of powderbed.claims.PAPER_CLAIMS to answer: 1 (wider is better for n_s >= 1),
+          2 (the reverse at n_s 0.5), 3 (phi_s rises with n_s), 4a (no b_s dependence at
+          n_s 5), 4b (n_s 5 the optimum over 7.5-15), 5a-5c (the optimum against the straight
+          edge, each against the paper's 0.58 and 0.40)
+        x-unit: "-"
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string}
+      floor:
+        description: the `finite_size.floors` name of the claims' scene
+        x-unit: "-"
+        type: string
+      seeds:
+        description: the replicate beds every blade of the claims runs on
+        x-unit: "-"
+        type: array
+        minItems: 2
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+      velocity:
+        description: V of every blade of the claims
+        x-unit: m/s
+        $ref: "#/definitions/positive"
+      same_bound:
+        description: >-
+          a claim of no dependence, or of the paper's value, holds where each 95 % interval
+          lies within +/- this of 0
+        x-unit: "-"
+        $ref: "#/definitions/positive"

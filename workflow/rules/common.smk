@@ -3,15 +3,18 @@ import itertools
 import json
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 from snakemake.utils import Paramspace
 
+from powderbed.claims import claim_blades
 from powderbed.config import (
     ConfigError,
     blade_runs,
     depth_map_settings,
     grain_study_blade,
     scene,
+    straight_edge,
 )
 from powderbed.cost import predicted_core_minutes, walltime_minutes
 from powderbed.fidelity import load_config
@@ -185,6 +188,11 @@ def live_run_folders():
             for s in TRADEOFF_SETTINGS
             for k in seeds
         ]
+    if "paper_claims" in config:
+        folders += [Path(run) for run in CLAIM_RUNS]
+        folders += [
+            Path(FINITE_SIZE_RUN.format(**CLAIM_SCENE, seed=k)) for k in CLAIMS["seeds"]
+        ]
     for mix in STUDY_MIXES:
         study = study_of(config, mix)
         folders += [
@@ -346,6 +354,32 @@ FINITE_SIZE_BLADES = {
 }
 # a table's name (results/tables/{name}.csv, ...) and the mix it sums up
 STUDY_TABLES = {"finite_size": "rods", "finite_size_grains": "grains"}
+
+
+# the paper's claims (workflow/rules/claims.smk), for configs that define
+# them: their blades on the scene study's beds of the default's bed length
+if "paper_claims" in config:
+    CLAIMS = config["paper_claims"]
+    CLAIM_SCENE = dict(
+        mix="rods",
+        length=float(config["domain"]["bed_length"]),
+        floor=CLAIMS["floor"],
+    )
+    CLAIM_RUNS = [
+        FINITE_SIZE_RUN.format(**CLAIM_SCENE, seed=seed) + f"/blade/{params}"
+        for seed in CLAIMS["seeds"]
+        for params in Paramspace(
+            claim_blades(CLAIMS["claims"], straight_edge(config), CLAIMS["velocity"])
+        ).instance_patterns
+    ]
+    CLAIM_METRICS = [f"{run}/metrics.json" for run in CLAIM_RUNS]
+    CLAIM_BOX_LENGTH = float(
+        np.diff(
+            study_scene(config, CLAIM_SCENE["length"], CLAIMS["floor"])["analysis"][
+                "box"
+            ]["y"]
+        )[0]
+    )
 
 
 def finite_size_metrics(mix):
