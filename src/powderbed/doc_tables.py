@@ -1,0 +1,199 @@
+"""The tables of docs/*.md that come from the record of runs
+(docs/scene_study/runs.csv), written by code so that no number in them is
+typed by hand: each sits between the markers
+
+    <!-- generated: NAME -->
+    ...
+    <!-- end generated -->
+
+and `python -m powderbed.doc_tables` rewrites every such block from the
+record (`--check` only says which differ; tests/test_doc_tables.py fails
+when one does).
+"""
+
+import argparse
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from powderbed.analysis.sweep import OBJECTIVES
+from powderbed.claims import answer_claims
+from powderbed.config import straight_edge
+from powderbed.fidelity import load_config
+from powderbed.finite_size import study_scene
+from powderbed.measure_study import (
+    chosen_objective,
+    footprint_table,
+    measure_table,
+    paper_match,
+    scene_runs,
+)
+from powderbed.prepare import prepare_config
+
+ROOT = Path(__file__).resolve().parents[2]
+RECORD = ROOT / "docs/scene_study/runs.csv"
+DOCS = ("docs/model.md", "docs/results.md")
+BLOCK = re.compile(r"(<!-- generated: (\w+) -->\n)(.*?)(<!-- end generated -->)", re.S)
+# the measure study's scenes: the default's, and the longest rough bed
+STUDY_SCENES = ((24.0, "rough"), (96.0, "rough"))
+VELOCITY = 0.1
+
+
+def _f(x: float, digits: int = 3) -> str:
+    return "n/a" if not np.isfinite(x) else f"{x:.{digits}f}"
+
+
+def _interval(d: float, lo: float, hi: float) -> str:
+    if not np.isfinite(d):
+        return ""
+    return f"{d:+.3f} [{lo:+.3f}, {hi:+.3f}]" if np.isfinite(lo) else f"{d:+.3f}"
+
+
+def _markdown(header: list[str], rows: list[list[str]]) -> str:
+    lines = [header, ["---"] * len(header), *rows]
+    return "\n".join(f"| {' | '.join(line)} |" for line in lines) + "\n"
+
+
+def _record() -> pd.DataFrame:
+    return pd.read_csv(RECORD, dtype={"commit": str, "recorded": str, "warnings": str})
+
+
+def measure_study() -> str:
+    """Every layer measure of every blade on the study's scenes."""
+    rows = []
+    for length, floor in STUDY_SCENES:
+        runs = scene_runs(_record(), length, floor, VELOCITY)
+        for _, r in measure_table(runs).iterrows():
+            if r["beds"] == 0:
+                continue
+            digits = 3 if r["measure"] != "layer_mass" else 4
+            rows.append(
+                [
+                    f"{length:g} D {floor}",
+                    r["measure"],
+                    r["blade"],
+                    str(int(r["beds"])),
+                    f"{_f(r['mean'], digits)} +/- {_f(r['ci95'], digits)}",
+                    _f(r["sd"], digits),
+                    _interval(r.get("vs_edge", np.nan), r.get("vs_edge_lo"), r.get("vs_edge_hi")),
+                ]
+            )
+    header = ["scene", "measure", "blade", "beds", "mean +/- 95 %", "sd over beds"]
+    return _markdown(header + ["minus the straight edge (paired by bed)"], rows)
+
+
+def measure_choice() -> str:
+    """Which packing fraction meets the paper's numbers, and the objective it chooses."""
+    runs = scene_runs(_record(), *STUDY_SCENES[0], VELOCITY)
+    match = paper_match(measure_table(runs))
+    rows = [
+        [
+            m["measure"],
+            _holds(m, "edge"),
+            _holds(m, "optimum"),
+            f"{_f(m['range_lo'])}-{_f(m['range_hi'])}",
+            _f(m["largest_sd"]),
+        ]
+        for _, m in match.iterrows()
+    ]
+    header = [
+        "measure (24 D rough)",
+        "straight edge minus 0.40: holds it?",
+        "optimum minus 0.58: holds it?",
+        "range of the blades' means (Fig. 6: 0.40-0.58)",
+        "largest sd over beds",
+    ]
+    objective, why = chosen_objective(match)
+    return _markdown(header, rows) + f"\nChosen: `{objective}`. {why}.\n"
+
+
+def _holds(m: pd.Series, name: str) -> str:
+    if not isinstance(m[f"{name}_holds_paper"], bool | np.bool_):
+        return "not run"
+    return f"{m[f'{name}_minus_paper']:+.3f}: {'yes' if m[f'{name}_holds_paper'] else 'no'}"
+
+
+def footprint() -> str:
+    """The layer measures' spread over the box's footprint and the whole bed."""
+    runs = scene_runs(_record(), *STUDY_SCENES[0], VELOCITY)
+    rows = [
+        [r["measure"], str(r["blades"]), _f(r["sd_box"], 4), _f(r["sd_bed"], 4), _f(r["ratio"], 2)]
+        for _, r in footprint_table(runs).iterrows()
+    ]
+    header = ["measure (24 D rough)", "blades pooled", "sd, box's y", "sd, bed less 2 D a side"]
+    return _markdown(header + ["ratio"], rows)
+
+
+def paper_claims() -> str:
+    """The default config's claims answered on the record (its claims' scene)."""
+    config = prepare_config(load_config(ROOT / "config/config.yaml"), ROOT / "config/fidelity.yaml")
+    claims = config["paper_claims"]
+    length = float(config["domain"]["bed_length"])
+    runs = scene_runs(_record(), length, claims["floor"], claims["velocity"])
+    box = study_scene(config, length, claims["floor"])["analysis"]["box"]["y"]
+    table, _ = answer_claims(
+        runs[runs["seed"].isin(claims["seeds"])],
+        claims["claims"],
+        objective=config["analysis"]["objective"],
+        straight_edge=straight_edge(config),
+        velocity=claims["velocity"],
+        bound=claims["same_bound"],
+        box_length=box[1] - box[0],
+    )
+    rows = [
+        [r["claim"], r["figure"], r["says"], r["comparisons"], r["verdict"]]
+        for _, r in table.iterrows()
+    ]
+    measure = OBJECTIVES[config["analysis"]["objective"]]
+    header = ["claim", "figure", "the paper says", f"on {measure} (95 %, paired by bed)"]
+    return _markdown(header + ["verdict"], rows)
+
+
+TABLES = {
+    "measure_study": measure_study,
+    "measure_choice": measure_choice,
+    "footprint": footprint,
+    "paper_claims": paper_claims,
+}
+
+
+def rendered(text: str) -> str:
+    """`text` with every generated block rewritten."""
+
+    def block(m: re.Match) -> str:
+        if m[2] not in TABLES:
+            raise ValueError(f"no generated table {m[2]!r} (known: {', '.join(TABLES)})")
+        return m[1] + TABLES[m[2]]() + m[4]
+
+    return BLOCK.sub(block, text)
+
+
+def stale(path: Path) -> list[str]:
+    """The names of `path`'s generated blocks that differ from what the record gives."""
+    text = path.read_text()
+    fresh = {m[2]: m[3] for m in BLOCK.finditer(rendered(text))}
+    return [m[2] for m in BLOCK.finditer(text) if m[3] != fresh[m[2]]]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if stale")
+    args = parser.parse_args(argv)
+    out = 0
+    for doc in DOCS:
+        path = ROOT / doc
+        if args.check:
+            names = stale(path)
+            if names:
+                print(f"{doc}: stale tables {', '.join(names)}")
+                out = 1
+        else:
+            path.write_text(rendered(path.read_text()))
+    return out
+
+
+if __name__ == "__main__":
+    sys.exit(main())
