@@ -156,7 +156,15 @@ def test_the_scene_study_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp
 def test_fig11_is_drawn_from_the_table_alone(tmp_path):
     rng = np.random.default_rng(1)
     rows = [
-        {"mix": "grains", "spreader": s, "velocity": v, "seed": seed, "phi_s": p, "epsilon": e}
+        {
+            "mix": "grains",
+            "spreader": s,
+            "velocity": v,
+            "seed": seed,
+            "phi_s": p,
+            "epsilon": e,
+            OBJECTIVE: p - 0.1,
+        }
         for s in ("blade", "roller")
         for v in (0.03, 0.06, 0.09)
         for seed in (1, 2)

@@ -137,8 +137,8 @@ rule sweep_gallery:
 
 
 rule fig11_roller_vs_blade:
-    """phi_s and epsilon against V, roller and optimised blade, realistic
-    grains; error bars are the spread over the replicate seeds."""
+    """The objective, phi_s and epsilon against V, roller and optimised
+    blade, realistic grains; error bars are the spread over the replicate seeds."""
     input:
         "results/tables/spreading.parquet",
     output:
@@ -153,6 +153,7 @@ rule fig11_roller_vs_blade:
         "../envs/powderbed.yaml"
     params:
         code=code("fig11_roller_vs_blade"),
+        objective=config["analysis"]["objective"],
     script:
         "../scripts/fig11_roller_vs_blade.py"
 

@@ -1,4 +1,4 @@
-"""Rule fig11_roller_vs_blade: phi_s and epsilon against V for both spreaders."""
+"""Rule fig11_roller_vs_blade: the objective, phi_s and epsilon against V for both spreaders."""
 
 import sys
 
@@ -8,4 +8,4 @@ from powderbed.figures.roller_vs_blade import plot_roller_vs_blade
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
-plot_roller_vs_blade(pd.read_parquet(sm.input[0]), sm.output[0])
+plot_roller_vs_blade(pd.read_parquet(sm.input[0]), sm.output[0], sm.params.objective)
