@@ -2,6 +2,7 @@
 what the active window saves."""
 
 import copy
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -148,3 +149,27 @@ def test_the_bound_freezes_half_the_layer_over_the_pass_and_all_of_it_in_the_set
     bound = window_bound(runs, {"rods": 0.3, "grains": 0.2})
     # the bed as it is; 0.3 x (800 / 2 + 200) / 1000; 0.2 / 2 over a pass; 0.2 held
     assert bound.tolist() == pytest.approx([1.0, 10.0 * (1 - 0.18), 9.0, 8.0])
+
+
+def test_the_paper_claims_runs_are_priced_under_the_scene_study_s_folders():
+    """The default's claims: a bed of each seed and the ten spreaders on each,
+    named as the scene study's folders (their walltimes found by the same
+    key); the 200 D optimum travels the bed plus its thickness, so many
+    times the straight edge's steps."""
+    from powderbed.cost import predicted_claim_runs
+    from powderbed.fidelity import load_config
+    from powderbed.prepare import prepare_config
+
+    root = Path(__file__).resolve().parents[1]
+    config = prepare_config(load_config(root / "config/config.yaml"), root / "config/fidelity.yaml")
+    runs = predicted_claim_runs(config, {"rods": [BED]}, RATES)
+    seeds = config["paper_claims"]["seeds"]
+    assert (runs["kind"] == "bed").sum() == len(seeds)
+    spreads = runs[runs["kind"] == "spread_blade"].set_index("run")
+    assert len(spreads) == 10 * len(seeds)
+    edge = spreads.loc["rods/L24.0/rough/seed101/blade/n_s~inf/a_s~1.0/b_s~1.0/velocity~0.1"]
+    optimum = spreads.loc["rods/L24.0/rough/seed101/blade/n_s~5.0/a_s~100.0/b_s~10.0/velocity~0.1"]
+    assert optimum["steps"] > 4 * edge["steps"]
+    measured = {"beds": {"rods": [BED], "grains": [BED]}, "rates": {**RATES, "shear": 1e6}}
+    minutes = predicted_core_minutes(config, measured)
+    assert all(f"results/finite_size/{run}" in minutes for run in runs["run"])

@@ -25,12 +25,14 @@ import math
 import numpy as np
 import pandas as pd
 
+from powderbed.claims import claim_blades
 from powderbed.config import (
     blade_runs,
     grain_study_blade,
     scene,
     shear_templates,
     shear_timestep_of,
+    straight_edge,
 )
 from powderbed.dem.packing import bodies_for_thickness
 from powderbed.dem.shear import lattice_assembly
@@ -254,6 +256,29 @@ def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
     return runs.table()
 
 
+def predicted_claim_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
+    """One row per run of `snakemake paper_claims`, as `predicted_study_runs`'
+    rows and named alike: a bed of each of its seeds on its floor at the
+    default's bed length (unless its floor spreads another's pours) and
+    every blade of its claims on each (the scene study's runs where the two
+    share a folder)."""
+    runs = _Runs(rates)
+    claims = config["paper_claims"]
+    length, floor = float(config["domain"]["bed_length"]), claims["floor"]
+    s = study_scene(config, length, floor)
+    measured = measured_beds["rods"][0]
+    bed = _bed(config, s, measured)
+    blades = claim_blades(claims["claims"], straight_edge(config), claims["velocity"])
+    for seed in claims["seeds"]:
+        run = f"rods/L{length}/{floor}/seed{seed}"
+        if bed_floor(config, length, floor) == floor:
+            runs.add("bed", "rods", run, bed["atoms"], bed["steps"], "bed_rods")
+        for row in blades.to_dict("records"):
+            blade = _blade(config, s, row, config["blade"])
+            runs.add_spread(config, s, "rods", run, bed, blade, measured["timestep"])
+    return runs.table()
+
+
 def layer_shares(spreading: pd.DataFrame, beds: dict, config: dict) -> dict[str, float]:
     """Per mix, the share of its bed's spheres in the layer a spreader leaves:
     the layer's solid height (mean over the finished runs of the mix) over
@@ -295,17 +320,21 @@ def run_folder(kind: str, run: str) -> str:
 
 
 def predicted_core_minutes(config: dict, measured: dict) -> dict[str, float]:
-    """Core-minutes of every run of `config`, its main job's and its scene
-    study's, by its results folder, from `measured` (a finished run's
-    `throughputs.json`: rates and beds; a config without the optional study
-    section has only its main job's)."""
+    """Core-minutes of every run of `config`, its main job's, its scene
+    study's and its paper claims', by its results folder, from `measured` (a
+    finished run's `throughputs.json`: rates and beds; a config without the
+    optional sections has only its main job's)."""
     runs = predicted_runs(config, measured["beds"], measured["rates"])
     minutes = {
         run_folder(kind, run): 60.0 * hours
         for kind, run, hours in zip(runs["kind"], runs["run"], runs["core_hours"])
     }
+    studies = []
     if config.get("finite_size"):
-        study = predicted_study_runs(config, measured["beds"], measured["rates"])
+        studies.append(predicted_study_runs(config, measured["beds"], measured["rates"]))
+    if config.get("paper_claims"):
+        studies.append(predicted_claim_runs(config, measured["beds"], measured["rates"]))
+    for study in studies:
         minutes |= {
             f"results/finite_size/{run}": 60.0 * hours
             for run, hours in zip(study["run"], study["core_hours"])
