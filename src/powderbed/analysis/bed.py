@@ -6,6 +6,12 @@ import numpy as np
 import pandas as pd
 
 from powderbed.analysis.bodies import resting_bodies, union_volume, unwrapped
+from powderbed.analysis.layer import (
+    bare_fraction,
+    deposited_mass,
+    gap_box_packing,
+    layer_packing,
+)
 from powderbed.analysis.roughness import roughness, sample_grid, surface_heights
 from powderbed.analysis.voronoi import GHOST_RADII, laguerre_volumes, solid_fraction
 from powderbed.dem.base import BASE_HEIGHT
@@ -16,7 +22,6 @@ from powderbed.dem.summaries import RunSummary, base_type
 # two bodies touch when their surfaces are closer than this fraction of the
 # mean sphere radius (a settled contact overlaps; a flowing one may just part)
 CONTACT_GAP = 0.1
-# more of the bodies over the layer than this in flight when the bed is
 # [D]: `phi_s_lifted`'s box starts this far above the floor, leaving the
 # bottom layer out. On a flat wall the void between the wall and the bottom
 # layer lies wholly in that layer's cells; on the rough base the base's cells
@@ -27,8 +32,13 @@ WALL_LAYER = 1.0
 # [D], issue 28: on the default scene the bottom layer of the box slides at
 # most this far along the floor (floor_slip, each run's median, pour to end)
 SLIP_BOUND = 0.5
+# more of the bodies over the layer than this in flight when the bed is
 # measured: the layer has not come to rest (spreading.settle_time)
 IN_FLIGHT_LIMIT = 0.1
+# [D]: the `_bed` footprint is the whole bed less this at each end, where
+# the layer is its edge (the bed's slope as poured, where the spreader first
+# met it and where the heap left it) rather than a layer
+BED_END_MARGIN = 2.0
 
 
 def period_x(bed: Bed) -> float | None:
@@ -49,6 +59,10 @@ def analyse_bed(
     gap: float | None = None,
     bed_end: float = np.inf,
     base_type: int | None = None,
+    *,
+    density: float | None = None,
+    bed_footprint: np.ndarray | None = None,
+    diameter: float | None = None,
 ) -> dict:
     """phi_s of the bodies lying wholly (every sphere centre) inside the
     measurement box, and epsilon (Eq. 11) from `n_samples` surface heights
@@ -81,8 +95,16 @@ def analyse_bed(
     than UNION_TOLERANCE. Eq. 11 divides by the cube root of `mean_volume`
     (V_p), by default the mean body volume of the bed.
 
-    Beside the box's phi_s, the layer packing fraction powder-bed experiments
-    report (`layer_packing`): every resting body over the whole footprint.
+    Beside the box's phi_s (the layer's interior packing), the layer
+    measures over the whole footprint (powderbed.analysis.layer, every
+    resting body): the layer packing fraction powder-bed experiments report
+    (`layer_packing`), its mass per unit area by the particles' `density`
+    (kg/m3; `layer_mass`, NaN without one), the share of the footprint left
+    bare (`bare_fraction`, BARE_HEIGHT in `diameter`s, by default the
+    largest sphere's), and the paper's box read literally, its top at the
+    floor's top plus the `gap` (`phi_s_gap`, `gap_box_packing`). Given a
+    `bed_footprint` (2 x 2), the same measures over it, each key with the
+    suffix `_bed`, from the same tessellation of the gap box.
 
     The spheres of atom type `base_type` are a rough base (the bed's floor):
     the bed rests on the wall through them, its bottom cells end at theirs,
@@ -184,7 +206,27 @@ def analyse_bed(
             "type_union_volumes": {int(t): float(v) for t, v in union_of_type.items()},
         }
         warnings += volume_warnings(union_of_type, type_volumes, body_type.value_counts())
-    layer = layer_packing(s, volumes, footprint, float(h.mean()) - layer_floor, gap)
+    if diameter is None:
+        diameter = 2.0 * float(r.max())
+
+    def layer_over(where: np.ndarray, heights: np.ndarray) -> dict:
+        layer = layer_packing(s, volumes, where, float(heights.mean()) - layer_floor, gap)
+        return layer | {
+            "layer_mass": deposited_mass(layer["layer_solid_height"], density),
+            "bare_fraction": bare_fraction(heights, layer_floor, diameter),
+        }
+
+    layer = layer_over(footprint, h)
+    footprints = {"": footprint}
+    if bed_footprint is not None:
+        footprints["_bed"] = np.asarray(bed_footprint, float)
+        grid = sample_grid(tuple(footprints["_bed"][0]), tuple(footprints["_bed"][1]), n_samples)
+        on_bed = layer_over(footprints["_bed"], surface_heights(xyz, r, grid, period_x(bed)))
+        layer |= {f"{key}_bed": value for key, value in on_bed.items()}
+    gap_top = layer_floor + gap if gap else None
+    layer |= gap_box_packing(
+        s, base, volumes, footprints, (z_range[0], gap_top), bed.box, bed.periodic
+    )
     return {
         "phi_s": phi(volumes),
         # why phi_s (and phi_s_sphere_union) is NaN; empty when measured
@@ -206,32 +248,6 @@ def analyse_bed(
         "body_volumes": "templates" if type_volumes is not None else "sphere union",
         **by_union,
         "warnings": warnings,
-    }
-
-
-def layer_packing(
-    spheres: pd.DataFrame,
-    volumes: pd.Series,
-    footprint: np.ndarray,
-    surface: float,
-    gap: float | None,
-) -> dict:
-    """The layer's packing fraction as powder-bed experiments measure it:
-    the solid volume per unit area of the footprint (every body whose centre,
-    the mean of its sphere centres, lies over it: bodies cut by its edges
-    count whole or not at all, which cancels on average) divided by the
-    layer's height: the spreader's `gap` (`phi_layer_gap`; NaN without one)
-    and the mean surface height above the floor, `surface`
-    (`phi_layer_surface`)."""
-    centres = spheres.groupby("body")[["y"]].mean()["y"]
-    over = centres[(centres >= footprint[1][0]) & (centres <= footprint[1][1])].index
-    area = float(np.prod(np.diff(footprint, axis=1)))
-    solid_height = float(volumes.loc[over].sum()) / area
-    return {
-        "layer_solid_height": solid_height,
-        "phi_layer_gap": solid_height / gap if gap else np.nan,
-        "phi_layer_surface": solid_height / surface,
-        "n_bodies_layer": int(len(over)),
     }
 
 
@@ -293,10 +309,12 @@ def measure_spread(
     measures it: over the config's `analysis` box (y and depth in
     `diameter`s), bodies with their templates' volumes, Eq. 11's V_p the mean
     over the mix, the floor the scene's wall at z = 0 (under the rough base,
-    if the run has one), the layer packing over the run's gap, the overflow
-    beyond where the pass ended; with the poured bed's `bed_dump`, how far
-    the bed slid along the floor (`floor_slip`); and phi_s again with the
-    box's bottom WALL_LAYER above the floor (`phi_s_lifted`)."""
+    if the run has one), the layer measures over the run's gap and its
+    `material.density` (powderbed.analysis.layer), again over the whole bed
+    less BED_END_MARGIN at each end (`_bed`), the overflow beyond where the
+    pass ended; with the poured bed's `bed_dump`, how far the bed slid
+    along the floor (`floor_slip`); and phi_s again with the box's bottom
+    WALL_LAYER above the floor (`phi_s_lifted`)."""
     run = RunSummary.read(Path(run_folder) / RUN_SUMMARY)
     bed = read_dump(Path(run_folder) / FINAL_DUMP)
     box = analysis["box"]
@@ -307,7 +325,7 @@ def measure_spread(
         y = np.array(box["y"]) * diameter
         slip = floor_slip(read_dump(bed_dump), bed, (y[0], y[1]), floor, base)
 
-    def in_box(bottom: float) -> dict:
+    def in_box(bottom: float, **layer) -> dict:
         return analyse_bed(
             bed,
             footprint=np.array([bed.box[0], np.array(box["y"]) * diameter]),
@@ -317,15 +335,23 @@ def measure_spread(
             type_volumes=run.type_volumes,
             mean_volume=run.mean_body_volume,
             floor=0.0,
-            gap=run.inputs["spreading.gap"] * diameter,
             bed_end=pass_end * diameter,
             base_type=base,
+            **layer,
         )
 
+    # only its phi_s is kept: without a gap its gap box is not tessellated
     lifted = in_box(floor + WALL_LAYER * diameter)
+    ends = np.array([BED_END_MARGIN, run.inputs["domain.bed_length"] - BED_END_MARGIN])
     return (
         slip
-        | in_box(0.0)
+        | in_box(
+            0.0,
+            gap=run.inputs["spreading.gap"] * diameter,
+            density=run.inputs["material.density"],
+            bed_footprint=np.array([bed.box[0], ends * diameter]),
+            diameter=diameter,
+        )
         | {
             "phi_s_lifted": lifted["phi_s"],
             "phi_s_lifted_missing": lifted["phi_s_missing"],
