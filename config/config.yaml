@@ -60,7 +60,7 @@ sweep:
 
 analysis:
   height_samples: 5000      # surface heights for epsilon (Eq. 11)
-  objective: phi_layer_gap  # the measure spreaders are ranked by: the deposited packing (docs/model.md, "Which measure")
+  objective: phi_layer_gap  # the measure spreaders are ranked by: the deposited packing (docs/model.md, "Which measure ranks spreaders")
 
 run:
   ranks_bed: 1              # MPI ranks for the rainfall: a default bed (2-3 k spheres) is no faster on 2 (docs/performance.md), and the beds pour side by side

@@ -107,7 +107,7 @@ def measure_choice() -> str:
         "largest sd over beds",
     ]
     objective, why = chosen_objective(match)
-    return _markdown(header, rows) + f"\nChosen: `{objective}`. {why}.\n"
+    return _markdown(header, rows) + f"\nChosen: `{objective}`, because {why}.\n"
 
 
 def _holds(m: pd.Series, name: str) -> str:
