@@ -29,7 +29,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from powderbed.analysis.sweep import MEASURES
+from powderbed.analysis.sweep import MEASURES, by_pour
 from powderbed.figures.finite_size import plot_finite_size
 from powderbed.finite_size import (
     STUDY_KEYS,
@@ -40,8 +40,10 @@ from powderbed.finite_size import (
     scene_decision,
 )
 
-# a run of the record: its scene and bed, its spreader (a roller has no n_s, a_s, b_s)
-KEY = ["bed_length", "floor", "seed", "spreader", "n_s", "a_s", "b_s", "velocity"]
+# a run of the record: its scene and bed (the seed and which pour of it: a seed
+# poured on another machine is another bed), its spreader (a roller has no
+# n_s, a_s, b_s)
+KEY = ["bed_length", "floor", "seed", "bed_digest", "spreader", "n_s", "a_s", "b_s", "velocity"]
 # what the tables read of a run, besides its measures: the bodies measured,
 # the run's cost, the window's share, the run's own warnings
 KEPT = [
@@ -127,7 +129,8 @@ def main() -> None:
         print(f"{args.record}: {len(runs)} runs")
     d = runs["material.sphere_diameter"]
     lengths = ("floor_slip", "slip_ahead", "heap_height", "layer_solid_height")
-    in_d = runs.assign(**{k: runs[k] / d for k in lengths})
+    # the tables pair runs by the pour they spread
+    in_d = by_pour(runs.assign(**{k: runs[k] / d for k in lengths}))
     shown = ["bed_length", "floor", *keys[:-1], "beds", "phi_s_mean", "phi_s_ci95"]
     shown += [f"{m}_mean" for m in ("epsilon", "layer_solid_height", "n_overflow")]
     shown += [f"{m}_mean" for m in ("floor_slip", "slip_ahead", "heap_height")]
@@ -141,7 +144,7 @@ def main() -> None:
     print(f"against the {reference[0]:g} D bed on the {reference[1]} floor:")
     print(against_reference(in_d, reference, keys).to_string(index=False))
     print("the default scene's rule (each floor against its own longest bed):")
-    print(scene_decision(runs, keys).to_string(index=False))
+    print(scene_decision(by_pour(runs), keys).to_string(index=False))
     print("floors on another floor's pours against it, paired by bed (lengths in D):")
     print(on_same_pours(in_d, keys).to_string(index=False))
     print(f"other V against {args.velocity:g} m/s on the same beds, paired (lengths in D):")

@@ -145,3 +145,18 @@ def test_every_claim_names_its_figure_and_kind():
     for claim in CLAIMS.values():
         assert claim.kind in ("higher", "same", "value") and claim.figure
         assert bool(claim.pairs) != bool(claim.spreader)
+
+
+def test_runs_pair_only_on_the_same_pour_of_a_seed():
+    """The straight edge spread on one machine's pours of beds 101-103, the
+    optimum on another's (same seeds, other digests): nothing pairs, the
+    difference is Welch's; on the same pours all three pair."""
+    runs = _runs({(5.0, 100.0, 10.0): 0.55, (np.inf, 1.0, 1.0): 0.41}, noise=0.002)
+    edge = np.isinf(runs["n_s"])
+    same = runs.assign(bed_digest=runs["seed"].map(lambda s: f"a{s}ffff"))
+    _, contrasts = _answer(same, ["5a"])
+    assert contrasts.loc[0, "pairs"] == 3
+    assert contrasts.loc[0, "beds"] == "101/a101ff, 102/a102ff, 103/a103ff"
+    other = same.assign(bed_digest=np.where(edge, same["bed_digest"], "b0000000"))
+    _, contrasts = _answer(other, ["5a"])
+    assert contrasts.loc[0, "pairs"] == 0 and contrasts.loc[0, "beds"] == ""

@@ -28,6 +28,7 @@ from scipy import stats
 from powderbed.analysis.sweep import (
     OBJECTIVES,
     SHAPE,
+    by_pour,
     check_objective,
     difference,
     holm,
@@ -196,13 +197,15 @@ def answer_claims(
     box_length: float,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The claims `ids` answered on the analysed runs `table` (a row per run:
-    SHAPE, `seed` and the measures): a row per claim (its verdict, the beds
+    SHAPE, `seed` and the measures; runs pair by the pour they spread,
+    `by_pour`): a row per claim (its verdict, the beds
     measured, each comparison as text) and a row per comparison (its first
     and second blade, the objective's paired difference with its 95 %
     interval, p and Holm's p over the claim, the box's phi_s difference
     beside it, each blade's mean, and how far each blade's bottom
     (`flat_length`, in D) runs over the box of `box_length` D at once)."""
     check_objective(objective, table)
+    table = by_pour(table)
     claims, contrasts = [], []
     for claim in chosen_claims(ids):
         rows = (

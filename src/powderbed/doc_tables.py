@@ -132,10 +132,10 @@ def paper_claims() -> str:
     config = prepare_config(load_config(ROOT / "config/config.yaml"), ROOT / "config/fidelity.yaml")
     claims = config["paper_claims"]
     length = float(config["domain"]["bed_length"])
-    runs = scene_runs(_record(), length, claims["floor"], claims["velocity"])
+    runs = scene_runs(_record(), length, claims["floor"], claims["velocity"], claims["seeds"])
     box = study_scene(config, length, claims["floor"])["analysis"]["box"]["y"]
     table, _ = answer_claims(
-        runs[runs["seed"].isin(claims["seeds"])],
+        runs,
         claims["claims"],
         objective=config["analysis"]["objective"],
         straight_edge=straight_edge(config),

@@ -14,7 +14,12 @@ deposited packing, the one a machine's user needs.
 import numpy as np
 import pandas as pd
 
-from powderbed.analysis.sweep import PAPER_STRAIGHT_EDGE_PHI, difference, mean_interval
+from powderbed.analysis.sweep import (
+    PAPER_STRAIGHT_EDGE_PHI,
+    by_pour,
+    difference,
+    mean_interval,
+)
 from powderbed.claims import OPTIMUM, blade_name
 
 # the paper's optimum in Fig. 6e, and the range of its 48 blades (Section 3.2)
@@ -33,16 +38,21 @@ def _spreader(row) -> str:
     return blade_name((row["n_s"], row["a_s"], row["b_s"]))
 
 
-def scene_runs(record: pd.DataFrame, length: float, floor: str, velocity: float) -> pd.DataFrame:
-    """The record's blade runs on one scene, each named by its blade."""
+def scene_runs(
+    record: pd.DataFrame, length: float, floor: str, velocity: float, seeds=None
+) -> pd.DataFrame:
+    """The record's blade runs on one scene (on `seeds`, by default every
+    seed), each named by its blade, its `seed` the pour it spread (by_pour:
+    runs pair only on the same pour)."""
     runs = record[
         (record["bed_length"] == length)
         & (record["floor"] == floor)
         & (record["velocity"] == velocity)
         & (record["spreader"].fillna("blade") == "blade")
+        & (record["seed"].isin(seeds) if seeds is not None else True)
     ].copy()
     runs["blade"] = runs.apply(_spreader, axis=1)
-    return runs
+    return by_pour(runs)
 
 
 def measure_table(runs: pd.DataFrame, measures=MEASURES) -> pd.DataFrame:

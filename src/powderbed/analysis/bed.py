@@ -1,5 +1,6 @@
 """Bed quality: phi_s over a measurement box and epsilon over the surface."""
 
+import hashlib
 from pathlib import Path
 
 import numpy as np
@@ -294,6 +295,14 @@ def floor_slip(
     }
 
 
+def bed_digest(bed_dump: Path | str) -> str:
+    """Which pour a run spread: the digest of the poured bed's dump. Runs
+    pair by bed only where they spread the same pour, and a seed poured on
+    another machine is another pour (its round-off differs, and the rainfall
+    amplifies it), so the record keys a run's bed by its seed and this."""
+    return hashlib.sha256(Path(bed_dump).read_bytes()).hexdigest()[:12]
+
+
 def run_floor(run: RunSummary, diameter: float) -> tuple[float, int | None]:
     """What a run's bed rests on: the floor's height (m; the rough base's
     top, or the wall at 0) and the base's atom type (None on the wall)."""
@@ -324,6 +333,7 @@ def measure_spread(
     if bed_dump is not None:
         y = np.array(box["y"]) * diameter
         slip = floor_slip(read_dump(bed_dump), bed, (y[0], y[1]), floor, base)
+        slip["bed_digest"] = bed_digest(bed_dump)
 
     def in_box(bottom: float, **layer) -> dict:
         return analyse_bed(

@@ -111,7 +111,8 @@ def missing_beds(runs: pd.DataFrame, column: str, what: str) -> str:
         return ""
     reasons = gone.get(f"{column}_missing", pd.Series(NO_REASON, gone.index))
     named = "; ".join(
-        f"seed {int(seed)} ({reason if isinstance(reason, str) and reason else NO_REASON})"
+        f"seed {seed if isinstance(seed, str) else int(seed)} "
+        f"({reason if isinstance(reason, str) and reason else NO_REASON})"
         for seed, reason in zip(gone["seed"], reasons)
     )
     warnings.warn(
@@ -120,6 +121,20 @@ def missing_beds(runs: pd.DataFrame, column: str, what: str) -> str:
         stacklevel=2,
     )
     return named
+
+
+def by_pour(table: pd.DataFrame) -> pd.DataFrame:
+    """`table` with each run's `seed` naming the pour it spread, the unit
+    runs pair by: the seed alone where the run recorded no `bed_digest`
+    (powderbed.analysis.bed; the record's runs before it, each seed one
+    pour), else the seed and the digest's first six digits."""
+    if "bed_digest" not in table or not pd.api.types.is_numeric_dtype(table["seed"]):
+        return table  # no pours recorded, or named already
+    digest = table["bed_digest"]
+    known = digest.notna() & (digest.astype(str) != "")
+    seeds = table["seed"].astype(int).astype(str)
+    labelled = seeds.where(~known, seeds + "/" + digest.astype(str).str[:6])
+    return table.assign(seed=labelled if known.any() else table["seed"])
 
 
 def beds_needed(sd: float, half_width: float = TARGET_HALF_WIDTH, most: int = 1000) -> float:
