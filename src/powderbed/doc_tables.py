@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from powderbed.analysis.sweep import OBJECTIVES
-from powderbed.claims import answer_claims
+from powderbed.claims import FLAT_HEIGHT, answer_claims, blade_name, claim_blades, flat_length
 from powderbed.config import straight_edge
 from powderbed.fidelity import load_config
 from powderbed.finite_size import study_scene
@@ -127,13 +127,42 @@ def footprint() -> str:
     return _markdown(header + ["ratio"], rows)
 
 
+def _claims_scene() -> tuple[dict, float, float]:
+    """The default config, its claims' bed length and their box's length (D)."""
+    config = prepare_config(load_config(ROOT / "config/config.yaml"), ROOT / "config/fidelity.yaml")
+    length = float(config["domain"]["bed_length"])
+    box = study_scene(config, length, config["paper_claims"]["floor"])["analysis"]["box"]["y"]
+    return config, length, box[1] - box[0]
+
+
+def blade_bottoms() -> str:
+    """Each blade of the default's claims: its bottom (Eq. 6's head within
+    FLAT_HEIGHT of its lowest point) against the box it passes over."""
+    config, length, box = _claims_scene()
+    claims = config["paper_claims"]
+    blades = claim_blades(claims["claims"], straight_edge(config), claims["velocity"])
+    rows = [
+        [
+            blade_name((b.n_s, b.a_s, b.b_s)),
+            f"{2 * b.a_s:g} D",
+            f"{flat_length(b.n_s, b.a_s, b.b_s):.1f} D",
+            f"{flat_length(b.n_s, b.a_s, b.b_s) / box:.2f}",
+        ]
+        for b in blades.sort_values(["n_s", "a_s"]).itertuples()
+    ]
+    header = [
+        "blade",
+        "thickness (2 a_s)",
+        f"bottom (within {FLAT_HEIGHT:g} D of its lowest point)",
+    ]
+    return _markdown(header + [f"bottom / the box's {box:g} D (of the {length:g} D bed)"], rows)
+
+
 def paper_claims() -> str:
     """The default config's claims answered on the record (its claims' scene)."""
-    config = prepare_config(load_config(ROOT / "config/config.yaml"), ROOT / "config/fidelity.yaml")
+    config, length, box = _claims_scene()
     claims = config["paper_claims"]
-    length = float(config["domain"]["bed_length"])
     runs = scene_runs(_record(), length, claims["floor"], claims["velocity"], claims["seeds"])
-    box = study_scene(config, length, claims["floor"])["analysis"]["box"]["y"]
     table, _ = answer_claims(
         runs,
         claims["claims"],
@@ -141,7 +170,7 @@ def paper_claims() -> str:
         straight_edge=straight_edge(config),
         velocity=claims["velocity"],
         bound=claims["same_bound"],
-        box_length=box[1] - box[0],
+        box_length=box,
     )
     rows = [
         [r["claim"], r["figure"], r["says"], r["comparisons"], r["verdict"]]
@@ -157,6 +186,7 @@ TABLES = {
     "measure_choice": measure_choice,
     "footprint": footprint,
     "paper_claims": paper_claims,
+    "blade_bottoms": blade_bottoms,
 }
 
 
