@@ -366,7 +366,7 @@ if "paper_claims" in config:
         floor=CLAIMS["floor"],
     )
     CLAIM_RUNS = [
-        FINITE_SIZE_RUN.format(**CLAIM_SCENE, seed=seed) + f"/blade/{params}"
+        f"{FINITE_SIZE_RUN}/blade/{params}".format(**CLAIM_SCENE, seed=seed)
         for seed in CLAIMS["seeds"]
         for params in Paramspace(
             claim_blades(CLAIMS["claims"], straight_edge(config), CLAIMS["velocity"])
