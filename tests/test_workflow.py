@@ -42,10 +42,12 @@ def test_tiny_pipeline_runs_end_to_end(finished):
         len(summary) == len(blade_runs(TEST_CONFIG)) and (summary["runs"] == len(ROD_SEEDS)).all()
     )
     best = json.loads((finished / "results/tables/optimum.json").read_text())
-    # every bed ran the best blade; a bed whose thin layer held no whole body
-    # in the box is not a replicate of its phi_s, and is named with why
+    # every bed ran the best blade (by the objective); a bed whose layer did
+    # not hold the objective is not a replicate of it, and is named with why
+    objective = TEST_CONFIG["analysis"]["objective"]
+    assert best["objective"] == objective and objective in best and "phi_s" in best
     assert best["runs"] == len(ROD_SEEDS) and "distinguishable_from_runner_up" in best
-    named = [part for part in best["missing_phi_s"].split("; ") if part]
+    named = [part for part in best[f"missing_{objective}"].split("; ") if part]
     assert best["replicates"] >= 1 and best["replicates"] + len(named) == len(ROD_SEEDS)
     assert best["straight_edge"]["thickness"] == TEST_CONFIG["blade"]["straight_edge_thickness"]
     # a physical solid fraction (the tiny layers are thin, so low); a layer
