@@ -281,6 +281,11 @@ def _one_sample_p(values: pd.Series, value: float) -> float:
     return float(stats.ttest_1samp(x, value).pvalue) if len(x) >= 2 else np.nan
 
 
+def _beds(row: dict) -> int:
+    """The beds a comparison stands on: its pairs, or a value claim's beds."""
+    return int(row["pairs"]) if row["pairs"] else int(row["first_beds"])
+
+
 def _verdict(claim: Claim, rows: list[dict], objective: str, bound: float) -> dict:
     lo = np.array([r["lo"] for r in rows], float)
     hi = np.array([r["hi"] for r in rows], float)
@@ -309,7 +314,7 @@ def _verdict(claim: Claim, rows: list[dict], objective: str, bound: float) -> di
         "measure": OBJECTIVES[objective],
         "comparisons": "; ".join(
             f"{r['first']} - {r['second']}: {_interval_text(r['difference'], r['lo'], r['hi'])}"
-            + (f", Holm p {r['holm_p']:.3f}" if np.isfinite(r["holm_p"]) else "")
+            + (f" on {_beds(r)} beds, Holm p {r['holm_p']:.3f}" if np.isfinite(r["holm_p"]) else "")
             for r in rows
         ),
         "beds": " | ".join(sorted({r["beds"] for r in rows})),

@@ -1,6 +1,7 @@
-"""The tables of docs/*.md that come from the record of runs
-(docs/scene_study/runs.csv), written by code so that no number in them is
-typed by hand: each sits between the markers
+"""The tables of README.md and docs/*.md that come from the records (the
+runs of docs/scene_study/runs.csv, the main job's tables in docs/main_job/),
+written by code so that no number in them is typed by hand: each sits
+between the markers
 
     <!-- generated: NAME -->
     ...
@@ -23,6 +24,7 @@ from powderbed.analysis.sweep import OBJECTIVES
 from powderbed.claims import FLAT_HEIGHT, answer_claims, blade_name, claim_blades, flat_length
 from powderbed.config import straight_edge
 from powderbed.fidelity import load_config
+from powderbed.figures.readme_tables import readme_tables
 from powderbed.finite_size import study_scene
 from powderbed.measure_study import (
     chosen_objective,
@@ -35,7 +37,9 @@ from powderbed.prepare import prepare_config
 
 ROOT = Path(__file__).resolve().parents[2]
 RECORD = ROOT / "docs/scene_study/runs.csv"
-DOCS = ("docs/model.md", "docs/results.md")
+# the main job's tables, copied from a finished `make run`'s results/tables
+MAIN_JOB = ROOT / "docs/main_job"
+DOCS = ("README.md", "docs/model.md", "docs/results.md")
 BLOCK = re.compile(r"(<!-- generated: (\w+) -->\n)(.*?)(<!-- end generated -->)", re.S)
 # the measure study's scenes: the default's, and the longest rough bed
 STUDY_SCENES = ((24.0, "rough"), (96.0, "rough"))
@@ -181,12 +185,22 @@ def paper_claims() -> str:
     return _markdown(header + ["verdict"], rows)
 
 
+def main_job_tables() -> str:
+    """The README's tables (powderbed.figures.readme_tables) from the main
+    job's tables as recorded in MAIN_JOB: its `blade_summary.csv` and its
+    spreading table."""
+    summary = pd.read_csv(MAIN_JOB / "blade_summary.csv")
+    spreading = pd.read_csv(MAIN_JOB / "spreading.csv")
+    return readme_tables(summary, spreading)
+
+
 TABLES = {
     "measure_study": measure_study,
     "measure_choice": measure_choice,
     "footprint": footprint,
     "paper_claims": paper_claims,
     "blade_bottoms": blade_bottoms,
+    "readme_tables": main_job_tables,
 }
 
 
