@@ -33,5 +33,7 @@ def test_a_number_edited_in_a_generated_table_is_caught(tmp_path):
 def test_the_default_objective_is_the_one_the_measure_study_chooses():
     record = doc_tables._record()
     runs = scene_runs(record, *doc_tables.STUDY_SCENES[0], doc_tables.VELOCITY)
-    objective, why = chosen_objective(paper_match(measure_table(runs)))
-    assert load_config(ROOT / "config/config.yaml")["analysis"]["objective"] == objective, why
+    config = load_config(ROOT / "config/config.yaml")
+    match = paper_match(measure_table(runs), config["paper_claims"]["same_bound"])
+    objective, why = chosen_objective(match)
+    assert config["analysis"]["objective"] == objective, why

@@ -92,12 +92,13 @@ def measure_study() -> str:
 def measure_choice() -> str:
     """Which packing fraction meets the paper's numbers, and the objective it chooses."""
     runs = scene_runs(_record(), *STUDY_SCENES[0], VELOCITY)
-    match = paper_match(measure_table(runs))
+    bound = load_config(ROOT / "config/config.yaml")["paper_claims"]["same_bound"]
+    match = paper_match(measure_table(runs), bound)
     rows = [
         [
             m["measure"],
-            _holds(m, "edge"),
-            _holds(m, "optimum"),
+            _verdict(m, "edge"),
+            _verdict(m, "optimum"),
             f"{_f(m['range_lo'])}-{_f(m['range_hi'])}",
             _f(m["largest_sd"]),
         ]
@@ -105,8 +106,8 @@ def measure_choice() -> str:
     ]
     header = [
         "measure (24 D rough)",
-        "straight edge minus 0.40: holds it?",
-        "optimum minus 0.58: holds it?",
+        "straight edge minus 0.40",
+        "optimum minus 0.58",
         "range of the blades' means (Fig. 6: 0.40-0.58)",
         "largest sd over beds",
     ]
@@ -114,10 +115,11 @@ def measure_choice() -> str:
     return _markdown(header, rows) + f"\nChosen: `{objective}`, because {why}.\n"
 
 
-def _holds(m: pd.Series, name: str) -> str:
-    if not isinstance(m[f"{name}_holds_paper"], bool | np.bool_):
+def _verdict(m: pd.Series, name: str) -> str:
+    if m[f"{name}_verdict"] == "not run":
         return "not run"
-    return f"{m[f'{name}_minus_paper']:+.3f}: {'yes' if m[f'{name}_holds_paper'] else 'no'}"
+    d, half = m[f"{name}_minus_paper"], m[f"{name}_ci95"]
+    return f"{d:+.3f} [{d - half:+.3f}, {d + half:+.3f}]: {m[f'{name}_verdict']}"
 
 
 def footprint() -> str:

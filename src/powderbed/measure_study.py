@@ -81,11 +81,13 @@ def measure_table(runs: pd.DataFrame, measures=MEASURES) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def paper_match(table: pd.DataFrame) -> pd.DataFrame:
-    """A row per packing fraction of `table` (measure_table): whether the
-    straight edge's 95 % interval holds the paper's 0.40, the optimum's its
-    0.58, and the range of the blades' means against Fig. 6's 0.40-0.58;
-    and the largest bed-to-bed spread of any blade."""
+def paper_match(table: pd.DataFrame, bound: float) -> pd.DataFrame:
+    """A row per packing fraction of `table` (measure_table): the straight
+    edge's mean minus the paper's 0.40 and the optimum's minus its 0.58,
+    each with its verdict: `agrees` where the 95 % interval lies within
+    +/- `bound` of the paper's number, `differs` where it excludes it, else
+    `not resolved` (`not run` without an interval); the range of the
+    blades' means against Fig. 6's 0.40-0.58; the largest bed-to-bed spread."""
     optimum = blade_name(OPTIMUM)
     rows = []
     for measure, of in table[table["measure"].isin(FRACTIONS)].groupby("measure", sort=False):
@@ -95,12 +97,18 @@ def paper_match(table: pd.DataFrame) -> pd.DataFrame:
             ("edge", "straight edge", PAPER_STRAIGHT_EDGE_PHI),
             ("optimum", optimum, PAPER_OPTIMUM_PHI),
         ):
+            verdict, d, half = "not run", np.nan, np.nan
             if blade in by.index and np.isfinite(by.loc[blade, "ci95"]):
                 mean, half = by.loc[blade, ["mean", "ci95"]]
-                row[f"{name}_holds_paper"] = bool(abs(mean - paper) <= half)
-                row[f"{name}_minus_paper"] = mean - paper
-            else:
-                row[f"{name}_holds_paper"] = np.nan
+                d = mean - paper
+                verdict = (
+                    "agrees"
+                    if abs(d) + half <= bound
+                    else "differs"
+                    if abs(d) > half
+                    else "not resolved"
+                )
+            row |= {f"{name}_minus_paper": d, f"{name}_ci95": half, f"{name}_verdict": verdict}
         row["range_lo"], row["range_hi"] = of["mean"].min(), of["mean"].max()
         rows.append(row)
     return pd.DataFrame(rows)
@@ -108,16 +116,15 @@ def paper_match(table: pd.DataFrame) -> pd.DataFrame:
 
 def chosen_objective(match: pd.DataFrame) -> tuple[str, str]:
     """The objective the evidence chooses, and why: the one packing fraction
-    whose intervals hold both of the paper's numbers while every other's
-    misses one; else the deposited packing (DEPOSITED)."""
-    both = match[(match["edge_holds_paper"] == True) & (match["optimum_holds_paper"] == True)]  # noqa: E712
-    if len(both) == 1 and len(match) > 1:
+    that agrees with both of the paper's numbers (paper_match) where no
+    other does; else the deposited packing (DEPOSITED)."""
+    both = match[(match["edge_verdict"] == "agrees") & (match["optimum_verdict"] == "agrees")]
+    if len(both) == 1:
         measure = both["measure"].iloc[0]
-        return measure, f"{measure} alone holds both the paper's 0.40 and its 0.58"
-    holding = ", ".join(both["measure"]) or "none"
+        return measure, f"{measure} alone agrees with both the paper's 0.40 and its 0.58"
     return DEPOSITED, (
-        f"no measure is shown to be the paper's (holding both of its numbers: {holding}): "
-        f"the deposited packing, {DEPOSITED}, is what a machine's user needs"
+        "no measure is shown to be the paper's (none agrees with both of its numbers within "
+        f"the bound): the deposited packing, {DEPOSITED}, is what a machine's user needs"
     )
 
 

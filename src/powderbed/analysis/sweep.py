@@ -28,6 +28,7 @@ and a paired difference counts its pairs.
 
 import math
 import warnings
+from contextlib import contextmanager
 
 import numpy as np
 import pandas as pd
@@ -86,15 +87,20 @@ TARGET_HALF_WIDTH = 0.01
 
 def mean_interval(values) -> dict:
     """Mean, standard error, count and the half-width of the 95 % interval
-    of the mean of `values` (NaNs dropped); no interval (NaN) below two."""
+    of the mean of `values` (NaNs dropped; scipy's one-sample t interval);
+    no interval (NaN) below two."""
     x = np.asarray(values, dtype=float)
     x = x[np.isfinite(x)]
     n = len(x)
     mean = float(x.mean()) if n else math.nan
     if n < 2:
         return {"mean": mean, "se": math.nan, "n": n, "ci95": math.nan}
-    se = float(x.std(ddof=1) / math.sqrt(n))
-    return {"mean": mean, "se": se, "n": n, "ci95": float(stats.t.ppf(QUANTILE, n - 1) * se)}
+    se = float(stats.sem(x))
+    if se == 0:  # identical values: scipy's t is undefined, the interval is the value
+        return {"mean": mean, "se": 0.0, "n": n, "ci95": 0.0}
+    with _near_ties():
+        low, high = stats.ttest_1samp(x, mean).confidence_interval(CONFIDENCE)
+    return {"mean": mean, "se": se, "n": n, "ci95": float(high - low) / 2}
 
 
 # the reason a bed's measure is NaN when its run does not record one
@@ -171,32 +177,48 @@ def beds_to_bound(
 
 def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
     """a - b of two runs' measure, each indexed by seed: paired by bed when
-    they share two beds or more (module docstring), else (or not `paired`)
-    Welch's interval; `lo`, `hi` the 95 % interval (NaN when there is none),
-    `se` and `dof` its standard error and degrees of freedom, `p` the
-    two-sided p-value of no difference, `sd` the spread of the per-bed
-    differences (NaN for Welch's), `pairing` which, `pairs` the beds paired
-    (0 for Welch's)."""
+    they share two beds or more (module docstring; scipy's `ttest_rel`),
+    else (or not `paired`) Welch's interval (`ttest_ind(equal_var=False)`);
+    `lo`, `hi` the 95 % interval (NaN when there is none), `se` and `dof`
+    its standard error and degrees of freedom, `p` the two-sided p-value of
+    no difference, `sd` the spread of the per-bed differences (NaN for
+    Welch's), `pairing` which, `pairs` the beds paired (0 for Welch's)."""
     a, b = a.dropna(), b.dropna()
     shared = a.index.intersection(b.index)
-    sd = math.nan
+    sd, result, tied = math.nan, None, False
     if paired and len(shared) >= 2:
         d = a[shared] - b[shared]
         mean, n, pairing, pairs = float(d.mean()), len(d), "paired by bed", len(d)
         sd = float(d.std(ddof=1))
-        se, dof = sd / math.sqrt(n), n - 1
+        tied = sd == 0
+        if not tied:
+            with _near_ties():
+                result = stats.ttest_rel(a[shared], b[shared])
     else:
         mean = float(a.mean() - b.mean()) if len(a) and len(b) else math.nan
-        se, dof = _welch(a, b)
         n, pairing, pairs = min(len(a), len(b)), "unpaired (Welch)", 0
-    half = float(stats.t.ppf(QUANTILE, dof) * se) if np.isfinite(se) else math.nan
+        if len(a) >= 2 and len(b) >= 2:
+            tied = a.std(ddof=1) == 0 and b.std(ddof=1) == 0
+            if not tied:
+                with _near_ties():
+                    result = stats.ttest_ind(a, b, equal_var=False)
+    lo = hi = se = dof = p = math.nan
+    if result is not None:
+        lo, hi = (float(v) for v in result.confidence_interval(CONFIDENCE))
+        dof, p = float(result.df), float(result.pvalue)
+        se = (hi - lo) / 2 / float(stats.t.ppf(QUANTILE, dof))
+    elif tied:
+        # every bed gives the same: scipy's t is undefined (it warns of
+        # catastrophic cancellation), the interval is the difference itself
+        lo = hi = mean
+        se, dof, p = 0.0, float(n - 1), (0.0 if mean != 0 else 1.0)
     return {
         "difference": mean,
-        "lo": mean - half,
-        "hi": mean + half,
+        "lo": lo,
+        "hi": hi,
         "se": se,
         "dof": dof,
-        "p": _p_value(mean, se, dof),
+        "p": p,
         "sd": sd,
         "n": n,
         "pairs": pairs,
@@ -204,23 +226,13 @@ def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
     }
 
 
-def _welch(a: pd.Series, b: pd.Series) -> tuple[float, float]:
-    """Welch's standard error of a difference of means and its degrees of freedom."""
-    if len(a) < 2 or len(b) < 2:
-        return math.nan, math.nan
-    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
-    if va + vb == 0:
-        return 0.0, float(len(a) + len(b) - 2)
-    dof = (va + vb) ** 2 / (va**2 / (len(a) - 1) + vb**2 / (len(b) - 1))
-    return float(math.sqrt(va + vb)), float(dof)
-
-
-def _p_value(mean: float, se: float, dof: float) -> float:
-    if not (np.isfinite(se) and np.isfinite(mean)):
-        return math.nan
-    if se == 0:
-        return 0.0 if mean != 0 else 1.0
-    return float(2 * stats.t.sf(abs(mean / se), dof))
+@contextmanager
+def _near_ties():
+    """Beds that give nearly the same value: scipy warns that its moments
+    lose precision, yet its interval is the beds' own (a few ulps wide)."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", "Precision loss occurred", RuntimeWarning)
+        yield
 
 
 def holm(p_values) -> np.ndarray:
