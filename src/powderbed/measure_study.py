@@ -25,13 +25,13 @@ from powderbed.claims import OPTIMUM, blade_name
 # the paper's optimum in Fig. 6e, and the range of its 48 blades (Section 3.2)
 PAPER_OPTIMUM_PHI = 0.58
 PAPER_FIG6_RANGE = (0.40, 0.58)
-# the measures compared, each with its footprint twin (`_bed`) where it has one
-MEASURES = ("phi_s", "phi_s_gap", "phi_layer_gap", "layer_mass", "bare_fraction")
+# the measures compared (the layer's, LAYER_MEASURES, have a twin over the
+# whole bed: `_bed`)
+STUDIED = ("phi_s", "phi_s_gap", "phi_layer_gap", "layer_mass", "bare_fraction")
 FRACTIONS = ("phi_s", "phi_s_gap", "phi_layer_gap")
 LAYER_MEASURES = ("phi_s_gap", "phi_layer_gap", "layer_mass", "bare_fraction")
 # what a machine's user needs when no measure is shown to be the paper's
 DEPOSITED = "phi_layer_gap"
-EDGE_N_S = np.inf
 
 
 def _spreader(row) -> str:
@@ -55,7 +55,7 @@ def scene_runs(
     return by_pour(runs)
 
 
-def measure_table(runs: pd.DataFrame, measures=MEASURES) -> pd.DataFrame:
+def measure_table(runs: pd.DataFrame, measures=STUDIED) -> pd.DataFrame:
     """A row per (measure, blade) of `runs` (one scene): the beds measured,
     the mean, the bed-to-bed standard deviation, the 95 % interval, and the
     blade minus the straight edge paired by bed with its interval."""
