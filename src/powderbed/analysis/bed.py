@@ -1,6 +1,7 @@
 """Bed quality: phi_s over a measurement box and epsilon over the surface."""
 
 import hashlib
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +48,95 @@ def period_x(bed: Bed) -> float | None:
     return float(bed.box[0][1] - bed.box[0][0]) if bed.periodic[0] else None
 
 
+@dataclass
+class RestingLayer:
+    """What a spread bed is measured on: the spheres of the bodies resting on
+    the floor (`spheres`), the rough base's (`base`, empty on the wall), the
+    floor's top the layer's heights count from (m), the bodies counted out
+    (`counts`) and the warnings about them."""
+
+    spheres: pd.DataFrame
+    base: pd.DataFrame
+    floor: float
+    counts: dict
+    warnings: list
+
+
+def resting_layer(
+    bed: Bed,
+    floor: float | None = None,
+    base_type: int | None = None,
+    all_bodies: bool = False,
+    bed_end: float = np.inf,
+) -> RestingLayer:
+    """The bodies resting on the floor (at z = `floor`; by default the lowest
+    sphere's bottom) through a chain of contacts, or every body with
+    `all_bodies`; the base's spheres (atom type `base_type`) apart. Counted
+    out: `n_airborne` (in flight), of them `n_airborne_layer` over the layer
+    (centre short of `bed_end`, y in m), and `n_overflow` (beyond it). A bed
+    where no body rests is refused; warnings where most bodies are airborne
+    or more than IN_FLIGHT_LIMIT of those over the layer are in flight."""
+    everything = bed.spheres
+    if floor is None:
+        floor = float((everything["z"] - everything["radius"]).min())
+    is_base = (
+        everything["type"] == base_type
+        if base_type is not None
+        else pd.Series(False, everything.index)
+    )
+    base_bodies = everything.loc[is_base, "body"].unique()
+    if all_bodies:
+        resting = everything.loc[~is_base, "body"].unique()
+    else:
+        tolerance = CONTACT_GAP * everything["radius"].mean()
+        resting = resting_bodies(everything, period_x(bed), tolerance, floor)
+        resting = resting[~np.isin(resting, base_bodies)]
+    base = everything[is_base]
+    # the layer's heights count from the floor the bed lies on
+    layer_floor = float((base["z"] + base["radius"]).max()) if len(base) else floor
+    everything = everything[~is_base]
+    if len(resting) == 0:
+        raise ValueError(
+            f"no body rests on the floor at z = {floor:g} (none touches it, nor a body that "
+            "does): set the floor (--floor Z) or measure every body (--all-bodies)"
+        )
+    n_bodies_dumped = everything["body"].nunique()
+    warnings = []
+    if len(resting) < 0.5 * n_bodies_dumped:
+        warnings.append(
+            f"{n_bodies_dumped - len(resting)} of {n_bodies_dumped} bodies are airborne (no "
+            f"chain of contacts to the floor at z = {floor:g}) and left out; a packing "
+            "without contacts is measured whole with --all-bodies"
+        )
+    centre_y = everything.groupby("body")["y"].mean()
+    over_layer = centre_y.index[centre_y.to_numpy() <= bed_end]
+    airborne_layer = int((~over_layer.isin(resting)).sum())
+    if airborne_layer > IN_FLIGHT_LIMIT * len(over_layer):
+        warnings.append(
+            f"{airborne_layer} of the {len(over_layer)} bodies over the layer are in flight: "
+            "the layer has not come to rest (lengthen spreading.settle_time)"
+        )
+    return RestingLayer(
+        spheres=everything[everything["body"].isin(resting)],
+        base=base,
+        floor=layer_floor,
+        counts={
+            "n_airborne": int(n_bodies_dumped - len(resting)),
+            "n_airborne_layer": airborne_layer,
+            "n_overflow": int(n_bodies_dumped - len(over_layer)),
+        },
+        warnings=warnings,
+    )
+
+
+def bodies_inside(spheres: pd.DataFrame, box: np.ndarray) -> pd.Index:
+    """The bodies whose every sphere centre lies inside `box` (3 x 2, m)."""
+    xyz = spheres[["x", "y", "z"]].to_numpy()
+    inside = np.all((xyz >= box[:, 0]) & (xyz <= box[:, 1]), axis=1)
+    wholly = pd.Series(inside).groupby(spheres["body"].to_numpy()).all()
+    return wholly.index[wholly.to_numpy()]
+
+
 def analyse_bed(
     bed: Bed,
     footprint: np.ndarray | None = None,
@@ -64,6 +154,7 @@ def analyse_bed(
     density: float | None = None,
     bed_footprint: np.ndarray | None = None,
     diameter: float | None = None,
+    lifted: float | None = None,
 ) -> dict:
     """phi_s of the bodies lying wholly (every sphere centre) inside the
     measurement box, and epsilon (Eq. 11) from `n_samples` surface heights
@@ -110,48 +201,13 @@ def analyse_bed(
     The spheres of atom type `base_type` are a rough base (the bed's floor):
     the bed rests on the wall through them, its bottom cells end at theirs,
     and the layer's height counts from their top; they are not measured.
+
+    Given `lifted` (m), phi_s again over the box with its bottom there
+    (`phi_s_lifted`, `n_bodies_lifted`, `phi_s_lifted_missing`), from the
+    same tessellation.
     """
-    everything = bed.spheres
-    if floor is None:
-        floor = float((everything["z"] - everything["radius"]).min())
-    is_base = (
-        everything["type"] == base_type
-        if base_type is not None
-        else pd.Series(False, everything.index)
-    )
-    base_bodies = everything.loc[is_base, "body"].unique()
-    if all_bodies:
-        resting = everything.loc[~is_base, "body"].unique()
-    else:
-        tolerance = CONTACT_GAP * everything["radius"].mean()
-        resting = resting_bodies(everything, period_x(bed), tolerance, floor)
-        resting = resting[~np.isin(resting, base_bodies)]
-    base = everything[is_base]
-    # the layer's heights count from the floor the bed lies on
-    layer_floor = float((base["z"] + base["radius"]).max()) if len(base) else floor
-    everything = everything[~is_base]
-    if len(resting) == 0:
-        raise ValueError(
-            f"no body rests on the floor at z = {floor:g} (none touches it, nor a body that "
-            "does): set the floor (--floor Z) or measure every body (--all-bodies)"
-        )
-    n_bodies_dumped = everything["body"].nunique()
-    warnings = []
-    if len(resting) < 0.5 * n_bodies_dumped:
-        warnings.append(
-            f"{n_bodies_dumped - len(resting)} of {n_bodies_dumped} bodies are airborne (no "
-            f"chain of contacts to the floor at z = {floor:g}) and left out; a packing "
-            "without contacts is measured whole with --all-bodies"
-        )
-    centre_y = everything.groupby("body")["y"].mean()
-    over_layer = centre_y.index[centre_y.to_numpy() <= bed_end]
-    airborne_layer = int((~over_layer.isin(resting)).sum())
-    if airborne_layer > IN_FLIGHT_LIMIT * len(over_layer):
-        warnings.append(
-            f"{airborne_layer} of the {len(over_layer)} bodies over the layer are in flight: "
-            "the layer has not come to rest (lengthen spreading.settle_time)"
-        )
-    s = everything[everything["body"].isin(resting)]
+    rest = resting_layer(bed, floor, base_type, all_bodies, bed_end)
+    s, base, layer_floor, warnings = rest.spheres, rest.base, rest.floor, rest.warnings
     xyz = s[["x", "y", "z"]].to_numpy()
     r = s["radius"].to_numpy()
     if footprint is None:
@@ -165,7 +221,8 @@ def analyse_bed(
         z_top = h.mean() - (4.0 * r.max() if depth is None else depth)
     box = np.array([*np.asarray(footprint, float), [z_range[0], z_top]])
 
-    # the base's spheres bound the bottom cells; only the bed's are kept
+    # the base's spheres bound the bottom cells; only the bed's are kept: one
+    # tessellation for the box and the lifted box
     cells = laguerre_volumes(
         np.vstack([xyz, base[["x", "y", "z"]].to_numpy()]),
         np.concatenate([r, base["radius"].to_numpy()]),
@@ -173,37 +230,42 @@ def analyse_bed(
         bed.periodic,
         ghost_cutoff=GHOST_RADII * r.max(),
     )[: len(xyz)]
-    inside = np.all((xyz >= box[:, 0]) & (xyz <= box[:, 1]), axis=1)
-    by_body = pd.DataFrame({"body": s["body"], "cell": cells, "inside": inside}).groupby("body")
-    wholly_inside = by_body["inside"].all()
-    chosen = wholly_inside.index[wholly_inside.to_numpy()]
+    cell_of_body = pd.Series(cells).groupby(s["body"].to_numpy()).sum()
     volumes = body_volumes(s, period_x(bed), type_volumes)
     unions = volumes if type_volumes is None else body_volumes(s, period_x(bed), None)
     if mean_volume is None:
         mean_volume = float(volumes.mean())
 
-    no_phi_s = ""
-    if not len(chosen):
+    def no_body(inside: pd.Index, z: np.ndarray) -> str:
         # a layer too thin to hold a body below its surface: NaN, not a crash
-        no_phi_s = (
-            f"no body lies wholly inside the box: z {box[2, 0]:.3g} to {box[2, 1]:.3g} m, "
+        if len(inside):
+            return ""
+        return (
+            f"no body lies wholly inside the box: z {z[0]:.3g} to {z[1]:.3g} m, "
             f"the mean surface at {h.mean():.3g} m"
         )
+
+    def phi(body_volume: pd.Series, bodies: pd.Index) -> float:
+        return solid_fraction(cell_of_body, body_volume.loc[bodies]) if len(bodies) else np.nan
+
+    chosen = bodies_inside(s, box)
+    no_phi_s = no_body(chosen, box[2])
+    if no_phi_s:
         warnings.append(f"phi_s is NaN: {no_phi_s}")
-
-    def phi(body_volume: pd.Series) -> float:
-        return (
-            solid_fraction(by_body["cell"].sum(), body_volume.loc[chosen])
-            if len(chosen)
-            else np.nan
-        )
-
+    lifted_box = {}
+    if lifted is not None:
+        above = bodies_inside(s, np.array([*box[:2], [lifted, box[2, 1]]]))
+        lifted_box = {
+            "phi_s_lifted": phi(volumes, above),
+            "phi_s_lifted_missing": no_body(above, np.array([lifted, box[2, 1]])),
+            "n_bodies_lifted": int(len(above)),
+        }
     by_union = {}
     if type_volumes is not None:
         body_type = s.groupby("body")["type"].first()
         union_of_type = unions.groupby(body_type).mean()
         by_union = {
-            "phi_s_sphere_union": phi(unions),
+            "phi_s_sphere_union": phi(unions, chosen),
             "type_union_volumes": {int(t): float(v) for t, v in union_of_type.items()},
         }
         warnings += volume_warnings(union_of_type, type_volumes, body_type.value_counts())
@@ -229,17 +291,16 @@ def analyse_bed(
         s, base, volumes, footprints, (z_range[0], gap_top), bed.box, bed.periodic
     )
     return {
-        "phi_s": phi(volumes),
+        "phi_s": phi(volumes, chosen),
         # why phi_s (and phi_s_sphere_union) is NaN; empty when measured
         "phi_s_missing": no_phi_s,
+        **lifted_box,
         **layer,
         # the roughness of Eq. 11
         "epsilon": roughness(h, mean_volume),
         "n_bodies": int(len(chosen)),
         "n_bodies_total": int(len(volumes)),  # resting ones
-        "n_airborne": int(n_bodies_dumped - len(resting)),
-        "n_airborne_layer": airborne_layer,
-        "n_overflow": int(n_bodies_dumped - len(over_layer)),
+        **rest.counts,
         # the floor the layer's heights count from (m; `floor` is a scene's name in the tables)
         "floor_height": layer_floor,
         "mean_height": float(h.mean()),
@@ -335,38 +396,23 @@ def measure_spread(
         slip = floor_slip(read_dump(bed_dump), bed, (y[0], y[1]), floor, base)
         slip["bed_digest"] = bed_digest(bed_dump)
 
-    def in_box(bottom: float, **layer) -> dict:
-        return analyse_bed(
-            bed,
-            footprint=np.array([bed.box[0], np.array(box["y"]) * diameter]),
-            z_range=(bottom, None),
-            depth=box["depth_below_surface"] * diameter,
-            n_samples=analysis["height_samples"],
-            type_volumes=run.type_volumes,
-            mean_volume=run.mean_body_volume,
-            floor=0.0,
-            bed_end=pass_end * diameter,
-            base_type=base,
-            **layer,
-        )
-
-    # only its phi_s is kept: without a gap its gap box is not tessellated
-    lifted = in_box(floor + WALL_LAYER * diameter)
     ends = np.array([BED_END_MARGIN, run.inputs["domain.bed_length"] - BED_END_MARGIN])
-    return (
-        slip
-        | in_box(
-            0.0,
-            gap=run.inputs["spreading.gap"] * diameter,
-            density=run.inputs["material.density"],
-            bed_footprint=np.array([bed.box[0], ends * diameter]),
-            diameter=diameter,
-        )
-        | {
-            "phi_s_lifted": lifted["phi_s"],
-            "phi_s_lifted_missing": lifted["phi_s_missing"],
-            "n_bodies_lifted": lifted["n_bodies"],
-        }
+    return slip | analyse_bed(
+        bed,
+        footprint=np.array([bed.box[0], np.array(box["y"]) * diameter]),
+        z_range=(0.0, None),
+        depth=box["depth_below_surface"] * diameter,
+        n_samples=analysis["height_samples"],
+        type_volumes=run.type_volumes,
+        mean_volume=run.mean_body_volume,
+        floor=0.0,
+        gap=run.inputs["spreading.gap"] * diameter,
+        bed_end=pass_end * diameter,
+        base_type=base,
+        density=run.inputs["material.density"],
+        bed_footprint=np.array([bed.box[0], ends * diameter]),
+        diameter=diameter,
+        lifted=floor + WALL_LAYER * diameter,
     )
 
 
