@@ -36,7 +36,7 @@ from powderbed.config import scene
 from powderbed.dem.dump import read_snapshot
 from powderbed.dem.spreading import SpreadPlan
 from powderbed.dem.summaries import BED_DUMP
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_run
 
 EVERY = 25_000  # steps between dumps (0.25 D of blade travel at 0.1 m/s)

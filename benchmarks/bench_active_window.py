@@ -46,7 +46,7 @@ from powderbed.analysis.bed import measure_spread
 from powderbed.analysis.sweep import difference
 from powderbed.config import scene, straight_edge
 from powderbed.dem.spreading import WINDOW_SUMMARY
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_run
 
 N_S5 = {"n_s": 5.0, "a_s": 10.0, "b_s": 10.0}

@@ -16,11 +16,11 @@ from pathlib import Path
 
 from powderbed.config import grain_study_blade, scene
 from powderbed.dem.rainfall import pour_bed
-from powderbed.fidelity import load_config
 from powderbed.grains.grain import msa_report
 from powderbed.grains.molecule import read_molecule, write_molecule
 from powderbed.grains.rods import write_rod_molecules
 from powderbed.grains.sem import reconstruct
+from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_run
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -31,10 +31,10 @@ import pyvista as pv
 import trimesh
 from CLUMP import GenerateClump_Euclidean_3D
 
-from powderbed.fidelity import load_config
 from powderbed.grains.msa import SphereSet, fit_spheres, greedy_cover, union_errors
 from powderbed.grains.sem import reconstruct
 from powderbed.grains.voxels import discretise
+from powderbed.prepare import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 SCALE = 1e-4  # m per unit: grain size

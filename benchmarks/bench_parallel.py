@@ -29,7 +29,7 @@ from workflow_run import run_workflow
 
 from powderbed.config import sweep_table
 from powderbed.dem.rainfall import pour_bed
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_run
 
 ROOT = Path(__file__).resolve().parents[1]

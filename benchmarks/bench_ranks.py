@@ -31,7 +31,7 @@ from powderbed.dem.engine import LAMMPS_LOG, run_lammps
 from powderbed.dem.scene import fmt, write_data_file
 from powderbed.dem.spreading import BedInput, Pass, plan_spread
 from powderbed.dem.summaries import BED_DUMP, BED_RESTART, BED_SUMMARY, BedSummary
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_of
 from powderbed.spreaders.runs import spreading_scene
 

@@ -21,7 +21,7 @@ from powderbed.analysis.rheology import read_stress_series, steady_stress
 from powderbed.config import shear_templates, shear_timestep_of
 from powderbed.dem.scene import Scene
 from powderbed.dem.shear import ShearSettings, shear_flow
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -19,7 +19,7 @@ from pathlib import Path
 
 from workflow_run import run_workflow
 
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_run
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -38,8 +38,8 @@ from powderbed.analysis.bed import measure_spread
 from powderbed.config import scene
 from powderbed.dem.rainfall import pour_bed
 from powderbed.dem.summaries import BED_SUMMARY, BedSummary, RunSummary
-from powderbed.fidelity import load_config
 from powderbed.grains.rods import write_rod_molecules
+from powderbed.prepare import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = (101, 102, 103)

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from powderbed.config import sweep_table
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from powderbed.spreaders.blade import BladeProfile, blade_spheres, geometric_error
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -29,7 +29,7 @@ from powderbed.analysis.bed import analyse_bed, body_volumes
 from powderbed.analysis.voronoi import GHOST_RADII, laguerre_volumes, solid_fraction
 from powderbed.dem.dump import Bed, read_dump
 from powderbed.dem.summaries import BED_DUMP, BED_SUMMARY, BedSummary
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 
 DEPTHS = (0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0)  # D
 CUTS = (5.0, 7.0)  # H, D above the floor (the poured beds are ~10 D thick)

@@ -22,7 +22,7 @@ from pathlib import Path
 
 from powderbed.config import PAPER_BED_LENGTH
 from powderbed.cost import predicted_runs
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 # [D] above the blade's head: its top must clear a head b_s tall over the gap

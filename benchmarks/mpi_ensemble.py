@@ -25,8 +25,8 @@ from powderbed.config import scene
 from powderbed.dem.rainfall import pour_bed
 from powderbed.dem.spreading import RUN_SUMMARY
 from powderbed.dem.summaries import BED_SUMMARY
-from powderbed.fidelity import load_config
 from powderbed.grains.rods import write_rod_molecules
+from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_run
 
 ROOT = Path(__file__).resolve().parents[1]

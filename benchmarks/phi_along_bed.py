@@ -25,8 +25,8 @@ import pandas as pd
 from scipy import stats
 
 from powderbed.analysis.bed import measure_spread
-from powderbed.fidelity import load_config
 from powderbed.finite_size import study_scene
+from powderbed.prepare import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 

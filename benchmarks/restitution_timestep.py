@@ -20,7 +20,7 @@ import numpy as np
 
 from powderbed.dem.collision import pair_restitution, wall_restitution
 from powderbed.dem.contact import contact_model
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 
 CONFIG = load_config(Path(__file__).resolve().parents[1] / "config/config.yaml")
 CONTACT = contact_model(CONFIG["contact"])

@@ -31,7 +31,7 @@ from powderbed.analysis.bed import measure_spread
 from powderbed.config import grain_study_blade, scene, straight_edge
 from powderbed.dem.rainfall import pour_bed
 from powderbed.dem.summaries import BED_SUMMARY
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_run
 from powderbed.spreaders.roller import roller_of
 from powderbed.spreaders.runs import spread_run

@@ -18,7 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from powderbed.cost import predicted_study_runs
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 

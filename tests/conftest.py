@@ -3,7 +3,7 @@ from pathlib import Path
 
 import pytest
 
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
 D = 1.0e-4  # sphere diameter of the paper, m

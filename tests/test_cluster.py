@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from powderbed.cluster import SLURM_KEYS, missing_slurm_settings
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from tests.conftest import ROOT
 from tests.workflow_run import SNAKEMAKE_COMMAND, job_counts, snakemake
 

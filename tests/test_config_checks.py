@@ -8,8 +8,8 @@ import re
 
 import pytest
 
-from powderbed.fidelity import FidelityError, load_config
-from powderbed.prepare import prepare_config
+from powderbed.fidelity import FidelityError
+from powderbed.prepare import load_config, prepare_config
 from tests.conftest import ROOT, TEST_CONFIG
 
 LEVELS = ROOT / "config/fidelity.yaml"
@@ -42,7 +42,8 @@ def edit(config, dotted, value):
 )
 def test_the_default_and_each_overlay_on_it_are_valid_configs(overlay):
     files = [ROOT / "config/config.yaml"] + ([ROOT / overlay] if overlay else [])
-    prepare_config(load_config(*files), LEVELS)
+    # load_config prepares (validates and checks) what it merges
+    load_config(*files)
 
 
 def test_the_raw_test_config_prepares_to_what_the_tests_use():

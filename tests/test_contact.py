@@ -7,7 +7,7 @@ import pytest
 
 from powderbed.dem.collision import add_sphere, collision_scene, pair_restitution, wall_restitution
 from powderbed.dem.contact import MAX_TIMESTEP_FRACTION
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from tests.conftest import RHO, ROOT, D
 
 SPHERE_MASS = RHO * math.pi / 6 * D**3

@@ -157,11 +157,10 @@ def test_the_paper_claims_runs_are_priced_under_the_scene_study_s_folders():
     key); the 200 D optimum travels the bed plus its thickness, so many
     times the straight edge's steps."""
     from powderbed.cost import predicted_claim_runs
-    from powderbed.fidelity import load_config
-    from powderbed.prepare import prepare_config
+    from powderbed.prepare import load_config
 
     root = Path(__file__).resolve().parents[1]
-    config = prepare_config(load_config(root / "config/config.yaml"), root / "config/fidelity.yaml")
+    config = load_config(root / "config/config.yaml")
     runs = predicted_claim_runs(config, {"rods": [BED]}, RATES)
     seeds = config["paper_claims"]["seeds"]
     assert (runs["kind"] == "bed").sum() == len(seeds)

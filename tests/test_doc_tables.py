@@ -7,8 +7,8 @@ import re
 import pytest
 
 from powderbed import doc_tables
-from powderbed.fidelity import load_config
 from powderbed.measure_study import chosen_objective, measure_table, paper_match, scene_runs
+from powderbed.prepare import load_config
 from tests.conftest import ROOT
 
 

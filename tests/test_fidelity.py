@@ -13,9 +13,9 @@ from powderbed.fidelity import (
     FidelityError,
     check_knob_ranges,
     fidelity_levels,
-    load_config,
     resolve_fidelity,
 )
+from powderbed.prepare import load_config
 from tests.conftest import ROOT
 
 DEFAULT = ROOT / "config/config.yaml"

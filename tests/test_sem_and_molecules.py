@@ -12,10 +12,10 @@ from scipy.spatial import ConvexHull
 from powderbed.cli import main
 from powderbed.dem.engine import LammpsError, check_molecule_file
 from powderbed.dem.rainfall import pour_bed
-from powderbed.fidelity import load_config
 from powderbed.grains.grain import MeshError, check_molecule_against_stl, load_mesh, msa_report
 from powderbed.grains.molecule import read_molecule, write_molecule
 from powderbed.grains.sem import ImageError, depth_map, reconstruct, segment, synthetic_sem
+from powderbed.prepare import load_config
 from tests.conftest import RHO, ROOT
 
 

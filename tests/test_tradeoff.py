@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 import trimesh
 
-from powderbed.fidelity import FidelityError, load_config
+from powderbed.fidelity import FidelityError
 from powderbed.grains.grain import sphere_union_vs_stl
 from powderbed.grains.molecule import MassProperties, Template
+from powderbed.prepare import load_config
 from powderbed.tradeoff import (
     REFERENCE,
     bed_of,

@@ -17,8 +17,8 @@ import pytest
 import yaml
 
 from powderbed.analysis.sweep import MEASURES, replicate_stats
-from powderbed.fidelity import load_config
 from powderbed.finite_size import bed_floor
+from powderbed.prepare import load_config
 from tests.conftest import ROOT, TEST_CONFIG
 from tests.test_config_checks import edit
 from tests.workflow_run import (

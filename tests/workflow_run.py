@@ -9,7 +9,7 @@ from pathlib import Path
 import yaml
 
 from powderbed.config import blade_runs
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from tests.conftest import ROOT, TEST_CONFIG
 
 SNAKEMAKE_COMMAND = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]

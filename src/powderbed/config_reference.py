@@ -43,7 +43,7 @@ map, so the test scene keeps two of the six grains):
 {removable}.
 Any other null is refused before any job starts, naming the key, since it
 would silently drop a value the run needs. In Python,
-`powderbed.fidelity.load_config("config/config.yaml", "config/paper.yaml")`
+`powderbed.prepare.load_config("config/config.yaml", "config/paper.yaml")`
 builds the same config.
 
 The schema `src/powderbed/config.schema.yaml` (shipped with the package,

@@ -23,7 +23,6 @@ import pandas as pd
 from powderbed.analysis.sweep import OBJECTIVES
 from powderbed.claims import FLAT_HEIGHT, answer_claims, blade_name, claim_blades, flat_length
 from powderbed.config import straight_edge
-from powderbed.fidelity import load_config
 from powderbed.figures.readme_tables import readme_tables
 from powderbed.finite_size import study_scene
 from powderbed.measure_study import (
@@ -33,7 +32,7 @@ from powderbed.measure_study import (
     paper_match,
     scene_runs,
 )
-from powderbed.prepare import prepare_config
+from powderbed.prepare import load_config
 
 ROOT = Path(__file__).resolve().parents[2]
 RECORD = ROOT / "docs/scene_study/runs.csv"
@@ -135,7 +134,7 @@ def footprint() -> str:
 
 def _claims_scene() -> tuple[dict, float, float]:
     """The default config, its claims' bed length and their box's length (D)."""
-    config = prepare_config(load_config(ROOT / "config/config.yaml"), ROOT / "config/fidelity.yaml")
+    config = load_config(ROOT / "config/config.yaml")
     length = float(config["domain"]["bed_length"])
     box = study_scene(config, length, config["paper_claims"]["floor"])["analysis"]["box"]["y"]
     return config, length, box[1] - box[0]

@@ -138,17 +138,6 @@ def check_knob_ranges(config: dict) -> None:
             check_knob(knob, knob, value)
 
 
-def merge_config(base: dict, update: dict) -> dict:
-    """Snakemake's merge of config files (snakemake.utils.update_config):
-    dicts key by key, anything else (lists too) replaced."""
-    for key, value in update.items():
-        if isinstance(value, dict) and isinstance(base.get(key), dict):
-            merge_config(base[key], value)
-        else:
-            base[key] = copy.deepcopy(value)
-    return base
-
-
 def drop_unset(config: dict) -> dict:
     """Remove every key whose value is null (in place, and returned): an
     overlay removes a key of the config it is merged over by setting it to
@@ -187,15 +176,3 @@ def _entry_schema(node: dict, key) -> dict:
         return node["properties"][key]
     entries = node.get("additionalProperties")
     return entries if isinstance(entries, dict) else {}
-
-
-def load_config(*paths: Path | str, levels: Path | str | None = None) -> dict:
-    """The config Snakemake builds from these files, merged in order (the
-    nulls of an overlay removing the keys the schema marks removable, and
-    refused elsewhere), with its fidelity level of `levels`
-    applied; by default the fidelity.yaml beside the first file."""
-    config: dict = {}
-    for path in paths:
-        merge_config(config, yaml.safe_load(Path(path).read_text()) or {})
-    drop_unset(config)
-    return resolve_fidelity(config, levels or Path(paths[0]).parent / LEVELS_NAME)

@@ -17,7 +17,7 @@ from powderbed.config import (
     straight_edge,
 )
 from powderbed.cost import predicted_core_minutes, walltime_minutes
-from powderbed.fidelity import load_config
+from powderbed.prepare import load_config
 from powderbed.finite_size import (
     STUDY_KEYS,
     bed_floor,
