@@ -37,3 +37,12 @@ def test_the_default_objective_is_the_one_the_measure_study_chooses():
     match = paper_match(measure_table(runs), config["paper_claims"]["same_bound"])
     objective, why = chosen_objective(match)
     assert config["analysis"]["objective"] == objective, why
+
+
+def test_the_readme_is_short_and_its_tables_are_the_main_job_s():
+    """The README's tables are the readme_tables rule's output on the main
+    job's tables recorded in docs/main_job/ (the generated block, checked
+    above); the README itself stays under 150 lines."""
+    text = (ROOT / "README.md").read_text()
+    assert "<!-- generated: readme_tables -->" in text
+    assert len(text.splitlines()) <= 150
