@@ -195,6 +195,26 @@ def main_job_tables() -> str:
     return readme_tables(summary, spreading)
 
 
+def floor_lift() -> str:
+    """The 24 D beds 101-103 as first poured (the record's runs without a
+    pour digest) on the smooth wall and the rough base, the blades run on
+    both: each bed's phi_s with the box from the floor and from 1 D above it
+    (`phi_s_lifted`)."""
+    first = {}
+    for floor in ("smooth", "rough"):
+        runs = scene_runs(_record(), 24.0, floor, VELOCITY, seeds=[101, 102, 103])
+        first[floor] = runs[~runs["seed"].astype(str).str.contains("/")].sort_values("seed")
+    both = sorted(set(first["smooth"]["blade"]) & set(first["rough"]["blade"]), reverse=True)
+    rows = [
+        [floor, blade] + [" / ".join(f"{v:.3f}" for v in of[m]) for m in ("phi_s", "phi_s_lifted")]
+        for floor in first
+        for blade in both
+        for of in [first[floor][first[floor]["blade"] == blade]]
+    ]
+    header = ["floor", "blade", "phi_s, box from the floor", "phi_s, box from 1 D above it"]
+    return _markdown(header, rows)
+
+
 TABLES = {
     "measure_study": measure_study,
     "measure_choice": measure_choice,
@@ -202,6 +222,7 @@ TABLES = {
     "paper_claims": paper_claims,
     "blade_bottoms": blade_bottoms,
     "readme_tables": main_job_tables,
+    "floor_lift": floor_lift,
 }
 
 
