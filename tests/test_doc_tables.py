@@ -20,10 +20,11 @@ def test_every_generated_table_of_the_docs_is_what_the_record_gives(doc):
 
 def test_a_number_edited_in_a_generated_table_is_caught(tmp_path):
     text = (ROOT / "docs/results.md").read_text()
-    block = doc_tables.BLOCK.search(text)
+    interval = re.compile(r"\[[+-]0\.(\d)")
+    block = next(b for b in doc_tables.BLOCK.finditer(text) if interval.search(b[3]))
     body = block[3]
     # the first interval's first digit after the point, changed
-    at = re.search(r"\[[+-]0\.(\d)", body).start(1)
+    at = interval.search(body).start(1)
     edited = body[:at] + str((int(body[at]) + 1) % 10) + body[at + 1 :]
     doc = tmp_path / "results.md"
     doc.write_text(text.replace(body, edited))
