@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from powderbed.analysis.sweep import OBJECTIVES
+from powderbed.analysis.sweep import OBJECTIVES, difference, mean_interval
 from powderbed.claims import FLAT_HEIGHT, answer_claims, blade_name, claim_blades, flat_length
 from powderbed.config import straight_edge
 from powderbed.figures.readme_tables import readme_tables
@@ -195,15 +195,56 @@ def main_job_tables() -> str:
     return readme_tables(summary, spreading)
 
 
+def _first_pours(floor: str) -> pd.DataFrame:
+    """The 24 D beds 101-103 of `floor` as first poured: the record's runs
+    without a pour digest."""
+    runs = scene_runs(_record(), 24.0, floor, VELOCITY, seeds=[101, 102, 103])
+    return runs[~runs["seed"].astype(str).str.contains("/")].sort_values("seed")
+
+
+def default_floors() -> str:
+    """The default bed on the smooth wall and the rough base, first pours:
+    each blade's phi_s, its paired difference to the straight edge, epsilon,
+    the layer's solid height, the floor slip, the bodies in the box and the
+    core-seconds of a run (LAMMPS's wall time times its ranks)."""
+    rows = []
+    for floor in ("smooth", "rough"):
+        runs = _first_pours(floor)
+        runs = runs[np.isinf(runs["n_s"]) | (runs["a_s"] == 10.0)]
+        edge = runs[np.isinf(runs["n_s"])].set_index("seed")
+        for blade, of in sorted(runs.groupby("blade"), key=lambda g: g[0] != "straight edge"):
+            d = of["material.sphere_diameter"].iloc[0]
+            phi, eps = mean_interval(of["phi_s"]), mean_interval(of["epsilon"])
+            slip = mean_interval(of["floor_slip"] / d)
+            vs = (
+                difference(of.set_index("seed")["phi_s"], edge["phi_s"])
+                if blade != "straight edge"
+                else {"difference": np.nan, "lo": np.nan, "hi": np.nan}
+            )
+            rows.append(
+                [
+                    floor,
+                    blade,
+                    f"{phi['mean']:.3f} +/- {phi['ci95']:.3f}",
+                    _interval(vs["difference"], vs["lo"], vs["hi"]),
+                    f"{eps['mean']:.3f} +/- {eps['ci95']:.3f}",
+                    f"{(of['layer_solid_height'] / d).mean():.2f} D",
+                    f"{slip['mean']:+.2f} +/- {slip['ci95']:.2f} D",
+                    f"{of['n_bodies'].mean():.0f}",
+                    f"{(of['wall_seconds'] * of['ranks']).mean():.0f}",
+                ]
+            )
+    header = ["floor", "blade", "phi_s (box)", "phi_s - straight edge (paired)", "epsilon"]
+    header += ["layer solid height", "floor_slip", "bodies in the box", "core-s a run"]
+    return _markdown(header, rows)
+
+
 def floor_lift() -> str:
     """The 24 D beds 101-103 as first poured (the record's runs without a
     pour digest) on the smooth wall and the rough base, the blades run on
     both: each bed's phi_s with the box from the floor and from 1 D above it
     (`phi_s_lifted`)."""
-    first = {}
-    for floor in ("smooth", "rough"):
-        runs = scene_runs(_record(), 24.0, floor, VELOCITY, seeds=[101, 102, 103])
-        first[floor] = runs[~runs["seed"].astype(str).str.contains("/")].sort_values("seed")
+    first = {floor: _first_pours(floor) for floor in ("smooth", "rough")}
     both = sorted(set(first["smooth"]["blade"]) & set(first["rough"]["blade"]), reverse=True)
     rows = [
         [floor, blade] + [" / ".join(f"{v:.3f}" for v in of[m]) for m in ("phi_s", "phi_s_lifted")]
@@ -223,6 +264,7 @@ TABLES = {
     "blade_bottoms": blade_bottoms,
     "readme_tables": main_job_tables,
     "floor_lift": floor_lift,
+    "default_floors": default_floors,
 }
 
 
