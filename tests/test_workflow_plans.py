@@ -17,6 +17,8 @@ import pytest
 import yaml
 
 from powderbed.analysis.sweep import MEASURES, replicate_stats
+from powderbed.claims import claim_blades
+from powderbed.config import straight_edge
 from powderbed.finite_size import bed_floor
 from powderbed.prepare import load_config
 from tests.conftest import ROOT, TEST_CONFIG
@@ -673,3 +675,57 @@ def test_a_one_blade_sweep_still_gives_every_table_and_figure(tmp_path):
     assert best["straight_edge"]["difference"]["ci95"][0] > 0
     tables = (tmp_path / targets[3]).read_text()
     assert "roller" in tables and "inf" not in tables.split("roller")[-1]
+
+
+def test_the_paper_claims_table_comes_from_the_runs_alone(tmp_path):
+    """Synthetic analysed runs in every folder the default's claims plan:
+    each wider blade 0.03 above the narrower on every bed (the beds' own
+    spread 0.02), so claim 1 is supported; the rest as the paper has it but
+    claim 2, whose narrow blade lies 0.03 below the wide one: contradicted.
+    The rule writes both tables, its verdicts paired by pour."""
+    default = load_config(ROOT / "config/config.yaml")
+    claims = default["paper_claims"]
+    rng = np.random.default_rng(9)
+    objective = default["analysis"]["objective"]
+
+    def value(n_s: float, a_s: float) -> float:
+        if np.isinf(n_s):
+            return 0.40
+        return (
+            0.40 + 0.02 * {0.5: 0, 1.0: 1, 2.0: 2, 5.0: 3}[n_s] + 0.03 * np.log(a_s / 5) / np.log(5)
+        )
+
+    blades = claim_blades(claims["claims"], straight_edge(default), claims["velocity"])
+    for seed in claims["seeds"]:
+        bed = 0.02 * rng.standard_normal()
+        for b in blades.itertuples():
+            folder = tmp_path / (
+                f"results/finite_size/rods/L24.0/{claims['floor']}/seed{seed}/blade/"
+                f"n_s~{b.n_s}/a_s~{b.a_s}/b_s~{b.b_s}/velocity~{b.velocity}"
+            )
+            folder.mkdir(parents=True)
+            phi = value(b.n_s, b.a_s) + bed + 0.001 * rng.standard_normal()
+            metrics = {
+                "seed": seed,
+                "bed_digest": f"pour{seed}",
+                "n_s": b.n_s,
+                "a_s": b.a_s,
+                "b_s": b.b_s,
+                "velocity": b.velocity,
+                objective: phi,
+                "phi_s": 0.58 + 0.002 * rng.standard_normal(),
+            }
+            (folder / "metrics.json").write_text(json.dumps(metrics))
+    out = ["results/tables/paper_claims.csv", "results/tables/paper_claims_contrasts.csv"]
+    proc = snakemake(
+        tmp_path, default, "--cores", "1", *out, "--allowed-rules", "paper_claims_table"
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    table = pd.read_csv(tmp_path / out[0]).set_index("claim")
+    assert table.loc["1", "verdict"] == "supported"
+    assert table.loc["2", "verdict"] == "contradicted"
+    assert table.loc["3", "verdict"] == "supported"
+    assert table.loc["5a", "verdict"] == "supported"
+    contrasts = pd.read_csv(tmp_path / out[1])
+    assert len(contrasts) == 4 + 1 + 3 + 1 + 2
+    assert (contrasts.loc[contrasts["pairs"] > 0, "pairs"] == 3).all()
