@@ -23,7 +23,7 @@ import pandas as pd
 from powderbed.analysis.sweep import OBJECTIVES, difference, mean_interval
 from powderbed.claims import FLAT_HEIGHT, answer_claims, blade_name, claim_blades, flat_length
 from powderbed.config import straight_edge
-from powderbed.figures.readme_tables import readme_tables
+from powderbed.figures.readme_tables import markdown_table, readme_tables
 from powderbed.finite_size import study_scene
 from powderbed.measure_study import (
     chosen_objective,
@@ -55,11 +55,6 @@ def _interval(d: float, lo: float, hi: float) -> str:
     return f"{d:+.3f} [{lo:+.3f}, {hi:+.3f}]" if np.isfinite(lo) else f"{d:+.3f}"
 
 
-def _markdown(header: list[str], rows: list[list[str]]) -> str:
-    lines = [header, ["---"] * len(header), *rows]
-    return "\n".join(f"| {' | '.join(line)} |" for line in lines) + "\n"
-
-
 def _record() -> pd.DataFrame:
     return pd.read_csv(RECORD, dtype={"commit": str, "recorded": str, "warnings": str})
 
@@ -85,7 +80,7 @@ def measure_study() -> str:
                 ]
             )
     header = ["scene", "measure", "blade", "beds", "mean +/- 95 %", "sd over beds"]
-    return _markdown(header + ["minus the straight edge (paired by bed)"], rows)
+    return markdown_table(header + ["minus the straight edge (paired by bed)"], rows)
 
 
 def measure_choice() -> str:
@@ -111,7 +106,7 @@ def measure_choice() -> str:
         "largest sd over beds",
     ]
     objective, why = chosen_objective(match)
-    return _markdown(header, rows) + f"\nChosen: `{objective}`, because {why}.\n"
+    return markdown_table(header, rows) + f"\nChosen: `{objective}`, because {why}.\n"
 
 
 def _verdict(m: pd.Series, name: str) -> str:
@@ -129,7 +124,7 @@ def footprint() -> str:
         for _, r in footprint_table(runs).iterrows()
     ]
     header = ["measure (24 D rough)", "blades pooled", "sd, box's y", "sd, bed less 2 D a side"]
-    return _markdown(header + ["ratio"], rows)
+    return markdown_table(header + ["ratio"], rows)
 
 
 def _claims_scene() -> tuple[dict, float, float]:
@@ -160,7 +155,9 @@ def blade_bottoms() -> str:
         "thickness (2 a_s)",
         f"bottom (within {FLAT_HEIGHT:g} D of its lowest point)",
     ]
-    return _markdown(header + [f"bottom / the box's {box:g} D (of the {length:g} D bed)"], rows)
+    return markdown_table(
+        header + [f"bottom / the box's {box:g} D (of the {length:g} D bed)"], rows
+    )
 
 
 def paper_claims() -> str:
@@ -183,7 +180,7 @@ def paper_claims() -> str:
     ]
     measure = OBJECTIVES[config["analysis"]["objective"]]
     header = ["claim", "figure", "the paper says", f"on {measure} (95 %, paired by bed)"]
-    return _markdown(header + ["verdict"], rows)
+    return markdown_table(header + ["verdict"], rows)
 
 
 def main_job_tables() -> str:
@@ -236,7 +233,7 @@ def default_floors() -> str:
             )
     header = ["floor", "blade", "phi_s (box)", "phi_s - straight edge (paired)", "epsilon"]
     header += ["layer solid height", "floor_slip", "bodies in the box", "core-s a run"]
-    return _markdown(header, rows)
+    return markdown_table(header, rows)
 
 
 def floor_lift() -> str:
@@ -253,7 +250,7 @@ def floor_lift() -> str:
         for of in [first[floor][first[floor]["blade"] == blade]]
     ]
     header = ["floor", "blade", "phi_s, box from the floor", "phi_s, box from 1 D above it"]
-    return _markdown(header, rows)
+    return markdown_table(header, rows)
 
 
 TABLES = {

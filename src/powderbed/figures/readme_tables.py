@@ -24,7 +24,7 @@ def _interval(d: float, lo: float, hi: float, pairing: str) -> str:
     return f"{d:+.3f} [{bounds}]" + ("" if pairing == "paired by bed" else " (Welch)")
 
 
-def _markdown(header: list[str], rows: list[list[str]]) -> str:
+def markdown_table(header: list[str], rows: list[list[str]]) -> str:
     lines = [header, ["---"] * len(header), *rows]
     return "\n".join(f"| {' | '.join(line)} |" for line in lines) + "\n"
 
@@ -71,7 +71,7 @@ def rod_sweep_table(summary: pd.DataFrame) -> str:
         "beds measured / run",
         "beds for +/- 0.01",
     ]
-    return _markdown(header, rows)
+    return markdown_table(header, rows)
 
 
 def grain_study_table(spreading: pd.DataFrame, objective: str) -> str:
@@ -104,7 +104,7 @@ def grain_study_table(spreading: pd.DataFrame, objective: str) -> str:
         if measure != "epsilon":
             header.append(f"{measure}: blade - roller (paired)")
     header.append("beds measured (blade / roller)")
-    return _markdown(header, rows)
+    return markdown_table(header, rows)
 
 
 def readme_tables(summary: pd.DataFrame, spreading: pd.DataFrame) -> str:
