@@ -4,10 +4,9 @@
 # scripts on grain beds of each of `finite_size.grains.lengths` and `.floors`.
 
 
-rule finite_size_bed:
-    """A bed of a mix, length and floor."""
-    input:
-        unpack(bed_inputs),
+# A bed of a mix, length and floor: the main job's rule on the scene's
+# domain and bed.
+use rule rainfall_bed as finite_size_bed with:
     output:
         restart=f"{FINITE_SIZE_RUN}/bed.restart",
         rigid=f"{FINITE_SIZE_RUN}/bed.restart.rigid",
@@ -16,31 +15,21 @@ rule finite_size_bed:
     log:
         lammps=f"{FINITE_SIZE_RUN}/log.lammps",
         rule="results/logs/finite_size_bed/{mix}/L{length}_{floor}_seed{seed}.log",
-    # before other jobs: every spreading run waits on a bed, and Snakemake
-    # otherwise picks the jobs with the larger inputs first (the runs)
-    priority: 1
-    conda:
-        "../envs/powderbed.yaml"
-    threads: config["run"]["ranks_bed"]
+    benchmark:
+        "results/benchmarks/finite_size_bed/{mix}/L{length}_{floor}_seed{seed}.tsv"
     resources:
         tasks=config["run"]["ranks_bed"],
         mpi=MPI_LAUNCHER,
         runtime=predicted_runtime(FINITE_SIZE_RUN, 720),
     params:
-        code=code("rainfall_bed"),
-        fractions=bed_fractions,
-        material=config["material"],
-        contact=config["contact"],
         domain=finite_size_scene("domain"),
         bed=finite_size_scene("bed"),
-        checkpoint_steps=config["run"]["checkpoint_steps"],
-    script:
-        "../scripts/rainfall_bed.py"
 
 
-rule finite_size_spread:
-    """One blade of the study on a mix's, length's and floor's bed (a dam's
-    on the smooth floor's: the same pour)."""
+# One blade of the study on a mix's, length's and floor's bed (a dam's on the
+# smooth floor's: the same pour): the main job's rule on the scene, with the
+# study's blade and its frames.
+use rule spread_blade as finite_size_spread with:
     input:
         restart=finite_size_bed("bed.restart"),
         rigid=finite_size_bed("bed.restart.rigid"),
@@ -53,31 +42,22 @@ rule finite_size_spread:
     log:
         lammps=f"{FINITE_SIZE_BLADE}/log.lammps",
         rule=f"results/logs/finite_size_spread/{FINITE_SIZE_BLADE.removeprefix('results/finite_size/')}.log",
-    conda:
-        "../envs/powderbed.yaml"
-    threads: config["run"]["ranks_spreading"]
+    benchmark:
+        f"results/benchmarks/finite_size_spread/{FINITE_SIZE_BLADE.removeprefix('results/finite_size/')}.tsv"
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
         runtime=predicted_runtime(FINITE_SIZE_BLADE, 2880),
     params:
-        code=code("spread_blade"),
-        material=config["material"],
-        contact=config["contact"],
         domain=finite_size_scene("domain"),
         spreading=finite_size_scene("spreading"),
         blade=lambda w: study_blade_settings(config, w.mix),
-        run={**RUN_SETTINGS, "snapshots": config["finite_size"]["frames"]},
+        run=STUDY_RUN_SETTINGS,
         active_window=active_window(finite_size_scene("analysis")),
-        row=lambda w: {
-            k: float(getattr(w, k)) for k in ("n_s", "a_s", "b_s", "velocity")
-        },
-    script:
-        "../scripts/spread_blade.py"
 
 
-rule finite_size_roll:
-    """The roller of the grain study on a length's and floor's grain bed."""
+# The roller of the grain study on a length's and floor's grain bed.
+use rule spread_roller as finite_size_roll with:
     input:
         restart=finite_size_bed("bed.restart"),
         rigid=finite_size_bed("bed.restart.rigid"),
@@ -90,29 +70,22 @@ rule finite_size_roll:
     log:
         lammps=f"{FINITE_SIZE_ROLLER}/log.lammps",
         rule=f"results/logs/finite_size_roll/{FINITE_SIZE_ROLLER.removeprefix('results/finite_size/')}.log",
-    conda:
-        "../envs/powderbed.yaml"
-    threads: config["run"]["ranks_spreading"]
+    benchmark:
+        f"results/benchmarks/finite_size_roll/{FINITE_SIZE_ROLLER.removeprefix('results/finite_size/')}.tsv"
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
         runtime=predicted_runtime(FINITE_SIZE_ROLLER, 2880),
     params:
-        code=code("spread_roller"),
-        material=config["material"],
-        contact=config["contact"],
         domain=finite_size_scene("domain"),
         spreading=finite_size_scene("spreading"),
-        roller=config["roller"],
-        run={**RUN_SETTINGS, "snapshots": config["finite_size"]["frames"]},
+        run=STUDY_RUN_SETTINGS,
         active_window=active_window(finite_size_scene("analysis")),
-    script:
-        "../scripts/spread_roller.py"
 
 
-rule finite_size_analyse:
-    """phi_s, epsilon, the layer packing, the floor slip and the heap (on the
-    run's frames) of one run, in its scene's box."""
+# One run's measures in its scene's box, the floor slip against its bed and
+# the heap on its frames.
+use rule analyse_run as finite_size_analyse with:
     input:
         dump=f"{FINITE_SIZE_RUN}/{{run}}/final.dump",
         summary=f"{FINITE_SIZE_RUN}/{{run}}/run.json",
@@ -124,11 +97,7 @@ rule finite_size_analyse:
         f"results/logs/finite_size_analyse/{FINITE_SIZE_RUN.removeprefix('results/finite_size/')}/{{run}}.log",
     wildcard_constraints:
         run=r"(blade|roller)/.+",
-    conda:
-        "../envs/powderbed.yaml"
     params:
-        code=code("analyse_run"),
-        diameter=config["material"]["sphere_diameter"],
         analysis=finite_size_scene("analysis"),
         labels=lambda w: {
             "mix": w.mix,
@@ -137,8 +106,6 @@ rule finite_size_analyse:
             "bed_floor": bed_floor(config, float(w.length), w.floor, w.mix),
             "seed": int(w.seed),
         },
-    script:
-        "../scripts/analyse_run.py"
 
 
 rule finite_size_table:

@@ -1,6 +1,7 @@
-rule tradeoff_bed:
-    """The bed of a setting that changes it (timestep, domain, settling), on
-    as many ranks as a run: the costs of beds and runs compare as core-seconds."""
+# The bed of a setting that changes it (timestep, domain, settling): the
+# main job's rule on the setting's config, on as many ranks as a run, so that
+# the costs of beds and runs compare as core-seconds.
+use rule rainfall_bed as tradeoff_bed with:
     input:
         templates=rod_template_files(),
         stls=[],
@@ -12,28 +13,22 @@ rule tradeoff_bed:
     log:
         lammps=f"{TRADEOFF_RUN}/log.lammps",
         rule="results/logs/tradeoff_bed/{setting}_seed{seed}.log",
-    # before other jobs, as the main job's beds (rainfall_bed)
-    priority: 1
-    conda:
-        "../envs/powderbed.yaml"
+    benchmark:
+        "results/benchmarks/tradeoff_bed/{setting}_seed{seed}.tsv"
     threads: config["run"]["ranks_spreading"]
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
+        runtime=predicted_runtime(TRADEOFF_RUN, 720),
     params:
-        code=code("rainfall_bed"),
         fractions=config["rods"]["fractions"],
-        material=config["material"],
         contact=tradeoff_scene("contact"),
         domain=tradeoff_scene("domain"),
         bed=lambda w: scene(setting_config(config, w.setting), "rods", w.seed)["bed"],
-        checkpoint_steps=config["run"]["checkpoint_steps"],
-    script:
-        "../scripts/rainfall_bed.py"
 
 
-rule tradeoff_spread:
-    """The reference blade run on a setting's bed, with its blade."""
+# The reference blade run on a setting's bed, with its blade.
+use rule spread_blade as tradeoff_spread with:
     input:
         unpack(tradeoff_bed),
     output:
@@ -42,15 +37,13 @@ rule tradeoff_spread:
     log:
         lammps=f"{TRADEOFF_RUN}/run/log.lammps",
         rule="results/logs/tradeoff_spread/{setting}_seed{seed}.log",
-    conda:
-        "../envs/powderbed.yaml"
-    threads: config["run"]["ranks_spreading"]
+    benchmark:
+        "results/benchmarks/tradeoff_spread/{setting}_seed{seed}.tsv"
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
+        runtime=predicted_runtime(f"{TRADEOFF_RUN}/run", 2880),
     params:
-        code=code("spread_blade"),
-        material=config["material"],
         contact=tradeoff_scene("contact"),
         domain=tradeoff_scene("domain"),
         spreading=config["spreading"],
@@ -58,28 +51,20 @@ rule tradeoff_spread:
         run=RUN_SETTINGS,
         active_window=active_window(tradeoff_scene("analysis")),
         row=TRADEOFF["case"],
-    script:
-        "../scripts/spread_blade.py"
 
 
-rule tradeoff_analyse:
-    """phi_s and epsilon of a setting's run (or of the reference run, in a
-    setting's measurement box)."""
+# phi_s and epsilon of a setting's run (or of the reference run, in a
+# setting's measurement box).
+use rule analyse_run as tradeoff_analyse with:
     input:
         unpack(tradeoff_spread),
     output:
         f"{TRADEOFF_RUN}/metrics.json",
     log:
         "results/logs/tradeoff_analyse/{setting}_seed{seed}.log",
-    conda:
-        "../envs/powderbed.yaml"
     params:
-        code=code("analyse_run"),
-        diameter=config["material"]["sphere_diameter"],
         analysis=tradeoff_scene("analysis"),
         labels=lambda w: {"setting": w.setting, "seed": int(w.seed)},
-    script:
-        "../scripts/analyse_run.py"
 
 
 rule tradeoff_msa:
