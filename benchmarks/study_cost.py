@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from powderbed import catalogue
 from powderbed.cost import predicted_study_runs
 from powderbed.prepare import load_config
 
@@ -37,13 +38,22 @@ def main() -> None:
     config["finite_size"]["velocities"] = sorted(record["velocity"].unique(), reverse=True)
     predicted = predicted_study_runs(config, measured["beds"], measured["rates"])
     predicted["predicted_s"] = predicted["core_hours"] * 3600
-    # each run's folder under results/finite_size/, as predicted_study_runs names it
+    # each run's folder, as the rules and the cost model name it
     folder = [
-        f"rods/L{r.bed_length}/{r.floor}/seed{r.seed}/blade/n_s~{r.n_s}/a_s~{r.a_s}/b_s~{r.b_s}"
-        f"/velocity~{r.velocity}"
+        catalogue.folder(
+            "finite_size_spread",
+            mix="rods",
+            length=r.bed_length,
+            floor=r.floor,
+            seed=r.seed,
+            n_s=r.n_s,
+            a_s=r.a_s,
+            b_s=r.b_s,
+            velocity=r.velocity,
+        )
         for r in record.itertuples()
     ]
-    runs = record.assign(run=folder).merge(predicted, on="run", suffixes=("", "_predicted"))
+    runs = record.assign(folder=folder).merge(predicted, on="folder", suffixes=("", "_predicted"))
     runs["measured_s"] = runs["wall_seconds"] * runs["ranks"]
     runs["ratio"] = runs["measured_s"] / runs["predicted_s"]
     runs["steps_ratio"] = runs["steps"] / runs["steps_predicted"]
@@ -62,7 +72,7 @@ def main() -> None:
     print(summary.round(2).to_string())
     beds = []
     for row in predicted[predicted["kind"] == "bed"].itertuples():
-        path = args.results / "finite_size" / row.run / "bed.json"
+        path = args.results / Path(row.folder).relative_to("results") / "bed.json"
         if path.exists():
             bed = json.loads(path.read_text())
             cost = bed["wall_seconds"] * bed["ranks"]

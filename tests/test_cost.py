@@ -172,3 +172,29 @@ def test_the_paper_claims_runs_are_priced_under_the_scene_study_s_folders():
     measured = {"beds": {"rods": [BED], "grains": [BED]}, "rates": {**RATES, "shear": 1e6}}
     minutes = predicted_core_minutes(config, measured)
     assert all(f"results/finite_size/{run}" in minutes for run in runs["run"])
+
+
+def test_every_predicted_run_is_named_by_the_catalogue_folder_of_its_rule():
+    """The cost model's folders are those the rules write (a walltime is
+    looked up by them): each is its rule's catalogue pattern filled in, the
+    spreader's part of it (its `run_name()`) included."""
+    import re
+
+    from powderbed import catalogue
+    from powderbed.cost import predicted_runs
+
+    measured = {"rods": [BED], "grains": [BED]}
+    rates = {**RATES, "shear": 1e6}
+    runs = pd.concat(
+        [
+            predicted_runs(TEST_CONFIG, measured, rates),
+            predicted_study_runs(TEST_CONFIG, measured, rates),
+        ]
+    )
+    assert set(runs["rule"]) == set(catalogue.FOLDERS) - {"tradeoff_bed", "tradeoff_spread"}
+    for row in runs.itertuples():
+        pattern = re.sub(r"\{(\w+)\}", r"(?P<\1>[^/]+)", catalogue.FOLDERS[row.rule])
+        wildcards = re.fullmatch(pattern, row.folder)
+        assert wildcards is not None, (row.rule, row.folder)
+        assert catalogue.folder(row.rule, **wildcards.groupdict()) == row.folder
+        assert catalogue.relative(row.rule, row.folder) == row.run

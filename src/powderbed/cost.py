@@ -25,6 +25,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from powderbed import catalogue
 from powderbed.claims import claim_blades
 from powderbed.config import (
     blade_runs,
@@ -113,8 +114,9 @@ def _blade(config: dict, s: dict, row: dict, settings: dict | None = None) -> Su
 
 
 class _Runs:
-    """The rows of a prediction: one per run, its core-hours from the
-    throughput of its kind."""
+    """The rows of a prediction: one per run, named by the folder its rule
+    writes (powderbed.catalogue), its core-hours from the throughput of its
+    kind."""
 
     def __init__(self, rates: dict):
         self.rates = rates
@@ -124,7 +126,8 @@ class _Runs:
         self,
         kind: str,
         mix: str | None,
-        run: str,
+        rule: str,
+        folder: str,
         atoms: int,
         steps: float,
         rate_key: str,
@@ -135,7 +138,9 @@ class _Runs:
             {
                 "kind": kind,
                 "mix": mix,
-                "run": run,
+                "run": catalogue.relative(rule, folder),
+                "rule": rule,
+                "folder": folder,
                 "atoms": int(atoms),
                 "steps": int(math.ceil(steps)),
                 "settle_steps": int(math.ceil(settle_steps)),
@@ -145,13 +150,24 @@ class _Runs:
         )
 
     def add_spread(
-        self, config: dict, s: dict, mix: str, run: str, bed: dict, spreader: Spreader, dt: float
+        self,
+        config: dict,
+        s: dict,
+        mix: str,
+        where: str,
+        base: str,
+        bed: dict,
+        spreader: Spreader,
+        dt: float,
     ) -> None:
+        """A spreading run of the main job or a study (`where`, a key of
+        catalogue.SPREADING_RULES) below the folder `base`."""
         pass_steps, settle_steps = _spreader_steps(config, s, spreader, dt)
         self.add(
             f"spread_{spreader.kind}",
             mix,
-            f"{run}/{spreader.run_name()}",
+            catalogue.SPREADING_RULES[where][spreader.kind],
+            f"{base}/{spreader.run_name()}",
             bed["atoms"] + spreader.atom_count(),
             pass_steps + settle_steps,
             f"spread_{mix}_{spreader.kind}",
@@ -164,7 +180,8 @@ class _Runs:
 
 def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
     """One row per run of `config`'s main job (`snakemake all`): kind, mix,
-    run, atoms, steps, core-hours."""
+    run (its folder below its kind's: rods/seed1/blade/...), rule, folder
+    (powderbed.catalogue), atoms, steps, core-hours."""
     runs = _Runs(rates)
     d = config["material"]["sphere_diameter"]
     seeds = {"rods": config["bed"]["seeds"], "grains": config["grain_study"]["seeds"]}
@@ -175,7 +192,8 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
             runs.add(
                 "bed",
                 mix,
-                f"{mix}/seed{seed}",
+                "rainfall_bed",
+                catalogue.folder("rainfall_bed", mix=mix, seed=seed),
                 beds[mix]["atoms"],
                 beds[mix]["steps"],
                 f"bed_{mix}",
@@ -183,7 +201,8 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
     dt = {mix: measured_beds[mix][0]["timestep"] for mix in seeds}
 
     def add_spread(mix: str, seed: int, spreader: Spreader) -> None:
-        runs.add_spread(config, scenes[mix], mix, f"{mix}/seed{seed}", beds[mix], spreader, dt[mix])
+        base = catalogue.MAIN_SPREADING.format(mix=mix, seed=seed)
+        runs.add_spread(config, scenes[mix], mix, "main", base, beds[mix], spreader, dt[mix])
 
     for seed in seeds["rods"]:
         for r in blade_runs(config).itertuples(index=False):
@@ -211,7 +230,8 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
             runs.add(
                 "shear_flow",
                 None,
-                f"phi~{float(phi)}/rate~{float(rate)}",
+                "shear_flow",
+                catalogue.folder("shear_flow", phi=float(phi), rate=float(rate)),
                 len(lattice.positions),
                 steps,
                 "shear",
@@ -241,9 +261,19 @@ def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
                 bed = _bed(config, s, measured)
                 pours = bed_floor(config, float(length), floor, mix) == floor
                 for seed in study["seeds"]:
-                    run = f"{mix}/L{float(length)}/{floor}/seed{seed}"
+                    bed_folder = catalogue.folder(
+                        "finite_size_bed", mix=mix, length=float(length), floor=floor, seed=seed
+                    )
                     if pours:
-                        runs.add("bed", mix, run, bed["atoms"], bed["steps"], f"bed_{mix}")
+                        runs.add(
+                            "bed",
+                            mix,
+                            "finite_size_bed",
+                            bed_folder,
+                            bed["atoms"],
+                            bed["steps"],
+                            f"bed_{mix}",
+                        )
                     spreaders = [_blade(config, s, row, settings) for row in blades]
                     if mix == "grains":
                         gap = s["spreading"]["gap"]
@@ -252,7 +282,9 @@ def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
                             for v in study["velocities"]
                         ]
                     for spreader in spreaders:
-                        runs.add_spread(config, s, mix, run, bed, spreader, measured["timestep"])
+                        runs.add_spread(
+                            config, s, mix, "study", bed_folder, bed, spreader, measured["timestep"]
+                        )
     return runs.table()
 
 
@@ -270,12 +302,16 @@ def predicted_claim_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
     bed = _bed(config, s, measured)
     blades = claim_blades(claims["claims"], straight_edge(config), claims["velocity"])
     for seed in claims["seeds"]:
-        run = f"rods/L{length}/{floor}/seed{seed}"
+        bed_folder = catalogue.folder(
+            "finite_size_bed", mix="rods", length=length, floor=floor, seed=seed
+        )
         if bed_floor(config, length, floor) == floor:
-            runs.add("bed", "rods", run, bed["atoms"], bed["steps"], "bed_rods")
+            runs.add(
+                "bed", "rods", "finite_size_bed", bed_folder, bed["atoms"], bed["steps"], "bed_rods"
+            )
         for row in blades.to_dict("records"):
             blade = _blade(config, s, row, config["blade"])
-            runs.add_spread(config, s, "rods", run, bed, blade, measured["timestep"])
+            runs.add_spread(config, s, "rods", "study", bed_folder, bed, blade, measured["timestep"])
     return runs.table()
 
 
@@ -313,33 +349,22 @@ RUNTIME_SAFETY = 2.0
 RUNTIME_FLOOR = 10
 
 
-def run_folder(kind: str, run: str) -> str:
-    """The results folder of a predicted run (`predicted_runs`' kind and run)."""
-    parent = {"bed": "results/beds", "shear_flow": "results/shear"}.get(kind, "results/spreading")
-    return f"{parent}/{run}"
-
-
 def predicted_core_minutes(config: dict, measured: dict) -> dict[str, float]:
     """Core-minutes of every run of `config`, its main job's, its scene
-    study's and its paper claims', by its results folder, from `measured` (a
-    finished run's `throughputs.json`: rates and beds; a config without the
-    optional sections has only its main job's)."""
-    runs = predicted_runs(config, measured["beds"], measured["rates"])
-    minutes = {
-        run_folder(kind, run): 60.0 * hours
-        for kind, run, hours in zip(runs["kind"], runs["run"], runs["core_hours"])
-    }
-    studies = []
+    study's and its paper claims', by its results folder (the catalogue's),
+    from `measured` (a finished run's `throughputs.json`: rates and beds; a
+    config without the optional sections has only its main job's)."""
+    beds, rates = measured["beds"], measured["rates"]
+    tables = [predicted_runs(config, beds, rates)]
     if config.get("finite_size"):
-        studies.append(predicted_study_runs(config, measured["beds"], measured["rates"]))
+        tables.append(predicted_study_runs(config, beds, rates))
     if config.get("paper_claims"):
-        studies.append(predicted_claim_runs(config, measured["beds"], measured["rates"]))
-    for study in studies:
-        minutes |= {
-            f"results/finite_size/{run}": 60.0 * hours
-            for run, hours in zip(study["run"], study["core_hours"])
-        }
-    return minutes
+        tables.append(predicted_claim_runs(config, beds, rates))
+    return {
+        folder: 60.0 * hours
+        for table in tables
+        for folder, hours in zip(table["folder"], table["core_hours"])
+    }
 
 
 def walltime_minutes(core_minutes: float, ranks: int) -> int:

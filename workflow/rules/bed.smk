@@ -5,12 +5,12 @@ rule rainfall_bed:
     input:
         unpack(bed_inputs),
     output:
-        restart="results/beds/{mix}/seed{seed}/bed.restart",
-        rigid="results/beds/{mix}/seed{seed}/bed.restart.rigid",
-        dump="results/beds/{mix}/seed{seed}/bed.dump",
-        summary="results/beds/{mix}/seed{seed}/bed.json",
+        restart=f"{BED}/bed.restart",
+        rigid=f"{BED}/bed.restart.rigid",
+        dump=f"{BED}/bed.dump",
+        summary=f"{BED}/bed.json",
     log:
-        lammps="results/beds/{mix}/seed{seed}/log.lammps",
+        lammps=f"{BED}/log.lammps",
         rule="results/logs/rainfall_bed/{mix}_seed{seed}.log",
     benchmark:
         "results/benchmarks/rainfall_bed/{mix}_seed{seed}.tsv"
@@ -21,7 +21,7 @@ rule rainfall_bed:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_bed"]
     resources:
-        runtime=predicted_runtime("results/beds/{mix}/seed{seed}", 720),
+        runtime=predicted_runtime("rainfall_bed", 720),
         tasks=config["run"]["ranks_bed"],
         mpi=MPI_LAUNCHER,
     params:
@@ -39,11 +39,11 @@ rule rainfall_bed:
 rule bed_snapshot:
     """A picture of one poured bed, from the side and from above."""
     input:
-        dump="results/beds/{mix}/seed{seed}/bed.dump",
-        summary="results/beds/{mix}/seed{seed}/bed.json",
+        dump=f"{BED}/bed.dump",
+        summary=f"{BED}/bed.json",
     output:
         report(
-            "results/beds/{mix}/seed{seed}/bed.png",
+            f"{BED}/bed.png",
             caption="../report/bed.rst",
             category="Snapshots",
             subcategory="beds",

@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 from snakemake.utils import Paramspace
 
+from powderbed import catalogue
 from powderbed.claims import claim_blades
 from powderbed.config import (
     ConfigError,
@@ -114,6 +115,10 @@ def rod_template_files(wildcards=None):
     return expand("results/templates/rod_Ar{ar}.mol", ar=ROD_RATIOS)
 
 
+# the main job's beds, every run's folder from the run catalogue
+BED = catalogue.FOLDERS["rainfall_bed"]
+MAIN_SPREADING = catalogue.MAIN_SPREADING
+
 GRAINS = list(config["grains"]["sizes"])
 ROD_SEEDS = config["bed"]["seeds"]
 GRAIN_SEEDS = config["grain_study"]["seeds"]
@@ -158,19 +163,37 @@ def scene_of(key):
 
 def spreading_metrics():
     """Every run of the rod sweep and of the grain study."""
-    rods = expand(
-        "results/spreading/rods/seed{seed}/blade/{params}/metrics.json",
-        seed=ROD_SEEDS,
-        params=BLADE_RUNS.instance_patterns,
-    )
-    blade = "n_s~{n_s}/a_s~{a_s}/b_s~{b_s}".format(**GRAIN_BLADE)
-    grains = expand(
-        "results/spreading/grains/seed{seed}/{spreader}/velocity~{velocity}/metrics.json",
-        seed=GRAIN_SEEDS,
-        spreader=[f"blade/{blade}", "roller"],
-        velocity=GRAIN_VELOCITIES,
-    )
-    return rods + grains
+    rods = [
+        catalogue.folder("spread_blade", mix="rods", seed=seed, **row)
+        for seed in ROD_SEEDS
+        for row in BLADE_RUNS.dataframe.to_dict("records")
+    ]
+    grains = [
+        run
+        for seed in GRAIN_SEEDS
+        for velocity in GRAIN_VELOCITIES
+        for run in (
+            catalogue.folder(
+                "spread_blade",
+                mix="grains",
+                seed=seed,
+                **GRAIN_BLADE,
+                velocity=velocity,
+            ),
+            catalogue.folder(
+                "spread_roller", mix="grains", seed=seed, velocity=velocity
+            ),
+        )
+    ]
+    return [f"{run}/metrics.json" for run in rods + grains]
+
+
+def first_bed_blades(name):
+    """The file `name` of each of the sweep's blade runs on the first rod bed."""
+    return [
+        f"{catalogue.folder('spread_blade', mix='rods', seed=ROD_SEEDS[0], **row)}/{name}"
+        for row in BLADE_RUNS.dataframe.to_dict("records")
+    ]
 
 
 def live_run_folders():
@@ -178,9 +201,12 @@ def live_run_folders():
     checkpoints a killed job resumes from; a study's runs by their study's
     folder per setting or scale and seed."""
     folders = [Path(f).parent for f in spreading_metrics()]
-    folders += [Path(f"results/beds/rods/seed{s}") for s in ROD_SEEDS]
-    folders += [Path(f"results/beds/grains/seed{s}") for s in GRAIN_SEEDS]
-    folders += [Path(f"results/shear/{p}") for p in SHEAR_RUNS.instance_patterns]
+    folders += [Path(BED.format(mix="rods", seed=s)) for s in ROD_SEEDS]
+    folders += [Path(BED.format(mix="grains", seed=s)) for s in GRAIN_SEEDS]
+    folders += [
+        Path(catalogue.folder("shear_flow", **row))
+        for row in SHEAR_RUNS.dataframe.to_dict("records")
+    ]
     if TRADEOFF:
         seeds = TRADEOFF["seeds"]
         folders += [
@@ -213,18 +239,19 @@ def _core_minutes(path):
     return predicted_core_minutes(config, json.loads(Path(path).read_text()))
 
 
-def predicted_runtime(folder, fallback):
-    """A resource function: the walltime (minutes) of the job whose results
-    folder is `folder` (a pattern of its wildcards) on its threads (one per
-    MPI rank), by the cost model from a finished run's throughputs
-    (`run.throughputs`); else, or for a run the model does not predict,
-    `fallback`."""
+def predicted_runtime(rule, fallback):
+    """A resource function: the walltime (minutes) of a job of DEM rule
+    `rule` on its threads (one per MPI rank), by the cost model from a
+    finished run's throughputs (`run.throughputs`), looked up under the
+    job's folder in the run catalogue; else, or for a run the model does not
+    predict (the tradeoff's), `fallback`."""
 
     def runtime(wildcards, threads, attempt):
         path = config["run"].get("throughputs")
         if not path:
             return fallback
-        core_minutes = _core_minutes(path).get(folder.format(**dict(wildcards.items())))
+        run_folder = catalogue.folder(rule, **dict(wildcards.items()))
+        core_minutes = _core_minutes(path).get(run_folder)
         return (
             fallback
             if core_minutes is None
@@ -239,8 +266,9 @@ def snapshots():
     runs = [f.replace("metrics.json", "snapshot.png") for f in spreading_metrics()]
     if SNAPSHOTS:
         runs += [f.replace("metrics.json", "frames.png") for f in spreading_metrics()]
-    beds = [f"results/beds/rods/seed{s}/bed.png" for s in ROD_SEEDS]
-    return runs + beds + [f"results/beds/grains/seed{s}/bed.png" for s in GRAIN_SEEDS]
+    beds = [BED.format(mix="rods", seed=s) for s in ROD_SEEDS]
+    beds += [BED.format(mix="grains", seed=s) for s in GRAIN_SEEDS]
+    return runs + [f"{bed}/bed.png" for bed in beds]
 
 
 # inputs users bring live beside the Snakefile, whatever --directory says
@@ -311,7 +339,8 @@ def grain_stl(wildcards):
 
 # the speed-accuracy trade (workflow/rules/tradeoff.smk), for configs that define it
 TRADEOFF = config.get("tradeoff")
-TRADEOFF_RUN = "results/tradeoff/{setting}/seed{seed}"
+TRADEOFF_RUN = catalogue.FOLDERS["tradeoff_bed"]
+TRADEOFF_SPREAD = catalogue.FOLDERS["tradeoff_spread"]
 TRADEOFF_SETTINGS = [s.name for s in tradeoff_settings(TRADEOFF)] if TRADEOFF else []
 
 
@@ -331,22 +360,21 @@ def tradeoff_bed(w):
 
 
 def tradeoff_spread(w):
-    run = TRADEOFF_RUN.format(setting=run_of(TRADEOFF, w.setting), seed=w.seed)
+    folders = dict(setting=run_of(TRADEOFF, w.setting), seed=w.seed)
+    run = TRADEOFF_SPREAD.format(**folders)
     return {
-        "dump": f"{run}/run/final.dump",
-        "summary": f"{run}/run/run.json",
-        "bed": f"{run}/bed.dump",
+        "dump": f"{run}/final.dump",
+        "summary": f"{run}/run.json",
+        "bed": f"{TRADEOFF_RUN.format(**folders)}/bed.dump",
     }
 
 
 # the scene study (workflow/rules/finite_size.smk), for configs that define
 # it: the rod sweep's scripts on beds of each of `finite_size.lengths` and
 # `finite_size.floors`, and the grain study's on its `grains` section's
-FINITE_SIZE_RUN = "results/finite_size/{mix}/L{length}/{floor}/seed{seed}"
-FINITE_SIZE_BLADE = (
-    f"{FINITE_SIZE_RUN}/blade/n_s~{{n_s}}/a_s~{{a_s}}/b_s~{{b_s}}/velocity~{{velocity}}"
-)
-FINITE_SIZE_ROLLER = f"{FINITE_SIZE_RUN}/roller/velocity~{{velocity}}"
+FINITE_SIZE_RUN = catalogue.FOLDERS["finite_size_bed"]
+FINITE_SIZE_BLADE = catalogue.FOLDERS["finite_size_spread"]
+FINITE_SIZE_ROLLER = catalogue.FOLDERS["finite_size_roll"]
 STUDY_MIXES = study_mixes(config)
 # each mix's blade runs on a bed of the study
 FINITE_SIZE_BLADES = {

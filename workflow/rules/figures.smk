@@ -111,14 +111,8 @@ rule sweep_gallery:
     """The side views of every blade of the sweep on the first rod bed, a row
     per blade, so the blades can be compared by eye."""
     input:
-        dumps=expand(
-            f"results/spreading/rods/seed{ROD_SEEDS[0]}/blade/{{params}}/final.dump",
-            params=BLADE_RUNS.instance_patterns,
-        ),
-        metrics=expand(
-            f"results/spreading/rods/seed{ROD_SEEDS[0]}/blade/{{params}}/metrics.json",
-            params=BLADE_RUNS.instance_patterns,
-        ),
+        dumps=first_bed_blades("final.dump"),
+        metrics=first_bed_blades("metrics.json"),
     output:
         report(
             "results/figures/sweep_gallery.png",
@@ -165,8 +159,8 @@ rule cost_model:
     input:
         spreading="results/tables/spreading.parquet",
         flow_curves="results/tables/flow_curves.parquet",
-        rod_bed=f"results/beds/rods/seed{ROD_SEEDS[0]}/bed.json",
-        grain_beds=expand("results/beds/grains/seed{seed}/bed.json", seed=GRAIN_SEEDS),
+        rod_bed=f"{BED.format(mix='rods', seed=ROD_SEEDS[0])}/bed.json",
+        grain_beds=expand(f"{BED}/bed.json", mix="grains", seed=GRAIN_SEEDS),
     output:
         table=report(
             "results/tables/cost_model.csv",

@@ -20,7 +20,7 @@ use rule rainfall_bed as finite_size_bed with:
     resources:
         tasks=config["run"]["ranks_bed"],
         mpi=MPI_LAUNCHER,
-        runtime=predicted_runtime(FINITE_SIZE_RUN, 720),
+        runtime=predicted_runtime("finite_size_bed", 720),
     params:
         domain=finite_size_scene("domain"),
         bed=finite_size_scene("bed"),
@@ -47,7 +47,7 @@ use rule spread_blade as finite_size_spread with:
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
-        runtime=predicted_runtime(FINITE_SIZE_BLADE, 2880),
+        runtime=predicted_runtime("finite_size_spread", 2880),
     params:
         domain=finite_size_scene("domain"),
         spreading=finite_size_scene("spreading"),
@@ -75,7 +75,7 @@ use rule spread_roller as finite_size_roll with:
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
-        runtime=predicted_runtime(FINITE_SIZE_ROLLER, 2880),
+        runtime=predicted_runtime("finite_size_roll", 2880),
     params:
         domain=finite_size_scene("domain"),
         spreading=finite_size_scene("spreading"),

@@ -1,4 +1,4 @@
-SHEAR_RUN = "results/shear/phi~{phi}/rate~{rate}"
+SHEAR_RUN = catalogue.FOLDERS["shear_flow"]
 
 
 rule shear_flow:
@@ -18,7 +18,7 @@ rule shear_flow:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_shear"]
     resources:
-        runtime=predicted_runtime(SHEAR_RUN, 4320),
+        runtime=predicted_runtime("shear_flow", 4320),
         tasks=config["run"]["ranks_shear"],
         mpi=MPI_LAUNCHER,
     params:

@@ -1,6 +1,5 @@
-BED = "results/beds/{mix}/seed{seed}"
-BLADE_RUN = "results/spreading/{mix}/seed{seed}/blade/n_s~{n_s}/a_s~{a_s}/b_s~{b_s}/velocity~{velocity}"
-ROLLER_RUN = "results/spreading/{mix}/seed{seed}/roller/velocity~{velocity}"
+BLADE_RUN = catalogue.FOLDERS["spread_blade"]
+ROLLER_RUN = catalogue.FOLDERS["spread_roller"]
 
 
 rule spread_blade:
@@ -23,7 +22,7 @@ rule spread_blade:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
     resources:
-        runtime=predicted_runtime(BLADE_RUN, 2880),
+        runtime=predicted_runtime("spread_blade", 2880),
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
     params:
@@ -62,7 +61,7 @@ rule spread_roller:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
     resources:
-        runtime=predicted_runtime(ROLLER_RUN, 2880),
+        runtime=predicted_runtime("spread_roller", 2880),
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
     params:
@@ -81,13 +80,13 @@ rule spread_roller:
 rule analyse_run:
     """phi_s (radical Voronoi) and epsilon (Eq. 11) of one spread bed."""
     input:
-        **frames_input("results/spreading/{mix}/seed{seed}/{run}"),
-        dump="results/spreading/{mix}/seed{seed}/{run}/final.dump",
-        summary="results/spreading/{mix}/seed{seed}/{run}/run.json",
+        **frames_input(f"{MAIN_SPREADING}/{{run}}"),
+        dump=f"{MAIN_SPREADING}/{{run}}/final.dump",
+        summary=f"{MAIN_SPREADING}/{{run}}/run.json",
         # the poured bed: how far the run slid it along the floor
         bed="results/beds/{mix}/seed{seed}/bed.dump",
     output:
-        "results/spreading/{mix}/seed{seed}/{run}/metrics.json",
+        f"{MAIN_SPREADING}/{{run}}/metrics.json",
     log:
         "results/logs/analyse_run/{mix}/seed{seed}/{run}.log",
     conda:
@@ -106,11 +105,11 @@ rule snapshot:
     spreader where it stopped and the measurement box, and the surface's
     height from above."""
     input:
-        dump="results/spreading/{mix}/seed{seed}/{run}/final.dump",
-        metrics="results/spreading/{mix}/seed{seed}/{run}/metrics.json",
+        dump=f"{MAIN_SPREADING}/{{run}}/final.dump",
+        metrics=f"{MAIN_SPREADING}/{{run}}/metrics.json",
     output:
         report(
-            "results/spreading/{mix}/seed{seed}/{run}/snapshot.png",
+            f"{MAIN_SPREADING}/{{run}}/snapshot.png",
             caption="../report/snapshot.rst",
             category="Snapshots",
             subcategory="{mix}",
@@ -130,12 +129,12 @@ rule heap_strip:
     """The run's frames (`run.snapshots`) as a strip of side views: the heap
     moving along the bed, the spreader where it was at each."""
     input:
-        frames="results/spreading/{mix}/seed{seed}/{run}/frames",
-        dump="results/spreading/{mix}/seed{seed}/{run}/final.dump",
-        metrics="results/spreading/{mix}/seed{seed}/{run}/metrics.json",
+        frames=f"{MAIN_SPREADING}/{{run}}/frames",
+        dump=f"{MAIN_SPREADING}/{{run}}/final.dump",
+        metrics=f"{MAIN_SPREADING}/{{run}}/metrics.json",
     output:
         report(
-            "results/spreading/{mix}/seed{seed}/{run}/frames.png",
+            f"{MAIN_SPREADING}/{{run}}/frames.png",
             caption="../report/frames.rst",
             category="Snapshots",
             subcategory="{mix} frames",

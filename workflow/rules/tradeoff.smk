@@ -19,7 +19,7 @@ use rule rainfall_bed as tradeoff_bed with:
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
-        runtime=predicted_runtime(TRADEOFF_RUN, 720),
+        runtime=predicted_runtime("tradeoff_bed", 720),
     params:
         fractions=config["rods"]["fractions"],
         contact=tradeoff_scene("contact"),
@@ -32,17 +32,17 @@ use rule spread_blade as tradeoff_spread with:
     input:
         unpack(tradeoff_bed),
     output:
-        dump=f"{TRADEOFF_RUN}/run/final.dump",
-        summary=f"{TRADEOFF_RUN}/run/run.json",
+        dump=f"{TRADEOFF_SPREAD}/final.dump",
+        summary=f"{TRADEOFF_SPREAD}/run.json",
     log:
-        lammps=f"{TRADEOFF_RUN}/run/log.lammps",
+        lammps=f"{TRADEOFF_SPREAD}/log.lammps",
         rule="results/logs/tradeoff_spread/{setting}_seed{seed}.log",
     benchmark:
         "results/benchmarks/tradeoff_spread/{setting}_seed{seed}.tsv"
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
-        runtime=predicted_runtime(f"{TRADEOFF_RUN}/run", 2880),
+        runtime=predicted_runtime("tradeoff_spread", 2880),
     params:
         contact=tradeoff_scene("contact"),
         domain=tradeoff_scene("domain"),

@@ -1,0 +1,56 @@
+"""The run catalogue: the results folder of every rule that runs LAMMPS, as a
+pattern of the rule's wildcards, in one place.
+
+The rules name their outputs by it (workflow/rules/*.smk) and the cost model
+names each run it predicts by it (`powderbed.cost`), so a DEM job's walltime
+under a cluster profile is looked up under the folder its own rule writes
+(`predicted_runtime` in workflow/rules/common.smk) instead of falling back
+to the rule's default when one of the two is renamed; the scene study's
+record (`benchmarks/scene_runs.py`, `benchmarks/study_cost.py`) finds runs
+by it too. A spreading run's last part is its spreader's `run_name()`
+(powderbed.spreaders), which gives SPREADERS' pattern (tested).
+"""
+
+# a spreading run's folder below its bed's, by spreader
+SPREADERS = {
+    "blade": "blade/n_s~{n_s}/a_s~{a_s}/b_s~{b_s}/velocity~{velocity}",
+    "roller": "roller/velocity~{velocity}",
+}
+
+# where the spreading runs on a bed live: the main job keeps its beds apart
+# (results/beds), a study's runs are below their bed
+MAIN_SPREADING = "results/spreading/{mix}/seed{seed}"
+STUDY_BED = "results/finite_size/{mix}/L{length}/{floor}/seed{seed}"
+TRADEOFF_BED = "results/tradeoff/{setting}/seed{seed}"
+
+# every DEM rule's run folder
+FOLDERS = {
+    "rainfall_bed": "results/beds/{mix}/seed{seed}",
+    "spread_blade": f"{MAIN_SPREADING}/{SPREADERS['blade']}",
+    "spread_roller": f"{MAIN_SPREADING}/{SPREADERS['roller']}",
+    "shear_flow": "results/shear/phi~{phi}/rate~{rate}",
+    "finite_size_bed": STUDY_BED,
+    "finite_size_spread": f"{STUDY_BED}/{SPREADERS['blade']}",
+    "finite_size_roll": f"{STUDY_BED}/{SPREADERS['roller']}",
+    "tradeoff_bed": TRADEOFF_BED,
+    "tradeoff_spread": f"{TRADEOFF_BED}/run",
+}
+
+# the spreading rule of each spreader kind, in the main job and in a study
+SPREADING_RULES = {
+    "main": {"blade": "spread_blade", "roller": "spread_roller"},
+    "study": {"blade": "finite_size_spread", "roller": "finite_size_roll"},
+}
+
+
+def folder(rule: str, **wildcards) -> str:
+    """The results folder of `rule`'s run with these wildcards (the numbers
+    given as the rules write them: floats, seeds as integers)."""
+    return FOLDERS[rule].format(**wildcards)
+
+
+def relative(rule: str, run_folder: str) -> str:
+    """`run_folder` below its kind's parent (results/beds/, results/spreading/,
+    results/finite_size/, ...): how the cost model's table names a run."""
+    parent = FOLDERS[rule].split("/{", 1)[0]
+    return run_folder.removeprefix(f"{parent}/")
