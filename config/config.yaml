@@ -111,11 +111,15 @@ grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, g
     width: 4.0              # [D], periodic
     bed_length: 8.0         # [D]
     floor: smooth
-  bed_thickness: 8.0        # [D]
-  gap: 5.0                  # [D], both spreaders
-  analysis_y: [1.5, 7.5]    # [D], measurement box along the bed
-  depth_below_surface: 0.5  # [D], box top below the mean surface (the grains lie flat: 0.5-0.9 D thick)
-  settle_time: 0.015        # s, the spreaders stand still after the pass (the grains' layer settles slower)
+  bed:
+    thickness: 8.0          # [D]
+  spreading:
+    gap: 5.0                # [D], both spreaders
+    settle_time: 0.015      # s, the spreaders stand still after the pass (the grains' layer settles slower)
+  analysis:
+    box:
+      y: [1.5, 7.5]         # [D], measurement box along the bed
+      depth_below_surface: 0.5  # [D], box top below the mean surface (the grains lie flat: 0.5-0.9 D thick)
   blade:                    # the paper's optimum; a_s, b_s scaled by bed_length / 400 D (here 2, 1)
     n_s: 5.0
     a_s: 100.0              # [D]
@@ -159,9 +163,9 @@ finite_size:                # `snakemake finite_size`, the scene study: blades o
     # plus 200 D, 2.5x that of the blade above at 96 D and 4.8x at 24 D
     - {n_s: 5.0, a_s: 100.0, b_s: 10.0}
   seeds: [101, 102, 103]    # replicate beds of every length and floor
-  frames: 48                # dumps along each run: the heap at the box, the bed's motion ahead of the blade
+  snapshots: 48             # frames along each run (as run.snapshots): the heap at the box, the bed's motion ahead of the blade
   grains:                   # `snakemake finite_size_grains`: the grain study's scene by the same rule (not in `all`; a cluster's: docs/results.md)
-    lengths: [8.0, 24.0, 48.0]   # [D], at grain_study.domain.width; grain_study.analysis_y scales with the length
+    lengths: [8.0, 24.0, 48.0]   # [D], at grain_study.domain.width; grain_study.analysis.box.y scales with the length
     floors: [smooth, rough]      # of finite_size.floors
     seeds: [101, 102, 103]
     blade_top: 61.0         # [D], the paper's blade (grain_study.blade, b_s = 50 D) unscaled: its head reaches 56 D on the rough base

@@ -86,8 +86,7 @@ shear:
 # at three speeds from the paper's lowest, 0.03 m/s, three seeds each
 grain_study:
   domain: {width: 24.6, bed_length: 400.0}
-  bed_thickness: 10.0
-  analysis_y: [50.0, 350.0]
-  depth_below_surface: 1.5
+  bed: {thickness: 10.0}
+  analysis: {box: {y: [50.0, 350.0], depth_below_surface: 1.5}}
   velocities: [0.03, 0.06, 0.09]
   seeds: [4242, 4243, 4244]

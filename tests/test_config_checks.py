@@ -71,7 +71,7 @@ def test_the_raw_test_config_prepares_to_what_the_tests_use():
         ("spreading.gap", 0.5, "gap"),
         ("roller.radius", 1.0, "roller.radius"),
         ("roller.angular_velocity", -10.0, "roller.angular_velocity"),
-        ("grain_study.analysis_y", [1.0, 50.0], "grain_study.analysis_y"),
+        ("grain_study.analysis.box.y", [1.0, 50.0], "grain_study.analysis.box.y"),
         ("grain_study.seeds", [], "seeds"),
         ("sweep.1.n_s", 0.0, "instance['sweep'][1]"),
         ("sweep.1.n_s", "two", "instance['sweep'][1]"),  # a non-numeric value
@@ -122,6 +122,21 @@ def test_bad_claims_or_objective_are_refused_naming_the_key(dotted, value, named
     with pytest.raises(Exception) as refused:
         prepare_config(edit(default, dotted, value), LEVELS)
     assert named in str(refused.value)
+
+
+@pytest.mark.parametrize(
+    "old, value, new",
+    [
+        ("grain_study.gap", 5.0, "grain_study.spreading.gap"),
+        ("grain_study.analysis_y", [1.0, 7.0], "grain_study.analysis.box.y"),
+        ("finite_size.frames", 48, "finite_size.snapshots"),
+    ],
+)
+def test_a_renamed_key_is_refused_naming_its_new_name(old, value, new):
+    """An old overlay merged over the default: refused before the schema,
+    which would only say that the key is not allowed."""
+    with pytest.raises(Exception, match=rf"{re.escape(old)} is now {re.escape(new)}"):
+        prepare_config(edit(TEST_CONFIG, old, value), LEVELS)
 
 
 def test_an_active_window_margin_short_of_a_spreader_s_travel_between_regroups_is_refused():

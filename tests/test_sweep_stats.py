@@ -314,10 +314,10 @@ def test_a_grain_scene_is_the_grain_study_s_at_its_length_on_the_floor_it_names(
     scene = study_scene(TEST_CONFIG, 16.0, "rough", seed=3, mix="grains")
     scale = 16.0 / grains["domain"]["bed_length"]
     assert scene["domain"] == {**grains["domain"], "bed_length": 16.0, "floor": "rough"}
-    assert scene["analysis"]["box"]["y"] == [scale * y for y in grains["analysis_y"]]
-    assert scene["bed"]["thickness"] == grains["bed_thickness"] and scene["bed"]["seed"] == 3
-    assert scene["spreading"]["gap"] == grains["gap"]
-    assert scene["spreading"]["settle_time"] == grains["settle_time"]
+    assert scene["analysis"]["box"]["y"] == [scale * y for y in grains["analysis"]["box"]["y"]]
+    assert scene["bed"]["thickness"] == grains["bed"]["thickness"] and scene["bed"]["seed"] == 3
+    assert scene["spreading"]["gap"] == grains["spreading"]["gap"]
+    assert scene["spreading"]["settle_time"] == grains["spreading"]["settle_time"]
     study = study_of(TEST_CONFIG, "grains")
     assert list(study["floors"]) == TEST_CONFIG["finite_size"]["grains"]["floors"]
     assert study["lengths"] == [8.0, 16.0] and "blades" not in study

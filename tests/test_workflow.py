@@ -102,7 +102,7 @@ def test_grain_study_keeps_every_replicate_of_both_spreaders(finished):
     assert blade["a_s"].eq(study["blade"]["a_s"] * scale).all()
     # LAMMPS moved each spreader by V t over its pass, then held it still
     # through the settle that the run's steps include
-    settle = study["settle_time"]
+    settle = study["spreading"]["settle_time"]
     assert settle > 0
     assert (
         grains["steps"] * grains["timestep"] - grains["duration"] - settle

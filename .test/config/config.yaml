@@ -53,10 +53,8 @@ grains:
   smoothing: 5.0            # S_F of the molecule files
 
 grain_study:
-  gap: 4.0
-  analysis_y: [1.0, 7.0]
-  depth_below_surface: 0.0
-  settle_time: 0.001
+  spreading: {gap: 4.0, settle_time: 0.001}
+  analysis: {box: {y: [1.0, 7.0], depth_below_surface: 0.0}}
   velocities: [0.2, 0.4]
   seeds: [1, 2]
 

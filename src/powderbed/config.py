@@ -10,7 +10,7 @@ from powderbed.claims import chosen_claims, claim_blades
 from powderbed.dem import shear
 from powderbed.dem.base import floor_height
 from powderbed.dem.contact import contact_model
-from powderbed.fidelity import check_knob_ranges
+from powderbed.fidelity import check_knob_ranges, knob_value
 from powderbed.grains.rods import rod_template, spheres_for_aspect_ratio
 from powderbed.spreaders.runs import SWEEP_COLUMNS
 from powderbed.tradeoff import check_tradeoff
@@ -61,7 +61,7 @@ def check_config(config: dict) -> None:
             f"blade.sphere_spacing = {blade['sphere_spacing']} must be below "
             f"blade.sphere_diameter = {blade['sphere_diameter']}, or particles slip between them"
         )
-    for mix, key in (("rods", "analysis.box.y"), ("grains", "grain_study.analysis_y")):
+    for mix, key in (("rods", "analysis.box.y"), ("grains", "grain_study.analysis.box.y")):
         s = scene(config, mix)
         y_lo, y_hi = s["analysis"]["box"]["y"]
         end = s["domain"]["bed_length"] + s["spreading"]["travel_beyond_bed"]
@@ -79,7 +79,7 @@ def check_config(config: dict) -> None:
         ("sweep.b_s", rods_floor + config["spreading"]["gap"] + sweep_table(config)["b_s"].max()),
         (
             "grain_study.blade.b_s",
-            grains_floor + config["grain_study"]["gap"] + grain_study_blade(config)["b_s"],
+            grains_floor + config["grain_study"]["spreading"]["gap"] + grain_study_blade(config)["b_s"],
         ),
     ]
     for key, head_top in heads:
@@ -94,11 +94,11 @@ def check_config(config: dict) -> None:
     _check_floors(config)
     if "paper_claims" in config:
         _check_claims(config)
-    roller, gap = config["roller"], config["grain_study"]["gap"]
+    roller, gap = config["roller"], config["grain_study"]["spreading"]["gap"]
     if roller["radius"] < grains_floor + gap:
         raise ConfigError(
             f"roller.radius = {roller['radius']} D is smaller than the height it spreads at "
-            f"(grain_study.gap = {gap} D above a floor {grains_floor:g} D up)"
+            f"(grain_study.spreading.gap = {gap} D above a floor {grains_floor:g} D up)"
         )
     if roller["angular_velocity"] < 0:
         raise ConfigError(
@@ -137,9 +137,8 @@ def _check_claims(config: dict) -> None:
 def _check_dam(config: dict) -> None:
     """The dam must leave a sphere's room under each spreader's lowest point
     (both mixes share it)."""
-    for key in ("spreading.gap", "grain_study.gap"):
-        section, name = key.split(".")
-        _check_dam_room(config["spreading"]["dam_height"], config[section][name], key)
+    for key in ("spreading.gap", "grain_study.spreading.gap"):
+        _check_dam_room(config["spreading"]["dam_height"], knob_value(config, key), key)
 
 
 def _check_dam_room(height: float, gap: float, gap_key: str, where: str = "") -> None:
@@ -210,7 +209,8 @@ def _check_grain_floors(config: dict) -> None:
     for name in grains["floors"]:
         overrides = study["floors"][name]
         domain = {"floor": overrides.get("domain.floor", config["grain_study"]["domain"]["floor"])}
-        height = floor_height(domain) + overrides.get("spreading.gap", config["grain_study"]["gap"])
+        gap = overrides.get("spreading.gap", config["grain_study"]["spreading"]["gap"])
+        height = floor_height(domain) + gap
         if not grains["blade_top"] > height + head:
             raise ConfigError(
                 f"finite_size.grains.blade_top = {grains['blade_top']} D is not above the "
@@ -328,13 +328,10 @@ def scene(config: dict, mix: str, seed: int | None = None) -> dict:
     if mix == "grains":
         study = config["grain_study"]
         domain = dict(study["domain"])
-        bed["thickness"] = study["bed_thickness"]
-        spreading["gap"] = study["gap"]
-        spreading["settle_time"] = study["settle_time"]
-        analysis["box"] = {
-            "y": study["analysis_y"],
-            "depth_below_surface": study["depth_below_surface"],
-        }
+        # its keys are the rod scene's, over the rods' values
+        bed.update(study["bed"])
+        spreading.update(study["spreading"])
+        analysis["box"] = dict(study["analysis"]["box"])
     # a bed's parameters are its own seed's, not the list's (adding a seed
     # must not re-pour the others)
     bed.pop("seeds", None)

@@ -297,7 +297,7 @@ properties:
     required: [radius, angular_velocity]
     properties:
       radius:
-        description: radius of the counter-rotating roller; at least `grain_study.gap`
+        description: radius of the counter-rotating roller; at least `grain_study.spreading.gap`
         x-unit: "[D]"
         $ref: "#/definitions/positive"
       angular_velocity:
@@ -653,12 +653,12 @@ properties:
   grain_study:
     description: >-
       Section 4.2, Fig. 11: roller vs optimised blade, grains 1-6 in equal numbers; its own
-      domain, bed thickness, gap and box, everything else from the same sections as the rod
-      sweep
+      domain, and its bed's thickness, gap, settle and box under the rod scene's own key names
+      (`bed.thickness`, `spreading.gap`, ...), everything else from the same sections as the
+      rod sweep
     type: object
     additionalProperties: false
-    required: [domain, bed_thickness, gap, analysis_y, depth_below_surface, settle_time, blade, velocities,
-               seeds]
+    required: [domain, bed, spreading, analysis, blade, velocities, seeds]
     properties:
       domain:
         description: the grain study's simulation box
@@ -679,34 +679,58 @@ properties:
             description: what its bed lies on (as `domain.floor`)
             x-unit: "-"
             enum: [smooth, rough]
-      bed_thickness:
-        description: >-
-          its bed's target thickness (sets the number of grains; `bed.packing_guess` turns it
-          into a count)
-        x-unit: "[D]"
-        $ref: "#/definitions/positive"
-      gap:
-        description: lowest point of both spreaders above the wall
-        x-unit: "[D]"
-        $ref: "#/definitions/gap"
-      analysis_y:
-        description: its measurement box along the bed
-        x-unit: "[D]"
-        $ref: "#/definitions/range"
-      depth_below_surface:
-        description: >-
-          its box top below the mean surface (as `analysis.box.depth_below_surface`; the
-          synthetic grains lie flat, about 0.8 D thick, so less than for rods)
-        x-unit: "[D]"
-        type: number
-        minimum: 0
-      settle_time:
-        description: >-
-          its spreaders stand still this long after the pass (as `spreading.settle_time`; the
-          grains' layer comes to rest later than the rods')
-        x-unit: s
-        type: number
-        minimum: 0
+      bed:
+        description: its bed (the rod bed's `bed` keys it sets; the others are the rods')
+        type: object
+        additionalProperties: false
+        required: [thickness]
+        properties:
+          thickness:
+            description: >-
+              its bed's target thickness (as `bed.thickness`; `bed.packing_guess` turns it
+              into a number of grains)
+            x-unit: "[D]"
+            $ref: "#/definitions/positive"
+      spreading:
+        description: its spreading (the `spreading` keys it sets; the others are the rods')
+        type: object
+        additionalProperties: false
+        required: [gap, settle_time]
+        properties:
+          gap:
+            description: lowest point of both spreaders above the wall (as `spreading.gap`)
+            x-unit: "[D]"
+            $ref: "#/definitions/gap"
+          settle_time:
+            description: >-
+              its spreaders stand still this long after the pass (as `spreading.settle_time`;
+              the grains' layer comes to rest later than the rods')
+            x-unit: s
+            type: number
+            minimum: 0
+      analysis:
+        description: its measurement (the `analysis` keys it sets; the others are the rods')
+        type: object
+        additionalProperties: false
+        required: [box]
+        properties:
+          box:
+            description: its measurement box (as `analysis.box`)
+            type: object
+            additionalProperties: false
+            required: [y, depth_below_surface]
+            properties:
+              y:
+                description: its measurement box along the bed
+                x-unit: "[D]"
+                $ref: "#/definitions/range"
+              depth_below_surface:
+                description: >-
+                  its box top below the mean surface (the synthetic grains lie flat, about
+                  0.8 D thick, so less than for rods)
+                x-unit: "[D]"
+                type: number
+                minimum: 0
       blade:
         description: >-
           the optimised blade (the paper's 5, 100 D, 50 D); a_s and b_s are multiplied by
@@ -811,12 +835,12 @@ properties:
       there is no `finite_size` target)
     type: object
     additionalProperties: false
-    required: [lengths, floors, reference_floor, velocities, blades, seeds, frames]
+    required: [lengths, floors, reference_floor, velocities, blades, seeds, snapshots]
     properties:
-      frames:
+      snapshots:
         description: >-
-          frames each of the study's runs dumps along the way (`frames/frame.{step}.dump`,
-          evenly over its steps): the heap's height as its front crosses the box, and how far
+          frames each of the study's runs dumps along the way, as `run.snapshots`
+          (`frames/frame.{step}.dump`, evenly over its steps): the heap's height as its front crosses the box, and how far
           the bed's bottom layer moved before the blade reached it, are measured on them.
           The more frames, the closer the frame to the crossing (the heap's front moves
           about bed_length / frames between two)
@@ -886,7 +910,7 @@ properties:
         properties:
           lengths:
             description: >-
-              bed lengths at `grain_study.domain.width`; `grain_study.analysis_y` scales
+              bed lengths at `grain_study.domain.width`; `grain_study.analysis.box.y` scales
               with length / `grain_study.domain.bed_length`, the bed's thickness and the gap stay
             x-unit: "[D]"
             $ref: "#/definitions/positive_list"

@@ -214,7 +214,7 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
             v = float(v)
             grain_blade = _blade(config, scenes["grains"], {**blade, "velocity": v})
             add_spread("grains", seed, grain_blade)
-            roller = Roller.from_config(v, config["roller"], study["gap"], d)
+            roller = Roller.from_config(v, config["roller"], study["spreading"]["gap"], d)
             add_spread("grains", seed, roller)
 
     templates, fractions = shear_templates(config)

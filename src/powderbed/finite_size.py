@@ -30,6 +30,7 @@ from powderbed.analysis.sweep import (
     upper_sd,
 )
 from powderbed.config import scene, straight_edge
+from powderbed.fidelity import set_knob
 from powderbed.spreaders.runs import SWEEP_COLUMNS
 
 # a scene gives the reference's answer when the 95 % interval of its
@@ -85,8 +86,7 @@ def study_scene(
     out["analysis"]["box"]["y"] = [y * scale for y in out["analysis"]["box"]["y"]]
     # check_config has checked every floor's keys
     for dotted, value in config["finite_size"]["floors"][floor].items():
-        section, _, key = dotted.partition(".")
-        out[section][key] = value
+        set_knob(out, dotted, value)
     return out
 
 

@@ -3,20 +3,44 @@ Snakefile calls before any rule is read, and the tests call in-process."""
 
 from pathlib import Path
 
-from powderbed.config import check_config
-from powderbed.fidelity import LEVELS_NAME, SCHEMA, drop_unset, resolve_fidelity
+from powderbed.config import ConfigError, check_config
+from powderbed.fidelity import LEVELS_NAME, SCHEMA, drop_unset, knob_value, resolve_fidelity
+
+# keys renamed so that one thing has one name (the grain study's scene keys
+# are the rod scene's; a study's frames are `snapshots`, as the main job's):
+# a config that still sets the old one is refused naming the new one, rather
+# than the schema's bare "additional property"
+RENAMED = {
+    "grain_study.bed_thickness": "grain_study.bed.thickness",
+    "grain_study.gap": "grain_study.spreading.gap",
+    "grain_study.settle_time": "grain_study.spreading.settle_time",
+    "grain_study.analysis_y": "grain_study.analysis.box.y",
+    "grain_study.depth_below_surface": "grain_study.analysis.box.depth_below_surface",
+    "finite_size.frames": "finite_size.snapshots",
+}
+
+
+def refuse_renamed(config: dict) -> None:
+    """Refuse a key of RENAMED, naming the key that replaced it."""
+    old = [key for key in RENAMED if knob_value(config, key) is not None]
+    if old:
+        raise ConfigError(
+            "; ".join(f"{key} is now {RENAMED[key]}" for key in old)
+            + ": rename it in the config (config/README.md lists every key)"
+        )
 
 
 def prepare_config(config: dict, levels_file: Path | str) -> dict:
     """Turn the merged raw config into the checked one, in place (and return
     it): drop the keys an overlay set to null (refusing a null on a key the
-    schema does not mark removable), fill the knobs of its fidelity level from
-    `levels_file`, validate it against the schema, then check what
-    spans several keys (powderbed.config.check_config). Each failure names
-    the key."""
+    schema does not mark removable), refuse a renamed key (RENAMED), fill the
+    knobs of its fidelity level from `levels_file`, validate it against the
+    schema, then check what spans several keys
+    (powderbed.config.check_config). Each failure names the key."""
     from snakemake.utils import validate
 
     drop_unset(config)
+    refuse_renamed(config)
     resolve_fidelity(config, levels_file)
     validate(config, str(SCHEMA))
     check_config(config)

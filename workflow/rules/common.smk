@@ -383,9 +383,12 @@ FINITE_SIZE_BLADES = {
 # a table's name (results/tables/{name}.csv, ...) and the mix it sums up
 STUDY_TABLES = {"finite_size": "rods", "finite_size_grains": "grains"}
 # what a study's spreading run uses of `run`: it always dumps frames (the heap's
-# measures), `finite_size.frames` of them
+# measures), `finite_size.snapshots` of them
 if "finite_size" in config:
-    STUDY_RUN_SETTINGS = {**RUN_SETTINGS, "snapshots": config["finite_size"]["frames"]}
+    STUDY_RUN_SETTINGS = {
+        **RUN_SETTINGS,
+        "snapshots": config["finite_size"]["snapshots"],
+    }
 
 
 # the paper's claims (workflow/rules/claims.smk), for configs that define
