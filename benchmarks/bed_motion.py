@@ -30,8 +30,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from bench_throughput import ROOT, SEEDS, TODAY, pour, with_values
+from bench_throughput import ROOT, SEEDS, TODAY, with_values
 
+from powderbed.beds import pour_scene_bed
 from powderbed.config import scene
 from powderbed.dem.dump import read_snapshot
 from powderbed.dem.spreading import SpreadPlan
@@ -147,7 +148,7 @@ def main() -> None:
     d = config["material"]["sphere_diameter"]
     print(f"beds and runs in {workdir}")
     for seed in SEEDS[: args.beds]:
-        bed = pour(config, workdir / "beds", seed)
+        bed = pour_scene_bed(config, workdir / "beds" / f"bed{seed}", seed, overrides=TODAY)
         dumps = spread_with_dumps(config, bed, workdir / "runs" / f"bed{seed}")
         tables, rest = motion(bed, dumps, d)
         print(f"\nbed {seed}: median y-displacement (D) of the bed ahead of the blade's front")

@@ -40,10 +40,11 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from bench_throughput import ROOT, SEEDS, TODAY, pour, with_values
+from bench_throughput import ROOT, SEEDS, TODAY, with_values
 
 from powderbed.analysis.bed import measure_spread
 from powderbed.analysis.sweep import difference
+from powderbed.beds import pour_scene_bed
 from powderbed.config import scene, straight_edge
 from powderbed.dem.spreading import WINDOW_SUMMARY
 from powderbed.prepare import load_config
@@ -164,7 +165,8 @@ def main() -> None:
     for length in args.lengths:
         config = config_of(length, args.floor)
         for seed in SEEDS[: args.beds]:
-            bed = pour(config, workdir / f"L{length:g}" / "beds", seed)
+            beds = workdir / f"L{length:g}" / "beds"
+            bed = pour_scene_bed(config, beds / f"bed{seed}", seed, overrides=TODAY)
             blades = {"straight edge": straight_edge(config), "n_s=5": N_S5}
             for blade in args.blades:
                 row = blades[blade]

@@ -14,8 +14,9 @@ import json
 import tempfile
 from pathlib import Path
 
+from powderbed.beds import pour_scene_bed
 from powderbed.config import grain_study_blade, scene
-from powderbed.dem.rainfall import pour_bed
+from powderbed.dem.summaries import BED_SUMMARY, BedSummary
 from powderbed.grains.grain import msa_report
 from powderbed.grains.molecule import read_molecule, write_molecule
 from powderbed.grains.rods import write_rod_molecules
@@ -43,18 +44,29 @@ def grain_molecules(config: dict, folder: Path) -> list[Path]:
 
 
 def pour_and_spread(config, name, templates, fractions, thickness, workdir) -> dict:
-    s = scene(config, "grains")
-    out = workdir / name
+    """A bed of `templates` in the grain study's scene, `thickness` D thick,
+    and the grain study's blade across it at its slowest V."""
+    seed = config["grain_study"]["seeds"][0]
+    out = pour_scene_bed(
+        config,
+        workdir / name,
+        seed,
+        mix="grains",
+        templates=templates,
+        fractions=fractions,
+        ranks=1,
+        overrides={"bed.thickness": thickness},
+    )
+    poured = BedSummary.read(out / BED_SUMMARY)
+    s = scene(config, "grains", seed)
     sections = {
         "material": config["material"],
         "contact": config["contact"],
         "domain": s["domain"],
-        "bed": {**s["bed"], "thickness": thickness},
         "spreading": s["spreading"],
         "blade": config["blade"],
         "run": config["run"],
     }
-    poured = pour_bed(sections, templates, fractions, out)
     blade = grain_study_blade(config)
     row = {**blade, "velocity": min(config["grain_study"]["velocities"])}
     run = blade_run(sections, row, bed=out, out=out / "run").to_dict()

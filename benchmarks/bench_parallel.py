@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 from workflow_run import run_workflow
 
+from powderbed.beds import pour_scene_bed
 from powderbed.config import sweep_table
-from powderbed.dem.rainfall import pour_bed
 from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_run
 
@@ -86,16 +86,24 @@ def sweep_cores(runs: list[str], workdir: Path) -> dict:
 
 
 def pour_large_bed(config: dict, workdir: Path, scale: float) -> Path:
-    large = {k: v * scale for k, v in config["domain"].items()}
-    bed = workdir / "large_bed"
-    bed.mkdir(exist_ok=True)
+    """The default rod bed `scale` times as wide and long, on 2 ranks."""
+    domain = config["domain"]
     templates = [
         workdir / f"results/templates/rod_Ar{float(ar)}.mol"
         for ar in config["rods"]["aspect_ratios"]
     ]
     start = time.perf_counter()
-    sections = {k: config[k] for k in ("material", "contact", "bed")}
-    pour_bed({**sections, "domain": large}, templates, config["rods"]["fractions"], bed, ranks=2)
+    bed = pour_scene_bed(
+        config,
+        workdir / "large_bed",
+        config["bed"]["seeds"][0],
+        templates=templates,
+        fractions=config["rods"]["fractions"],
+        overrides={
+            "domain.width": domain["width"] * scale,
+            "domain.bed_length": domain["bed_length"] * scale,
+        },
+    )
     print(
         f"bed {scale:g} x as wide and long poured on 2 ranks in {time.perf_counter() - start:.0f} s"
     )

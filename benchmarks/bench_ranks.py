@@ -23,8 +23,9 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from bench_throughput import ROOT, SEEDS, TODAY, pour, with_values
+from bench_throughput import ROOT, SEEDS, TODAY, with_values
 
+from powderbed.beds import pour_scene_bed
 from powderbed.config import scene
 from powderbed.dem.checkpoint import Segment
 from powderbed.dem.engine import LAMMPS_LOG, run_lammps
@@ -181,7 +182,8 @@ def main() -> None:
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix="powderbed-ranks-"))
     config = load_config(ROOT / "config/config.yaml")
     density = config["material"]["density"]
-    bed = replicate_bed(pour(config, workdir / "beds", SEEDS[0]), workdir / "large_bed", density)
+    poured = pour_scene_bed(config, workdir / "beds" / f"bed{SEEDS[0]}", SEEDS[0], overrides=TODAY)
+    bed = replicate_bed(poured, workdir / "large_bed", density)
     runs = {1: [], 2: []}
     for repeat in range(args.repeats):
         for ranks in (1, 2):

@@ -35,10 +35,10 @@ from pathlib import Path
 import numpy as np
 
 from powderbed.analysis.bed import measure_spread
+from powderbed.beds import pour_scene_bed
 from powderbed.config import scene
-from powderbed.dem.rainfall import pour_bed
 from powderbed.dem.summaries import BED_SUMMARY, BedSummary, RunSummary
-from powderbed.grains.rods import write_rod_molecules
+from powderbed.fidelity import set_knob
 from powderbed.prepare import load_config
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,7 +46,7 @@ SEEDS = (101, 102, 103)
 # the code before the speed-ups (its spreading run takes its own timestep)
 BASE_COMMIT = "4536427a957d6c98ea3333cdcf9498eec43e547a"
 # the config values the speed-ups replaced (none is kept: see VARIANTS)
-TODAY = {("contact", "timestep_fraction"): 0.05}
+TODAY = {"contact.timestep_fraction": 0.05}
 # variant: (code: "base" or "this", config values, bare). Measured and not
 # kept: dt = 0.1 t_c (a contact's restitution off by up to 0.04,
 # benchmarks/restitution_timestep.py); the others in docs/performance.md
@@ -56,7 +56,7 @@ TODAY = {("contact", "timestep_fraction"): 0.05}
 VARIANTS = {
     "r": ("base", TODAY, True),
     "a": ("base", TODAY, False),
-    "dt 0.1 t_c": ("base", {("contact", "timestep_fraction"): 0.1}, False),
+    "dt 0.1 t_c": ("base", {"contact.timestep_fraction": 0.1}, False),
     "c": ("this", TODAY, False),
 }
 CHILD = """
@@ -68,28 +68,11 @@ blade_run(job["sections"], job["row"], job["bed"], job["out"], ranks=1, bare=job
 
 
 def with_values(sections: dict, values: dict) -> dict:
+    """A copy of `sections` with `values` (dotted keys) set."""
     changed = copy.deepcopy(sections)
-    for (section, key), value in values.items():
-        changed[section][key] = value
+    for dotted, value in values.items():
+        set_knob(changed, dotted, value)
     return changed
-
-
-def pour(config: dict, folder: Path, seed: int) -> Path:
-    out = folder / f"bed{seed}"
-    if not (out / BED_SUMMARY).exists():
-        m, r = config["material"], config["rods"]
-        (folder / "templates").mkdir(parents=True, exist_ok=True)
-        templates = write_rod_molecules(
-            folder / "templates",
-            r["aspect_ratios"],
-            m["sphere_diameter"],
-            r["overlap"],
-            m["density"],
-        )
-        sections = {k: config[k] for k in ("material", "contact")}
-        sections.update({k: scene(config, "rods", seed)[k] for k in ("domain", "bed")})
-        pour_bed(with_values(sections, TODAY), templates, r["fractions"], out, ranks=2)
-    return out
 
 
 def base_code(workdir: Path) -> Path:
@@ -145,7 +128,10 @@ def main() -> None:
     if args.only:
         variants = {k: v for k, v in variants.items() if k in args.only.split(",")}
     code = {"base": base_code(workdir), "this": ROOT / "src"}
-    beds = {seed: pour(config, workdir / "beds", seed) for seed in seeds}
+    beds = {
+        seed: pour_scene_bed(config, workdir / "beds" / f"bed{seed}", seed, overrides=TODAY)
+        for seed in seeds
+    }
     results = {}
     for name, (version, values, bare) in variants.items():
         folder = workdir / "runs" / name.replace(" ", "_")

@@ -9,7 +9,7 @@ quick:
   domain.width: 4.0                 # [D], L_x, periodic
   domain.bed_length: 16.0           # [D], length of the poured bed along y
   analysis.box.y: [3.0, 13.0]       # [D], the Voronoi measurement box along the bed
-  analysis.box.depth_below_surface: 1.0   # [D], its top below the mean surface (its bottom: the wall); bias < 0.005 from 0.75 D on (box_depth_bias.py)
+  analysis.box.depth_below_surface: 1.0   # [D], its top below the mean surface (its bottom: the wall); bias < 0.005 from 0.75 D on (docs/model.md)
   blade.sphere_diameter: 1.0        # [D], the spheres that make up the blade
   blade.sphere_spacing: 0.75        # [D], their spacing along the profile and across x
   bed.ke_per_body: 1.0e-13          # J, settled once the mean kinetic energy per body is below it

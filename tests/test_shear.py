@@ -209,7 +209,8 @@ def test_pressure_follows_bagnold_scaling_in_the_dilute_inertial_regime(dilute_r
     """One realisation's exponent: over 12 lattice seeds of this scene it is
     1.96 +/- 0.13 (sd; 1.78-2.25) and none fails, but a normal fit puts about
     7 % of realisations outside 2 +/- 0.25: a change to the decks makes this
-    fail by chance about once in 14 (benchmarks/shear_test_reliability.py)."""
+    fail by chance about once in 14 (benchmarks/shear_test_reliability.py,
+    retired: `git show 883a42b:benchmarks/shear_test_reliability.py`)."""
     (_, slow), (_, fast) = dilute_runs
     p_slow, p_fast = steady_stress(slow)["pressure"], steady_stress(fast)["pressure"]
     exponent = np.log(p_fast / p_slow) / np.log(2.0)
@@ -223,7 +224,7 @@ def test_eq7_averages_to_lammps_pressure_for_rods(dilute_runs):
     averages to zero over a steady state: the averages agree within three
     standard errors (measured: 0.3 % and 1 % apart, errors 9 % and 6 %; over
     12 lattice seeds at most 0.18 errors apart, so a chance failure is
-    remote: benchmarks/shear_test_reliability.py)."""
+    remote: the same script)."""
     for _, series in dilute_runs:
         s = steady_stress(series)
         assert abs(s["pressure"] - s["pressure_lammps"]) < 3 * s["pressure_error"]

@@ -243,7 +243,7 @@ properties:
       settle_time:
         description: >-
           then it stands still this long before the bed is dumped: the layer it has just left
-          is still moving when it stops (benchmarks/settle_after_pass.py; 0: dump at once)
+          is still moving when it stops (docs/model.md; 0: dump at once)
         x-unit: s
         type: number
         minimum: 0

@@ -54,7 +54,7 @@ class Pass:
     end: float  # the last point touching the layer ends here (bed end + travel beyond it)
     # s: then the spreader stands still this long. The layer it has just left
     # is still moving when it stops (the box's far end was spread a few ms
-    # before): measured by benchmarks/settle_after_pass.py
+    # before): measured as docs/model.md says
     settle: float
     dam_height: float = 0.0  # a wall across the bed's far end up to this height (0: none)
 
