@@ -16,7 +16,7 @@ With `--mix grains` the same for the grain study's scene study
 (`snakemake finite_size_grains`): its runs (results/finite_size/grains) in
 docs/scene_study/grain_runs.csv, blade and roller told apart by kind.
 
-Usage: python benchmarks/scene_runs.py [--mix rods] [--results results/finite_size/MIX]
+Usage: python -m powderbed.record [--mix rods] [--results results/finite_size/MIX]
        [--record docs/scene_study/runs.csv] [--figure docs/scene_study/scene_study.png]
        [--reference-floor smooth] [--velocity 0.1] [--print-only]
 """
