@@ -104,7 +104,6 @@ grains:                     # realistic grains from SEM images (Section 4.1)
   radii: fitted             # fitted: the union keeps the grain's shape; covering: the paper's R_ca + S_F w/2
   depth_maps: {}            # {name: {pixel_size: m, height_scale: m per unit}} of measured maps in resources/depth/
   smoothing_report: [1.0, 3.0, 5.0]   # S_F values whose sphere counts are reported
-  mc_seed: 7                # seed of the Monte Carlo check of Table 2
 
 grain_study:                # Section 4.2, Fig. 11: roller vs optimised blade, grains 1-6 in equal numbers
   domain:

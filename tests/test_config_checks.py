@@ -139,6 +139,11 @@ def test_a_renamed_key_is_refused_naming_its_new_name(old, value, new):
         prepare_config(edit(TEST_CONFIG, old, value), LEVELS)
 
 
+def test_a_removed_key_is_refused_saying_why():
+    with pytest.raises(Exception, match=r"grains.mc_seed is gone: .*exact inertia"):
+        prepare_config(edit(TEST_CONFIG, "grains.mc_seed", 7), LEVELS)
+
+
 def test_an_active_window_margin_short_of_a_spreader_s_travel_between_regroups_is_refused():
     window = edit(TEST_CONFIG, "active_window.enabled", True)
     assert prepare_config(window, LEVELS)["active_window"]["enabled"]

@@ -7,7 +7,7 @@ import trimesh
 from mpl_toolkits.mplot3d import Axes3D
 
 from powderbed.analysis.bodies import lens_volume
-from powderbed.grains.grain import msa_report
+from powderbed.grains.grain import msa_report, table2_row
 from powderbed.grains.msa import (
     FIT_PASSES,
     dense_greedy_cover,
@@ -15,13 +15,7 @@ from powderbed.grains.msa import (
     greedy_cover,
     union_errors,
 )
-from powderbed.grains.voxels import (
-    discretise,
-    mass_properties,
-    moller_trumbore,
-    monte_carlo_mass_properties,
-    stl_volume,
-)
+from powderbed.grains.voxels import discretise, mass_properties, moller_trumbore
 
 
 def _sphere():
@@ -84,17 +78,17 @@ def test_stair_step_volume_and_inertia_converge(make, exact_volume, exact_izz):
     assert errors[-1][1] <= errors[0][1] + 1e-12
 
 
-def test_eq10_volume_is_exact_for_a_closed_mesh():
-    for m in (_box(), _sphere(), _capsule()):
-        assert stl_volume(m.vertices, m.faces) == pytest.approx(m.volume, rel=1e-9)
-
-
-def test_monte_carlo_agrees_within_its_accuracy():
-    m = _capsule()
-    mc = monte_carlo_mass_properties(m.vertices, m.faces, 1.0, seed=1)
-    assert mc["volume_rel_error"] < 1.1e-3
-    assert mc["volume"] == pytest.approx(m.volume, rel=4 * mc["volume_rel_error"])
-    assert mc["inertia"][2, 2] == pytest.approx(m.moment_inertia[2, 2], rel=1e-2)
+@pytest.mark.parametrize("n", [10, 20])
+def test_table2_errors_of_a_box_are_its_cells_own_inertia(n):
+    """The bounding box of a box is the box: its n^3 cells fill it (no
+    volume error), and point masses at their centres miss each cell's own
+    inertia, (h^2 / 12) per axis against the box's L^2 / 12, so every
+    component of Eq. 9 is (1 - 1/n^2) of the exact one: an error of 1/n^2
+    in any norm against the mesh's exact inertia."""
+    row = table2_row(_box(), n, density=1.0)
+    assert row["volume_error_x1e4"] == pytest.approx(0.0, abs=1e-9)
+    assert row["inertia_error_2norm_x1e3"] == pytest.approx(1e3 / n**2, rel=1e-9)
+    assert row["inertia_error_infnorm_x1e3"] == pytest.approx(1e3 / n**2, rel=1e-9)
 
 
 def test_boundary_cells_are_the_skin():

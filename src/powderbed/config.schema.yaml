@@ -523,7 +523,7 @@ properties:
     description: realistic grains from SEM images (Section 4.1)
     type: object
     additionalProperties: false
-    required: [sizes, cells, smoothing, profile, radii, smoothing_report, mc_seed]
+    required: [sizes, cells, smoothing, profile, radii, smoothing_report]
     properties:
       sizes:
         description: >-
@@ -590,11 +590,6 @@ properties:
         type: array
         minItems: 1
         items: {type: number, minimum: 1}
-      mc_seed:
-        description: seed of the Monte Carlo integration that checks the stair-step inertia (Table 2)
-        x-unit: "-"
-        type: integer
-        minimum: 0
 
   shear:
     description: "the jamming study (Section 3.1, Fig. 5): simple shear of the rod mix, Lees-Edwards boundaries"

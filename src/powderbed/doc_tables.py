@@ -192,6 +192,23 @@ def main_job_tables() -> str:
     return readme_tables(summary, spreading)
 
 
+def table2() -> str:
+    """Table 2 (the grains' stair-step errors) from the main job's
+    `table2_discretisation.csv` as recorded in MAIN_JOB."""
+    t = pd.read_csv(MAIN_JOB / "table2_discretisation.csv")
+    rows = [
+        [
+            r.grain.removeprefix("grain"),
+            f"{r.volume_error_x1e4:.2f}",
+            f"{r.inertia_error_2norm_x1e3:.2f}",
+            f"{r.inertia_error_infnorm_x1e3:.2f}",
+        ]
+        for r in t.itertuples()
+    ]
+    header = ["grain", "V error x 1e4", "I error 2-norm x 1e3", "I error inf-norm x 1e3"]
+    return markdown_table(header, rows)
+
+
 def _first_pours(floor: str) -> pd.DataFrame:
     """The 24 D beds 101-103 of `floor` as first poured: the record's runs
     without a pour digest."""
@@ -262,6 +279,7 @@ TABLES = {
     "readme_tables": main_job_tables,
     "floor_lift": floor_lift,
     "default_floors": default_floors,
+    "table2": table2,
 }
 
 

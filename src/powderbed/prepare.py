@@ -19,14 +19,23 @@ RENAMED = {
     "finite_size.frames": "finite_size.snapshots",
 }
 
+# keys that set nothing any more, and why
+REMOVED = {
+    "grains.mc_seed": "Table 2's inertia reference is the mesh's exact inertia, not Monte Carlo",
+}
+
 
 def refuse_renamed(config: dict) -> None:
-    """Refuse a key of RENAMED, naming the key that replaced it."""
-    old = [key for key in RENAMED if knob_value(config, key) is not None]
-    if old:
+    """Refuse a key of RENAMED, naming the key that replaced it, and one of
+    REMOVED, saying why it went."""
+    given = [key for key in [*RENAMED, *REMOVED] if knob_value(config, key) is not None]
+    if given:
         raise ConfigError(
-            "; ".join(f"{key} is now {RENAMED[key]}" for key in old)
-            + ": rename it in the config (config/README.md lists every key)"
+            "; ".join(
+                f"{key} is now {RENAMED[key]}" if key in RENAMED else f"{key} is gone: {REMOVED[key]}"
+                for key in given
+            )
+            + ": rename or remove it in the config (config/README.md lists every key)"
         )
 
 

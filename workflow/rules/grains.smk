@@ -36,7 +36,6 @@ rule grain_discretisation:
         code=code("grain_discretisation"),
         cells=config["grains"]["cells"],
         density=config["material"]["density"],
-        seed=config["grains"]["mc_seed"],
     script:
         "../scripts/grain_discretisation.py"
 

@@ -88,6 +88,10 @@ def read_dump(path: Path | str, step: int | None = None) -> Bed:
     rows = snap[9 : 9 + n]
     if len(rows) != n or any(r.startswith("ITEM:") for r in rows):
         raise ValueError(f"{path}: dump promises {n} atoms but its snapshot holds fewer")
+    # by hand, not pandas.read_csv: read_csv takes a row with a field too many
+    # (the first field becomes the index, or with index_col=False the last
+    # is dropped) and fills a short row with NaN, so a strict read needs this
+    # split per row anyway; the values are the same (docs/performance.md)
     try:
         data = np.array([r.split() for r in rows], dtype=float).reshape(n, len(columns))
     except ValueError as err:

@@ -13,6 +13,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from lammps.formats import LogFile
+
 _MPI_SONAME = "libmpi.so.12"
 
 
@@ -141,19 +143,9 @@ def loop_stats(log: Path) -> dict:
 
 
 def thermo_values(log: Path, column: str) -> list[float]:
-    """Every value of a thermo column in a LAMMPS log, in order."""
-    header, values = None, []
-    for line in Path(log).read_text().splitlines():
-        words = line.split()
-        if line.startswith("Loop time"):  # the run's thermo block ends here
-            header = None
-        elif words[:1] == ["Step"] and column in words:  # not the deck's echoed lines
-            header = words
-        elif header and len(words) == len(header):
-            try:
-                values.append(float(words[header.index(column)]))
-            except ValueError:
-                header = None
+    """Every value of a thermo column in a LAMMPS log, in order over its
+    finished runs (lammps.formats.LogFile reads them)."""
+    values = [v for run in LogFile(str(log)).runs if column in run for v in run[column]]
     if not values:
         raise ValueError(f"{log}: no thermo column {column}")
     return values

@@ -9,13 +9,7 @@ import trimesh
 
 from powderbed.grains.molecule import MassProperties, Template
 from powderbed.grains.msa import RADII, SphereSet, fit_spheres, greedy_cover, union_errors
-from powderbed.grains.voxels import (
-    Cells,
-    discretise,
-    mass_properties,
-    monte_carlo_mass_properties,
-    stl_volume,
-)
+from powderbed.grains.voxels import Cells, discretise, mass_properties
 
 
 class MeshError(ValueError):
@@ -36,18 +30,19 @@ def load_mesh(path: Path | str) -> trimesh.Trimesh:
         raise MeshError(f"{path}: the mesh is not watertight (it has open edges)")
     if not mesh.is_winding_consistent:
         raise MeshError(f"{path}: the mesh is not consistently oriented")
-    if not stl_volume(mesh.vertices, mesh.faces) > 0:
+    if not mesh.volume > 0:
         raise MeshError(f"{path}: the mesh encloses no volume (inside out?)")
     return mesh
 
 
 def voxel_report(mesh: trimesh.Trimesh, n: int, density: float) -> tuple[Cells, dict]:
-    """Cells and their mass properties (Eq. 8-9) beside the Eq. 10 volume."""
+    """Cells and their mass properties (Eq. 8-9) beside the Eq. 10 volume
+    (trimesh's: the divergence theorem over the closed mesh's triangles)."""
     cells = discretise(mesh.vertices, mesh.faces, n)
     p = mass_properties(cells, density)
     return cells, {
         "volume": p["volume"],
-        "volume_stl": stl_volume(mesh.vertices, mesh.faces),
+        "volume_stl": float(mesh.volume),
         "mass": p["mass"],
         "com": p["com"].tolist(),
         "inertia": p["inertia"].tolist(),
@@ -58,24 +53,24 @@ def voxel_report(mesh: trimesh.Trimesh, n: int, density: float) -> tuple[Cells, 
     }
 
 
-def table2_row(mesh: trimesh.Trimesh, n: int, density: float, seed: int) -> dict:
+def table2_row(mesh: trimesh.Trimesh, n: int, density: float) -> dict:
     """The paper's Table 2 columns for one grain: volume error against Eq. 10
-    (x 1e4) and inertia errors against Monte Carlo in the 2- and inf-norms (x 1e3)."""
+    (x 1e4) and inertia errors in the 2- and inf-norms (x 1e3) against the
+    closed mesh's exact inertia about its centre of mass (trimesh's; the
+    paper's reference is Monte Carlo, whose own error this one has not)."""
     _, report = voxel_report(mesh, n, density)
-    mc = monte_carlo_mass_properties(mesh.vertices, mesh.faces, density, seed=seed)
     inertia = np.array(report["inertia"])
+    exact = density * np.asarray(mesh.moment_inertia)
     return {
         **report,
-        "mc_samples": mc["samples"],
-        "mc_volume_rel_error": mc["volume_rel_error"],
         "volume_error_x1e4": abs(report["volume_stl"] - report["volume"])
         / report["volume_stl"]
         * 1e4,
-        "inertia_error_2norm_x1e3": np.linalg.norm(inertia - mc["inertia"], 2)
-        / np.linalg.norm(mc["inertia"], 2)
+        "inertia_error_2norm_x1e3": np.linalg.norm(inertia - exact, 2)
+        / np.linalg.norm(exact, 2)
         * 1e3,
-        "inertia_error_infnorm_x1e3": np.linalg.norm(inertia - mc["inertia"], np.inf)
-        / np.linalg.norm(mc["inertia"], np.inf)
+        "inertia_error_infnorm_x1e3": np.linalg.norm(inertia - exact, np.inf)
+        / np.linalg.norm(exact, np.inf)
         * 1e3,
     }
 
@@ -162,7 +157,7 @@ def molecule_vs_stl(template: Template, mesh: trimesh.Trimesh, density: float) -
     The template lies in its own centre-of-mass frame, the mesh in the STL's:
     both quantities are independent of that shift."""
     p = template.props
-    mass = density * stl_volume(mesh.vertices, mesh.faces)
+    mass = density * mesh.volume
     inertia = density * np.asarray(mesh.moment_inertia)
     return {
         "mass": abs(p.mass - mass) / mass,
@@ -206,7 +201,7 @@ def sphere_union_vs_stl(template: Template, mesh: trimesh.Trimesh, n: int = 96) 
     volume = len(p) * cell
     rel = p - p.mean(axis=0)
     inertia = cell * (np.einsum("ij,ij->i", rel, rel).sum() * np.eye(3) - rel.T @ rel)
-    stl_vol = stl_volume(mesh.vertices, mesh.faces)
+    stl_vol = mesh.volume
     stl_inertia = np.asarray(mesh.moment_inertia)
     return {
         "volume_error": abs(volume - stl_vol) / stl_vol,

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
+from powderbed import catalogue
 from powderbed.dem.base import floor_height
 from powderbed.dem.engine import thermo_values
 from powderbed.dem.scene import Scene, fmt, write_data_file
@@ -285,9 +286,8 @@ class SuperEllipseBlade(Spreader):
 
     def run_name(self) -> str:
         r = self.recorded
-        return (
-            f"blade/n_s~{float(r['n_s'])}/a_s~{float(r['a_s'])}/b_s~{float(r['b_s'])}"
-            f"/velocity~{float(r['velocity'])}"
+        return catalogue.SPREADERS["blade"].format(
+            **{k: float(r[k]) for k in ("n_s", "a_s", "b_s", "velocity")}
         )
 
     def fields(self) -> dict:

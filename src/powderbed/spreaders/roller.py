@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from powderbed import catalogue
 from powderbed.dem.base import floor_height
 from powderbed.dem.contact import ContactModel
 from powderbed.dem.engine import last_thermo_value, thermo_values
@@ -88,7 +89,7 @@ class Roller(Spreader):
         return self.velocity + self.angular_velocity * self.radius, "the roller's surface"
 
     def run_name(self) -> str:
-        return f"roller/velocity~{float(self.velocity)}"
+        return catalogue.SPREADERS["roller"].format(velocity=float(self.velocity))
 
     def fields(self) -> dict:
         return {"spreader": self.kind, **self.recorded}
