@@ -41,9 +41,9 @@ if "tradeoff" in config:
 
 
 # the blade contrasts against the bed's size: the same, for configs that define it
-if "finite_size" in config:
+if "scene_study" in config:
 
-    include: "workflow/rules/finite_size.smk"
+    include: "workflow/rules/scene_study.smk"
 
 
 # the paper's Fig. 6 claims, on the scene study's runs

@@ -14,8 +14,8 @@ run alone. Run it alone on the machine.
 Usage: python benchmarks/bench_side_by_side.py RUN_DIR [RUN_DIR ...]
        [--steps 20000] [--repeats 2] [--workdir DIR]
 e.g.   python benchmarks/bench_side_by_side.py \\
-         "results/finite_size/rods/L24.0/rough/seed103/blade/n_s~inf/a_s~1.0/b_s~1.0/velocity~0.1" \\
-         "results/finite_size/rods/L96.0/rough/seed103/blade/n_s~inf/a_s~1.0/b_s~1.0/velocity~0.1"
+         "results/scene_study/rods/L24.0/rough/seed103/blade/n_s~inf/a_s~1.0/b_s~1.0/velocity~0.1" \\
+         "results/scene_study/rods/L96.0/rough/seed103/blade/n_s~inf/a_s~1.0/b_s~1.0/velocity~0.1"
 """
 
 import argparse

@@ -34,14 +34,14 @@ def main() -> None:
     record = pd.read_csv(args.record)
     # the study as recorded: every length and speed on record
     config = copy.deepcopy(load_config(ROOT / "config/config.yaml"))
-    config["finite_size"]["lengths"] = sorted(record["bed_length"].unique())
-    config["finite_size"]["velocities"] = sorted(record["velocity"].unique(), reverse=True)
+    config["scene_study"]["lengths"] = sorted(record["bed_length"].unique())
+    config["scene_study"]["velocities"] = sorted(record["velocity"].unique(), reverse=True)
     predicted = predicted_study_runs(config, measured["beds"], measured["rates"])
     predicted["predicted_s"] = predicted["core_hours"] * 3600
     # each run's folder, as the rules and the cost model name it
     folder = [
         catalogue.folder(
-            "finite_size_spread",
+            "scene_study_spread",
             mix="rods",
             length=r.bed_length,
             floor=r.floor,

@@ -147,7 +147,7 @@ tradeoff:                   # `snakemake tradeoff`: what each fidelity knob cost
     bed.ke_per_body: [1.0e-13]
   smoothing: [1.0, 3.0, 5.0, 8.0]   # S_F of the MSA knob, on the first grain (no DEM)
 
-finite_size:                # `snakemake finite_size`, the scene study: blades on beds of each length and floor (not in `all`)
+scene_study:                # `snakemake scene_study_rods`, the scene study: blades on beds of each length and floor (not in `all`)
   lengths: [24.0, 48.0, 96.0]   # [D], 6 D wide; analysis.box.y scales with the length
   floors:                   # named sets of scene overrides
     smooth: {domain.floor: smooth}
@@ -163,15 +163,15 @@ finite_size:                # `snakemake finite_size`, the scene study: blades o
     - {n_s: 5.0, a_s: 100.0, b_s: 10.0}
   seeds: [101, 102, 103]    # replicate beds of every length and floor
   snapshots: 48             # frames along each run (as run.snapshots): the heap at the box, the bed's motion ahead of the blade
-  grains:                   # `snakemake finite_size_grains`: the grain study's scene by the same rule (not in `all`; a cluster's: docs/results.md)
+  grains:                   # `snakemake scene_study_grains`: the grain study's scene by the same rule (not in `all`; a cluster's: docs/results.md)
     lengths: [8.0, 24.0, 48.0]   # [D], at grain_study.domain.width; grain_study.analysis.box.y scales with the length
-    floors: [smooth, rough]      # of finite_size.floors
+    floors: [smooth, rough]      # of scene_study.floors
     seeds: [101, 102, 103]
     blade_top: 61.0         # [D], the paper's blade (grain_study.blade, b_s = 50 D) unscaled: its head reaches 56 D on the rough base
 
 paper_claims:               # `snakemake paper_claims`: the paper's Fig. 6 claims on the default scene, on analysis.objective (not in `all`; powderbed.claims)
   claims: ["1", "2", "3", "5a", "5b", "5c"]   # ten spreaders, about 13 core-h; "4a" (b_s 50 D) and "4b" (n_s 7.5-15) add 12 runs of a_s 100 D (about 10 core-h)
-  floor: rough              # of finite_size.floors: the scene study's runs of the default's bed length serve both
+  floor: rough              # of scene_study.floors: the scene study's runs of the default's bed length serve both
   seeds: [101, 102, 103]    # the scene study's beds
   velocity: 0.1             # m/s
   same_bound: 0.01          # "the same" / "agrees" only where each 95 % interval lies within +/- this

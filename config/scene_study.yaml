@@ -4,7 +4,7 @@
 # differ. The default's rod study (24, 48 and 96 D) is what a 2-core machine
 # affords; this adds the 192 D beds, so that every floor's and blade's
 # answer at 96 D is compared with a longer bed's. The grain study's scene
-# study (`finite_size_grains`: the paper's blade and the roller) gets a 96 D
+# study (`scene_study_grains`: the paper's blade and the roller) gets a 96 D
 # bed, so that its 48 D answer is compared with a longer bed's. Every floor and blade of
 # the default's study runs on every length and seed: what a finished run
 # already holds is not run again. Its predicted cost, run by run, is in the
@@ -14,7 +14,7 @@
 # model predicts the 24 and 48 D runs to within 20 % and the 96 D runs 1.5-2.6
 # times too cheap (benchmarks/study_cost.py, docs/performance.md): a job that
 # runs out of walltime resumes from its checkpoint (the profile's retries).
-finite_size:
+scene_study:
   lengths: [24.0, 48.0, 96.0, 192.0]   # [D]
   grains:
     lengths: [8.0, 24.0, 48.0, 96.0]   # [D]

@@ -88,15 +88,15 @@ def test_the_raw_test_config_prepares_to_what_the_tests_use():
         ("spreading.dam_height", -1.0, "dam_height"),
         ("active_window.rest_speed", 0.0, "rest_speed"),
         ("domain.floor", "rugged", "'rugged' is not one of ['smooth', 'rough']"),
-        ("finite_size.reference_floor", "glass", "finite_size.reference_floor = 'glass'"),
-        ("finite_size.floors", {"smooth": {"domain.flor": "rough"}}, "'domain.flor' is not a key"),
-        ("finite_size.floors", {"smooth": {"domain.floor": "x"}}, "domain.floor = 'x' is neither"),
-        ("finite_size.floors", {"smooth": {"spreading.dam_height": 2.5}}, "floors.smooth: spread"),
-        ("finite_size.grains.floors", ["smooth", "glass"], "grains.floors: glass not among"),
-        ("finite_size.grains.floors", ["rough"], "lacks the reference floor"),
+        ("scene_study.reference_floor", "glass", "scene_study.reference_floor = 'glass'"),
+        ("scene_study.floors", {"smooth": {"domain.flor": "rough"}}, "'domain.flor' is not a key"),
+        ("scene_study.floors", {"smooth": {"domain.floor": "x"}}, "domain.floor = 'x' is neither"),
+        ("scene_study.floors", {"smooth": {"spreading.dam_height": 2.5}}, "floors.smooth: spread"),
+        ("scene_study.grains.floors", ["smooth", "glass"], "grains.floors: glass not among"),
+        ("scene_study.grains.floors", ["rough"], "lacks the reference floor"),
         # the test grain study's gap is 4 D: the head reaches 54 D, 55 D on the rough base
-        ("finite_size.grains.blade_top", 55.0, "head on the rough floor"),
-        ("finite_size.grains.lengths", [], "['finite_size']['grains']['lengths']"),
+        ("scene_study.grains.blade_top", 55.0, "head on the rough floor"),
+        ("scene_study.grains.lengths", [], "['scene_study']['grains']['lengths']"),
         ("roller.radius", 4.5, "grain scene study's rough floor (5 D)"),
     ],
 )
@@ -129,7 +129,8 @@ def test_bad_claims_or_objective_are_refused_naming_the_key(dotted, value, named
     [
         ("grain_study.gap", 5.0, "grain_study.spreading.gap"),
         ("grain_study.analysis_y", [1.0, 7.0], "grain_study.analysis.box.y"),
-        ("finite_size.frames", 48, "finite_size.snapshots"),
+        ("scene_study.frames", 48, "scene_study.snapshots"),
+        ("finite_size", {"lengths": [24.0]}, "scene_study"),
     ],
 )
 def test_a_renamed_key_is_refused_naming_its_new_name(old, value, new):

@@ -43,10 +43,10 @@ def study_runs(config: dict, mix: str = "rods") -> pd.DataFrame:
 
 
 def test_the_scene_study_pours_a_bed_for_each_floor_but_the_one_sharing_another_s_pours():
-    study = TEST_CONFIG["finite_size"]
+    study = TEST_CONFIG["scene_study"]
     runs = study_runs(TEST_CONFIG)
     beds = runs[runs["kind"] == "bed"]
-    # the dam spreads the smooth floor's pours (powderbed.finite_size.bed_floor)
+    # the dam spreads the smooth floor's pours (powderbed.scene_study.bed_floor)
     assert sorted(beds["floor"].unique()) == ["rough", "smooth"]
     assert len(beds) == len(study["lengths"]) * 2 * len(study["seeds"])
     blades = runs[runs["kind"] == "spread_blade"]
@@ -70,23 +70,23 @@ def test_the_walltimes_cover_the_scene_study_only_where_the_config_has_one():
     }
     with_study = predicted_core_minutes(TEST_CONFIG, measured)
     config = copy.deepcopy(TEST_CONFIG)
-    del config["finite_size"]  # an optional section
+    del config["scene_study"]  # an optional section
     without = predicted_core_minutes(config, measured)
-    study = {k for k in with_study if k.startswith("results/finite_size/")}
+    study = {k for k in with_study if k.startswith("results/scene_study/")}
     assert len(study) == len(study_runs(TEST_CONFIG)) + len(study_runs(TEST_CONFIG, "grains"))
     assert set(with_study) - study == set(without)
     # without the grains' part, only the rods' study
     config = copy.deepcopy(TEST_CONFIG)
-    del config["finite_size"]["grains"]
+    del config["scene_study"]["grains"]
     rods_only = predicted_core_minutes(config, measured)
-    assert {k for k in rods_only if k.startswith("results/finite_size/")} == {
-        k for k in study if k.startswith("results/finite_size/rods/")
+    assert {k for k in rods_only if k.startswith("results/scene_study/")} == {
+        k for k in study if k.startswith("results/scene_study/rods/")
     }
 
 
 def test_a_study_bed_twice_as_long_costs_twice_its_pour_and_more_than_twice_each_pass():
     config = copy.deepcopy(TEST_CONFIG)
-    short, long_ = config["finite_size"]["lengths"] = [10.0, 20.0]
+    short, long_ = config["scene_study"]["lengths"] = [10.0, 20.0]
     runs = study_runs(config).query("floor == 'rough' and seed == 'seed1'")
     cost = {(r.length, r.kind, r.run.split("/blade/")[-1]): r for r in runs.itertuples()}
     short_bed = cost[(f"L{short}", "bed", f"rods/L{short}/rough/seed1")]
@@ -106,10 +106,10 @@ def test_a_study_bed_twice_as_long_costs_twice_its_pour_and_more_than_twice_each
 
 
 def test_the_grain_scene_study_runs_the_paper_s_blade_and_the_roller_on_each_grain_bed():
-    study = TEST_CONFIG["finite_size"]["grains"]
+    study = TEST_CONFIG["scene_study"]["grains"]
     runs = study_runs(TEST_CONFIG, "grains")
     scenes = len(study["lengths"]) * len(study["floors"]) * len(study["seeds"])
-    velocities = len(TEST_CONFIG["finite_size"]["velocities"])
+    velocities = len(TEST_CONFIG["scene_study"]["velocities"])
     kinds = runs["kind"].value_counts()
     assert kinds["bed"] == scenes
     assert kinds["spread_blade"] == kinds["spread_roller"] == scenes * velocities
@@ -171,7 +171,7 @@ def test_the_paper_claims_runs_are_priced_under_the_scene_study_s_folders():
     assert optimum["steps"] > 4 * edge["steps"]
     measured = {"beds": {"rods": [BED], "grains": [BED]}, "rates": {**RATES, "shear": 1e6}}
     minutes = predicted_core_minutes(config, measured)
-    assert all(f"results/finite_size/{run}" in minutes for run in runs["run"])
+    assert all(f"results/scene_study/{run}" in minutes for run in runs["run"])
 
 
 def test_every_predicted_run_is_named_by_the_catalogue_folder_of_its_rule():

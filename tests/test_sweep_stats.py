@@ -21,14 +21,14 @@ from powderbed.analysis.sweep import (
     upper_sd,
 )
 from powderbed.config import blade_runs
-from powderbed.finite_size import (
+from powderbed.scene_study import (
     against_reference,
     against_velocity,
     bed_floor,
-    finite_size_table,
     grain_blades,
     on_same_pours,
     reference_scene,
+    scene_study_table,
     study_blade_settings,
     study_blades,
     study_of,
@@ -262,7 +262,7 @@ def test_a_bed_missing_without_a_reason_is_named_all_the_same():
     table = _sweep_table(best_margin=0.02, noise=0.002)
     table.loc[(table["n_s"] == 5.0) & (table["seed"] == 1), "phi_s"] = np.nan
     with pytest.warns(UserWarning, match="study's 20 D bed on the rough floor, the blade n_s = 5"):
-        sizes = finite_size_table(
+        sizes = scene_study_table(
             table.assign(bed_length=20.0, floor="rough", wall_seconds=1.0, ranks=1)
         )
     assert sizes.set_index("n_s").loc[5.0, "missing_phi_s"] == "seed 1 (no reason recorded)"
@@ -300,7 +300,7 @@ def test_a_scene_of_the_study_has_its_length_its_floor_and_the_box_scaled_with_i
     assert scene["bed"]["seed"] == 7 and "seeds" not in scene["bed"]
     assert scene["spreading"]["gap"] == TEST_CONFIG["spreading"]["gap"]
     blades = study_blades(TEST_CONFIG)
-    study = TEST_CONFIG["finite_size"]
+    study = TEST_CONFIG["scene_study"]
     assert len(blades) == (len(study["blades"]) + 1) * len(study["velocities"])
     assert np.isinf(blades["n_s"]).sum() == len(study["velocities"])
     assert reference_scene(TEST_CONFIG) == (20.0, "smooth")
@@ -319,7 +319,7 @@ def test_a_grain_scene_is_the_grain_study_s_at_its_length_on_the_floor_it_names(
     assert scene["spreading"]["gap"] == grains["spreading"]["gap"]
     assert scene["spreading"]["settle_time"] == grains["spreading"]["settle_time"]
     study = study_of(TEST_CONFIG, "grains")
-    assert list(study["floors"]) == TEST_CONFIG["finite_size"]["grains"]["floors"]
+    assert list(study["floors"]) == TEST_CONFIG["scene_study"]["grains"]["floors"]
     assert study["lengths"] == [8.0, 16.0] and "blades" not in study
     assert [bed_floor(TEST_CONFIG, 8.0, f, "grains") for f in study["floors"]] == list(
         study["floors"]
@@ -338,7 +338,7 @@ def test_a_floor_that_differs_only_in_its_spreading_spreads_another_floor_s_beds
     pours; the rough base is a pour of its own; so does a dam on the rough
     base, and a floor written as the default's own (`{}` is `rough` there)."""
     config = copy.deepcopy(TEST_CONFIG)
-    floors = config["finite_size"]["floors"]
+    floors = config["scene_study"]["floors"]
     assert [bed_floor(config, 10.0, f) for f in floors] == ["smooth", "rough", "smooth"]
     floors["rough_dam"] = {"domain.floor": "rough", "spreading.dam_height": 1.0}
     floors["thicker"] = {"bed.thickness": 12.0}
@@ -346,7 +346,7 @@ def test_a_floor_that_differs_only_in_its_spreading_spreads_another_floor_s_beds
     assert bed_floor(config, 10.0, "thicker") == "thicker"
     default = copy.deepcopy(config)
     default["domain"]["floor"] = "rough"
-    default["finite_size"]["floors"] = {"base": {}, "rough": {"domain.floor": "rough"}}
+    default["scene_study"]["floors"] = {"base": {}, "rough": {"domain.floor": "rough"}}
     assert bed_floor(default, 10.0, "rough") == "base"
 
 
@@ -422,7 +422,7 @@ def _scene_runs(margins: dict) -> pd.DataFrame:
 def test_the_scene_table_contrasts_each_scene_on_its_own_beds():
     """On the short bed the blade beats the straight edge by 0.14 on every
     bed, on the long one by 0.05: each scene's difference comes from its own runs."""
-    table = finite_size_table(_scene_runs({(10.0, "smooth"): 0.14, (20.0, "smooth"): 0.05}))
+    table = scene_study_table(_scene_runs({(10.0, "smooth"): 0.14, (20.0, "smooth"): 0.05}))
     blade = table[table["n_s"] == 5.0].set_index("bed_length")
     assert blade.loc[10.0, "vs_straight_edge"] == pytest.approx(0.14)
     assert blade.loc[20.0, "vs_straight_edge"] == pytest.approx(0.05)
@@ -468,7 +468,7 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     same nor shown to differ. A dam run on the 20 D bed alone holds, but has
     no longer bed of its own to show its answer: it does not qualify, however
     cheap. With every floor sliding, nothing is chosen."""
-    from powderbed.finite_size import scene_decision
+    from powderbed.scene_study import scene_decision
 
     scenes = {
         (20.0, "smooth"): 0.05,
@@ -549,11 +549,11 @@ def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound()
     3 D, the rough base's 0.2 D; the figure's slip row says so in D, beside
     the issue's bound."""
     from powderbed.analysis.bed import SLIP_BOUND
-    from powderbed.figures.finite_size import finite_size_figure
+    from powderbed.figures.scene_study import scene_study_figure
 
     runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "rough"): 0.05})
     runs["floor_slip"] = np.where(runs["floor"] == "smooth", 3e-4, 2e-5)
-    fig = finite_size_figure(finite_size_table(runs), diameter=1e-4)
+    fig = scene_study_figure(scene_study_table(runs), diameter=1e-4)
     axes = np.array(fig.axes).reshape(4, 2)
     for column, slip in ((0, 3.0), (1, 0.2)):
         ax = axes[2][column]
@@ -573,11 +573,11 @@ def test_the_scene_figure_keeps_a_blade_s_colour_on_a_floor_that_ran_fewer_blade
     the first column's legend names all four."""
     from matplotlib.colors import to_hex
 
-    from powderbed.figures.finite_size import finite_size_figure
+    from powderbed.figures.scene_study import scene_study_figure
 
     runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "rough"): 0.05})
     runs = runs[(runs["floor"] == "rough") | np.isinf(runs["n_s"])].assign(floor_slip=2e-5)
-    fig = finite_size_figure(finite_size_table(runs), diameter=1e-4)
+    fig = scene_study_figure(scene_study_table(runs), diameter=1e-4)
     axes = np.array(fig.axes).reshape(4, 2)
 
     def colours(ax) -> dict:

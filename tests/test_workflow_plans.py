@@ -19,8 +19,8 @@ import yaml
 from powderbed.analysis.sweep import MEASURES, replicate_stats
 from powderbed.claims import claim_blades
 from powderbed.config import straight_edge
-from powderbed.finite_size import bed_floor
 from powderbed.prepare import load_config
+from powderbed.scene_study import bed_floor
 from tests.conftest import ROOT, TEST_CONFIG
 from tests.test_config_checks import edit
 from tests.workflow_run import (
@@ -101,8 +101,8 @@ def test_the_paper_claims_plan_their_ten_spreaders_on_the_study_s_beds_on_slurm_
     assert claims["claims"] == ["1", "2", "3", "5a", "5b", "5c"]
     jobs = planned_jobs(tmp_path, default, targets=("paper_claims",))
     beds = len(claims["seeds"])
-    assert jobs["finite_size_bed"] == beds and jobs["finite_size_spread"] == 10 * beds
-    assert jobs["finite_size_analyse"] == 10 * beds and jobs["paper_claims_table"] == 1
+    assert jobs["scene_study_bed"] == beds and jobs["scene_study_spread"] == 10 * beds
+    assert jobs["scene_study_analyse"] == 10 * beds and jobs["paper_claims_table"] == 1
     assert not {"rainfall_bed", "spread_blade", "shear_flow"} & set(jobs)
     assert "paper_claims" not in planned_jobs(tmp_path, default)
     proc = snakemake(
@@ -114,7 +114,7 @@ def test_the_paper_claims_plan_their_ten_spreaders_on_the_study_s_beds_on_slurm_
         "paper_claims",
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
-    spreads = [j for j in proc.stdout.split("\nrule ")[1:] if j.startswith("finite_size_spread:")]
+    spreads = [j for j in proc.stdout.split("\nrule ")[1:] if j.startswith("scene_study_spread:")]
     assert len(spreads) == 10 * beds
     assert all("L24.0/rough/seed10" in j and "mpi=srun" in j and "tasks=" in j for j in spreads)
 
@@ -135,7 +135,7 @@ def test_the_scene_study_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = proc.stdout.split("\nrule ")[1:]
-    study = SCENE_STUDY_CONFIG["finite_size"]
+    study = SCENE_STUDY_CONFIG["scene_study"]
     assert 192.0 in study["lengths"] and 96.0 in study["grains"]["lengths"]
     rods = len(study["lengths"]) * len(study["seeds"])
     grains = len(study["grains"]["lengths"]) * len(study["grains"]["seeds"]) * 2
@@ -143,13 +143,13 @@ def test_the_scene_study_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp
     def of(rule: str, mix: str) -> list[str]:
         return [j for j in jobs if j.startswith(f"{rule}:") and f"mix={mix}," in j]
 
-    assert len(of("finite_size_bed", "rods")) == rods * 2
-    assert len(of("finite_size_spread", "rods")) == rods * 3 * 3
-    assert len(of("finite_size_bed", "grains")) == grains
-    assert len(of("finite_size_spread", "grains")) == grains
-    assert len(of("finite_size_roll", "grains")) == grains
+    assert len(of("scene_study_bed", "rods")) == rods * 2
+    assert len(of("scene_study_spread", "rods")) == rods * 3 * 3
+    assert len(of("scene_study_bed", "grains")) == grains
+    assert len(of("scene_study_spread", "grains")) == grains
+    assert len(of("scene_study_roll", "grains")) == grains
     # the paper's blade at every length, not scaled with the bed
-    assert all("a_s=100.0, b_s=50.0" in j for j in of("finite_size_spread", "grains"))
+    assert all("a_s=100.0, b_s=50.0" in j for j in of("scene_study_spread", "grains"))
     dem = [j for j in jobs if j.split(":")[0] in DEM_RULES]
     assert len(dem) == rods * (2 + 9) + grains * 3
     assert all("mpi=srun" in j and "tasks=4" in j and "runtime=" in j for j in dem)
@@ -250,34 +250,34 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
 
 
 def test_the_scene_study_plans_every_blade_on_every_length_and_floor(tmp_path):
-    study = TEST_CONFIG["finite_size"]
+    study = TEST_CONFIG["scene_study"]
     # the dam spreads the smooth floor's beds: two pours a length and seed
     assert list(study["floors"]) == ["smooth", "rough", "dam"]
     beds = len(study["lengths"]) * 2 * len(study["seeds"])
     runs = len(study["lengths"]) * 3 * len(study["seeds"])
     runs *= (len(study["blades"]) + 1) * len(study["velocities"])
-    jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("finite_size",))
-    assert jobs["finite_size_bed"] == beds and jobs["finite_size_spread"] == runs
-    assert jobs["finite_size_analyse"] == runs and jobs["finite_size_table"] == 1
+    jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("scene_study_rods",))
+    assert jobs["scene_study_bed"] == beds and jobs["scene_study_spread"] == runs
+    assert jobs["scene_study_analyse"] == runs and jobs["scene_study_table"] == 1
     assert not {"rainfall_bed", "spread_blade", "shear_flow"} & set(jobs)
-    assert not any(rule.startswith("finite_size") for rule in planned_jobs(tmp_path, TEST_CONFIG))
+    assert not any(rule.startswith("scene_study") for rule in planned_jobs(tmp_path, TEST_CONFIG))
 
 
 def test_the_grain_scene_study_plans_the_paper_s_blade_and_the_roller_on_every_grain_bed(tmp_path):
-    study = TEST_CONFIG["finite_size"]["grains"]
+    study = TEST_CONFIG["scene_study"]["grains"]
     scenes = len(study["lengths"]) * len(study["floors"]) * len(study["seeds"])
-    jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("finite_size_grains",))
-    assert jobs["finite_size_bed"] == scenes
-    assert jobs["finite_size_spread"] == jobs["finite_size_roll"] == scenes
-    assert jobs["finite_size_analyse"] == 2 * scenes and jobs["finite_size_table"] == 1
+    jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("scene_study_grains",))
+    assert jobs["scene_study_bed"] == scenes
+    assert jobs["scene_study_spread"] == jobs["scene_study_roll"] == scenes
+    assert jobs["scene_study_analyse"] == 2 * scenes and jobs["scene_study_table"] == 1
     # grain beds: the grains' templates are made first, the rods' not
     assert jobs["grain_msa"] == len(TEST_CONFIG["grains"]["sizes"])
     assert "rod_template" not in jobs and "rainfall_bed" not in jobs
     both = planned_jobs(tmp_path, TEST_CONFIG, targets=("scene_study",))
-    assert both["finite_size_table"] == 2
+    assert both["scene_study_table"] == 2
 
 
-# what finite_size_table reads of an analysed run besides its measures
+# what scene_study_table reads of an analysed run besides its measures
 RUN_TABLE_FIELDS = {"ranks": 1, "box": [], "type_volumes": {}, "type_union_volumes": {}}
 
 
@@ -285,9 +285,9 @@ def grain_study_runs(root: Path, config: dict, lead: dict, slip: dict) -> None:
     """Synthetic analysed runs in every folder the grain scene study plans:
     the blade's phi_s over the roller's by `lead[length]`, a bed's spread of
     0.02 shared by its two runs, the bottom layer slid `slip[floor]` m."""
-    study = config["finite_size"]["grains"]
+    study = config["scene_study"]["grains"]
     rng = np.random.default_rng(11)
-    v = float(config["finite_size"]["velocities"][0])
+    v = float(config["scene_study"]["velocities"][0])
     blade = {k: float(x) for k, x in config["grain_study"]["blade"].items()}
     blade_run = "blade/n_s~{n_s}/a_s~{a_s}/b_s~{b_s}".format(**blade)
     for length in study["lengths"]:
@@ -299,7 +299,7 @@ def grain_study_runs(root: Path, config: dict, lead: dict, slip: dict) -> None:
                     ("roller", "roller", 0.0),
                 ):
                     folder = (
-                        root / f"results/finite_size/grains/L{float(length)}/{floor}/seed{seed}"
+                        root / f"results/scene_study/grains/L{float(length)}/{floor}/seed{seed}"
                     )
                     folder = folder / run / f"velocity~{v}"
                     folder.mkdir(parents=True)
@@ -331,18 +331,18 @@ def test_the_grain_scene_tables_compare_blade_with_roller_and_choose_a_scene(tmp
     0 on the long ones, on both floors; the smooth floor slides its layer
     1 D, the rough base 0.1 D: the long rough bed is chosen, and the tables
     say the short beds' lead, the long beds' null, by bed."""
-    study = TEST_CONFIG["finite_size"]["grains"]
+    study = TEST_CONFIG["scene_study"]["grains"]
     short, long_ = study["lengths"]
     d = TEST_CONFIG["material"]["sphere_diameter"]
     grain_study_runs(
         tmp_path, TEST_CONFIG, {short: 0.05, long_: 0.0}, {"smooth": 1.0 * d, "rough": 0.1 * d}
     )
-    rules = ("finite_size_table", "finite_size_figure", "finite_size_grains")
+    rules = ("scene_study_table", "scene_study_figure", "scene_study_grains")
     proc = snakemake(
-        tmp_path, TEST_CONFIG, "--cores", "1", "finite_size_grains", "--allowed-rules", *rules
+        tmp_path, TEST_CONFIG, "--cores", "1", "scene_study_grains", "--allowed-rules", *rules
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
-    table = pd.read_csv(tmp_path / "results/tables/finite_size_grains.csv")
+    table = pd.read_csv(tmp_path / "results/tables/scene_study_grains.csv")
     assert set(table["spreader"]) == {"blade", "roller"}
     blade = table[table["spreader"] == "blade"].set_index(["floor", "bed_length"])
     for floor in study["floors"]:
@@ -350,16 +350,16 @@ def test_the_grain_scene_tables_compare_blade_with_roller_and_choose_a_scene(tmp
         assert blade.loc[(floor, short), "phi_s_vs_roller_lo"] > 0  # resolved, paired by bed
         lo, hi = blade.loc[(floor, long_), ["phi_s_vs_roller_lo", "phi_s_vs_roller_hi"]]
         assert lo < 0 < hi  # the null is not
-    compared = pd.read_csv(tmp_path / "results/tables/finite_size_grains_vs_reference.csv")
+    compared = pd.read_csv(tmp_path / "results/tables/scene_study_grains_vs_reference.csv")
     assert set(zip(compared["floor"], compared["bed_length"], compared["spreader"])) == {
         (f, x, s)
         for f, x in [("smooth", short), ("rough", short), ("rough", long_)]
         for s in ("blade", "roller")
     }
-    decision = pd.read_csv(tmp_path / "results/tables/finite_size_grains_decision.csv")
+    decision = pd.read_csv(tmp_path / "results/tables/scene_study_grains_decision.csv")
     chosen = decision[decision["chosen"]]
     assert list(zip(chosen["bed_length"], chosen["floor"])) == [(long_, "rough")]
-    assert (tmp_path / "results/figures/finite_size_grains.png").stat().st_size > 10_000
+    assert (tmp_path / "results/figures/scene_study_grains.png").stat().st_size > 10_000
 
 
 def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
@@ -367,7 +367,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     lead over the straight edge shrinks from 0.1 on the short beds to 0.04
     on the long ones, on every floor; the long rough beds repeat the long
     smooth ones (the reference) but for their noise."""
-    study = TEST_CONFIG["finite_size"]
+    study = TEST_CONFIG["scene_study"]
     rng = np.random.default_rng(5)
     blades = [*study["blades"], {"n_s": "inf", "a_s": 0.5, "b_s": 0.5}]
     for length, lead in zip(study["lengths"], (0.1, 0.04)):
@@ -379,7 +379,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                         edge = blade["n_s"] == "inf"
                         shape = {k: float(blade[k]) for k in ("n_s", "a_s", "b_s")}
                         folder = tmp_path / (
-                            f"results/finite_size/rods/L{float(length)}/{floor}/seed{seed}/blade/"
+                            f"results/scene_study/rods/L{float(length)}/{floor}/seed{seed}/blade/"
                             f"n_s~{shape['n_s']}/a_s~{shape['a_s']}/b_s~{shape['b_s']}"
                             f"/velocity~{float(v)}"
                         )
@@ -406,12 +406,12 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                             **RUN_TABLE_FIELDS,
                         }
                         (folder / "metrics.json").write_text(json.dumps(metrics))
-    rules = ("finite_size_table", "finite_size_figure", "finite_size")
+    rules = ("scene_study_table", "scene_study_figure", "scene_study_rods")
     proc = snakemake(
-        tmp_path, TEST_CONFIG, "--cores", "1", "finite_size", "--allowed-rules", *rules
+        tmp_path, TEST_CONFIG, "--cores", "1", "scene_study_rods", "--allowed-rules", *rules
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
-    table = pd.read_csv(tmp_path / "results/tables/finite_size.csv")
+    table = pd.read_csv(tmp_path / "results/tables/scene_study_rods.csv")
     blade = table[table["n_s"] == study["blades"][0]["n_s"]].set_index(["floor", "bed_length"])
     for floor in study["floors"]:
         lead = blade.loc[floor, "vs_straight_edge"].to_numpy()
@@ -419,7 +419,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     assert (blade["vs_straight_edge_pairing"] == "paired by bed").all()
     assert blade.loc[("smooth", 10.0), "floor_slip_mean"] == pytest.approx(1e-4)
     assert blade.loc[("rough", 20.0), "core_seconds_mean"] == pytest.approx(200.0)
-    compared = pd.read_csv(tmp_path / "results/tables/finite_size_vs_reference.csv")
+    compared = pd.read_csv(tmp_path / "results/tables/scene_study_rods_vs_reference.csv")
     scenes = set(zip(compared["bed_length"], compared["floor"]))
     assert scenes == {
         (10.0, "smooth"),
@@ -432,21 +432,21 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     # different pours of the same scene: the interval holds 0 and spans the beds' spread
     assert (long_rough["phi_s_vs_reference_lo"] < 0).all()
     assert (long_rough["phi_s_vs_reference_hi"] > 0).all()
-    assert (tmp_path / "results/figures/finite_size.png").stat().st_size > 10_000
+    assert (tmp_path / "results/figures/scene_study_rods.png").stat().st_size > 10_000
     # the smooth floor slides its layer 1e-4 m, and the dam on it here; on the rough base the short
     # bed's lead (0.1) is not the long bed's (0.04): the long rough bed is chosen
-    decision = pd.read_csv(tmp_path / "results/tables/finite_size_decision.csv")
+    decision = pd.read_csv(tmp_path / "results/tables/scene_study_rods_decision.csv")
     chosen = decision[decision["chosen"]]
     assert list(zip(chosen["bed_length"], chosen["floor"])) == [(20.0, "rough")]
     # the dam spreads the smooth floor's pours: its runs pair with theirs bed by bed
-    same_pours = pd.read_csv(tmp_path / "results/tables/finite_size_same_pours.csv")
+    same_pours = pd.read_csv(tmp_path / "results/tables/scene_study_rods_same_pours.csv")
     assert set(zip(same_pours["bed_length"], same_pours["floor"], same_pours["on_pours_of"])) == {
         (10.0, "dam", "smooth"),
         (20.0, "dam", "smooth"),
     }
     assert (same_pours["pairs"] == len(study["seeds"])).all()
     # one V in the study: the speed table is its header alone
-    speed = pd.read_csv(tmp_path / "results/tables/finite_size_speed.csv")
+    speed = pd.read_csv(tmp_path / "results/tables/scene_study_rods_speed.csv")
     assert speed.empty and "against_velocity" in speed.columns
 
 
@@ -596,11 +596,11 @@ def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_p
 
     predicted = runtimes(config)
     assert len(predicted) == len(expected)  # every bed, spreading and shear run
-    assert any(folder.startswith("results/finite_size/rods/") for folder in predicted)
-    assert any(folder.startswith("results/finite_size/grains/") for folder in predicted)
+    assert any(folder.startswith("results/scene_study/rods/") for folder in predicted)
+    assert any(folder.startswith("results/scene_study/grains/") for folder in predicted)
     ranks = {
         "rainfall_bed": "ranks_bed",
-        "finite_size_bed": "ranks_bed",
+        "scene_study_bed": "ranks_bed",
         "shear_flow": "ranks_shear",
     }
     for folder, (rule, minutes) in predicted.items():
@@ -615,9 +615,9 @@ DEM_RULES = (
     "spread_blade",
     "spread_roller",
     "shear_flow",
-    "finite_size_bed",
-    "finite_size_spread",
-    "finite_size_roll",
+    "scene_study_bed",
+    "scene_study_spread",
+    "scene_study_roll",
 )
 
 
@@ -700,7 +700,7 @@ def test_the_paper_claims_table_comes_from_the_runs_alone(tmp_path):
         bed = 0.02 * rng.standard_normal()
         for b in blades.itertuples():
             folder = tmp_path / (
-                f"results/finite_size/rods/L24.0/{claims['floor']}/seed{seed}/blade/"
+                f"results/scene_study/rods/L24.0/{claims['floor']}/seed{seed}/blade/"
                 f"n_s~{b.n_s}/a_s~{b.a_s}/b_s~{b.b_s}/velocity~{b.velocity}"
             )
             folder.mkdir(parents=True)

@@ -78,7 +78,7 @@ tradeoff:                   # the tradeoff target on the tiny scene: a bed knob,
 
 paper_claims: null          # the paper's blades (b_s 10 D) stand above the test scene's top; tests plan the default's
 
-finite_size:                # planned and tabled from synthetic runs in the tests; not run
+scene_study:                # planned and tabled from synthetic runs in the tests; not run
   lengths: [10.0, 20.0]
   floors:
     smooth: {}

@@ -20,7 +20,7 @@ SPREADERS = {
 # where the spreading runs on a bed live: the main job keeps its beds apart
 # (results/beds), a study's runs are below their bed
 MAIN_SPREADING = "results/spreading/{mix}/seed{seed}"
-STUDY_BED = "results/finite_size/{mix}/L{length}/{floor}/seed{seed}"
+STUDY_BED = "results/scene_study/{mix}/L{length}/{floor}/seed{seed}"
 TRADEOFF_BED = "results/tradeoff/{setting}/seed{seed}"
 
 # every DEM rule's run folder
@@ -29,9 +29,9 @@ FOLDERS = {
     "spread_blade": f"{MAIN_SPREADING}/{SPREADERS['blade']}",
     "spread_roller": f"{MAIN_SPREADING}/{SPREADERS['roller']}",
     "shear_flow": "results/shear/phi~{phi}/rate~{rate}",
-    "finite_size_bed": STUDY_BED,
-    "finite_size_spread": f"{STUDY_BED}/{SPREADERS['blade']}",
-    "finite_size_roll": f"{STUDY_BED}/{SPREADERS['roller']}",
+    "scene_study_bed": STUDY_BED,
+    "scene_study_spread": f"{STUDY_BED}/{SPREADERS['blade']}",
+    "scene_study_roll": f"{STUDY_BED}/{SPREADERS['roller']}",
     "tradeoff_bed": TRADEOFF_BED,
     "tradeoff_spread": f"{TRADEOFF_BED}/run",
 }
@@ -39,7 +39,7 @@ FOLDERS = {
 # the spreading rule of each spreader kind, in the main job and in a study
 SPREADING_RULES = {
     "main": {"blade": "spread_blade", "roller": "spread_roller"},
-    "study": {"blade": "finite_size_spread", "roller": "finite_size_roll"},
+    "study": {"blade": "scene_study_spread", "roller": "scene_study_roll"},
 }
 
 
@@ -51,6 +51,6 @@ def folder(rule: str, **wildcards) -> str:
 
 def relative(rule: str, run_folder: str) -> str:
     """`run_folder` below its kind's parent (results/beds/, results/spreading/,
-    results/finite_size/, ...): how the cost model's table names a run."""
+    results/scene_study/, ...): how the cost model's table names a run."""
     parent = FOLDERS[rule].split("/{", 1)[0]
     return run_folder.removeprefix(f"{parent}/")

@@ -15,7 +15,7 @@ A claim is one of three kinds:
   the 95 % interval of the mean minus the paper's value lies within
   +/- `bound`, *differs* when it excludes 0.
 
-The runs are the scene study's (powderbed.finite_size): the same blade on
+The runs are the scene study's (powderbed.scene_study): the same blade on
 the same bed is one run, whichever study asks for it.
 """
 

@@ -116,11 +116,11 @@ def _check_claims(config: dict) -> None:
         chosen_claims(claims["claims"])
     except ValueError as err:
         raise ConfigError(str(err)) from err
-    floors = config.get("finite_size", {}).get("floors", {})
+    floors = config.get("scene_study", {}).get("floors", {})
     if claims["floor"] not in floors:
         raise ConfigError(
-            f"paper_claims.floor = {claims['floor']!r} is not one of finite_size.floors "
-            f"({', '.join(floors) or 'no finite_size section'}): the claims' runs are the "
+            f"paper_claims.floor = {claims['floor']!r} is not one of scene_study.floors "
+            f"({', '.join(floors) or 'no scene_study section'}): the claims' runs are the "
             "scene study's"
         )
     overrides = floors[claims["floor"]]
@@ -149,20 +149,20 @@ def _check_dam_room(height: float, gap: float, gap_key: str, where: str = "") ->
         )
 
 
-# the scene sections a floor of the scene study (`finite_size.floors`) may override
+# the scene sections a floor of the scene study (`scene_study.floors`) may override
 FLOOR_SECTIONS = ("domain", "bed", "spreading")
 
 
 def _check_floors(config: dict) -> None:
     """Each floor of the scene study overrides keys the rod scene has, and
     a dam it sets leaves a sphere's room under the spreader."""
-    study = config.get("finite_size")
+    study = config.get("scene_study")
     if not study:
         return
     if study["reference_floor"] not in study["floors"]:
         raise ConfigError(
-            f"finite_size.reference_floor = {study['reference_floor']!r} is not one of "
-            f"finite_size.floors ({', '.join(study['floors'])})"
+            f"scene_study.reference_floor = {study['reference_floor']!r} is not one of "
+            f"scene_study.floors ({', '.join(study['floors'])})"
         )
     rods = scene(config, "rods")
     for name, overrides in study["floors"].items():
@@ -170,40 +170,40 @@ def _check_floors(config: dict) -> None:
             section, _, key = dotted.partition(".")
             if section not in FLOOR_SECTIONS or key not in rods[section]:
                 raise ConfigError(
-                    f"finite_size.floors.{name}: {dotted!r} is not a key of the rod scene's "
+                    f"scene_study.floors.{name}: {dotted!r} is not a key of the rod scene's "
                     f"{', '.join(FLOOR_SECTIONS)} sections"
                 )
         if overrides.get("domain.floor", "smooth") not in ("smooth", "rough"):
             raise ConfigError(
-                f"finite_size.floors.{name}: domain.floor = {overrides['domain.floor']!r} "
+                f"scene_study.floors.{name}: domain.floor = {overrides['domain.floor']!r} "
                 "is neither smooth nor rough"
             )
         _check_dam_room(
             overrides.get("spreading.dam_height", config["spreading"]["dam_height"]),
             overrides.get("spreading.gap", config["spreading"]["gap"]),
             "spreading.gap",
-            f"finite_size.floors.{name}: ",
+            f"scene_study.floors.{name}: ",
         )
     if "grains" in study:
         _check_grain_floors(config)
 
 
 def _check_grain_floors(config: dict) -> None:
-    """The grain study's scene study names floors of `finite_size.floors`,
+    """The grain study's scene study names floors of `scene_study.floors`,
     its reference floor among them, and on each its blade (the grain
     study's, unscaled) and the roller fit the scene: the blade's top above
     its head, the roller's radius at least the height it spreads at."""
-    study, grains = config["finite_size"], config["finite_size"]["grains"]
+    study, grains = config["scene_study"], config["scene_study"]["grains"]
     unknown = [f for f in grains["floors"] if f not in study["floors"]]
     if unknown:
         raise ConfigError(
-            f"finite_size.grains.floors: {', '.join(unknown)} not among "
-            f"finite_size.floors ({', '.join(study['floors'])})"
+            f"scene_study.grains.floors: {', '.join(unknown)} not among "
+            f"scene_study.floors ({', '.join(study['floors'])})"
         )
     if study["reference_floor"] not in grains["floors"]:
         raise ConfigError(
-            f"finite_size.grains.floors ({', '.join(grains['floors'])}) lacks the "
-            f"reference floor finite_size.reference_floor = {study['reference_floor']!r}"
+            f"scene_study.grains.floors ({', '.join(grains['floors'])}) lacks the "
+            f"reference floor scene_study.reference_floor = {study['reference_floor']!r}"
         )
     head = config["grain_study"]["blade"]["b_s"]
     for name in grains["floors"]:
@@ -213,7 +213,7 @@ def _check_grain_floors(config: dict) -> None:
         height = floor_height(domain) + gap
         if not grains["blade_top"] > height + head:
             raise ConfigError(
-                f"finite_size.grains.blade_top = {grains['blade_top']} D is not above the "
+                f"scene_study.grains.blade_top = {grains['blade_top']} D is not above the "
                 f"grain study's blade head on the {name} floor (floor + gap + "
                 f"grain_study.blade.b_s = {height + head:g} D)"
             )

@@ -823,11 +823,11 @@ properties:
         x-unit: "-"
         $ref: "#/definitions/positive_list"
 
-  finite_size:
+  scene_study:
     description: >-
-      the `finite_size` target, the scene study: the blades on beds of each length and
+      the `scene_study_rods` target, the scene study: the blades on beds of each length and
       floor, against the longest bed on the first floor (optional section: without it
-      there is no `finite_size` target)
+      there is no `scene_study_rods` target)
     type: object
     additionalProperties: false
     required: [lengths, floors, reference_floor, velocities, blades, seeds, snapshots]
@@ -895,7 +895,7 @@ properties:
         items: {type: integer, minimum: 1}
       grains:
         description: >-
-          the `finite_size_grains` target, the grain study's scene study: the grain study's
+          the `scene_study_grains` target, the grain study's scene study: the grain study's
           blade as configured (`grain_study.blade`, not scaled with the bed) and the roller on
           grain beds of each length and floor, at the study's velocities, against the longest
           bed on `reference_floor` (optional: without it there is no such target)
@@ -910,7 +910,7 @@ properties:
             x-unit: "[D]"
             $ref: "#/definitions/positive_list"
           floors:
-            description: names of `finite_size.floors` the grain beds are poured and spread on
+            description: names of `scene_study.floors` the grain beds are poured and spread on
             x-unit: "-"
             type: array
             minItems: 1
@@ -936,7 +936,7 @@ properties:
       the `paper_claims` target: the paper's Fig. 6 claims (powderbed.claims), each answered
       on `analysis.objective` over replicate beds, paired by bed, with Holm's adjustment over
       each claim's comparisons. Its runs are the scene study's on the default's bed length
-      (needs `finite_size`; optional section: without it there is no such target)
+      (needs `scene_study`; optional section: without it there is no such target)
     type: object
     additionalProperties: false
     required: [claims, floor, seeds, velocity, same_bound]
@@ -953,7 +953,7 @@ properties:
         uniqueItems: true
         items: {type: string}
       floor:
-        description: the `finite_size.floors` name of the claims' scene
+        description: the `scene_study.floors` name of the claims' scene
         x-unit: "-"
         type: string
       seeds:

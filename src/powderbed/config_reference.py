@@ -33,7 +33,7 @@ and config/fidelity.yaml: edit those, not this file. -->
 `config/config.yaml` is the default scene, sized for a 2-core workstation.
 `config/paper.yaml` (the paper's scale), `config/grid.yaml` (the paper's Fig. 6
 grid on the default scene), `config/scene_study.yaml` (the scene study with
-its 192 D beds, `snakemake finite_size`) and `.test/config/config.yaml` (the
+its 192 D beds, `snakemake scene_study_rods`) and `.test/config/config.yaml` (the
 tiny scene of the end-to-end test) are overlays on it: `snakemake --configfile
 config/paper.yaml` merges the file over the default (Snakemake's own merge:
 dicts key by key, a list replaces the whole list), so an overlay holds only

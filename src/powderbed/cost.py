@@ -38,7 +38,7 @@ from powderbed.config import (
 from powderbed.dem.packing import bodies_for_thickness
 from powderbed.dem.shear import lattice_assembly
 from powderbed.dem.spreading import Pass, Spreader
-from powderbed.finite_size import (
+from powderbed.scene_study import (
     bed_floor,
     study_blade_runs,
     study_blade_settings,
@@ -242,9 +242,9 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
 def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
     """One row per run of `config`'s scene studies (`snakemake scene_study`),
     as `predicted_runs`' rows, each run named by its folder under
-    results/finite_size/: for each mix studied (the rods; the grains where
-    the config has `finite_size.grains`), a bed of each length, floor that
-    pours its own (powderbed.finite_size.bed_floor) and seed, and every
+    results/scene_study/: for each mix studied (the rods; the grains where
+    the config has `scene_study.grains`), a bed of each length, floor that
+    pours its own (powderbed.scene_study.bed_floor) and seed, and every
     spreader of the mix's study on each length, floor and seed (the rods'
     blades; the grain study's blade and the roller). A mix's beds' and
     runs' throughputs are the main job's, whatever the length and floor."""
@@ -262,13 +262,13 @@ def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
                 pours = bed_floor(config, float(length), floor, mix) == floor
                 for seed in study["seeds"]:
                     bed_folder = catalogue.folder(
-                        "finite_size_bed", mix=mix, length=float(length), floor=floor, seed=seed
+                        "scene_study_bed", mix=mix, length=float(length), floor=floor, seed=seed
                     )
                     if pours:
                         runs.add(
                             "bed",
                             mix,
-                            "finite_size_bed",
+                            "scene_study_bed",
                             bed_folder,
                             bed["atoms"],
                             bed["steps"],
@@ -303,11 +303,11 @@ def predicted_claim_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
     blades = claim_blades(claims["claims"], straight_edge(config), claims["velocity"])
     for seed in claims["seeds"]:
         bed_folder = catalogue.folder(
-            "finite_size_bed", mix="rods", length=length, floor=floor, seed=seed
+            "scene_study_bed", mix="rods", length=length, floor=floor, seed=seed
         )
         if bed_floor(config, length, floor) == floor:
             runs.add(
-                "bed", "rods", "finite_size_bed", bed_folder, bed["atoms"], bed["steps"], "bed_rods"
+                "bed", "rods", "scene_study_bed", bed_folder, bed["atoms"], bed["steps"], "bed_rods"
             )
         for row in blades.to_dict("records"):
             blade = _blade(config, s, row, config["blade"])
@@ -356,7 +356,7 @@ def predicted_core_minutes(config: dict, measured: dict) -> dict[str, float]:
     config without the optional sections has only its main job's)."""
     beds, rates = measured["beds"], measured["rates"]
     tables = [predicted_runs(config, beds, rates)]
-    if config.get("finite_size"):
+    if config.get("scene_study"):
         tables.append(predicted_study_runs(config, beds, rates))
     if config.get("paper_claims"):
         tables.append(predicted_claim_runs(config, beds, rates))

@@ -24,7 +24,6 @@ from powderbed.analysis.sweep import OBJECTIVES, difference, mean_interval
 from powderbed.claims import FLAT_HEIGHT, answer_claims, blade_name, claim_blades, flat_length
 from powderbed.config import straight_edge
 from powderbed.figures.readme_tables import markdown_table, readme_tables
-from powderbed.finite_size import study_scene
 from powderbed.measure_study import (
     chosen_objective,
     footprint_table,
@@ -33,6 +32,7 @@ from powderbed.measure_study import (
     scene_runs,
 )
 from powderbed.prepare import load_config
+from powderbed.scene_study import study_scene
 
 ROOT = Path(__file__).resolve().parents[2]
 RECORD = ROOT / "docs/scene_study/runs.csv"

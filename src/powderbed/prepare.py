@@ -7,7 +7,8 @@ from powderbed.config import ConfigError, check_config
 from powderbed.fidelity import LEVELS_NAME, SCHEMA, drop_unset, knob_value, resolve_fidelity
 
 # keys renamed so that one thing has one name (the grain study's scene keys
-# are the rod scene's; a study's frames are `snapshots`, as the main job's):
+# are the rod scene's; the scene study's section is named as its target and
+# its config file; a study's frames are `snapshots`, as the main job's):
 # a config that still sets the old one is refused naming the new one, rather
 # than the schema's bare "additional property"
 RENAMED = {
@@ -16,7 +17,8 @@ RENAMED = {
     "grain_study.settle_time": "grain_study.spreading.settle_time",
     "grain_study.analysis_y": "grain_study.analysis.box.y",
     "grain_study.depth_below_surface": "grain_study.analysis.box.depth_below_surface",
-    "finite_size.frames": "finite_size.snapshots",
+    "finite_size": "scene_study",
+    "scene_study.frames": "scene_study.snapshots",
 }
 
 # keys that set nothing any more, and why

@@ -1,22 +1,22 @@
 """The scene study's record across machines: every analysed run of
-`snakemake finite_size` (its `metrics.json`) as a row of
+`snakemake scene_study_rods` (its `metrics.json`) as a row of
 docs/scene_study/runs.csv, then the study's tables from every row recorded.
 
 The study takes more core-hours than one sitting on one machine has, and a
 new machine starts with an empty `results/`. So each sitting records the
 runs it finished, a row each, with the date and the commit. A later row of
 the same scene, bed and blade replaces the earlier one. The tables are those
-`finite_size_table` writes (powderbed.finite_size), over every scene
+`scene_study_table` writes (powderbed.scene_study), over every scene
 recorded, against the longest bed on `--reference-floor`, the rule for
 the default scene (`scene_decision`), each floor that spreads another's
 pours (the dam) against it and each other V against `--velocity`, both
-paired by bed (`on_same_pours`, `against_velocity`), and the study's figure (powderbed.figures.finite_size) from them.
+paired by bed (`on_same_pours`, `against_velocity`), and the study's figure (powderbed.figures.scene_study) from them.
 
 With `--mix grains` the same for the grain study's scene study
-(`snakemake finite_size_grains`): its runs (results/finite_size/grains) in
+(`snakemake scene_study_grains`): its runs (results/scene_study/grains) in
 docs/scene_study/grain_runs.csv, blade and roller told apart by kind.
 
-Usage: python -m powderbed.record [--mix rods] [--results results/finite_size/MIX]
+Usage: python -m powderbed.record [--mix rods] [--results results/scene_study/MIX]
        [--record docs/scene_study/runs.csv] [--figure docs/scene_study/scene_study.png]
        [--reference-floor smooth] [--velocity 0.1] [--print-only]
 """
@@ -30,14 +30,14 @@ from pathlib import Path
 import pandas as pd
 
 from powderbed.analysis.sweep import MEASURES, by_pour
-from powderbed.figures.finite_size import plot_finite_size
-from powderbed.finite_size import (
+from powderbed.figures.scene_study import plot_scene_study
+from powderbed.scene_study import (
     STUDY_KEYS,
     against_reference,
     against_velocity,
-    finite_size_table,
     on_same_pours,
     scene_decision,
+    scene_study_table,
 )
 
 # a run of the record: its scene and bed (the seed and which pour of it: a seed
@@ -97,7 +97,7 @@ def merged(record: Path, new: pd.DataFrame) -> pd.DataFrame:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--mix", choices=list(STUDY_KEYS), default="rods")
-    parser.add_argument("--results", type=Path, help="default results/finite_size/MIX")
+    parser.add_argument("--results", type=Path, help="default results/scene_study/MIX")
     parser.add_argument(
         "--record", type=Path, help="default docs/scene_study/runs.csv (grains: grain_runs.csv)"
     )
@@ -115,7 +115,7 @@ def main() -> None:
     )
     args = parser.parse_args()
     grains = args.mix == "grains"
-    args.results = args.results or Path("results/finite_size") / args.mix
+    args.results = args.results or Path("results/scene_study") / args.mix
     args.record = args.record or Path("docs/scene_study") / (
         "grain_runs.csv" if grains else "runs.csv"
     )
@@ -134,9 +134,9 @@ def main() -> None:
     shown = ["bed_length", "floor", *keys[:-1], "beds", "phi_s_mean", "phi_s_ci95"]
     shown += [f"{m}_mean" for m in ("epsilon", "layer_solid_height", "n_overflow")]
     shown += [f"{m}_mean" for m in ("floor_slip", "slip_ahead", "heap_height")]
-    table = finite_size_table(in_d, keys)
+    table = scene_study_table(in_d, keys)
     if not args.print_only:
-        plot_finite_size(table, args.figure, diameter=1.0)
+        plot_scene_study(table, args.figure, diameter=1.0)
         print(f"{args.figure}: the figure")
     print("per scene and blade (lengths in D):")
     print(table.reindex(columns=[*shown, "core_seconds_mean"]).to_string(index=False))

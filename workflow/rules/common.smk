@@ -19,7 +19,7 @@ from powderbed.config import (
 )
 from powderbed.cost import predicted_core_minutes, walltime_minutes
 from powderbed.prepare import load_config
-from powderbed.finite_size import (
+from powderbed.scene_study import (
     STUDY_KEYS,
     bed_floor,
     reference_scene,
@@ -369,25 +369,25 @@ def tradeoff_spread(w):
     }
 
 
-# the scene study (workflow/rules/finite_size.smk), for configs that define
-# it: the rod sweep's scripts on beds of each of `finite_size.lengths` and
-# `finite_size.floors`, and the grain study's on its `grains` section's
-FINITE_SIZE_RUN = catalogue.FOLDERS["finite_size_bed"]
-FINITE_SIZE_BLADE = catalogue.FOLDERS["finite_size_spread"]
-FINITE_SIZE_ROLLER = catalogue.FOLDERS["finite_size_roll"]
+# the scene study (workflow/rules/scene_study.smk), for configs that define
+# it: the rod sweep's scripts on beds of each of `scene_study.lengths` and
+# `scene_study.floors`, and the grain study's on its `grains` section's
+FINITE_SIZE_RUN = catalogue.FOLDERS["scene_study_bed"]
+FINITE_SIZE_BLADE = catalogue.FOLDERS["scene_study_spread"]
+FINITE_SIZE_ROLLER = catalogue.FOLDERS["scene_study_roll"]
 STUDY_MIXES = study_mixes(config)
 # each mix's blade runs on a bed of the study
 FINITE_SIZE_BLADES = {
     mix: Paramspace(study_blade_runs(config, mix)) for mix in STUDY_MIXES
 }
 # a table's name (results/tables/{name}.csv, ...) and the mix it sums up
-STUDY_TABLES = {"finite_size": "rods", "finite_size_grains": "grains"}
+STUDY_TABLES = {"scene_study_rods": "rods", "scene_study_grains": "grains"}
 # what a study's spreading run uses of `run`: it always dumps frames (the heap's
-# measures), `finite_size.snapshots` of them
-if "finite_size" in config:
+# measures), `scene_study.snapshots` of them
+if "scene_study" in config:
     STUDY_RUN_SETTINGS = {
         **RUN_SETTINGS,
-        "snapshots": config["finite_size"]["snapshots"],
+        "snapshots": config["scene_study"]["snapshots"],
     }
 
 
@@ -417,7 +417,7 @@ if "paper_claims" in config:
     )
 
 
-def finite_size_metrics(mix):
+def scene_study_metrics(mix):
     """Every run of the study of `mix`: its blades, and for the grains the
     roller, on every length, floor and seed."""
     study = study_of(config, mix)
@@ -450,7 +450,7 @@ def study_outputs(name):
     ]
 
 
-def finite_size_bed(name):
+def scene_study_bed(name):
     """An input function: the file `name` of the bed a run of the study
     spreads, its floor's or the first floor's with the same bed (bed_floor)."""
     return lambda w: f"{FINITE_SIZE_RUN}/{name}".format(
@@ -461,7 +461,7 @@ def finite_size_bed(name):
     )
 
 
-def finite_size_scene(part):
+def scene_study_scene(part):
     """A param function: one section of a length's and floor's scene."""
     return lambda w: study_scene(config, float(w.length), w.floor, int(w.seed), w.mix)[
         part

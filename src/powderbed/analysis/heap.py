@@ -1,6 +1,6 @@
 """The heap a spreader drives, and the bed ahead of it, seen on a run's frames
 (the dumps along the way: `run.snapshots`, and the scene study's
-`finite_size.snapshots`). Issue 28 asks of each scene for the heap's height as
+`scene_study.snapshots`). Issue 28 asks of each scene for the heap's height as
 its front crosses the measurement box, and for how far the bed's bottom layer
 slid before the spreader reached it: a floor that holds the bed keeps that
 near 0, the smooth wall lets the heap push the whole bed."""

@@ -46,9 +46,9 @@ set-threads:
   # the scene studies (config/scene_study.yaml): beds of 2,500-16,000 spheres,
   # cut along the bed's length (two ranks sped a 51,000-sphere run 1.9x; four
   # not measured, nor any on the grains' 4 D wide beds)
-  finite_size_bed: 4
-  finite_size_spread: 4
-  finite_size_roll: 4
+  scene_study_bed: 4
+  scene_study_spread: 4
+  scene_study_roll: 4
 set-resources:
   rainfall_bed:
     tasks: 16
@@ -70,17 +70,17 @@ set-resources:
     cpus_per_task: 1
     mpi: srun --mpi=pmi2
     mem_mb: 4000
-  finite_size_bed:
+  scene_study_bed:
     tasks: 4
     cpus_per_task: 1
     mpi: srun --mpi=pmi2
     mem_mb: 4000
-  finite_size_spread:
+  scene_study_spread:
     tasks: 4
     cpus_per_task: 1
     mpi: srun --mpi=pmi2
     mem_mb: 4000
-  finite_size_roll:
+  scene_study_roll:
     tasks: 4
     cpus_per_task: 1
     mpi: srun --mpi=pmi2

@@ -1,16 +1,16 @@
-"""Rule finite_size_table: every spreader of a mix's study on every scene over its beds, each scene against the reference, the default scene's rule, the floors on another's pours and the other V against them."""
+"""Rule scene_study_table: every spreader of a mix's study on every scene over its beds, each scene against the reference, the default scene's rule, the floors on another's pours and the other V against them."""
 
 import json
 import sys
 
 import pandas as pd
 
-from powderbed.finite_size import (
+from powderbed.scene_study import (
     against_reference,
     against_velocity,
-    finite_size_table,
     on_same_pours,
     scene_decision,
+    scene_study_table,
 )
 
 sm = snakemake  # noqa: F821 (snakemake is injected)
@@ -20,7 +20,7 @@ for nested in ("box", "type_volumes", "type_union_volumes"):
     runs[nested] = runs[nested].map(json.dumps)
 runs.to_parquet(sm.output.runs, index=False)
 keys = list(sm.params.spreader_keys)
-table = finite_size_table(runs, keys)
+table = scene_study_table(runs, keys)
 table.to_csv(sm.output.csv, index=False)
 print(table.to_string(), file=sys.stderr)
 length, floor = sm.params.reference

@@ -1,12 +1,12 @@
-# The scene study (`snakemake finite_size`, not in `all`): the same scripts
-# as the rod sweep's, on beds of each of `finite_size.lengths` and `.floors`;
-# and the grain study's (`snakemake finite_size_grains`), the grain study's
-# scripts on grain beds of each of `finite_size.grains.lengths` and `.floors`.
+# The scene study (`snakemake scene_study_rods`, not in `all`): the same scripts
+# as the rod sweep's, on beds of each of `scene_study.lengths` and `.floors`;
+# and the grain study's (`snakemake scene_study_grains`), the grain study's
+# scripts on grain beds of each of `scene_study.grains.lengths` and `.floors`.
 
 
 # A bed of a mix, length and floor: the main job's rule on the scene's
 # domain and bed.
-use rule rainfall_bed as finite_size_bed with:
+use rule rainfall_bed as scene_study_bed with:
     output:
         restart=f"{FINITE_SIZE_RUN}/bed.restart",
         rigid=f"{FINITE_SIZE_RUN}/bed.restart.rigid",
@@ -14,91 +14,91 @@ use rule rainfall_bed as finite_size_bed with:
         summary=f"{FINITE_SIZE_RUN}/bed.json",
     log:
         lammps=f"{FINITE_SIZE_RUN}/log.lammps",
-        rule="results/logs/finite_size_bed/{mix}/L{length}_{floor}_seed{seed}.log",
+        rule="results/logs/scene_study_bed/{mix}/L{length}_{floor}_seed{seed}.log",
     benchmark:
-        "results/benchmarks/finite_size_bed/{mix}/L{length}_{floor}_seed{seed}.tsv"
+        "results/benchmarks/scene_study_bed/{mix}/L{length}_{floor}_seed{seed}.tsv"
     resources:
         tasks=config["run"]["ranks_bed"],
         mpi=MPI_LAUNCHER,
-        runtime=predicted_runtime("finite_size_bed", 720),
+        runtime=predicted_runtime("scene_study_bed", 720),
     params:
-        domain=finite_size_scene("domain"),
-        bed=finite_size_scene("bed"),
+        domain=scene_study_scene("domain"),
+        bed=scene_study_scene("bed"),
 
 
 # One blade of the study on a mix's, length's and floor's bed (a dam's on the
 # smooth floor's: the same pour): the main job's rule on the scene, with the
 # study's blade and its frames.
-use rule spread_blade as finite_size_spread with:
+use rule spread_blade as scene_study_spread with:
     input:
-        restart=finite_size_bed("bed.restart"),
-        rigid=finite_size_bed("bed.restart.rigid"),
-        bed_dump=finite_size_bed("bed.dump"),
-        bed=finite_size_bed("bed.json"),
+        restart=scene_study_bed("bed.restart"),
+        rigid=scene_study_bed("bed.restart.rigid"),
+        bed_dump=scene_study_bed("bed.dump"),
+        bed=scene_study_bed("bed.json"),
     output:
         frames=directory(f"{FINITE_SIZE_BLADE}/frames"),
         dump=f"{FINITE_SIZE_BLADE}/final.dump",
         summary=f"{FINITE_SIZE_BLADE}/run.json",
     log:
         lammps=f"{FINITE_SIZE_BLADE}/log.lammps",
-        rule=f"results/logs/finite_size_spread/{FINITE_SIZE_BLADE.removeprefix('results/finite_size/')}.log",
+        rule=f"results/logs/scene_study_spread/{FINITE_SIZE_BLADE.removeprefix('results/scene_study/')}.log",
     benchmark:
-        f"results/benchmarks/finite_size_spread/{FINITE_SIZE_BLADE.removeprefix('results/finite_size/')}.tsv"
+        f"results/benchmarks/scene_study_spread/{FINITE_SIZE_BLADE.removeprefix('results/scene_study/')}.tsv"
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
-        runtime=predicted_runtime("finite_size_spread", 2880),
+        runtime=predicted_runtime("scene_study_spread", 2880),
     params:
-        domain=finite_size_scene("domain"),
-        spreading=finite_size_scene("spreading"),
+        domain=scene_study_scene("domain"),
+        spreading=scene_study_scene("spreading"),
         blade=lambda w: study_blade_settings(config, w.mix),
         run=STUDY_RUN_SETTINGS,
-        active_window=active_window(finite_size_scene("analysis")),
+        active_window=active_window(scene_study_scene("analysis")),
 
 
 # The roller of the grain study on a length's and floor's grain bed.
-use rule spread_roller as finite_size_roll with:
+use rule spread_roller as scene_study_roll with:
     input:
-        restart=finite_size_bed("bed.restart"),
-        rigid=finite_size_bed("bed.restart.rigid"),
-        bed_dump=finite_size_bed("bed.dump"),
-        bed=finite_size_bed("bed.json"),
+        restart=scene_study_bed("bed.restart"),
+        rigid=scene_study_bed("bed.restart.rigid"),
+        bed_dump=scene_study_bed("bed.dump"),
+        bed=scene_study_bed("bed.json"),
     output:
         frames=directory(f"{FINITE_SIZE_ROLLER}/frames"),
         dump=f"{FINITE_SIZE_ROLLER}/final.dump",
         summary=f"{FINITE_SIZE_ROLLER}/run.json",
     log:
         lammps=f"{FINITE_SIZE_ROLLER}/log.lammps",
-        rule=f"results/logs/finite_size_roll/{FINITE_SIZE_ROLLER.removeprefix('results/finite_size/')}.log",
+        rule=f"results/logs/scene_study_roll/{FINITE_SIZE_ROLLER.removeprefix('results/scene_study/')}.log",
     benchmark:
-        f"results/benchmarks/finite_size_roll/{FINITE_SIZE_ROLLER.removeprefix('results/finite_size/')}.tsv"
+        f"results/benchmarks/scene_study_roll/{FINITE_SIZE_ROLLER.removeprefix('results/scene_study/')}.tsv"
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
-        runtime=predicted_runtime("finite_size_roll", 2880),
+        runtime=predicted_runtime("scene_study_roll", 2880),
     params:
-        domain=finite_size_scene("domain"),
-        spreading=finite_size_scene("spreading"),
+        domain=scene_study_scene("domain"),
+        spreading=scene_study_scene("spreading"),
         run=STUDY_RUN_SETTINGS,
-        active_window=active_window(finite_size_scene("analysis")),
+        active_window=active_window(scene_study_scene("analysis")),
 
 
 # One run's measures in its scene's box, the floor slip against its bed and
 # the heap on its frames.
-use rule analyse_run as finite_size_analyse with:
+use rule analyse_run as scene_study_analyse with:
     input:
         dump=f"{FINITE_SIZE_RUN}/{{run}}/final.dump",
         summary=f"{FINITE_SIZE_RUN}/{{run}}/run.json",
-        bed=finite_size_bed("bed.dump"),
+        bed=scene_study_bed("bed.dump"),
         frames=f"{FINITE_SIZE_RUN}/{{run}}/frames",
     output:
         f"{FINITE_SIZE_RUN}/{{run}}/metrics.json",
     log:
-        f"results/logs/finite_size_analyse/{FINITE_SIZE_RUN.removeprefix('results/finite_size/')}/{{run}}.log",
+        f"results/logs/scene_study_analyse/{FINITE_SIZE_RUN.removeprefix('results/scene_study/')}/{{run}}.log",
     wildcard_constraints:
         run=r"(blade|roller)/.+",
     params:
-        analysis=finite_size_scene("analysis"),
+        analysis=scene_study_scene("analysis"),
         labels=lambda w: {
             "mix": w.mix,
             "bed_length": float(w.length),
@@ -108,7 +108,7 @@ use rule analyse_run as finite_size_analyse with:
         },
 
 
-rule finite_size_table:
+rule scene_study_table:
     """Every spreader on every scene of a mix's study over its beds: the
     measures and the contrasts (the rods' blades with the straight edge, the
     grains' blade with the roller), each scene against the reference (the
@@ -117,31 +117,31 @@ rule finite_size_table:
     pours (the dam) against it, and each other V against the study's first,
     both paired by bed."""
     input:
-        lambda w: finite_size_metrics(STUDY_TABLES[w.study]),
+        lambda w: scene_study_metrics(STUDY_TABLES[w.study]),
     output:
         csv=report(
             "results/tables/{study}.csv",
-            caption="../report/finite_size.rst",
+            caption="../report/scene_study.rst",
             category="Scene study",
         ),
         reference=report(
             "results/tables/{study}_vs_reference.csv",
-            caption="../report/finite_size.rst",
+            caption="../report/scene_study.rst",
             category="Scene study",
         ),
         decision=report(
             "results/tables/{study}_decision.csv",
-            caption="../report/finite_size.rst",
+            caption="../report/scene_study.rst",
             category="Scene study",
         ),
         same_pours=report(
             "results/tables/{study}_same_pours.csv",
-            caption="../report/finite_size.rst",
+            caption="../report/scene_study.rst",
             category="Scene study",
         ),
         speed=report(
             "results/tables/{study}_speed.csv",
-            caption="../report/finite_size.rst",
+            caption="../report/scene_study.rst",
             category="Scene study",
         ),
         runs="results/tables/{study}_runs.parquet",
@@ -152,15 +152,15 @@ rule finite_size_table:
     conda:
         "../envs/powderbed.yaml"
     params:
-        code=code("finite_size_table"),
+        code=code("scene_study_table"),
         reference=lambda w: reference_scene(config, STUDY_TABLES[w.study]),
-        velocity=float(config["finite_size"]["velocities"][0]),
+        velocity=float(config["scene_study"]["velocities"][0]),
         spreader_keys=lambda w: STUDY_KEYS[STUDY_TABLES[w.study]],
     script:
-        "../scripts/finite_size_table.py"
+        "../scripts/scene_study_table.py"
 
 
-rule finite_size_figure:
+rule scene_study_figure:
     """phi_s, the layer's solid height and the floor slip against the bed's
     length, per floor, spreader and V."""
     input:
@@ -168,7 +168,7 @@ rule finite_size_figure:
     output:
         report(
             "results/figures/{study}.png",
-            caption="../report/finite_size.rst",
+            caption="../report/scene_study.rst",
             category="Scene study",
         ),
     log:
@@ -178,24 +178,24 @@ rule finite_size_figure:
     conda:
         "../envs/powderbed.yaml"
     params:
-        code=code("finite_size_figure"),
+        code=code("scene_study_figure"),
         diameter=config["material"]["sphere_diameter"],
     script:
-        "../scripts/finite_size_figure.py"
+        "../scripts/scene_study_figure.py"
 
 
-rule finite_size:
+rule scene_study_rods:
     """The scene study of the rods (not part of `all`)."""
     input:
-        study_outputs("finite_size"),
+        study_outputs("scene_study_rods"),
 
 
 if "grains" in STUDY_MIXES:
 
-    rule finite_size_grains:
+    rule scene_study_grains:
         """The grain study's scene study (not part of `all`)."""
         input:
-            study_outputs("finite_size_grains"),
+            study_outputs("scene_study_grains"),
 
 
 rule scene_study:

@@ -39,13 +39,13 @@ def _label(row) -> str:
     return f"$n_s$={row.n_s:g}, $a_s$={row.a_s:g}D, $b_s$={row.b_s:g}D"
 
 
-def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
+def scene_study_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
     """One column per floor and V, against the bed's length: the box's
     phi_s, the layer's solid height and the bottom layer's slip along the
     floor (lengths over `diameter`; 1 for a table already in D, with the
     slip's bound), and each blade's phi_s minus the straight edge's (the
     grain study's: the blade's minus the roller's). Error bars are the 95 %
-    intervals of finite_size_table; each spreader has one colour throughout,
+    intervals of scene_study_table; each spreader has one colour throughout,
     and the first panel's legend names every spreader."""
     panels = list(table.groupby(["floor", "velocity"], sort=False))
     # a blade keeps its colour in every column, whichever blades a floor ran
@@ -103,8 +103,8 @@ def finite_size_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
     return fig
 
 
-def plot_finite_size(table: pd.DataFrame, path: Path | str, diameter: float) -> None:
-    """finite_size_figure, written to `path`."""
-    fig = finite_size_figure(table, diameter)
+def plot_scene_study(table: pd.DataFrame, path: Path | str, diameter: float) -> None:
+    """scene_study_figure, written to `path`."""
+    fig = scene_study_figure(table, diameter)
     fig.savefig(path, dpi=150)
     plt.close(fig)

@@ -1,9 +1,9 @@
-"""The scene study (`snakemake finite_size`, config `finite_size`): the
+"""The scene study (`snakemake scene_study_rods`, config `scene_study`): the
 straight edge and the study's blades on beds of each length and floor, with
 replicates, at each of its velocities. It says from which length on, and on
 which floor, the answer stops changing, and so which scene the default can
 be (issue 28). Its `grains` section does the same for the grain study's scene
-(`snakemake finite_size_grains`): the grain study's blade as configured (the
+(`snakemake scene_study_grains`): the grain study's blade as configured (the
 paper's, not scaled with the bed) and the roller on grain beds of each of its
 lengths and floors, judged by the same rule.
 
@@ -52,19 +52,19 @@ STUDY_KEYS = {"rods": SHAPE, "grains": ["spreader", "velocity"]}
 
 
 def study_mixes(config: dict) -> list[str]:
-    """The mixes the config has a study of: the rods' with a `finite_size`
+    """The mixes the config has a study of: the rods' with a `scene_study`
     section, the grains' too with its `grains` section."""
-    study = config.get("finite_size")
+    study = config.get("scene_study")
     if not study:
         return []
     return ["rods", "grains"] if "grains" in study else ["rods"]
 
 
 def study_of(config: dict, mix: str = "rods") -> dict:
-    """The study's settings for `mix`: the rods' are `finite_size`'s; the
+    """The study's settings for `mix`: the rods' are `scene_study`'s; the
     grains' are its `grains` section's lengths and seeds, with the floors it
-    names (their overrides `finite_size.floors`') and the rest shared."""
-    study = config["finite_size"]
+    names (their overrides `scene_study.floors`') and the rest shared."""
+    study = config["scene_study"]
     if mix == "rods":
         return study
     grains = study["grains"]
@@ -85,7 +85,7 @@ def study_scene(
     out["domain"]["bed_length"] = length
     out["analysis"]["box"]["y"] = [y * scale for y in out["analysis"]["box"]["y"]]
     # check_config has checked every floor's keys
-    for dotted, value in config["finite_size"]["floors"][floor].items():
+    for dotted, value in config["scene_study"]["floors"][floor].items():
         set_knob(out, dotted, value)
     return out
 
@@ -106,7 +106,7 @@ def bed_floor(config: dict, length: float, floor: str, mix: str = "rods") -> str
 def study_blades(config: dict) -> pd.DataFrame:
     """Every blade run on each bed: the study's blades and the straight
     edge (powderbed.config.straight_edge), each at every velocity of the study."""
-    study = config["finite_size"]
+    study = config["scene_study"]
     shapes = [*study["blades"], straight_edge(config)]
     rows = [{**shape, "velocity": v} for v in study["velocities"] for shape in shapes]
     return pd.DataFrame(rows, columns=SWEEP_COLUMNS).astype(float)
@@ -117,7 +117,7 @@ def grain_blades(config: dict) -> pd.DataFrame:
     blade as configured (`grain_study.blade`, the paper's, the same at every
     length) at each of the study's velocities; the roller runs at the same."""
     blade = {k: float(v) for k, v in config["grain_study"]["blade"].items()}
-    rows = [{**blade, "velocity": v} for v in config["finite_size"]["velocities"]]
+    rows = [{**blade, "velocity": v} for v in config["scene_study"]["velocities"]]
     return pd.DataFrame(rows, columns=SWEEP_COLUMNS).astype(float)
 
 
@@ -131,7 +131,7 @@ def study_blade_settings(config: dict, mix: str = "rods") -> dict:
     section's `blade_top`, above the paper's head."""
     if mix == "rods":
         return config["blade"]
-    return {**config["blade"], "top": config["finite_size"]["grains"]["blade_top"]}
+    return {**config["blade"], "top": config["scene_study"]["grains"]["blade_top"]}
 
 
 def spreader_summary(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
@@ -158,7 +158,7 @@ def spreader_summary(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def finite_size_table(table: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
+def scene_study_table(table: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
     """The summary of each scene (the analysed runs, with `bed_length` and
     `floor`): `blade_summary` of the rods' blades, `spreader_summary` of
     other spreaders (`keys`: STUDY_KEYS); and what a run of each cost there
