@@ -10,6 +10,8 @@ from powderbed.claims import (
     answer_claims,
     chosen_claims,
     claim_blades,
+    claim_runs,
+    claim_seeds,
     flat_length,
 )
 from powderbed.spreaders.blade import superellipse_z
@@ -66,6 +68,27 @@ def test_the_claims_of_the_issue_are_ten_spreaders():
     assert len(blades) == 10 and blades.duplicated().sum() == 0
     assert np.isinf(blades["n_s"]).sum() == 1
     assert set(blades.loc[blades["a_s"] == 100.0, "n_s"]) == {0.5, 1.0, 2.0, 5.0}
+
+
+def test_a_claim_s_further_seeds_run_its_blades_only():
+    """Claim 1's six blades on two more beds; the other claims' four on the
+    first three only; no run twice."""
+    claims = {
+        "claims": ["1", "2", "3", "5a", "5b", "5c"],
+        "seeds": [101, 102, 103],
+        "more_seeds": {"1": [104, 105]},
+        "velocity": 0.1,
+    }
+    runs = claim_runs(claims, EDGE)
+    per_seed = runs.groupby("seed").size()
+    assert per_seed.to_dict() == {101: 10, 102: 10, 103: 10, 104: 6, 105: 6}
+    assert not runs.duplicated().any()
+    on_104 = runs[runs["seed"] == 104]
+    assert set(zip(on_104["n_s"], on_104["a_s"])) == {
+        (n, a) for n in (1.0, 5.0) for a in (5.0, 25.0, 100.0)
+    }
+    assert claim_seeds(claims) == [101, 102, 103, 104, 105]
+    assert len(claim_runs({**claims, "more_seeds": {}}, EDGE)) == 30
 
 
 def test_an_unknown_claim_is_refused_by_name():

@@ -114,6 +114,7 @@ def test_bad_config_is_refused_naming_the_key(dotted, value, named):
         # claim 4a's b_s = 50 D blade stands above the default's top (21 D)
         ("paper_claims.claims", ["4a"], "largest b_s = 56 D"),
         ("paper_claims.seeds", [101], "paper_claims"),
+        ("paper_claims.more_seeds", {"4b": [104]}, "more_seeds: ['4b'] are not among"),
         ("analysis.objective", "epsilon", "analysis"),
     ],
 )

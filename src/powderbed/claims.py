@@ -152,6 +152,31 @@ def claim_blades(ids: list[str], straight_edge: dict, velocity: float) -> pd.Dat
     return pd.DataFrame([[*b, float(velocity)] for b in rows], columns=SHAPE)
 
 
+def claim_runs(claims: dict, straight_edge: dict) -> pd.DataFrame:
+    """Every run of the `paper_claims` section `claims`: each blade of its
+    claims on each of its seeds, and each blade of a claim of `more_seeds` on
+    that claim's further seeds (beds added where the first left the claim
+    unresolved); a row per run (seed, n_s, a_s, b_s, velocity), once each."""
+    velocity = claims["velocity"]
+    runs = [
+        claim_blades(claims["claims"], straight_edge, velocity).assign(seed=seed)
+        for seed in claims["seeds"]
+    ]
+    runs += [
+        claim_blades([claim], straight_edge, velocity).assign(seed=seed)
+        for claim, seeds in claims.get("more_seeds", {}).items()
+        for seed in seeds
+    ]
+    table = pd.concat(runs, ignore_index=True).drop_duplicates(ignore_index=True)
+    return table[["seed", *SHAPE]]
+
+
+def claim_seeds(claims: dict) -> list[int]:
+    """Every bed the `paper_claims` section `claims` runs on."""
+    more = [s for seeds in claims.get("more_seeds", {}).values() for s in seeds]
+    return list(dict.fromkeys([*claims["seeds"], *more]))
+
+
 def _shape(blade: tuple, straight_edge: dict) -> tuple:
     if np.isinf(blade[0]):
         return (STRAIGHT, float(straight_edge["a_s"]), float(straight_edge["b_s"]))

@@ -132,6 +132,12 @@ def _check_claims(config: dict) -> None:
             f"blade.top = {config['blade']['top']} D is not above the head of the blades of "
             f"paper_claims.claims (floor + gap + their largest b_s = {head:g} D)"
         )
+    unknown = [c for c in claims.get("more_seeds", {}) if c not in claims["claims"]]
+    if unknown:
+        raise ConfigError(
+            f"paper_claims.more_seeds: {unknown} are not among paper_claims.claims "
+            f"({', '.join(claims['claims'])})"
+        )
 
 
 def _check_dam(config: dict) -> None:

@@ -963,6 +963,17 @@ properties:
         minItems: 2
         uniqueItems: true
         items: {type: integer, minimum: 1}
+      more_seeds:
+        description: >-
+          further beds for some claims, by claim id: each blade of the claim runs on them
+          too (beds added where `seeds` left the claim unresolved; {} for none)
+        x-unit: "claim: list"
+        type: object
+        additionalProperties:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: integer, minimum: 1}
       velocity:
         description: V of every blade of the claims
         x-unit: m/s

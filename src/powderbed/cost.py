@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from powderbed import catalogue
-from powderbed.claims import claim_blades
+from powderbed.claims import claim_runs
 from powderbed.config import (
     blade_runs,
     grain_study_blade,
@@ -292,16 +292,16 @@ def predicted_claim_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
     """One row per run of `snakemake paper_claims`, as `predicted_study_runs`'
     rows and named alike: a bed of each of its seeds on its floor at the
     default's bed length (unless its floor spreads another's pours) and
-    every blade of its claims on each (the scene study's runs where the two
-    share a folder)."""
+    every blade of its claims on each, with the claims' further seeds
+    (powderbed.claims.claim_runs; the scene study's runs where the two share
+    a folder)."""
     runs = _Runs(rates)
     claims = config["paper_claims"]
     length, floor = float(config["domain"]["bed_length"]), claims["floor"]
     s = study_scene(config, length, floor)
     measured = measured_beds["rods"][0]
     bed = _bed(config, s, measured)
-    blades = claim_blades(claims["claims"], straight_edge(config), claims["velocity"])
-    for seed in claims["seeds"]:
+    for seed, blades in claim_runs(claims, straight_edge(config)).groupby("seed", sort=False):
         bed_folder = catalogue.folder(
             "scene_study_bed", mix="rods", length=length, floor=floor, seed=seed
         )
@@ -309,7 +309,7 @@ def predicted_claim_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
             runs.add(
                 "bed", "rods", "scene_study_bed", bed_folder, bed["atoms"], bed["steps"], "bed_rods"
             )
-        for row in blades.to_dict("records"):
+        for row in blades.drop(columns="seed").to_dict("records"):
             blade = _blade(config, s, row, config["blade"])
             runs.add_spread(config, s, "rods", "study", bed_folder, bed, blade, measured["timestep"])
     return runs.table()

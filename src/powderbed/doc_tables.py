@@ -21,7 +21,14 @@ import numpy as np
 import pandas as pd
 
 from powderbed.analysis.sweep import OBJECTIVES, difference, mean_interval
-from powderbed.claims import FLAT_HEIGHT, answer_claims, blade_name, claim_blades, flat_length
+from powderbed.claims import (
+    FLAT_HEIGHT,
+    answer_claims,
+    blade_name,
+    claim_blades,
+    claim_seeds,
+    flat_length,
+)
 from powderbed.config import straight_edge
 from powderbed.figures.readme_tables import markdown_table, readme_tables
 from powderbed.measure_study import (
@@ -164,7 +171,7 @@ def paper_claims() -> str:
     """The default config's claims answered on the record (its claims' scene)."""
     config, length, box = _claims_scene()
     claims = config["paper_claims"]
-    runs = scene_runs(_record(), length, claims["floor"], claims["velocity"], claims["seeds"])
+    runs = scene_runs(_record(), length, claims["floor"], claims["velocity"], claim_seeds(claims))
     table, _ = answer_claims(
         runs,
         claims["claims"],

@@ -8,7 +8,7 @@ import pandas as pd
 from snakemake.utils import Paramspace
 
 from powderbed import catalogue
-from powderbed.claims import claim_blades
+from powderbed.claims import claim_runs, claim_seeds
 from powderbed.config import (
     ConfigError,
     blade_runs,
@@ -217,12 +217,12 @@ def live_run_folders():
     if "paper_claims" in config:
         folders += [Path(run) for run in CLAIM_RUNS]
         folders += [
-            Path(FINITE_SIZE_RUN.format(**CLAIM_SCENE, seed=k)) for k in CLAIMS["seeds"]
+            Path(STUDY_BED.format(**CLAIM_SCENE, seed=k)) for k in claim_seeds(CLAIMS)
         ]
     for mix in STUDY_MIXES:
         study = study_of(config, mix)
         folders += [
-            Path(FINITE_SIZE_RUN.format(mix=mix, length=float(x), floor=f, seed=k))
+            Path(STUDY_BED.format(mix=mix, length=float(x), floor=f, seed=k))
             for x in study["lengths"]
             for f in study["floors"]
             for k in study["seeds"]
@@ -372,14 +372,12 @@ def tradeoff_spread(w):
 # the scene study (workflow/rules/scene_study.smk), for configs that define
 # it: the rod sweep's scripts on beds of each of `scene_study.lengths` and
 # `scene_study.floors`, and the grain study's on its `grains` section's
-FINITE_SIZE_RUN = catalogue.FOLDERS["scene_study_bed"]
-FINITE_SIZE_BLADE = catalogue.FOLDERS["scene_study_spread"]
-FINITE_SIZE_ROLLER = catalogue.FOLDERS["scene_study_roll"]
+STUDY_BED = catalogue.FOLDERS["scene_study_bed"]
+STUDY_BLADE = catalogue.FOLDERS["scene_study_spread"]
+STUDY_ROLLER = catalogue.FOLDERS["scene_study_roll"]
 STUDY_MIXES = study_mixes(config)
 # each mix's blade runs on a bed of the study
-FINITE_SIZE_BLADES = {
-    mix: Paramspace(study_blade_runs(config, mix)) for mix in STUDY_MIXES
-}
+STUDY_BLADES = {mix: Paramspace(study_blade_runs(config, mix)) for mix in STUDY_MIXES}
 # a table's name (results/tables/{name}.csv, ...) and the mix it sums up
 STUDY_TABLES = {"scene_study_rods": "rods", "scene_study_grains": "grains"}
 # what a study's spreading run uses of `run`: it always dumps frames (the heap's
@@ -401,11 +399,8 @@ if "paper_claims" in config:
         floor=CLAIMS["floor"],
     )
     CLAIM_RUNS = [
-        f"{FINITE_SIZE_RUN}/blade/{params}".format(**CLAIM_SCENE, seed=seed)
-        for seed in CLAIMS["seeds"]
-        for params in Paramspace(
-            claim_blades(CLAIMS["claims"], straight_edge(config), CLAIMS["velocity"])
-        ).instance_patterns
+        catalogue.folder("scene_study_spread", **CLAIM_SCENE, **run)
+        for run in claim_runs(CLAIMS, straight_edge(config)).to_dict("records")
     ]
     CLAIM_METRICS = [f"{run}/metrics.json" for run in CLAIM_RUNS]
     CLAIM_BOX_LENGTH = float(
@@ -428,15 +423,13 @@ def scene_study_metrics(mix):
         seed=study["seeds"],
     )
     runs = expand(
-        f"{FINITE_SIZE_RUN}/blade/{{params}}/metrics.json",
+        f"{STUDY_BED}/blade/{{params}}/metrics.json",
         **scenes,
-        params=FINITE_SIZE_BLADES[mix].instance_patterns,
+        params=STUDY_BLADES[mix].instance_patterns,
     )
     if mix == "grains":
         velocities = [float(v) for v in study["velocities"]]
-        runs += expand(
-            f"{FINITE_SIZE_ROLLER}/metrics.json", **scenes, velocity=velocities
-        )
+        runs += expand(f"{STUDY_ROLLER}/metrics.json", **scenes, velocity=velocities)
     return runs
 
 
@@ -453,7 +446,7 @@ def study_outputs(name):
 def scene_study_bed(name):
     """An input function: the file `name` of the bed a run of the study
     spreads, its floor's or the first floor's with the same bed (bed_floor)."""
-    return lambda w: f"{FINITE_SIZE_RUN}/{name}".format(
+    return lambda w: f"{STUDY_BED}/{name}".format(
         mix=w.mix,
         length=w.length,
         floor=bed_floor(config, float(w.length), w.floor, w.mix),

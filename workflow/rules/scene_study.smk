@@ -8,12 +8,12 @@
 # domain and bed.
 use rule rainfall_bed as scene_study_bed with:
     output:
-        restart=f"{FINITE_SIZE_RUN}/bed.restart",
-        rigid=f"{FINITE_SIZE_RUN}/bed.restart.rigid",
-        dump=f"{FINITE_SIZE_RUN}/bed.dump",
-        summary=f"{FINITE_SIZE_RUN}/bed.json",
+        restart=f"{STUDY_BED}/bed.restart",
+        rigid=f"{STUDY_BED}/bed.restart.rigid",
+        dump=f"{STUDY_BED}/bed.dump",
+        summary=f"{STUDY_BED}/bed.json",
     log:
-        lammps=f"{FINITE_SIZE_RUN}/log.lammps",
+        lammps=f"{STUDY_BED}/log.lammps",
         rule="results/logs/scene_study_bed/{mix}/L{length}_{floor}_seed{seed}.log",
     benchmark:
         "results/benchmarks/scene_study_bed/{mix}/L{length}_{floor}_seed{seed}.tsv"
@@ -36,14 +36,14 @@ use rule spread_blade as scene_study_spread with:
         bed_dump=scene_study_bed("bed.dump"),
         bed=scene_study_bed("bed.json"),
     output:
-        frames=directory(f"{FINITE_SIZE_BLADE}/frames"),
-        dump=f"{FINITE_SIZE_BLADE}/final.dump",
-        summary=f"{FINITE_SIZE_BLADE}/run.json",
+        frames=directory(f"{STUDY_BLADE}/frames"),
+        dump=f"{STUDY_BLADE}/final.dump",
+        summary=f"{STUDY_BLADE}/run.json",
     log:
-        lammps=f"{FINITE_SIZE_BLADE}/log.lammps",
-        rule=f"results/logs/scene_study_spread/{FINITE_SIZE_BLADE.removeprefix('results/scene_study/')}.log",
+        lammps=f"{STUDY_BLADE}/log.lammps",
+        rule=f"results/logs/scene_study_spread/{STUDY_BLADE.removeprefix('results/scene_study/')}.log",
     benchmark:
-        f"results/benchmarks/scene_study_spread/{FINITE_SIZE_BLADE.removeprefix('results/scene_study/')}.tsv"
+        f"results/benchmarks/scene_study_spread/{STUDY_BLADE.removeprefix('results/scene_study/')}.tsv"
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
@@ -64,14 +64,14 @@ use rule spread_roller as scene_study_roll with:
         bed_dump=scene_study_bed("bed.dump"),
         bed=scene_study_bed("bed.json"),
     output:
-        frames=directory(f"{FINITE_SIZE_ROLLER}/frames"),
-        dump=f"{FINITE_SIZE_ROLLER}/final.dump",
-        summary=f"{FINITE_SIZE_ROLLER}/run.json",
+        frames=directory(f"{STUDY_ROLLER}/frames"),
+        dump=f"{STUDY_ROLLER}/final.dump",
+        summary=f"{STUDY_ROLLER}/run.json",
     log:
-        lammps=f"{FINITE_SIZE_ROLLER}/log.lammps",
-        rule=f"results/logs/scene_study_roll/{FINITE_SIZE_ROLLER.removeprefix('results/scene_study/')}.log",
+        lammps=f"{STUDY_ROLLER}/log.lammps",
+        rule=f"results/logs/scene_study_roll/{STUDY_ROLLER.removeprefix('results/scene_study/')}.log",
     benchmark:
-        f"results/benchmarks/scene_study_roll/{FINITE_SIZE_ROLLER.removeprefix('results/scene_study/')}.tsv"
+        f"results/benchmarks/scene_study_roll/{STUDY_ROLLER.removeprefix('results/scene_study/')}.tsv"
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
@@ -87,14 +87,14 @@ use rule spread_roller as scene_study_roll with:
 # the heap on its frames.
 use rule analyse_run as scene_study_analyse with:
     input:
-        dump=f"{FINITE_SIZE_RUN}/{{run}}/final.dump",
-        summary=f"{FINITE_SIZE_RUN}/{{run}}/run.json",
+        dump=f"{STUDY_BED}/{{run}}/final.dump",
+        summary=f"{STUDY_BED}/{{run}}/run.json",
         bed=scene_study_bed("bed.dump"),
-        frames=f"{FINITE_SIZE_RUN}/{{run}}/frames",
+        frames=f"{STUDY_BED}/{{run}}/frames",
     output:
-        f"{FINITE_SIZE_RUN}/{{run}}/metrics.json",
+        f"{STUDY_BED}/{{run}}/metrics.json",
     log:
-        f"results/logs/scene_study_analyse/{FINITE_SIZE_RUN.removeprefix('results/scene_study/')}/{{run}}.log",
+        f"results/logs/scene_study_analyse/{STUDY_BED.removeprefix('results/scene_study/')}/{{run}}.log",
     wildcard_constraints:
         run=r"(blade|roller)/.+",
     params:
