@@ -17,7 +17,7 @@ import pytest
 import yaml
 
 from powderbed.analysis.sweep import MEASURES, replicate_stats
-from powderbed.claims import claim_blades
+from powderbed.claims import claim_runs, claim_seeds
 from powderbed.config import straight_edge
 from powderbed.prepare import load_config
 from powderbed.scene_study import bed_floor
@@ -94,15 +94,17 @@ def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
 def test_the_paper_claims_plan_their_ten_spreaders_on_the_study_s_beds_on_slurm_too(tmp_path):
     """The default's `paper_claims`: the scene study's three 24 D rough beds,
     the claims' ten spreaders on each (the scene study's two among them, the
-    same folders), their analyses and the claims' table; under the Slurm
-    profile every DEM job on srun with its ranks."""
+    same folders), claim 1's six on its two further beds, their analyses and
+    the claims' table; under the Slurm profile every DEM job on srun with its
+    ranks."""
     default = load_config(ROOT / "config/config.yaml")
     claims = default["paper_claims"]
     assert claims["claims"] == ["1", "2", "3", "5a", "5b", "5c"]
     jobs = planned_jobs(tmp_path, default, targets=("paper_claims",))
-    beds = len(claims["seeds"])
-    assert jobs["scene_study_bed"] == beds and jobs["scene_study_spread"] == 10 * beds
-    assert jobs["scene_study_analyse"] == 10 * beds and jobs["paper_claims_table"] == 1
+    runs = 10 * len(claims["seeds"]) + 6 * len(claims["more_seeds"]["1"])
+    assert jobs["scene_study_bed"] == len(claim_seeds(claims))
+    assert jobs["scene_study_spread"] == jobs["scene_study_analyse"] == runs
+    assert jobs["paper_claims_table"] == 1
     assert not {"rainfall_bed", "spread_blade", "shear_flow"} & set(jobs)
     assert "paper_claims" not in planned_jobs(tmp_path, default)
     proc = snakemake(
@@ -115,7 +117,7 @@ def test_the_paper_claims_plan_their_ten_spreaders_on_the_study_s_beds_on_slurm_
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     spreads = [j for j in proc.stdout.split("\nrule ")[1:] if j.startswith("scene_study_spread:")]
-    assert len(spreads) == 10 * beds
+    assert len(spreads) == runs
     assert all("L24.0/rough/seed10" in j and "mpi=srun" in j and "tasks=" in j for j in spreads)
 
 
@@ -695,8 +697,8 @@ def test_the_paper_claims_table_comes_from_the_runs_alone(tmp_path):
             0.40 + 0.02 * {0.5: 0, 1.0: 1, 2.0: 2, 5.0: 3}[n_s] + 0.03 * np.log(a_s / 5) / np.log(5)
         )
 
-    blades = claim_blades(claims["claims"], straight_edge(default), claims["velocity"])
-    for seed in claims["seeds"]:
+    runs = claim_runs(claims, straight_edge(default))
+    for seed, blades in runs.groupby("seed"):
         bed = 0.02 * rng.standard_normal()
         for b in blades.itertuples():
             folder = tmp_path / (
@@ -728,4 +730,7 @@ def test_the_paper_claims_table_comes_from_the_runs_alone(tmp_path):
     assert table.loc["5a", "verdict"] == "supported"
     contrasts = pd.read_csv(tmp_path / out[1])
     assert len(contrasts) == 4 + 1 + 3 + 1 + 2
-    assert (contrasts.loc[contrasts["pairs"] > 0, "pairs"] == 3).all()
+    # claim 1 on its five beds, the others on the three
+    paired = contrasts[contrasts["pairs"] > 0]
+    beds = np.where(paired["claim"].astype(str) == "1", 5, 3)
+    assert (paired["pairs"] == beds).all()
