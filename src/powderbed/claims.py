@@ -15,7 +15,7 @@ A claim is one of three kinds:
   the 95 % interval of the mean minus the paper's value lies within
   +/- `bound`, *differs* when it excludes 0.
 
-The runs are the scene study's (powderbed.finite_size): the same blade on
+The runs are the scene study's (powderbed.scene_study): the same blade on
 the same bed is one run, whichever study asks for it.
 """
 
@@ -150,6 +150,31 @@ def claim_blades(ids: list[str], straight_edge: dict, velocity: float) -> pd.Dat
         _shape(b, straight_edge): None for claim in chosen_claims(ids) for b in _blades_of(claim)
     }
     return pd.DataFrame([[*b, float(velocity)] for b in rows], columns=SHAPE)
+
+
+def claim_runs(claims: dict, straight_edge: dict) -> pd.DataFrame:
+    """Every run of the `paper_claims` section `claims`: each blade of its
+    claims on each of its seeds, and each blade of a claim of `more_seeds` on
+    that claim's further seeds (beds added where the first left the claim
+    unresolved); a row per run (seed, n_s, a_s, b_s, velocity), once each."""
+    velocity = claims["velocity"]
+    runs = [
+        claim_blades(claims["claims"], straight_edge, velocity).assign(seed=seed)
+        for seed in claims["seeds"]
+    ]
+    runs += [
+        claim_blades([claim], straight_edge, velocity).assign(seed=seed)
+        for claim, seeds in claims.get("more_seeds", {}).items()
+        for seed in seeds
+    ]
+    table = pd.concat(runs, ignore_index=True).drop_duplicates(ignore_index=True)
+    return table[["seed", *SHAPE]]
+
+
+def claim_seeds(claims: dict) -> list[int]:
+    """Every bed the `paper_claims` section `claims` runs on."""
+    more = [s for seeds in claims.get("more_seeds", {}).values() for s in seeds]
+    return list(dict.fromkeys([*claims["seeds"], *more]))
 
 
 def _shape(blade: tuple, straight_edge: dict) -> tuple:

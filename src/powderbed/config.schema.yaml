@@ -523,7 +523,7 @@ properties:
     description: realistic grains from SEM images (Section 4.1)
     type: object
     additionalProperties: false
-    required: [sizes, cells, smoothing, profile, radii, smoothing_report, mc_seed]
+    required: [sizes, cells, smoothing, profile, radii, smoothing_report]
     properties:
       sizes:
         description: >-
@@ -590,11 +590,6 @@ properties:
         type: array
         minItems: 1
         items: {type: number, minimum: 1}
-      mc_seed:
-        description: seed of the Monte Carlo integration that checks the stair-step inertia (Table 2)
-        x-unit: "-"
-        type: integer
-        minimum: 0
 
   shear:
     description: "the jamming study (Section 3.1, Fig. 5): simple shear of the rod mix, Lees-Edwards boundaries"
@@ -828,11 +823,11 @@ properties:
         x-unit: "-"
         $ref: "#/definitions/positive_list"
 
-  finite_size:
+  scene_study:
     description: >-
-      the `finite_size` target, the scene study: the blades on beds of each length and
+      the `scene_study_rods` target, the scene study: the blades on beds of each length and
       floor, against the longest bed on the first floor (optional section: without it
-      there is no `finite_size` target)
+      there is no `scene_study_rods` target)
     type: object
     additionalProperties: false
     required: [lengths, floors, reference_floor, velocities, blades, seeds, snapshots]
@@ -900,7 +895,7 @@ properties:
         items: {type: integer, minimum: 1}
       grains:
         description: >-
-          the `finite_size_grains` target, the grain study's scene study: the grain study's
+          the `scene_study_grains` target, the grain study's scene study: the grain study's
           blade as configured (`grain_study.blade`, not scaled with the bed) and the roller on
           grain beds of each length and floor, at the study's velocities, against the longest
           bed on `reference_floor` (optional: without it there is no such target)
@@ -915,7 +910,7 @@ properties:
             x-unit: "[D]"
             $ref: "#/definitions/positive_list"
           floors:
-            description: names of `finite_size.floors` the grain beds are poured and spread on
+            description: names of `scene_study.floors` the grain beds are poured and spread on
             x-unit: "-"
             type: array
             minItems: 1
@@ -941,7 +936,7 @@ properties:
       the `paper_claims` target: the paper's Fig. 6 claims (powderbed.claims), each answered
       on `analysis.objective` over replicate beds, paired by bed, with Holm's adjustment over
       each claim's comparisons. Its runs are the scene study's on the default's bed length
-      (needs `finite_size`; optional section: without it there is no such target)
+      (needs `scene_study`; optional section: without it there is no such target)
     type: object
     additionalProperties: false
     required: [claims, floor, seeds, velocity, same_bound]
@@ -958,7 +953,7 @@ properties:
         uniqueItems: true
         items: {type: string}
       floor:
-        description: the `finite_size.floors` name of the claims' scene
+        description: the `scene_study.floors` name of the claims' scene
         x-unit: "-"
         type: string
       seeds:
@@ -968,6 +963,17 @@ properties:
         minItems: 2
         uniqueItems: true
         items: {type: integer, minimum: 1}
+      more_seeds:
+        description: >-
+          further beds for some claims, by claim id: each blade of the claim runs on them
+          too (beds added where `seeds` left the claim unresolved; {} for none)
+        x-unit: "claim: list"
+        type: object
+        additionalProperties:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {type: integer, minimum: 1}
       velocity:
         description: V of every blade of the claims
         x-unit: m/s

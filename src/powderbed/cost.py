@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from powderbed import catalogue
-from powderbed.claims import claim_blades
+from powderbed.claims import claim_runs
 from powderbed.config import (
     blade_runs,
     grain_study_blade,
@@ -38,7 +38,7 @@ from powderbed.config import (
 from powderbed.dem.packing import bodies_for_thickness
 from powderbed.dem.shear import lattice_assembly
 from powderbed.dem.spreading import Pass, Spreader
-from powderbed.finite_size import (
+from powderbed.scene_study import (
     bed_floor,
     study_blade_runs,
     study_blade_settings,
@@ -242,9 +242,9 @@ def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFra
 def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
     """One row per run of `config`'s scene studies (`snakemake scene_study`),
     as `predicted_runs`' rows, each run named by its folder under
-    results/finite_size/: for each mix studied (the rods; the grains where
-    the config has `finite_size.grains`), a bed of each length, floor that
-    pours its own (powderbed.finite_size.bed_floor) and seed, and every
+    results/scene_study/: for each mix studied (the rods; the grains where
+    the config has `scene_study.grains`), a bed of each length, floor that
+    pours its own (powderbed.scene_study.bed_floor) and seed, and every
     spreader of the mix's study on each length, floor and seed (the rods'
     blades; the grain study's blade and the roller). A mix's beds' and
     runs' throughputs are the main job's, whatever the length and floor."""
@@ -262,13 +262,13 @@ def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
                 pours = bed_floor(config, float(length), floor, mix) == floor
                 for seed in study["seeds"]:
                     bed_folder = catalogue.folder(
-                        "finite_size_bed", mix=mix, length=float(length), floor=floor, seed=seed
+                        "scene_study_bed", mix=mix, length=float(length), floor=floor, seed=seed
                     )
                     if pours:
                         runs.add(
                             "bed",
                             mix,
-                            "finite_size_bed",
+                            "scene_study_bed",
                             bed_folder,
                             bed["atoms"],
                             bed["steps"],
@@ -292,24 +292,24 @@ def predicted_claim_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
     """One row per run of `snakemake paper_claims`, as `predicted_study_runs`'
     rows and named alike: a bed of each of its seeds on its floor at the
     default's bed length (unless its floor spreads another's pours) and
-    every blade of its claims on each (the scene study's runs where the two
-    share a folder)."""
+    every blade of its claims on each, with the claims' further seeds
+    (powderbed.claims.claim_runs; the scene study's runs where the two share
+    a folder)."""
     runs = _Runs(rates)
     claims = config["paper_claims"]
     length, floor = float(config["domain"]["bed_length"]), claims["floor"]
     s = study_scene(config, length, floor)
     measured = measured_beds["rods"][0]
     bed = _bed(config, s, measured)
-    blades = claim_blades(claims["claims"], straight_edge(config), claims["velocity"])
-    for seed in claims["seeds"]:
+    for seed, blades in claim_runs(claims, straight_edge(config)).groupby("seed", sort=False):
         bed_folder = catalogue.folder(
-            "finite_size_bed", mix="rods", length=length, floor=floor, seed=seed
+            "scene_study_bed", mix="rods", length=length, floor=floor, seed=seed
         )
         if bed_floor(config, length, floor) == floor:
             runs.add(
-                "bed", "rods", "finite_size_bed", bed_folder, bed["atoms"], bed["steps"], "bed_rods"
+                "bed", "rods", "scene_study_bed", bed_folder, bed["atoms"], bed["steps"], "bed_rods"
             )
-        for row in blades.to_dict("records"):
+        for row in blades.drop(columns="seed").to_dict("records"):
             blade = _blade(config, s, row, config["blade"])
             runs.add_spread(config, s, "rods", "study", bed_folder, bed, blade, measured["timestep"])
     return runs.table()
@@ -356,7 +356,7 @@ def predicted_core_minutes(config: dict, measured: dict) -> dict[str, float]:
     config without the optional sections has only its main job's)."""
     beds, rates = measured["beds"], measured["rates"]
     tables = [predicted_runs(config, beds, rates)]
-    if config.get("finite_size"):
+    if config.get("scene_study"):
         tables.append(predicted_study_runs(config, beds, rates))
     if config.get("paper_claims"):
         tables.append(predicted_claim_runs(config, beds, rates))

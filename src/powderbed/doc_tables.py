@@ -21,10 +21,16 @@ import numpy as np
 import pandas as pd
 
 from powderbed.analysis.sweep import OBJECTIVES, difference, mean_interval
-from powderbed.claims import FLAT_HEIGHT, answer_claims, blade_name, claim_blades, flat_length
+from powderbed.claims import (
+    FLAT_HEIGHT,
+    answer_claims,
+    blade_name,
+    claim_blades,
+    claim_seeds,
+    flat_length,
+)
 from powderbed.config import straight_edge
 from powderbed.figures.readme_tables import markdown_table, readme_tables
-from powderbed.finite_size import study_scene
 from powderbed.measure_study import (
     chosen_objective,
     footprint_table,
@@ -33,6 +39,7 @@ from powderbed.measure_study import (
     scene_runs,
 )
 from powderbed.prepare import load_config
+from powderbed.scene_study import study_scene
 
 ROOT = Path(__file__).resolve().parents[2]
 RECORD = ROOT / "docs/scene_study/runs.csv"
@@ -164,7 +171,7 @@ def paper_claims() -> str:
     """The default config's claims answered on the record (its claims' scene)."""
     config, length, box = _claims_scene()
     claims = config["paper_claims"]
-    runs = scene_runs(_record(), length, claims["floor"], claims["velocity"], claims["seeds"])
+    runs = scene_runs(_record(), length, claims["floor"], claims["velocity"], claim_seeds(claims))
     table, _ = answer_claims(
         runs,
         claims["claims"],
@@ -190,6 +197,23 @@ def main_job_tables() -> str:
     summary = pd.read_csv(MAIN_JOB / "blade_summary.csv")
     spreading = pd.read_csv(MAIN_JOB / "spreading.csv")
     return readme_tables(summary, spreading)
+
+
+def table2() -> str:
+    """Table 2 (the grains' stair-step errors) from the main job's
+    `table2_discretisation.csv` as recorded in MAIN_JOB."""
+    t = pd.read_csv(MAIN_JOB / "table2_discretisation.csv")
+    rows = [
+        [
+            r.grain.removeprefix("grain"),
+            f"{r.volume_error_x1e4:.2f}",
+            f"{r.inertia_error_2norm_x1e3:.2f}",
+            f"{r.inertia_error_infnorm_x1e3:.2f}",
+        ]
+        for r in t.itertuples()
+    ]
+    header = ["grain", "V error x 1e4", "I error 2-norm x 1e3", "I error inf-norm x 1e3"]
+    return markdown_table(header, rows)
 
 
 def _first_pours(floor: str) -> pd.DataFrame:
@@ -262,6 +286,7 @@ TABLES = {
     "readme_tables": main_job_tables,
     "floor_lift": floor_lift,
     "default_floors": default_floors,
+    "table2": table2,
 }
 
 

@@ -8,7 +8,7 @@ import pandas as pd
 from snakemake.utils import Paramspace
 
 from powderbed import catalogue
-from powderbed.claims import claim_blades
+from powderbed.claims import claim_runs, claim_seeds
 from powderbed.config import (
     ConfigError,
     blade_runs,
@@ -19,7 +19,7 @@ from powderbed.config import (
 )
 from powderbed.cost import predicted_core_minutes, walltime_minutes
 from powderbed.prepare import load_config
-from powderbed.finite_size import (
+from powderbed.scene_study import (
     STUDY_KEYS,
     bed_floor,
     reference_scene,
@@ -217,12 +217,12 @@ def live_run_folders():
     if "paper_claims" in config:
         folders += [Path(run) for run in CLAIM_RUNS]
         folders += [
-            Path(FINITE_SIZE_RUN.format(**CLAIM_SCENE, seed=k)) for k in CLAIMS["seeds"]
+            Path(STUDY_BED.format(**CLAIM_SCENE, seed=k)) for k in claim_seeds(CLAIMS)
         ]
     for mix in STUDY_MIXES:
         study = study_of(config, mix)
         folders += [
-            Path(FINITE_SIZE_RUN.format(mix=mix, length=float(x), floor=f, seed=k))
+            Path(STUDY_BED.format(mix=mix, length=float(x), floor=f, seed=k))
             for x in study["lengths"]
             for f in study["floors"]
             for k in study["seeds"]
@@ -369,25 +369,23 @@ def tradeoff_spread(w):
     }
 
 
-# the scene study (workflow/rules/finite_size.smk), for configs that define
-# it: the rod sweep's scripts on beds of each of `finite_size.lengths` and
-# `finite_size.floors`, and the grain study's on its `grains` section's
-FINITE_SIZE_RUN = catalogue.FOLDERS["finite_size_bed"]
-FINITE_SIZE_BLADE = catalogue.FOLDERS["finite_size_spread"]
-FINITE_SIZE_ROLLER = catalogue.FOLDERS["finite_size_roll"]
+# the scene study (workflow/rules/scene_study.smk), for configs that define
+# it: the rod sweep's scripts on beds of each of `scene_study.lengths` and
+# `scene_study.floors`, and the grain study's on its `grains` section's
+STUDY_BED = catalogue.FOLDERS["scene_study_bed"]
+STUDY_BLADE = catalogue.FOLDERS["scene_study_spread"]
+STUDY_ROLLER = catalogue.FOLDERS["scene_study_roll"]
 STUDY_MIXES = study_mixes(config)
 # each mix's blade runs on a bed of the study
-FINITE_SIZE_BLADES = {
-    mix: Paramspace(study_blade_runs(config, mix)) for mix in STUDY_MIXES
-}
+STUDY_BLADES = {mix: Paramspace(study_blade_runs(config, mix)) for mix in STUDY_MIXES}
 # a table's name (results/tables/{name}.csv, ...) and the mix it sums up
-STUDY_TABLES = {"finite_size": "rods", "finite_size_grains": "grains"}
+STUDY_TABLES = {"scene_study_rods": "rods", "scene_study_grains": "grains"}
 # what a study's spreading run uses of `run`: it always dumps frames (the heap's
-# measures), `finite_size.snapshots` of them
-if "finite_size" in config:
+# measures), `scene_study.snapshots` of them
+if "scene_study" in config:
     STUDY_RUN_SETTINGS = {
         **RUN_SETTINGS,
-        "snapshots": config["finite_size"]["snapshots"],
+        "snapshots": config["scene_study"]["snapshots"],
     }
 
 
@@ -401,11 +399,8 @@ if "paper_claims" in config:
         floor=CLAIMS["floor"],
     )
     CLAIM_RUNS = [
-        f"{FINITE_SIZE_RUN}/blade/{params}".format(**CLAIM_SCENE, seed=seed)
-        for seed in CLAIMS["seeds"]
-        for params in Paramspace(
-            claim_blades(CLAIMS["claims"], straight_edge(config), CLAIMS["velocity"])
-        ).instance_patterns
+        catalogue.folder("scene_study_spread", **CLAIM_SCENE, **run)
+        for run in claim_runs(CLAIMS, straight_edge(config)).to_dict("records")
     ]
     CLAIM_METRICS = [f"{run}/metrics.json" for run in CLAIM_RUNS]
     CLAIM_BOX_LENGTH = float(
@@ -417,7 +412,7 @@ if "paper_claims" in config:
     )
 
 
-def finite_size_metrics(mix):
+def scene_study_metrics(mix):
     """Every run of the study of `mix`: its blades, and for the grains the
     roller, on every length, floor and seed."""
     study = study_of(config, mix)
@@ -428,15 +423,13 @@ def finite_size_metrics(mix):
         seed=study["seeds"],
     )
     runs = expand(
-        f"{FINITE_SIZE_RUN}/blade/{{params}}/metrics.json",
+        f"{STUDY_BED}/blade/{{params}}/metrics.json",
         **scenes,
-        params=FINITE_SIZE_BLADES[mix].instance_patterns,
+        params=STUDY_BLADES[mix].instance_patterns,
     )
     if mix == "grains":
         velocities = [float(v) for v in study["velocities"]]
-        runs += expand(
-            f"{FINITE_SIZE_ROLLER}/metrics.json", **scenes, velocity=velocities
-        )
+        runs += expand(f"{STUDY_ROLLER}/metrics.json", **scenes, velocity=velocities)
     return runs
 
 
@@ -450,10 +443,10 @@ def study_outputs(name):
     ]
 
 
-def finite_size_bed(name):
+def scene_study_bed(name):
     """An input function: the file `name` of the bed a run of the study
     spreads, its floor's or the first floor's with the same bed (bed_floor)."""
-    return lambda w: f"{FINITE_SIZE_RUN}/{name}".format(
+    return lambda w: f"{STUDY_BED}/{name}".format(
         mix=w.mix,
         length=w.length,
         floor=bed_floor(config, float(w.length), w.floor, w.mix),
@@ -461,7 +454,7 @@ def finite_size_bed(name):
     )
 
 
-def finite_size_scene(part):
+def scene_study_scene(part):
     """A param function: one section of a length's and floor's scene."""
     return lambda w: study_scene(config, float(w.length), w.floor, int(w.seed), w.mix)[
         part
