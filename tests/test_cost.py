@@ -153,7 +153,7 @@ def test_the_bound_freezes_half_the_layer_over_the_pass_and_all_of_it_in_the_set
 
 def test_the_paper_claims_runs_are_priced_under_the_scene_study_s_folders():
     """The default's claims: a bed of each seed and the ten spreaders on each
-    (claim 1's six on its further seeds),
+    (claims 1-3's nine on their further seeds),
     named as the scene study's folders (their walltimes found by the same
     key); the 200 D optimum travels the bed plus its thickness, so many
     times the straight edge's steps."""
@@ -167,8 +167,8 @@ def test_the_paper_claims_runs_are_priced_under_the_scene_study_s_folders():
     claims = config["paper_claims"]
     assert (runs["kind"] == "bed").sum() == len(claim_seeds(claims))
     spreads = runs[runs["kind"] == "spread_blade"].set_index("run")
-    # claim 1's six blades on its further seeds
-    assert len(spreads) == 10 * len(claims["seeds"]) + 6 * len(claims["more_seeds"]["1"])
+    # claims 1-3's nine blades on their two further seeds
+    assert len(spreads) == 10 * len(claims["seeds"]) + 9 * 2
     edge = spreads.loc["rods/L24.0/rough/seed101/blade/n_s~inf/a_s~1.0/b_s~1.0/velocity~0.1"]
     optimum = spreads.loc["rods/L24.0/rough/seed101/blade/n_s~5.0/a_s~100.0/b_s~10.0/velocity~0.1"]
     assert optimum["steps"] > 4 * edge["steps"]

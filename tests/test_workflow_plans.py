@@ -94,14 +94,16 @@ def test_paper_config_plans_under_the_slurm_profile_with_mpi_ranks(tmp_path):
 def test_the_paper_claims_plan_their_ten_spreaders_on_the_study_s_beds_on_slurm_too(tmp_path):
     """The default's `paper_claims`: the scene study's three 24 D rough beds,
     the claims' ten spreaders on each (the scene study's two among them, the
-    same folders), claim 1's six on its two further beds, their analyses and
+    same folders), claims 1-3's nine on their two further beds, their analyses and
     the claims' table; under the Slurm profile every DEM job on srun with its
     ranks."""
     default = load_config(ROOT / "config/config.yaml")
     claims = default["paper_claims"]
     assert claims["claims"] == ["1", "2", "3", "5a", "5b", "5c"]
     jobs = planned_jobs(tmp_path, default, targets=("paper_claims",))
-    runs = 10 * len(claims["seeds"]) + 6 * len(claims["more_seeds"]["1"])
+    # claims 1-3's nine blades on their two further beds
+    runs = 10 * len(claims["seeds"]) + 9 * 2
+    assert len(claim_runs(claims, straight_edge(default))) == runs
     assert jobs["scene_study_bed"] == len(claim_seeds(claims))
     assert jobs["scene_study_spread"] == jobs["scene_study_analyse"] == runs
     assert jobs["paper_claims_table"] == 1
@@ -730,7 +732,7 @@ def test_the_paper_claims_table_comes_from_the_runs_alone(tmp_path):
     assert table.loc["5a", "verdict"] == "supported"
     contrasts = pd.read_csv(tmp_path / out[1])
     assert len(contrasts) == 4 + 1 + 3 + 1 + 2
-    # claim 1 on its five beds, the others on the three
+    # claims 1-3 on their five beds, the others on the three
     paired = contrasts[contrasts["pairs"] > 0]
-    beds = np.where(paired["claim"].astype(str) == "1", 5, 3)
+    beds = np.where(paired["claim"].astype(str).isin(["1", "2", "3"]), 5, 3)
     assert (paired["pairs"] == beds).all()
