@@ -7,6 +7,7 @@ import copy
 import re
 
 import pytest
+import yaml
 
 from powderbed.fidelity import FidelityError
 from powderbed.prepare import load_config, prepare_config
@@ -189,3 +190,23 @@ def test_a_null_on_a_key_the_schema_does_not_mark_removable_is_refused_naming_it
     update_config(raw, yaml.safe_load(overlay))
     with pytest.raises(FidelityError, match=re.escape(named)):
         prepare_config(raw, LEVELS)
+
+
+def test_every_renamed_key_names_a_key_of_the_schema_and_the_old_one_none():
+    """RENAMED and REMOVED stay true to the schema: the new names exist, the
+    old ones do not (a key renamed back would be refused for ever)."""
+    from powderbed.fidelity import SCHEMA
+    from powderbed.prepare import REMOVED, RENAMED
+
+    schema = yaml.safe_load(SCHEMA.read_text())
+
+    def exists(dotted: str) -> bool:
+        node = schema
+        for part in dotted.split("."):
+            node = node.get("properties", {}).get(part)
+            if node is None:
+                return False
+        return True
+
+    assert all(exists(new) for new in RENAMED.values())
+    assert not any(exists(old) for old in [*RENAMED, *REMOVED])
