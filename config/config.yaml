@@ -170,7 +170,7 @@ scene_study:                # `snakemake scene_study_rods`, the scene study: bla
     blade_top: 61.0         # [D], the paper's blade (grain_study.blade, b_s = 50 D) unscaled: its head reaches 56 D on the rough base
 
 paper_claims:               # `snakemake paper_claims`: the paper's Fig. 6 claims on the default scene, on analysis.objective (not in `all`; powderbed.claims)
-  claims: ["1", "2", "3", "5a", "5b", "5c"]   # ten spreaders on three beds, about 13 core-h, and nine on two more, about 5; "4a" (b_s 50 D) and "4b" (n_s 7.5-15) add 12 runs of a_s 100 D (about 10 core-h)
+  claims: ["1", "2", "3", "5a", "5b", "5c"]   # ten spreaders on three beds and nine on two more: about 8 + 5 core-h by the record's runs; "4a" (b_s 50 D) and "4b" (n_s 7.5-15) add 12 runs of a_s 100 D (about 10 core-h)
   floor: rough              # of scene_study.floors: the scene study's runs of the default's bed length serve both
   seeds: [101, 102, 103]    # the scene study's beds
   more_seeds: {"1": [104, 105], "2": [104, 105], "3": [104, 105]}  # two more beds for each claim three left unresolved

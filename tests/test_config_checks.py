@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from powderbed.fidelity import FidelityError
-from powderbed.prepare import load_config, prepare_config
+from powderbed.prepare import REMOVED, RENAMED, load_config, prepare_config
 from tests.conftest import ROOT, TEST_CONFIG
 
 LEVELS = ROOT / "config/fidelity.yaml"
@@ -126,20 +126,12 @@ def test_bad_claims_or_objective_are_refused_naming_the_key(dotted, value, named
     assert named in str(refused.value)
 
 
-@pytest.mark.parametrize(
-    "old, value, new",
-    [
-        ("grain_study.gap", 5.0, "grain_study.spreading.gap"),
-        ("grain_study.analysis_y", [1.0, 7.0], "grain_study.analysis.box.y"),
-        ("scene_study.frames", 48, "scene_study.snapshots"),
-        ("finite_size", {"lengths": [24.0]}, "scene_study"),
-    ],
-)
-def test_a_renamed_key_is_refused_naming_its_new_name(old, value, new):
+@pytest.mark.parametrize("old, new", RENAMED.items())
+def test_a_renamed_key_is_refused_naming_its_new_name(old, new):
     """An old overlay merged over the default: refused before the schema,
     which would only say that the key is not allowed."""
     with pytest.raises(Exception, match=rf"{re.escape(old)} is now {re.escape(new)}"):
-        prepare_config(edit(TEST_CONFIG, old, value), LEVELS)
+        prepare_config(edit(TEST_CONFIG, old, 1.0), LEVELS)
 
 
 def test_a_removed_key_is_refused_saying_why():
@@ -196,7 +188,6 @@ def test_every_renamed_key_names_a_key_of_the_schema_and_the_old_one_none():
     """RENAMED and REMOVED stay true to the schema: the new names exist, the
     old ones do not (a key renamed back would be refused for ever)."""
     from powderbed.fidelity import SCHEMA
-    from powderbed.prepare import REMOVED, RENAMED
 
     schema = yaml.safe_load(SCHEMA.read_text())
 

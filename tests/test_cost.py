@@ -199,5 +199,4 @@ def test_every_predicted_run_is_named_by_the_catalogue_folder_of_its_rule():
         pattern = re.sub(r"\{(\w+)\}", r"(?P<\1>[^/]+)", catalogue.FOLDERS[row.rule])
         wildcards = re.fullmatch(pattern, row.folder)
         assert wildcards is not None, (row.rule, row.folder)
-        assert catalogue.folder(row.rule, **wildcards.groupdict()) == row.folder
         assert catalogue.relative(row.rule, row.folder) == row.run

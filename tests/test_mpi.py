@@ -9,7 +9,7 @@ measured on the rod bed of seed 11, blade at 0.25 m/s, dt 1e-7 s). So the
 two runs are compared body by body over a horizon that round-off cannot yet
 have spread, and over the whole run only by what no realisation changes.
 That 2 ranks give the same phi_s distribution as 1 is an ensemble statement:
-`benchmarks/mpi_ensemble.py` (retired: `git show 883a42b:benchmarks/mpi_ensemble.py`), not a test.
+`benchmarks/mpi_ensemble.py` (retired; it runs in a worktree of 883a42b, `git worktree add W 883a42b`), not a test.
 """
 
 from pathlib import Path

@@ -210,7 +210,7 @@ def test_pressure_follows_bagnold_scaling_in_the_dilute_inertial_regime(dilute_r
     1.96 +/- 0.13 (sd; 1.78-2.25) and none fails, but a normal fit puts about
     7 % of realisations outside 2 +/- 0.25: a change to the decks makes this
     fail by chance about once in 14 (benchmarks/shear_test_reliability.py,
-    retired: `git show 883a42b:benchmarks/shear_test_reliability.py`)."""
+    retired; it runs in a worktree of 883a42b, `git worktree add W 883a42b`)."""
     (_, slow), (_, fast) = dilute_runs
     p_slow, p_fast = steady_stress(slow)["pressure"], steady_stress(fast)["pressure"]
     exponent = np.log(p_fast / p_slow) / np.log(2.0)

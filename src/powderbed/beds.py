@@ -1,7 +1,9 @@
 """A poured bed outside the workflow, for the benchmarks: the config's scene
-of a mix and seed (powderbed.config.scene), with overrides, poured as the
-rainfall_bed rule pours it, into a folder of one's own; a bed already poured
-there is kept. The benchmarks' one way to pour."""
+of a mix and seed (powderbed.config.scene), with overrides, poured by the
+rainfall_bed rule's function (powderbed.dem.rainfall.pour_bed) into a folder
+of one's own, on the ranks asked for and without the rule's check of grain
+molecules against their STLs; a bed already poured there is kept. The
+benchmarks' one way to pour."""
 
 from pathlib import Path
 
@@ -33,7 +35,10 @@ def pour_scene_bed(
 ) -> Path:
     """The bed of `mix`'s scene and `seed` in folder `out` (returned), its
     material, contact, domain and bed sections with `overrides` (dotted keys,
-    `domain.width: 12.0`) set; the rods' templates and fractions unless given."""
+    `domain.width: 12.0`) set; the rods' templates and fractions unless given
+    (both, or neither)."""
+    if (templates is None) != (fractions is None):
+        raise ValueError("pour_scene_bed: give both templates and fractions, or neither")
     if not (out / BED_SUMMARY).exists():
         s = scene(config, mix, seed)
         sections = {"material": config["material"], "contact": config["contact"]}

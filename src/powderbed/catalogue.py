@@ -6,8 +6,8 @@ names each run it predicts by it (`powderbed.cost`), so a DEM job's walltime
 under a cluster profile is looked up under the folder its own rule writes
 (`predicted_runtime` in workflow/rules/common.smk) instead of falling back
 to the rule's default when one of the two is renamed; the scene study's
-record (`powderbed.record`, `benchmarks/study_cost.py`) finds runs
-by it too. A spreading run's last part is its spreader's `run_name()`
+record (`powderbed.record`: its runs' folder; `benchmarks/study_cost.py`:
+each recorded run's) finds runs by it too. A spreading run's last part is its spreader's `run_name()`
 (powderbed.spreaders), which gives SPREADERS' pattern (tested).
 """
 

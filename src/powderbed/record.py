@@ -29,6 +29,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from powderbed import catalogue
 from powderbed.analysis.sweep import MEASURES, by_pour
 from powderbed.figures.scene_study import plot_scene_study
 from powderbed.scene_study import (
@@ -115,7 +116,9 @@ def main() -> None:
     )
     args = parser.parse_args()
     grains = args.mix == "grains"
-    args.results = args.results or Path("results/scene_study") / args.mix
+    # the mix's folder of the study's beds (powderbed.catalogue)
+    mix_folder = catalogue.STUDY_BED.split("/L{length}")[0].format(mix=args.mix)
+    args.results = args.results or Path(mix_folder)
     args.record = args.record or Path("docs/scene_study") / (
         "grain_runs.csv" if grains else "runs.csv"
     )

@@ -20,7 +20,8 @@ rule grain_stl:
 
 
 rule grain_discretisation:
-    """Stair-step cells, Eq. 8-10 and the Monte Carlo check (one row of Table 2)."""
+    """Stair-step cells (Eq. 8-9) against Eq. 10 and the mesh's exact inertia
+    (one row of Table 2)."""
     input:
         grain_stl,
     output:

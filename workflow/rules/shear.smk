@@ -61,10 +61,10 @@ rule shear_stress:
 rule flow_curves:
     """Every shear-flow run in one table (Fig. 5's points)."""
     input:
-        expand(
-            f"results/shear/{{params}}/stress.json",
-            params=SHEAR_RUNS.instance_patterns,
-        ),
+        [
+            f"{catalogue.folder('shear_flow', **row)}/stress.json"
+            for row in SHEAR_RUNS.dataframe.to_dict("records")
+        ],
     output:
         parquet="results/tables/flow_curves.parquet",
         csv=report(

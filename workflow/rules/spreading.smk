@@ -84,7 +84,7 @@ rule analyse_run:
         dump=f"{MAIN_SPREADING}/{{run}}/final.dump",
         summary=f"{MAIN_SPREADING}/{{run}}/run.json",
         # the poured bed: how far the run slid it along the floor
-        bed="results/beds/{mix}/seed{seed}/bed.dump",
+        bed=f"{BED}/bed.dump",
     output:
         f"{MAIN_SPREADING}/{{run}}/metrics.json",
     log:
