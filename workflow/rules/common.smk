@@ -443,7 +443,7 @@ def study_outputs(name):
     ]
 
 
-def scene_study_bed(name):
+def study_bed_file(name):
     """An input function: the file `name` of the bed a run of the study
     spreads, its floor's or the first floor's with the same bed (bed_floor)."""
     return lambda w: f"{STUDY_BED}/{name}".format(

@@ -31,10 +31,10 @@ use rule rainfall_bed as scene_study_bed with:
 # study's blade and its frames.
 use rule spread_blade as scene_study_spread with:
     input:
-        restart=scene_study_bed("bed.restart"),
-        rigid=scene_study_bed("bed.restart.rigid"),
-        bed_dump=scene_study_bed("bed.dump"),
-        bed=scene_study_bed("bed.json"),
+        restart=study_bed_file("bed.restart"),
+        rigid=study_bed_file("bed.restart.rigid"),
+        bed_dump=study_bed_file("bed.dump"),
+        bed=study_bed_file("bed.json"),
     output:
         frames=directory(f"{STUDY_BLADE}/frames"),
         dump=f"{STUDY_BLADE}/final.dump",
@@ -59,10 +59,10 @@ use rule spread_blade as scene_study_spread with:
 # The roller of the grain study on a length's and floor's grain bed.
 use rule spread_roller as scene_study_roll with:
     input:
-        restart=scene_study_bed("bed.restart"),
-        rigid=scene_study_bed("bed.restart.rigid"),
-        bed_dump=scene_study_bed("bed.dump"),
-        bed=scene_study_bed("bed.json"),
+        restart=study_bed_file("bed.restart"),
+        rigid=study_bed_file("bed.restart.rigid"),
+        bed_dump=study_bed_file("bed.dump"),
+        bed=study_bed_file("bed.json"),
     output:
         frames=directory(f"{STUDY_ROLLER}/frames"),
         dump=f"{STUDY_ROLLER}/final.dump",
@@ -89,7 +89,7 @@ use rule analyse_run as scene_study_analyse with:
     input:
         dump=f"{STUDY_BED}/{{run}}/final.dump",
         summary=f"{STUDY_BED}/{{run}}/run.json",
-        bed=scene_study_bed("bed.dump"),
+        bed=study_bed_file("bed.dump"),
         frames=f"{STUDY_BED}/{{run}}/frames",
     output:
         f"{STUDY_BED}/{{run}}/metrics.json",
