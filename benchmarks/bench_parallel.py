@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 from workflow_run import run_workflow
 
+from powderbed import catalogue
 from powderbed.beds import pour_scene_bed
 from powderbed.config import sweep_table
 from powderbed.prepare import load_config
@@ -52,14 +53,13 @@ def main() -> None:
     config = load_config(ROOT / "config/config.yaml")
     seed = config["bed"]["seeds"][0]
     runs = [
-        f"results/spreading/rods/seed{seed}/blade/n_s~{r.n_s}/a_s~{r.a_s}/b_s~{r.b_s}/"
-        f"velocity~{r.velocity}/metrics.json"
-        for r in sweep_table(config).itertuples(index=False)
+        f"{catalogue.folder('spread_blade', mix='rods', seed=seed, **row)}/metrics.json"
+        for row in sweep_table(config).to_dict("records")
     ]
     summary = {}
     if not args.skip_sweep:
         summary.update(sweep_cores(runs, workdir))
-    bed = workdir / f"results/beds/rods/seed{seed}"
+    bed = workdir / catalogue.folder("rainfall_bed", mix="rods", seed=seed)
     summary["speedup"] = speedup_on(
         bed, config, config["domain"], workdir / "speedup", args.velocity, args.repeats
     )

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from workflow_run import run_workflow
 
+from powderbed import catalogue
 from powderbed.prepare import load_config
 from powderbed.spreaders.blade import blade_run
 
@@ -47,11 +48,12 @@ def main() -> None:
     )
 
     seed = config["bed"]["seeds"][0]
-    runs = sorted((workdir / f"results/spreading/rods/seed{seed}/blade").rglob("run.json"))
+    spreading = catalogue.MAIN_SPREADING.format(mix="rods", seed=seed)
+    runs = sorted((workdir / spreading / "blade").rglob("run.json"))
     blade_run_info = json.loads(runs[-1].read_text())
     bare_dir = workdir / "bench_bare"
     bare_dir.mkdir(exist_ok=True)
-    bed = workdir / f"results/beds/rods/seed{seed}"
+    bed = workdir / catalogue.folder("rainfall_bed", mix="rods", seed=seed)
     sections = {
         k: config[k] for k in ("material", "contact", "domain", "spreading", "blade", "run")
     }
