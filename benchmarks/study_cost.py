@@ -44,7 +44,7 @@ def main() -> None:
             "scene_study_spread",
             mix="rods",
             length=r.bed_length,
-            floor=r.floor,
+            scene=r.scene,
             seed=r.seed,
             n_s=r.n_s,
             a_s=r.a_s,
@@ -60,7 +60,7 @@ def main() -> None:
     pd.set_option("display.width", 200)
     print(f"blade runs on record: {len(runs)} of {len(record)} matched to a prediction")
     print("measured / predicted core-s by scene and blade (min, median, max over its runs):")
-    keys = ["bed_length", "floor", "velocity", "n_s", "a_s"]
+    keys = ["bed_length", "scene", "velocity", "n_s", "a_s"]
     summary = runs.groupby(keys).agg(
         runs=("ratio", "size"),
         predicted_s=("predicted_s", "first"),

@@ -147,13 +147,13 @@ tradeoff:                   # `snakemake tradeoff`: what each fidelity knob cost
     bed.ke_per_body: [1.0e-13]
   smoothing: [1.0, 3.0, 5.0, 8.0]   # S_F of the MSA knob, on the first grain (no DEM)
 
-scene_study:                # `snakemake scene_study_rods`, the scene study: blades on beds of each length and floor (not in `all`)
+scene_study:                # `snakemake scene_study_rods`, the scene study: blades on beds of each length and scene (not in `all`)
   lengths: [24.0, 48.0, 96.0]   # [D], 6 D wide; analysis.box.y scales with the length
-  floors:                   # named sets of scene overrides
+  scenes:                   # named sets of overrides of the rod scene
     smooth: {domain.floor: smooth}
     rough: {domain.floor: rough}
     dam: {domain.floor: smooth, spreading.dam_height: 3.0}   # the paper's wall, the bed's far end walled up to 3 D (the gap is 5 D)
-  reference_floor: smooth   # every scene is compared with the longest bed on it
+  reference_scene: smooth   # every scene is compared with the longest bed in it
   velocities: [0.1]         # m/s
   blades:                   # besides the straight edge
     - {n_s: 5.0, a_s: 10.0, b_s: 10.0}
@@ -161,17 +161,17 @@ scene_study:                # `snakemake scene_study_rods`, the scene study: bla
     # bed's end, so its flat crosses the whole box at any length; its travel is the bed's
     # plus 200 D, 2.5x that of the blade above at 96 D and 4.8x at 24 D
     - {n_s: 5.0, a_s: 100.0, b_s: 10.0}
-  seeds: [101, 102, 103]    # replicate beds of every length and floor
+  seeds: [101, 102, 103]    # replicate beds of every length and scene
   snapshots: 48             # frames along each run (as run.snapshots): the heap at the box, the bed's motion ahead of the blade
   grains:                   # `snakemake scene_study_grains`: the grain study's scene by the same rule (not in `all`; a cluster's: docs/results.md)
     lengths: [8.0, 24.0, 48.0]   # [D], at grain_study.domain.width; grain_study.analysis.box.y scales with the length
-    floors: [smooth, rough]      # of scene_study.floors
+    scenes: [smooth, rough]      # of scene_study.scenes
     seeds: [101, 102, 103]
     blade_top: 61.0         # [D], the paper's blade (grain_study.blade, b_s = 50 D) unscaled: its head reaches 56 D on the rough base
 
 paper_claims:               # `snakemake paper_claims`: the paper's Fig. 6 claims on the default scene, on analysis.objective (not in `all`; powderbed.claims)
   claims: ["1", "2", "3", "5a", "5b", "5c"]   # ten spreaders on three beds and nine on two more: about 8 + 5 core-h by the record's runs; "4a" (b_s 50 D) and "4b" (n_s 7.5-15) add 12 runs of a_s 100 D (about 10 core-h)
-  floor: rough              # of scene_study.floors: the scene study's runs of the default's bed length serve both
+  scene: rough              # of scene_study.scenes: the scene study's runs of the default's bed length serve both
   seeds: [101, 102, 103]    # the scene study's beds
   more_seeds: {"1": [104, 105], "2": [104, 105], "3": [104, 105]}  # two more beds for each claim three left unresolved
   velocity: 0.1             # m/s

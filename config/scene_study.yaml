@@ -2,10 +2,10 @@
 #   snakemake scene_study --configfile config/scene_study.yaml --workflow-profile workflow/profiles/slurm
 # An overlay on config/config.yaml, like config/paper.yaml: only the lengths
 # differ. The default's rod study (24, 48 and 96 D) is what a 2-core machine
-# affords; this adds the 192 D beds, so that every floor's and blade's
+# affords; this adds the 192 D beds, so that every scene's and blade's
 # answer at 96 D is compared with a longer bed's. The grain study's scene
 # study (`scene_study_grains`: the paper's blade and the roller) gets a 96 D
-# bed, so that its 48 D answer is compared with a longer bed's. Every floor and blade of
+# bed, so that its 48 D answer is compared with a longer bed's. Every scene and blade of
 # the default's study runs on every length and seed: what a finished run
 # already holds is not run again. Its predicted cost, run by run, is in the
 # main job's results/tables/cost_model.csv (config "scene_study"), and each

@@ -9,7 +9,7 @@ import re
 import pytest
 import yaml
 
-from powderbed.fidelity import FidelityError
+from powderbed.fidelity import FidelityError, set_knob
 from powderbed.prepare import REMOVED, RENAMED, load_config, prepare_config
 from tests.conftest import ROOT, TEST_CONFIG
 
@@ -89,16 +89,16 @@ def test_the_raw_test_config_prepares_to_what_the_tests_use():
         ("spreading.dam_height", -1.0, "dam_height"),
         ("active_window.rest_speed", 0.0, "rest_speed"),
         ("domain.floor", "rugged", "'rugged' is not one of ['smooth', 'rough']"),
-        ("scene_study.reference_floor", "glass", "scene_study.reference_floor = 'glass'"),
-        ("scene_study.floors", {"smooth": {"domain.flor": "rough"}}, "'domain.flor' is not a key"),
-        ("scene_study.floors", {"smooth": {"domain.floor": "x"}}, "domain.floor = 'x' is neither"),
-        ("scene_study.floors", {"smooth": {"spreading.dam_height": 2.5}}, "floors.smooth: spread"),
-        ("scene_study.grains.floors", ["smooth", "glass"], "grains.floors: glass not among"),
-        ("scene_study.grains.floors", ["rough"], "lacks the reference floor"),
+        ("scene_study.reference_scene", "glass", "scene_study.reference_scene = 'glass'"),
+        ("scene_study.scenes", {"smooth": {"domain.flor": "rough"}}, "'domain.flor' is not a key"),
+        ("scene_study.scenes", {"smooth": {"domain.floor": "x"}}, "domain.floor = 'x' is neither"),
+        ("scene_study.scenes", {"smooth": {"spreading.dam_height": 2.5}}, "scenes.smooth: spread"),
+        ("scene_study.grains.scenes", ["smooth", "glass"], "grains.scenes: glass not among"),
+        ("scene_study.grains.scenes", ["rough"], "lacks the reference scene"),
         # the test grain study's gap is 4 D: the head reaches 54 D, 55 D on the rough base
-        ("scene_study.grains.blade_top", 55.0, "head on the rough floor"),
+        ("scene_study.grains.blade_top", 55.0, "head in the rough scene"),
         ("scene_study.grains.lengths", [], "['scene_study']['grains']['lengths']"),
-        ("roller.radius", 4.5, "grain scene study's rough floor (5 D)"),
+        ("roller.radius", 4.5, "grain scene study's rough scene (5 D)"),
     ],
 )
 def test_bad_config_is_refused_naming_the_key(dotted, value, named):
@@ -111,7 +111,7 @@ def test_bad_config_is_refused_naming_the_key(dotted, value, named):
     "dotted, value, named",
     [
         ("paper_claims.claims", ["1", "6"], "paper_claims.claims: ['6'] are not claims"),
-        ("paper_claims.floor", "glass", "paper_claims.floor = 'glass' is not one of"),
+        ("paper_claims.scene", "glass", "paper_claims.scene = 'glass' is not one of"),
         # claim 4a's b_s = 50 D blade stands above the default's top (21 D)
         ("paper_claims.claims", ["4a"], "largest b_s = 56 D"),
         ("paper_claims.seeds", [101], "paper_claims"),
@@ -129,9 +129,12 @@ def test_bad_claims_or_objective_are_refused_naming_the_key(dotted, value, named
 @pytest.mark.parametrize("old, new", RENAMED.items())
 def test_a_renamed_key_is_refused_naming_its_new_name(old, new):
     """An old overlay merged over the default: refused before the schema,
-    which would only say that the key is not allowed."""
+    which would only say that the key is not allowed (its section made
+    where the test config has none: paper_claims)."""
+    config = copy.deepcopy(TEST_CONFIG)
+    set_knob(config, old, 1.0)
     with pytest.raises(Exception, match=rf"{re.escape(old)} is now {re.escape(new)}"):
-        prepare_config(edit(TEST_CONFIG, old, 1.0), LEVELS)
+        prepare_config(config, LEVELS)
 
 
 def test_a_removed_key_is_refused_saying_why():

@@ -37,22 +37,22 @@ def study_runs(config: dict, mix: str = "rods") -> pd.DataFrame:
     """The predicted runs of `mix`'s study, with the parts of their names."""
     runs = predicted_study_runs(config, {"rods": [BED], "grains": [BED]}, RATES)
     parts = runs["run"].str.split("/")
-    runs = runs.assign(length=parts.str[1], floor=parts.str[2], seed=parts.str[3])
+    runs = runs.assign(length=parts.str[1], scene=parts.str[2], seed=parts.str[3])
     assert (parts.str[0] == runs["mix"]).all()
     return runs[runs["mix"] == mix]
 
 
-def test_the_scene_study_pours_a_bed_for_each_floor_but_the_one_sharing_another_s_pours():
+def test_the_scene_study_pours_a_bed_for_each_scene_but_the_one_sharing_another_s_pours():
     study = TEST_CONFIG["scene_study"]
     runs = study_runs(TEST_CONFIG)
     beds = runs[runs["kind"] == "bed"]
-    # the dam spreads the smooth floor's pours (powderbed.scene_study.bed_floor)
-    assert sorted(beds["floor"].unique()) == ["rough", "smooth"]
+    # the dam spreads the smooth floor's pours (powderbed.scene_study.bed_scene)
+    assert sorted(beds["scene"].unique()) == ["rough", "smooth"]
     assert len(beds) == len(study["lengths"]) * 2 * len(study["seeds"])
     blades = runs[runs["kind"] == "spread_blade"]
     per_bed = (len(study["blades"]) + 1) * len(study["velocities"])  # and the straight edge
     assert (
-        len(blades) == len(study["lengths"]) * len(study["floors"]) * len(study["seeds"]) * per_bed
+        len(blades) == len(study["lengths"]) * len(study["scenes"]) * len(study["seeds"]) * per_bed
     )
     assert blades["run"].str.contains("/blade/n_s~inf/").sum() == len(blades) // per_bed
 
@@ -87,7 +87,7 @@ def test_the_walltimes_cover_the_scene_study_only_where_the_config_has_one():
 def test_a_study_bed_twice_as_long_costs_twice_its_pour_and_more_than_twice_each_pass():
     config = copy.deepcopy(TEST_CONFIG)
     short, long_ = config["scene_study"]["lengths"] = [10.0, 20.0]
-    runs = study_runs(config).query("floor == 'rough' and seed == 'seed1'")
+    runs = study_runs(config).query("scene == 'rough' and seed == 'seed1'")
     cost = {(r.length, r.kind, r.run.split("/blade/")[-1]): r for r in runs.itertuples()}
     short_bed = cost[(f"L{short}", "bed", f"rods/L{short}/rough/seed1")]
     long_bed = cost[(f"L{long_}", "bed", f"rods/L{long_}/rough/seed1")]
@@ -108,7 +108,7 @@ def test_a_study_bed_twice_as_long_costs_twice_its_pour_and_more_than_twice_each
 def test_the_grain_scene_study_runs_the_paper_s_blade_and_the_roller_on_each_grain_bed():
     study = TEST_CONFIG["scene_study"]["grains"]
     runs = study_runs(TEST_CONFIG, "grains")
-    scenes = len(study["lengths"]) * len(study["floors"]) * len(study["seeds"])
+    scenes = len(study["lengths"]) * len(study["scenes"]) * len(study["seeds"])
     velocities = len(TEST_CONFIG["scene_study"]["velocities"])
     kinds = runs["kind"].value_counts()
     assert kinds["bed"] == scenes

@@ -24,7 +24,7 @@ from powderbed.config import blade_runs
 from powderbed.scene_study import (
     against_reference,
     against_velocity,
-    bed_floor,
+    bed_scene,
     grain_blades,
     on_same_pours,
     reference_scene,
@@ -261,9 +261,9 @@ def test_a_bed_missing_without_a_reason_is_named_all_the_same():
     the finite-size study's tables, name the bed the same way."""
     table = _sweep_table(best_margin=0.02, noise=0.002)
     table.loc[(table["n_s"] == 5.0) & (table["seed"] == 1), "phi_s"] = np.nan
-    with pytest.warns(UserWarning, match="study's 20 D bed on the rough floor, the blade n_s = 5"):
+    with pytest.warns(UserWarning, match="study's 20 D bed in the rough scene, the blade n_s = 5"):
         sizes = scene_study_table(
-            table.assign(bed_length=20.0, floor="rough", wall_seconds=1.0, ranks=1)
+            table.assign(bed_length=20.0, scene="rough", wall_seconds=1.0, ranks=1)
         )
     assert sizes.set_index("n_s").loc[5.0, "missing_phi_s"] == "seed 1 (no reason recorded)"
     grains = table[table["n_s"].isin([0.5, 5.0])].assign(mix="grains")
@@ -319,10 +319,10 @@ def test_a_grain_scene_is_the_grain_study_s_at_its_length_on_the_floor_it_names(
     assert scene["spreading"]["gap"] == grains["spreading"]["gap"]
     assert scene["spreading"]["settle_time"] == grains["spreading"]["settle_time"]
     study = study_of(TEST_CONFIG, "grains")
-    assert list(study["floors"]) == TEST_CONFIG["scene_study"]["grains"]["floors"]
+    assert list(study["scenes"]) == TEST_CONFIG["scene_study"]["grains"]["scenes"]
     assert study["lengths"] == [8.0, 16.0] and "blades" not in study
-    assert [bed_floor(TEST_CONFIG, 8.0, f, "grains") for f in study["floors"]] == list(
-        study["floors"]
+    assert [bed_scene(TEST_CONFIG, 8.0, f, "grains") for f in study["scenes"]] == list(
+        study["scenes"]
     )
     assert reference_scene(TEST_CONFIG, "grains") == (16.0, "smooth")
     blade = grain_blades(TEST_CONFIG)
@@ -333,26 +333,26 @@ def test_a_grain_scene_is_the_grain_study_s_at_its_length_on_the_floor_it_names(
     assert study_blade_settings(TEST_CONFIG)["top"] == TEST_CONFIG["blade"]["top"]
 
 
-def test_a_floor_that_differs_only_in_its_spreading_spreads_another_floor_s_beds():
+def test_a_scene_that_differs_only_in_its_spreading_spreads_another_scene_s_beds():
     """The dam (a wall in the spreading run only) spreads the smooth floor's
     pours; the rough base is a pour of its own; so does a dam on the rough
     base, and a floor written as the default's own (`{}` is `rough` there)."""
     config = copy.deepcopy(TEST_CONFIG)
-    floors = config["scene_study"]["floors"]
-    assert [bed_floor(config, 10.0, f) for f in floors] == ["smooth", "rough", "smooth"]
-    floors["rough_dam"] = {"domain.floor": "rough", "spreading.dam_height": 1.0}
-    floors["thicker"] = {"bed.thickness": 12.0}
-    assert bed_floor(config, 10.0, "rough_dam") == "rough"
-    assert bed_floor(config, 10.0, "thicker") == "thicker"
+    scenes = config["scene_study"]["scenes"]
+    assert [bed_scene(config, 10.0, f) for f in scenes] == ["smooth", "rough", "smooth"]
+    scenes["rough_dam"] = {"domain.floor": "rough", "spreading.dam_height": 1.0}
+    scenes["thicker"] = {"bed.thickness": 12.0}
+    assert bed_scene(config, 10.0, "rough_dam") == "rough"
+    assert bed_scene(config, 10.0, "thicker") == "thicker"
     default = copy.deepcopy(config)
     default["domain"]["floor"] = "rough"
-    default["scene_study"]["floors"] = {"base": {}, "rough": {"domain.floor": "rough"}}
-    assert bed_floor(default, 10.0, "rough") == "base"
+    default["scene_study"]["scenes"] = {"base": {}, "rough": {"domain.floor": "rough"}}
+    assert bed_scene(default, 10.0, "rough") == "base"
 
 
-def _pour_runs(floor: str, pours: str, shift: float, noise_seed: int) -> pd.DataFrame:
+def _pour_runs(scene: str, pours: str, shift: float, noise_seed: int) -> pd.DataFrame:
     """The straight edge on three pours of 24 D whose phi_s differ by 0.03
-    from bed to bed, spread on `floor`: `shift` above the pours' own values,
+    from bed to bed, spread in `scene`: `shift` above the pours' own values,
     and a run noise of 0.001 drawn with `noise_seed`."""
     rng = np.random.default_rng(noise_seed)
     seeds = (1, 2, 3)
@@ -361,28 +361,28 @@ def _pour_runs(floor: str, pours: str, shift: float, noise_seed: int) -> pd.Data
         _run(seed, np.inf, 1.0, pour[seed] + shift + 0.001 * rng.standard_normal())
         for seed in seeds
     ]
-    runs = pd.DataFrame(rows).assign(bed_length=24.0, floor=floor, bed_floor=pours)
+    runs = pd.DataFrame(rows).assign(bed_length=24.0, scene=scene, bed_scene=pours)
     runs["phi_s_lifted"] = runs["phi_s"]
     runs["layer_solid_height"] = 2e-4 * runs["phi_s"]
     return runs.assign(floor_slip=1e-5 * (1 + 100 * shift))
 
 
-def test_a_floor_on_another_s_pours_is_compared_with_it_bed_by_bed():
+def test_a_scene_on_another_s_pours_is_compared_with_it_bed_by_bed():
     """The dam raises phi_s by 0.01 on each of the smooth floor's three pours,
     whose phi_s spread by 0.03 from bed to bed: paired by bed the 0.01 is
     resolved (Welch's interval over the same numbers is not); a dam that
     changes nothing is not resolved from 0; a floor with pours of its own (the
-    rough base), and runs recorded before the dam (no `bed_floor`), are no rows."""
+    rough base), and runs recorded before the dam (no `bed_scene`), are no rows."""
     smooth = _pour_runs("smooth", "smooth", 0.0, noise_seed=1)
     runs = pd.concat(
         [smooth, _pour_runs("dam", "smooth", 0.01, 2), _pour_runs("rough", "rough", 0.03, 3)]
     )
     (row,) = on_same_pours(runs).to_dict("records")
-    assert (row["floor"], row["on_pours_of"], row["pairs"]) == ("dam", "smooth", 3)
+    assert (row["scene"], row["on_pours_of"], row["pairs"]) == ("dam", "smooth", 3)
     assert row["phi_s_vs_pours"] == pytest.approx(0.01, abs=0.002)
     assert 0.0 < row["phi_s_vs_pours_lo"] < 0.01 < row["phi_s_vs_pours_hi"] < 0.012
     assert row["layer_solid_height_vs_pours_lo"] > 0.0
-    dam = runs[runs["floor"] == "dam"]
+    dam = runs[runs["scene"] == "dam"]
     welch = difference(
         dam.set_index("seed")["phi_s"], smooth.set_index("seed")["phi_s"], paired=False
     )
@@ -391,7 +391,7 @@ def test_a_floor_on_another_s_pours_is_compared_with_it_bed_by_bed():
     null = pd.concat([smooth, _pour_runs("dam", "smooth", 0.0, noise_seed=4)])
     (row,) = on_same_pours(null).to_dict("records")
     assert row["phi_s_vs_pours_lo"] < 0.0 < row["phi_s_vs_pours_hi"]
-    assert on_same_pours(runs.drop(columns="bed_floor")).empty
+    assert on_same_pours(runs.drop(columns="bed_scene")).empty
 
 
 def test_another_speed_on_the_same_beds_is_compared_with_it_bed_by_bed():
@@ -407,15 +407,15 @@ def test_another_speed_on_the_same_beds_is_compared_with_it_bed_by_bed():
 
 
 def _scene_runs(margins: dict) -> pd.DataFrame:
-    """Synthetic analysed runs of each (length, floor) scene: the blade beats
+    """Synthetic analysed runs of each (length, scene): the blade beats
     the straight edge by that scene's margin on every bed."""
     parts = []
-    for (length, floor), margin in margins.items():
+    for (length, scene), margin in margins.items():
         runs = _sweep_table(best_margin=0.02, noise=0.002)
         edge = np.isinf(runs["n_s"])
         runs.loc[edge, "phi_s"] = runs.loc[runs["n_s"] == 5.0, "phi_s"].to_numpy() - margin
         runs["layer_solid_height"] = 2e-4 * runs["phi_s"]
-        parts.append(runs.assign(bed_length=length, floor=floor, wall_seconds=length, ranks=2))
+        parts.append(runs.assign(bed_length=length, scene=scene, wall_seconds=length, ranks=2))
     return pd.concat(parts)
 
 
@@ -426,7 +426,7 @@ def test_the_scene_table_contrasts_each_scene_on_its_own_beds():
     blade = table[table["n_s"] == 5.0].set_index("bed_length")
     assert blade.loc[10.0, "vs_straight_edge"] == pytest.approx(0.14)
     assert blade.loc[20.0, "vs_straight_edge"] == pytest.approx(0.05)
-    assert list(table["floor"].unique()) == ["smooth"]
+    assert list(table["scene"].unique()) == ["smooth"]
     assert (
         table.set_index("bed_length")["core_seconds_mean"] == 2 * table["bed_length"].to_numpy()
     ).all()
@@ -439,15 +439,15 @@ def test_a_scene_is_the_reference_s_only_when_its_interval_lies_within_0_01():
     the same); a scene of noisy beds whose interval spans +/- 0.03 is not
     the same either, though its mean difference is 0 (it cannot be told)."""
     runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "smooth"): 0.14})
-    noisy = runs[(runs["bed_length"] == 20.0) & (runs["floor"] == "smooth")].copy()
+    noisy = runs[(runs["bed_length"] == 20.0) & (runs["scene"] == "smooth")].copy()
     rng = np.random.default_rng(3)
     noisy["phi_s"] += 0.02 * rng.standard_normal(len(noisy))
-    runs = pd.concat([runs, noisy.assign(floor="noisy")])
+    runs = pd.concat([runs, noisy.assign(scene="noisy")])
     # the lifted box's phi_s is reported, and differs, but is not the rule
-    runs["phi_s_lifted"] = runs["phi_s"] + np.where(runs["floor"] == "rough", 0.03, 0.0)
+    runs["phi_s_lifted"] = runs["phi_s"] + np.where(runs["scene"] == "rough", 0.03, 0.0)
     compared = (
         against_reference(runs, (20.0, "smooth"))
-        .set_index(["bed_length", "floor", "n_s"])
+        .set_index(["bed_length", "scene", "n_s"])
         .sort_index()
     )
     assert compared.loc[(20.0, "rough"), "same_as_reference"].all()
@@ -460,7 +460,7 @@ def test_a_scene_is_the_reference_s_only_when_its_interval_lies_within_0_01():
     assert (20.0, "smooth", 5.0) not in compared.index
 
 
-def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_floor_s_longest_answer():
+def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_own_longest_answer():
     """The smooth floor's 20 D bed gives its 40 D bed's answer at half the
     cost, but its layer slides 2 D; on the rough base (0.2 D) the 10 D
     blade's lead differs from the 40 D bed's, the 20 D bed's does not: the
@@ -478,23 +478,23 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
         (40.0, "rough"): 0.05,
     }
     runs = _scene_runs(scenes).assign(**{"material.sphere_diameter": 1e-4})
-    runs["floor_slip"] = np.where(runs["floor"] == "smooth", 2e-4, 2e-5)
+    runs["floor_slip"] = np.where(runs["scene"] == "smooth", 2e-4, 2e-5)
     # a 30 D rough bed like the 40 D one but for beds of +/- 0.02: it can be told from neither
-    noisy = runs[(runs["bed_length"] == 40.0) & (runs["floor"] == "rough")]
+    noisy = runs[(runs["bed_length"] == 40.0) & (runs["scene"] == "rough")]
     noisy = noisy.assign(bed_length=30.0)
     noisy["phi_s"] += 0.02 * np.random.default_rng(3).standard_normal(len(noisy))
     # a dam measured at one length only, short of the study's longest, dearer
-    dam = runs[(runs["bed_length"] == 20.0) & (runs["floor"] == "rough")]
-    dam = dam.assign(floor="dam", wall_seconds=3 * dam["wall_seconds"])
+    dam = runs[(runs["bed_length"] == 20.0) & (runs["scene"] == "rough")]
+    dam = dam.assign(scene="dam", wall_seconds=3 * dam["wall_seconds"])
     runs = pd.concat([runs, noisy, dam], ignore_index=True)
-    decision = scene_decision(runs).set_index(["bed_length", "floor"])
+    decision = scene_decision(runs).set_index(["bed_length", "scene"])
     assert decision.loc[(20.0, "dam"), "holds"] and not decision.loc[(20.0, "dam"), "differs"]
     assert not decision.loc[(20.0, "dam"), "converged"]
     # and were it the cheapest scene of all
-    on_dam = runs["floor"] == "dam"
+    on_dam = runs["scene"] == "dam"
     cheap_dam = runs.assign(wall_seconds=runs["wall_seconds"].where(~on_dam, 0.1))
     assert (
-        scene_decision(cheap_dam).set_index(["bed_length", "floor"]).loc[(20.0, "rough"), "chosen"]
+        scene_decision(cheap_dam).set_index(["bed_length", "scene"]).loc[(20.0, "rough"), "chosen"]
     )
     assert decision["chosen"].sum() == 1 and decision.loc[(20.0, "rough"), "chosen"]
     assert decision.loc[(20.0, "smooth"), "converged"]
@@ -515,7 +515,7 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     unmeasured.loc[unmeasured.index[unmeasured["bed_length"] == 30.0][0], "floor_slip"] = np.nan
     assert (
         not scene_decision(unmeasured)
-        .set_index(["bed_length", "floor"])
+        .set_index(["bed_length", "scene"])
         .loc[(30.0, "rough"), "holds"]
     )
     sliding = scene_decision(runs.assign(floor_slip=2e-4))
@@ -531,7 +531,7 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     assert decision["provisional"].sum() == 1 and decision.loc[(20.0, "rough"), "provisional"]
     # a blade run on the 20 D rough beds alone (no 40 D answer to compare)
     # leaves the rule as it was: not in the beds, the cost or the comparisons
-    wide = runs[(runs["bed_length"] == 20.0) & (runs["floor"] == "rough")]
+    wide = runs[(runs["bed_length"] == 20.0) & (runs["scene"] == "rough")]
     wide = wide[wide["n_s"] == 5.0].assign(a_s=100.0, wall_seconds=50.0, phi_s=0.3)
     with_wide = scene_decision(pd.concat([runs, wide], ignore_index=True))
     pd.testing.assert_frame_equal(with_wide, scene_decision(runs))
@@ -539,12 +539,12 @@ def test_the_default_scene_is_the_cheapest_that_holds_its_layer_and_gives_its_fl
     # it is chosen; and one bed cannot show even the 10 D bed to differ, so
     # that cheapest bed is the provisional one, with no count of beds yet
     one_bed = runs[~((runs["bed_length"] == 40.0) & (runs["seed"] != runs["seed"].min()))]
-    few = scene_decision(one_bed).set_index(["bed_length", "floor"])
+    few = scene_decision(one_bed).set_index(["bed_length", "scene"])
     assert few.loc[(40.0, "rough"), "chosen"] and few.loc[(10.0, "rough"), "provisional"]
-    assert few.xs("rough", level="floor")["beds_to_converge"].isna().all()
+    assert few.xs("rough", level="scene")["beds_to_converge"].isna().all()
 
 
-def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound():
+def test_the_scene_figure_draws_each_scene_s_slip_in_d_against_the_0_5_d_bound():
     """Runs in metres with D = 1e-4 m: the smooth floor's bottom layer slid
     3 D, the rough base's 0.2 D; the figure's slip row says so in D, beside
     the issue's bound."""
@@ -552,7 +552,7 @@ def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound()
     from powderbed.figures.scene_study import scene_study_figure
 
     runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "rough"): 0.05})
-    runs["floor_slip"] = np.where(runs["floor"] == "smooth", 3e-4, 2e-5)
+    runs["floor_slip"] = np.where(runs["scene"] == "smooth", 3e-4, 2e-5)
     fig = scene_study_figure(scene_study_table(runs), diameter=1e-4)
     axes = np.array(fig.axes).reshape(4, 2)
     for column, slip in ((0, 3.0), (1, 0.2)):
@@ -562,12 +562,12 @@ def test_the_scene_figure_draws_each_floor_s_slip_in_d_against_the_0_5_d_bound()
         assert blades and all(np.allclose(y, slip) for y in blades)
         assert any(np.allclose(y, SLIP_BOUND) for y in drawn)
     assert [ax.get_title() for ax in axes[0]] == [
-        "smooth floor, V = 0.1 m/s",
-        "rough floor, V = 0.1 m/s",
+        "smooth, V = 0.1 m/s",
+        "rough, V = 0.1 m/s",
     ]
 
 
-def test_the_scene_figure_keeps_a_blade_s_colour_on_a_floor_that_ran_fewer_blades():
+def test_the_scene_figure_keeps_a_blade_s_colour_in_a_scene_that_ran_fewer_blades():
     """The smooth floor ran only the straight edge, the rough base three
     blades too: the straight edge's colour is the same in both columns, and
     the first column's legend names all four."""
@@ -576,7 +576,7 @@ def test_the_scene_figure_keeps_a_blade_s_colour_on_a_floor_that_ran_fewer_blade
     from powderbed.figures.scene_study import scene_study_figure
 
     runs = _scene_runs({(20.0, "smooth"): 0.05, (20.0, "rough"): 0.05, (10.0, "rough"): 0.05})
-    runs = runs[(runs["floor"] == "rough") | np.isinf(runs["n_s"])].assign(floor_slip=2e-5)
+    runs = runs[(runs["scene"] == "rough") | np.isinf(runs["n_s"])].assign(floor_slip=2e-5)
     fig = scene_study_figure(scene_study_table(runs), diameter=1e-4)
     axes = np.array(fig.axes).reshape(4, 2)
 

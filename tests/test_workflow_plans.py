@@ -20,7 +20,7 @@ from powderbed.analysis.sweep import MEASURES, replicate_stats
 from powderbed.claims import claim_runs, claim_seeds
 from powderbed.config import straight_edge
 from powderbed.prepare import load_config
-from powderbed.scene_study import bed_floor
+from powderbed.scene_study import bed_scene
 from tests.conftest import ROOT, TEST_CONFIG
 from tests.test_config_checks import edit
 from tests.workflow_run import (
@@ -253,10 +253,10 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
     assert (tmp_path / targets[0]).stat().st_size > 20_000
 
 
-def test_the_scene_study_plans_every_blade_on_every_length_and_floor(tmp_path):
+def test_the_scene_study_plans_every_blade_on_every_length_and_scene(tmp_path):
     study = TEST_CONFIG["scene_study"]
     # the dam spreads the smooth floor's beds: two pours a length and seed
-    assert list(study["floors"]) == ["smooth", "rough", "dam"]
+    assert list(study["scenes"]) == ["smooth", "rough", "dam"]
     beds = len(study["lengths"]) * 2 * len(study["seeds"])
     runs = len(study["lengths"]) * 3 * len(study["seeds"])
     runs *= (len(study["blades"]) + 1) * len(study["velocities"])
@@ -269,7 +269,7 @@ def test_the_scene_study_plans_every_blade_on_every_length_and_floor(tmp_path):
 
 def test_the_grain_scene_study_plans_the_paper_s_blade_and_the_roller_on_every_grain_bed(tmp_path):
     study = TEST_CONFIG["scene_study"]["grains"]
-    scenes = len(study["lengths"]) * len(study["floors"]) * len(study["seeds"])
+    scenes = len(study["lengths"]) * len(study["scenes"]) * len(study["seeds"])
     jobs = planned_jobs(tmp_path, TEST_CONFIG, targets=("scene_study_grains",))
     assert jobs["scene_study_bed"] == scenes
     assert jobs["scene_study_spread"] == jobs["scene_study_roll"] == scenes
@@ -288,14 +288,14 @@ RUN_TABLE_FIELDS = {"ranks": 1, "box": [], "type_volumes": {}, "type_union_volum
 def grain_study_runs(root: Path, config: dict, lead: dict, slip: dict) -> None:
     """Synthetic analysed runs in every folder the grain scene study plans:
     the blade's phi_s over the roller's by `lead[length]`, a bed's spread of
-    0.02 shared by its two runs, the bottom layer slid `slip[floor]` m."""
+    0.02 shared by its two runs, the bottom layer slid `slip[scene]` m."""
     study = config["scene_study"]["grains"]
     rng = np.random.default_rng(11)
     v = float(config["scene_study"]["velocities"][0])
     blade = {k: float(x) for k, x in config["grain_study"]["blade"].items()}
     blade_run = "blade/n_s~{n_s}/a_s~{a_s}/b_s~{b_s}".format(**blade)
     for length in study["lengths"]:
-        for floor in study["floors"]:
+        for scene in study["scenes"]:
             for seed in study["seeds"]:
                 bed = 0.02 * rng.standard_normal()
                 for run, spreader, gain in (
@@ -303,7 +303,7 @@ def grain_study_runs(root: Path, config: dict, lead: dict, slip: dict) -> None:
                     ("roller", "roller", 0.0),
                 ):
                     folder = (
-                        root / f"results/scene_study/grains/L{float(length)}/{floor}/seed{seed}"
+                        root / f"results/scene_study/grains/L{float(length)}/{scene}/seed{seed}"
                     )
                     folder = folder / run / f"velocity~{v}"
                     folder.mkdir(parents=True)
@@ -313,15 +313,15 @@ def grain_study_runs(root: Path, config: dict, lead: dict, slip: dict) -> None:
                         "mix": "grains",
                         "spreader": spreader,
                         "bed_length": float(length),
-                        "floor": floor,
-                        "bed_floor": floor,
+                        "scene": scene,
+                        "bed_scene": scene,
                         "seed": seed,
                         **shape,
                         "velocity": v,
                         "phi_s": phi,
                         "epsilon": 0.5,
                         "layer_solid_height": 2e-4,
-                        "floor_slip": slip[floor],
+                        "floor_slip": slip[scene],
                         "material.sphere_diameter": config["material"]["sphere_diameter"],
                         "n_bodies": 20,
                         "wall_seconds": 10.0 * length,
@@ -348,21 +348,21 @@ def test_the_grain_scene_tables_compare_blade_with_roller_and_choose_a_scene(tmp
     assert proc.returncode == 0, proc.stderr[-3000:]
     table = pd.read_csv(tmp_path / "results/tables/scene_study_grains.csv")
     assert set(table["spreader"]) == {"blade", "roller"}
-    blade = table[table["spreader"] == "blade"].set_index(["floor", "bed_length"])
-    for floor in study["floors"]:
-        assert blade.loc[(floor, short), "phi_s_vs_roller"] == pytest.approx(0.05, abs=0.005)
-        assert blade.loc[(floor, short), "phi_s_vs_roller_lo"] > 0  # resolved, paired by bed
-        lo, hi = blade.loc[(floor, long_), ["phi_s_vs_roller_lo", "phi_s_vs_roller_hi"]]
+    blade = table[table["spreader"] == "blade"].set_index(["scene", "bed_length"])
+    for scene in study["scenes"]:
+        assert blade.loc[(scene, short), "phi_s_vs_roller"] == pytest.approx(0.05, abs=0.005)
+        assert blade.loc[(scene, short), "phi_s_vs_roller_lo"] > 0  # resolved, paired by bed
+        lo, hi = blade.loc[(scene, long_), ["phi_s_vs_roller_lo", "phi_s_vs_roller_hi"]]
         assert lo < 0 < hi  # the null is not
     compared = pd.read_csv(tmp_path / "results/tables/scene_study_grains_vs_reference.csv")
-    assert set(zip(compared["floor"], compared["bed_length"], compared["spreader"])) == {
+    assert set(zip(compared["scene"], compared["bed_length"], compared["spreader"])) == {
         (f, x, s)
         for f, x in [("smooth", short), ("rough", short), ("rough", long_)]
         for s in ("blade", "roller")
     }
     decision = pd.read_csv(tmp_path / "results/tables/scene_study_grains_decision.csv")
     chosen = decision[decision["chosen"]]
-    assert list(zip(chosen["bed_length"], chosen["floor"])) == [(long_, "rough")]
+    assert list(zip(chosen["bed_length"], chosen["scene"])) == [(long_, "rough")]
     assert (tmp_path / "results/figures/scene_study_grains.png").stat().st_size > 10_000
 
 
@@ -375,7 +375,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     rng = np.random.default_rng(5)
     blades = [*study["blades"], {"n_s": "inf", "a_s": 0.5, "b_s": 0.5}]
     for length, lead in zip(study["lengths"], (0.1, 0.04)):
-        for floor in study["floors"]:
+        for scene in study["scenes"]:
             for seed in study["seeds"]:
                 bed = 0.02 * rng.standard_normal()
                 for blade in blades:
@@ -383,7 +383,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                         edge = blade["n_s"] == "inf"
                         shape = {k: float(blade[k]) for k in ("n_s", "a_s", "b_s")}
                         folder = tmp_path / (
-                            f"results/scene_study/rods/L{float(length)}/{floor}/seed{seed}/blade/"
+                            f"results/scene_study/rods/L{float(length)}/{scene}/seed{seed}/blade/"
                             f"n_s~{shape['n_s']}/a_s~{shape['a_s']}/b_s~{shape['b_s']}"
                             f"/velocity~{float(v)}"
                         )
@@ -392,8 +392,8 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                         metrics = {
                             "mix": "rods",
                             "bed_length": float(length),
-                            "floor": floor,
-                            "bed_floor": bed_floor(TEST_CONFIG, float(length), floor),
+                            "scene": scene,
+                            "bed_scene": bed_scene(TEST_CONFIG, float(length), scene),
                             "seed": seed,
                             **shape,
                             "velocity": float(v),
@@ -402,7 +402,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
                             "phi_layer_gap": 0.8 * phi,
                             "phi_layer_surface": phi,
                             "layer_solid_height": 2e-4 * phi,
-                            "floor_slip": 0.0 if floor == "rough" else 1e-4,
+                            "floor_slip": 0.0 if scene == "rough" else 1e-4,
                             "material.sphere_diameter": TEST_CONFIG["material"]["sphere_diameter"],
                             "n_bodies": 40,
                             "n_bodies_layer": 120,
@@ -416,15 +416,15 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     table = pd.read_csv(tmp_path / "results/tables/scene_study_rods.csv")
-    blade = table[table["n_s"] == study["blades"][0]["n_s"]].set_index(["floor", "bed_length"])
-    for floor in study["floors"]:
-        lead = blade.loc[floor, "vs_straight_edge"].to_numpy()
+    blade = table[table["n_s"] == study["blades"][0]["n_s"]].set_index(["scene", "bed_length"])
+    for scene in study["scenes"]:
+        lead = blade.loc[scene, "vs_straight_edge"].to_numpy()
         assert lead == pytest.approx([0.1, 0.04], abs=0.005)
     assert (blade["vs_straight_edge_pairing"] == "paired by bed").all()
     assert blade.loc[("smooth", 10.0), "floor_slip_mean"] == pytest.approx(1e-4)
     assert blade.loc[("rough", 20.0), "core_seconds_mean"] == pytest.approx(200.0)
     compared = pd.read_csv(tmp_path / "results/tables/scene_study_rods_vs_reference.csv")
-    scenes = set(zip(compared["bed_length"], compared["floor"]))
+    scenes = set(zip(compared["bed_length"], compared["scene"]))
     assert scenes == {
         (10.0, "smooth"),
         (20.0, "dam"),
@@ -432,7 +432,7 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
         (10.0, "rough"),
         (20.0, "rough"),
     }
-    long_rough = compared[(compared["bed_length"] == 20.0) & (compared["floor"] == "rough")]
+    long_rough = compared[(compared["bed_length"] == 20.0) & (compared["scene"] == "rough")]
     # different pours of the same scene: the interval holds 0 and spans the beds' spread
     assert (long_rough["phi_s_vs_reference_lo"] < 0).all()
     assert (long_rough["phi_s_vs_reference_hi"] > 0).all()
@@ -441,10 +441,10 @@ def test_the_scene_tables_and_figure_come_from_the_runs_alone(tmp_path):
     # bed's lead (0.1) is not the long bed's (0.04): the long rough bed is chosen
     decision = pd.read_csv(tmp_path / "results/tables/scene_study_rods_decision.csv")
     chosen = decision[decision["chosen"]]
-    assert list(zip(chosen["bed_length"], chosen["floor"])) == [(20.0, "rough")]
+    assert list(zip(chosen["bed_length"], chosen["scene"])) == [(20.0, "rough")]
     # the dam spreads the smooth floor's pours: its runs pair with theirs bed by bed
     same_pours = pd.read_csv(tmp_path / "results/tables/scene_study_rods_same_pours.csv")
-    assert set(zip(same_pours["bed_length"], same_pours["floor"], same_pours["on_pours_of"])) == {
+    assert set(zip(same_pours["bed_length"], same_pours["scene"], same_pours["on_pours_of"])) == {
         (10.0, "dam", "smooth"),
         (20.0, "dam", "smooth"),
     }
@@ -704,7 +704,7 @@ def test_the_paper_claims_table_comes_from_the_runs_alone(tmp_path):
         bed = 0.02 * rng.standard_normal()
         for b in blades.itertuples():
             folder = tmp_path / (
-                f"results/scene_study/rods/L24.0/{claims['floor']}/seed{seed}/blade/"
+                f"results/scene_study/rods/L24.0/{claims['scene']}/seed{seed}/blade/"
                 f"n_s~{b.n_s}/a_s~{b.a_s}/b_s~{b.b_s}/velocity~{b.velocity}"
             )
             folder.mkdir(parents=True)

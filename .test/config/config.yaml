@@ -80,7 +80,7 @@ paper_claims: null          # the paper's blades (b_s 10 D) stand above the test
 
 scene_study:                # planned and tabled from synthetic runs in the tests; not run
   lengths: [10.0, 20.0]
-  floors:
+  scenes:
     smooth: {}
     rough: {domain.floor: rough}
     dam: {spreading.dam_height: 2.0}   # the gap less one D
@@ -90,5 +90,5 @@ scene_study:                # planned and tabled from synthetic runs in the test
   seeds: [1, 2]
   grains:                   # the grain study's: its blade (the default's, a_s = 100 D) and the roller
     lengths: [8.0, 16.0]
-    floors: [smooth, rough]
+    scenes: [smooth, rough]
     seeds: [1, 2]

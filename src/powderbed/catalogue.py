@@ -7,31 +7,28 @@ under a cluster profile is looked up under the folder its own rule writes
 (`predicted_runtime` in workflow/rules/common.smk) instead of falling back
 to the rule's default when one of the two is renamed; the scene study's
 record (`powderbed.record`: its runs' folder; `benchmarks/study_cost.py`:
-each recorded run's) finds runs by it too. A spreading run's last part is its spreader's `run_name()`
-(powderbed.spreaders), which gives SPREADERS' pattern (tested).
+each recorded run's) finds runs by it too. A spreading run's last part is its spreader's `run_name()`,
+formatted from powderbed.spreaders.names (tested).
 """
 
 # a spreading run's folder below its bed's, by spreader
-SPREADERS = {
-    "blade": "blade/n_s~{n_s}/a_s~{a_s}/b_s~{b_s}/velocity~{velocity}",
-    "roller": "roller/velocity~{velocity}",
-}
+from powderbed.spreaders.names import RUN_NAMES
 
 # where the spreading runs on a bed live: the main job keeps its beds apart
 # (results/beds), a study's runs are below their bed
 MAIN_SPREADING = "results/spreading/{mix}/seed{seed}"
-STUDY_BED = "results/scene_study/{mix}/L{length}/{floor}/seed{seed}"
+STUDY_BED = "results/scene_study/{mix}/L{length}/{scene}/seed{seed}"
 TRADEOFF_BED = "results/tradeoff/{setting}/seed{seed}"
 
 # every DEM rule's run folder
 FOLDERS = {
     "rainfall_bed": "results/beds/{mix}/seed{seed}",
-    "spread_blade": f"{MAIN_SPREADING}/{SPREADERS['blade']}",
-    "spread_roller": f"{MAIN_SPREADING}/{SPREADERS['roller']}",
+    "spread_blade": f"{MAIN_SPREADING}/{RUN_NAMES['blade']}",
+    "spread_roller": f"{MAIN_SPREADING}/{RUN_NAMES['roller']}",
     "shear_flow": "results/shear/phi~{phi}/rate~{rate}",
     "scene_study_bed": STUDY_BED,
-    "scene_study_spread": f"{STUDY_BED}/{SPREADERS['blade']}",
-    "scene_study_roll": f"{STUDY_BED}/{SPREADERS['roller']}",
+    "scene_study_spread": f"{STUDY_BED}/{RUN_NAMES['blade']}",
+    "scene_study_roll": f"{STUDY_BED}/{RUN_NAMES['roller']}",
     "tradeoff_bed": TRADEOFF_BED,
     "tradeoff_spread": f"{TRADEOFF_BED}/run",
 }

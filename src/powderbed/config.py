@@ -91,7 +91,7 @@ def check_config(config: dict) -> None:
     _check_shear(config)
     _check_window(config)
     _check_dam(config)
-    _check_floors(config)
+    _check_scenes(config)
     if "paper_claims" in config:
         _check_claims(config)
     roller, gap = config["roller"], config["grain_study"]["spreading"]["gap"]
@@ -109,21 +109,21 @@ def check_config(config: dict) -> None:
 
 
 def _check_claims(config: dict) -> None:
-    """The claims' ids are the package's, and their scene a floor of the
-    scene study, whose runs they share."""
+    """The claims' ids are the package's, and their scene one of the scene
+    study's, whose runs they share."""
     claims = config["paper_claims"]
     try:
         chosen_claims(claims["claims"])
     except ValueError as err:
         raise ConfigError(str(err)) from err
-    floors = config.get("scene_study", {}).get("floors", {})
-    if claims["floor"] not in floors:
+    scenes = config.get("scene_study", {}).get("scenes", {})
+    if claims["scene"] not in scenes:
         raise ConfigError(
-            f"paper_claims.floor = {claims['floor']!r} is not one of scene_study.floors "
-            f"({', '.join(floors) or 'no scene_study section'}): the claims' runs are the "
+            f"paper_claims.scene = {claims['scene']!r} is not one of scene_study.scenes "
+            f"({', '.join(scenes) or 'no scene_study section'}): the claims' runs are the "
             "scene study's"
         )
-    overrides = floors[claims["floor"]]
+    overrides = scenes[claims["scene"]]
     floor = {"floor": overrides.get("domain.floor", config["domain"]["floor"])}
     head = floor_height(floor) + overrides.get("spreading.gap", config["spreading"]["gap"])
     head += claim_blades(claims["claims"], straight_edge(config), claims["velocity"])["b_s"].max()
@@ -155,78 +155,78 @@ def _check_dam_room(height: float, gap: float, gap_key: str, where: str = "") ->
         )
 
 
-# the scene sections a floor of the scene study (`scene_study.floors`) may override
-FLOOR_SECTIONS = ("domain", "bed", "spreading")
+# the scene sections a scene of the scene study (`scene_study.scenes`) may override
+SCENE_SECTIONS = ("domain", "bed", "spreading")
 
 
-def _check_floors(config: dict) -> None:
-    """Each floor of the scene study overrides keys the rod scene has, and
+def _check_scenes(config: dict) -> None:
+    """Each scene of the scene study overrides keys the rod scene has, and
     a dam it sets leaves a sphere's room under the spreader."""
     study = config.get("scene_study")
     if not study:
         return
-    if study["reference_floor"] not in study["floors"]:
+    if study["reference_scene"] not in study["scenes"]:
         raise ConfigError(
-            f"scene_study.reference_floor = {study['reference_floor']!r} is not one of "
-            f"scene_study.floors ({', '.join(study['floors'])})"
+            f"scene_study.reference_scene = {study['reference_scene']!r} is not one of "
+            f"scene_study.scenes ({', '.join(study['scenes'])})"
         )
     rods = scene(config, "rods")
-    for name, overrides in study["floors"].items():
+    for name, overrides in study["scenes"].items():
         for dotted in overrides:
             section, _, key = dotted.partition(".")
-            if section not in FLOOR_SECTIONS or key not in rods[section]:
+            if section not in SCENE_SECTIONS or key not in rods[section]:
                 raise ConfigError(
-                    f"scene_study.floors.{name}: {dotted!r} is not a key of the rod scene's "
-                    f"{', '.join(FLOOR_SECTIONS)} sections"
+                    f"scene_study.scenes.{name}: {dotted!r} is not a key of the rod scene's "
+                    f"{', '.join(SCENE_SECTIONS)} sections"
                 )
         if overrides.get("domain.floor", "smooth") not in ("smooth", "rough"):
             raise ConfigError(
-                f"scene_study.floors.{name}: domain.floor = {overrides['domain.floor']!r} "
+                f"scene_study.scenes.{name}: domain.floor = {overrides['domain.floor']!r} "
                 "is neither smooth nor rough"
             )
         _check_dam_room(
             overrides.get("spreading.dam_height", config["spreading"]["dam_height"]),
             overrides.get("spreading.gap", config["spreading"]["gap"]),
             "spreading.gap",
-            f"scene_study.floors.{name}: ",
+            f"scene_study.scenes.{name}: ",
         )
     if "grains" in study:
-        _check_grain_floors(config)
+        _check_grain_scenes(config)
 
 
-def _check_grain_floors(config: dict) -> None:
-    """The grain study's scene study names floors of `scene_study.floors`,
-    its reference floor among them, and on each its blade (the grain
+def _check_grain_scenes(config: dict) -> None:
+    """The grain study's scene study names scenes of `scene_study.scenes`,
+    the reference scene among them, and on each its blade (the grain
     study's, unscaled) and the roller fit the scene: the blade's top above
     its head, the roller's radius at least the height it spreads at."""
     study, grains = config["scene_study"], config["scene_study"]["grains"]
-    unknown = [f for f in grains["floors"] if f not in study["floors"]]
+    unknown = [f for f in grains["scenes"] if f not in study["scenes"]]
     if unknown:
         raise ConfigError(
-            f"scene_study.grains.floors: {', '.join(unknown)} not among "
-            f"scene_study.floors ({', '.join(study['floors'])})"
+            f"scene_study.grains.scenes: {', '.join(unknown)} not among "
+            f"scene_study.scenes ({', '.join(study['scenes'])})"
         )
-    if study["reference_floor"] not in grains["floors"]:
+    if study["reference_scene"] not in grains["scenes"]:
         raise ConfigError(
-            f"scene_study.grains.floors ({', '.join(grains['floors'])}) lacks the "
-            f"reference floor scene_study.reference_floor = {study['reference_floor']!r}"
+            f"scene_study.grains.scenes ({', '.join(grains['scenes'])}) lacks the "
+            f"reference scene scene_study.reference_scene = {study['reference_scene']!r}"
         )
     head = config["grain_study"]["blade"]["b_s"]
-    for name in grains["floors"]:
-        overrides = study["floors"][name]
+    for name in grains["scenes"]:
+        overrides = study["scenes"][name]
         domain = {"floor": overrides.get("domain.floor", config["grain_study"]["domain"]["floor"])}
         gap = overrides.get("spreading.gap", config["grain_study"]["spreading"]["gap"])
         height = floor_height(domain) + gap
         if not grains["blade_top"] > height + head:
             raise ConfigError(
                 f"scene_study.grains.blade_top = {grains['blade_top']} D is not above the "
-                f"grain study's blade head on the {name} floor (floor + gap + "
+                f"grain study's blade head in the {name} scene (floor + gap + "
                 f"grain_study.blade.b_s = {height + head:g} D)"
             )
         if config["roller"]["radius"] < height:
             raise ConfigError(
                 f"roller.radius = {config['roller']['radius']} D is smaller than the height "
-                f"it spreads at on the grain scene study's {name} floor ({height:g} D)"
+                f"it spreads at in the grain scene study's {name} scene ({height:g} D)"
             )
 
 

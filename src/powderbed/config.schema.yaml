@@ -826,11 +826,11 @@ properties:
   scene_study:
     description: >-
       the `scene_study_rods` target, the scene study: the blades on beds of each length and
-      floor, against the longest bed on the first floor (optional section: without it
+      scene, against the longest bed in the reference scene (optional section: without it
       there is no `scene_study_rods` target)
     type: object
     additionalProperties: false
-    required: [lengths, floors, reference_floor, velocities, blades, seeds, snapshots]
+    required: [lengths, scenes, reference_scene, velocities, blades, seeds, snapshots]
     properties:
       snapshots:
         description: >-
@@ -848,16 +848,16 @@ properties:
           `domain.bed_length`, the bed's thickness, the gap and the blades stay
         x-unit: "[D]"
         $ref: "#/definitions/positive_list"
-      floors:
+      scenes:
         description: >-
-          named floors, each a set of overrides of the rod scene's domain, bed and spreading
+          named scenes, each a set of overrides of the rod scene's domain, bed and spreading
           keys (dotted: `domain.floor: rough`, `spreading.dam_height: 3.0`; {} for none)
         x-unit: knob values
         type: object
         minProperties: 1
         additionalProperties: {type: object, x-removable: true}
-      reference_floor:
-        description: the floor of the reference scene, with the longest bed
+      reference_scene:
+        description: the name of the reference scene (of `scenes`), with the longest bed
         x-unit: "-"
         type: string
       velocities:
@@ -887,7 +887,7 @@ properties:
               x-unit: "[D]"
               $ref: "#/definitions/positive"
       seeds:
-        description: replicate beds of every length and floor; every blade runs on each
+        description: replicate beds of every length and scene; every blade runs on each
         x-unit: "-"
         type: array
         minItems: 1
@@ -897,11 +897,11 @@ properties:
         description: >-
           the `scene_study_grains` target, the grain study's scene study: the grain study's
           blade as configured (`grain_study.blade`, not scaled with the bed) and the roller on
-          grain beds of each length and floor, at the study's velocities, against the longest
-          bed on `reference_floor` (optional: without it there is no such target)
+          grain beds of each length and scene, at the study's velocities, against the longest
+          bed in `reference_scene` (optional: without it there is no such target)
         type: object
         additionalProperties: false
-        required: [lengths, floors, seeds, blade_top]
+        required: [lengths, scenes, seeds, blade_top]
         properties:
           lengths:
             description: >-
@@ -909,15 +909,15 @@ properties:
               with length / `grain_study.domain.bed_length`, the bed's thickness and the gap stay
             x-unit: "[D]"
             $ref: "#/definitions/positive_list"
-          floors:
-            description: names of `scene_study.floors` the grain beds are poured and spread on
+          scenes:
+            description: names of `scene_study.scenes` the grain beds are poured and spread on
             x-unit: "-"
             type: array
             minItems: 1
             uniqueItems: true
             items: {type: string}
           seeds:
-            description: replicate beds of every length and floor; blade and roller run on each
+            description: replicate beds of every length and scene; blade and roller run on each
             x-unit: "-"
             type: array
             minItems: 1
@@ -939,7 +939,7 @@ properties:
       (needs `scene_study`; optional section: without it there is no such target)
     type: object
     additionalProperties: false
-    required: [claims, floor, seeds, velocity, same_bound]
+    required: [claims, scene, seeds, velocity, same_bound]
     properties:
       claims:
         description: >-
@@ -952,8 +952,8 @@ properties:
         minItems: 1
         uniqueItems: true
         items: {type: string}
-      floor:
-        description: the `scene_study.floors` name of the claims' scene
+      scene:
+        description: the `scene_study.scenes` name of the claims' scene
         x-unit: "-"
         type: string
       seeds:

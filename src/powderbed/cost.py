@@ -39,7 +39,7 @@ from powderbed.dem.packing import bodies_for_thickness
 from powderbed.dem.shear import lattice_assembly
 from powderbed.dem.spreading import Pass, Spreader
 from powderbed.scene_study import (
-    bed_floor,
+    bed_scene,
     study_blade_runs,
     study_blade_settings,
     study_mixes,
@@ -243,11 +243,11 @@ def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
     """One row per run of `config`'s scene studies (`snakemake scene_study`),
     as `predicted_runs`' rows, each run named by its folder under
     results/scene_study/: for each mix studied (the rods; the grains where
-    the config has `scene_study.grains`), a bed of each length, floor that
-    pours its own (powderbed.scene_study.bed_floor) and seed, and every
-    spreader of the mix's study on each length, floor and seed (the rods'
+    the config has `scene_study.grains`), a bed of each length, scene that
+    pours its own (powderbed.scene_study.bed_scene) and seed, and every
+    spreader of the mix's study on each length, scene and seed (the rods'
     blades; the grain study's blade and the roller). A mix's beds' and
-    runs' throughputs are the main job's, whatever the length and floor."""
+    runs' throughputs are the main job's, whatever the length and scene."""
     runs = _Runs(rates)
     d = config["material"]["sphere_diameter"]
     for mix in study_mixes(config):
@@ -256,13 +256,13 @@ def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
         blades = study_blade_runs(config, mix).to_dict("records")
         settings = study_blade_settings(config, mix)
         for length in study["lengths"]:
-            for floor in study["floors"]:
-                s = study_scene(config, float(length), floor, mix=mix)
+            for name in study["scenes"]:
+                s = study_scene(config, float(length), name, mix=mix)
                 bed = _bed(config, s, measured)
-                pours = bed_floor(config, float(length), floor, mix) == floor
+                pours = bed_scene(config, float(length), name, mix) == name
                 for seed in study["seeds"]:
                     bed_folder = catalogue.folder(
-                        "scene_study_bed", mix=mix, length=float(length), floor=floor, seed=seed
+                        "scene_study_bed", mix=mix, length=float(length), scene=name, seed=seed
                     )
                     if pours:
                         runs.add(
@@ -290,22 +290,22 @@ def predicted_study_runs(config: dict, measured_beds: dict, rates: dict) -> pd.D
 
 def predicted_claim_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
     """One row per run of `snakemake paper_claims`, as `predicted_study_runs`'
-    rows and named alike: a bed of each of its seeds on its floor at the
-    default's bed length (unless its floor spreads another's pours) and
+    rows and named alike: a bed of each of its seeds in its scene at the
+    default's bed length (unless its scene spreads another's pours) and
     every blade of its claims on each, with the claims' further seeds
     (powderbed.claims.claim_runs; the scene study's runs where the two share
     a folder)."""
     runs = _Runs(rates)
     claims = config["paper_claims"]
-    length, floor = float(config["domain"]["bed_length"]), claims["floor"]
-    s = study_scene(config, length, floor)
+    length, name = float(config["domain"]["bed_length"]), claims["scene"]
+    s = study_scene(config, length, name)
     measured = measured_beds["rods"][0]
     bed = _bed(config, s, measured)
     for seed, blades in claim_runs(claims, straight_edge(config)).groupby("seed", sort=False):
         bed_folder = catalogue.folder(
-            "scene_study_bed", mix="rods", length=length, floor=floor, seed=seed
+            "scene_study_bed", mix="rods", length=length, scene=name, seed=seed
         )
-        if bed_floor(config, length, floor) == floor:
+        if bed_scene(config, length, name) == name:
             runs.add(
                 "bed", "rods", "scene_study_bed", bed_folder, bed["atoms"], bed["steps"], "bed_rods"
             )

@@ -69,15 +69,15 @@ def _record() -> pd.DataFrame:
 def measure_study() -> str:
     """Every layer measure of every blade on the study's scenes."""
     rows = []
-    for length, floor in STUDY_SCENES:
-        runs = scene_runs(_record(), length, floor, VELOCITY)
+    for length, scene in STUDY_SCENES:
+        runs = scene_runs(_record(), length, scene, VELOCITY)
         for _, r in measure_table(runs).iterrows():
             if r["beds"] == 0:
                 continue
             digits = 3 if r["measure"] != "layer_mass" else 4
             rows.append(
                 [
-                    f"{length:g} D {floor}",
+                    f"{length:g} D {scene}",
                     r["measure"],
                     r["blade"],
                     str(int(r["beds"])),
@@ -138,7 +138,7 @@ def _claims_scene() -> tuple[dict, float, float]:
     """The default config, its claims' bed length and their box's length (D)."""
     config = load_config(ROOT / "config/config.yaml")
     length = float(config["domain"]["bed_length"])
-    box = study_scene(config, length, config["paper_claims"]["floor"])["analysis"]["box"]["y"]
+    box = study_scene(config, length, config["paper_claims"]["scene"])["analysis"]["box"]["y"]
     return config, length, box[1] - box[0]
 
 
@@ -171,7 +171,7 @@ def paper_claims() -> str:
     """The default config's claims answered on the record (its claims' scene)."""
     config, length, box = _claims_scene()
     claims = config["paper_claims"]
-    runs = scene_runs(_record(), length, claims["floor"], claims["velocity"], claim_seeds(claims))
+    runs = scene_runs(_record(), length, claims["scene"], claims["velocity"], claim_seeds(claims))
     table, _ = answer_claims(
         runs,
         claims["claims"],
@@ -216,21 +216,21 @@ def table2() -> str:
     return markdown_table(header, rows)
 
 
-def _first_pours(floor: str) -> pd.DataFrame:
-    """The 24 D beds 101-103 of `floor` as first poured: the record's runs
+def _first_pours(scene: str) -> pd.DataFrame:
+    """The 24 D beds 101-103 of `scene` as first poured: the record's runs
     without a pour digest."""
-    runs = scene_runs(_record(), 24.0, floor, VELOCITY, seeds=[101, 102, 103])
+    runs = scene_runs(_record(), 24.0, scene, VELOCITY, seeds=[101, 102, 103])
     return runs[~runs["seed"].astype(str).str.contains("/")].sort_values("seed")
 
 
-def default_floors() -> str:
+def default_scenes() -> str:
     """The default bed on the smooth wall and the rough base, first pours:
     each blade's phi_s, its paired difference to the straight edge, epsilon,
     the layer's solid height, the floor slip, the bodies in the box and the
     core-seconds of a run (LAMMPS's wall time times its ranks)."""
     rows = []
-    for floor in ("smooth", "rough"):
-        runs = _first_pours(floor)
+    for scene in ("smooth", "rough"):
+        runs = _first_pours(scene)
         runs = runs[np.isinf(runs["n_s"]) | (runs["a_s"] == 10.0)]
         edge = runs[np.isinf(runs["n_s"])].set_index("seed")
         for blade, of in sorted(runs.groupby("blade"), key=lambda g: g[0] != "straight edge"):
@@ -244,7 +244,7 @@ def default_floors() -> str:
             )
             rows.append(
                 [
-                    floor,
+                    scene,
                     blade,
                     f"{phi['mean']:.3f} +/- {phi['ci95']:.3f}",
                     _interval(vs["difference"], vs["lo"], vs["hi"]),
@@ -255,7 +255,7 @@ def default_floors() -> str:
                     f"{(of['wall_seconds'] * of['ranks']).mean():.0f}",
                 ]
             )
-    header = ["floor", "blade", "phi_s (box)", "phi_s - straight edge (paired)", "epsilon"]
+    header = ["scene", "blade", "phi_s (box)", "phi_s - straight edge (paired)", "epsilon"]
     header += ["layer solid height", "floor_slip", "bodies in the box", "core-s a run"]
     return markdown_table(header, rows)
 
@@ -265,15 +265,15 @@ def floor_lift() -> str:
     pour digest) on the smooth wall and the rough base, the blades run on
     both: each bed's phi_s with the box from the floor and from 1 D above it
     (`phi_s_lifted`)."""
-    first = {floor: _first_pours(floor) for floor in ("smooth", "rough")}
+    first = {scene: _first_pours(scene) for scene in ("smooth", "rough")}
     both = sorted(set(first["smooth"]["blade"]) & set(first["rough"]["blade"]), reverse=True)
     rows = [
-        [floor, blade] + [" / ".join(f"{v:.3f}" for v in of[m]) for m in ("phi_s", "phi_s_lifted")]
-        for floor in first
+        [scene, blade] + [" / ".join(f"{v:.3f}" for v in of[m]) for m in ("phi_s", "phi_s_lifted")]
+        for scene in first
         for blade in both
-        for of in [first[floor][first[floor]["blade"] == blade]]
+        for of in [first[scene][first[scene]["blade"] == blade]]
     ]
-    header = ["floor", "blade", "phi_s, box from the floor", "phi_s, box from 1 D above it"]
+    header = ["scene", "blade", "phi_s, box from the floor", "phi_s, box from 1 D above it"]
     return markdown_table(header, rows)
 
 
@@ -285,7 +285,7 @@ TABLES = {
     "blade_bottoms": blade_bottoms,
     "readme_tables": main_job_tables,
     "floor_lift": floor_lift,
-    "default_floors": default_floors,
+    "default_scenes": default_scenes,
     "table2": table2,
 }
 

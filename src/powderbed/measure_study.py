@@ -39,14 +39,14 @@ def _spreader(row) -> str:
 
 
 def scene_runs(
-    record: pd.DataFrame, length: float, floor: str, velocity: float, seeds=None
+    record: pd.DataFrame, length: float, scene: str, velocity: float, seeds=None
 ) -> pd.DataFrame:
     """The record's blade runs on one scene (on `seeds`, by default every
     seed), each named by its blade, its `seed` the pour it spread (by_pour:
     runs pair only on the same pour)."""
     runs = record[
         (record["bed_length"] == length)
-        & (record["floor"] == floor)
+        & (record["scene"] == scene)
         & (record["velocity"] == velocity)
         & (record["spreader"].fillna("blade") == "blade")
         & (record["seed"].isin(seeds) if seeds is not None else True)

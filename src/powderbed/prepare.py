@@ -19,6 +19,10 @@ RENAMED = {
     "grain_study.depth_below_surface": "grain_study.analysis.box.depth_below_surface",
     "finite_size": "scene_study",
     "scene_study.frames": "scene_study.snapshots",
+    "scene_study.floors": "scene_study.scenes",
+    "scene_study.reference_floor": "scene_study.reference_scene",
+    "scene_study.grains.floors": "scene_study.grains.scenes",
+    "paper_claims.floor": "paper_claims.scene",
 }
 
 # keys that set nothing any more, and why

@@ -7,8 +7,8 @@ new machine starts with an empty `results/`. So each sitting records the
 runs it finished, a row each, with the date and the commit. A later row of
 the same scene, bed and blade replaces the earlier one. The tables are those
 `scene_study_table` writes (powderbed.scene_study), over every scene
-recorded, against the longest bed on `--reference-floor`, the rule for
-the default scene (`scene_decision`), each floor that spreads another's
+recorded, against the longest bed in `--reference-scene`, the rule for
+the default scene (`scene_decision`), each scene that spreads another's
 pours (the dam) against it and each other V against `--velocity`, both
 paired by bed (`on_same_pours`, `against_velocity`), and the study's figure (powderbed.figures.scene_study) from them.
 
@@ -18,7 +18,7 @@ docs/scene_study/grain_runs.csv, blade and roller told apart by kind.
 
 Usage: python -m powderbed.record [--mix rods] [--results results/scene_study/MIX]
        [--record docs/scene_study/runs.csv] [--figure docs/scene_study/scene_study.png]
-       [--reference-floor smooth] [--velocity 0.1] [--print-only]
+       [--reference-scene smooth] [--velocity 0.1] [--print-only]
 """
 
 import argparse
@@ -44,12 +44,12 @@ from powderbed.scene_study import (
 # a run of the record: its scene and bed (the seed and which pour of it: a seed
 # poured on another machine is another bed), its spreader (a roller has no
 # n_s, a_s, b_s)
-KEY = ["bed_length", "floor", "seed", "bed_digest", "spreader", "n_s", "a_s", "b_s", "velocity"]
+KEY = ["bed_length", "scene", "seed", "bed_digest", "spreader", "n_s", "a_s", "b_s", "velocity"]
 # what the tables read of a run, besides its measures: the bodies measured,
 # the run's cost, the window's share, the run's own warnings
 KEPT = [
     *KEY,
-    "bed_floor",
+    "bed_scene",
     *MEASURES,
     "n_floor_slip",
     "n_slip_ahead",
@@ -88,7 +88,7 @@ def merged(record: Path, new: pd.DataFrame) -> pd.DataFrame:
     if not record.exists():
         return new
     old = pd.read_csv(record, dtype={"commit": str, "recorded": str, "warnings": str})
-    # a column added to KEPT since (bed_floor, spreader) is empty in the rows before it
+    # a column added to KEPT since (bed_scene, spreader) is empty in the rows before it
     old = old.reindex(columns=new.columns)
     old["spreader"] = old["spreader"].astype(object).fillna("blade")
     both = pd.concat([old, new], ignore_index=True).drop_duplicates(subset=KEPT, keep="first")
@@ -107,7 +107,7 @@ def main() -> None:
         type=Path,
         help="default docs/scene_study/scene_study.png (grains: grain_scene_study.png)",
     )
-    parser.add_argument("--reference-floor", default="smooth")
+    parser.add_argument("--reference-scene", default="smooth")
     parser.add_argument(
         "--velocity", type=float, default=0.1, help="m/s, the V others are compared with"
     )
@@ -134,7 +134,7 @@ def main() -> None:
     lengths = ("floor_slip", "slip_ahead", "heap_height", "layer_solid_height")
     # the tables pair runs by the pour they spread
     in_d = by_pour(runs.assign(**{k: runs[k] / d for k in lengths}))
-    shown = ["bed_length", "floor", *keys[:-1], "beds", "phi_s_mean", "phi_s_ci95"]
+    shown = ["bed_length", "scene", *keys[:-1], "beds", "phi_s_mean", "phi_s_ci95"]
     shown += [f"{m}_mean" for m in ("epsilon", "layer_solid_height", "n_overflow")]
     shown += [f"{m}_mean" for m in ("floor_slip", "slip_ahead", "heap_height")]
     table = scene_study_table(in_d, keys)
@@ -143,12 +143,12 @@ def main() -> None:
         print(f"{args.figure}: the figure")
     print("per scene and blade (lengths in D):")
     print(table.reindex(columns=[*shown, "core_seconds_mean"]).to_string(index=False))
-    reference = (float(runs["bed_length"].max()), args.reference_floor)
-    print(f"against the {reference[0]:g} D bed on the {reference[1]} floor:")
+    reference = (float(runs["bed_length"].max()), args.reference_scene)
+    print(f"against the {reference[0]:g} D bed in the {reference[1]} scene:")
     print(against_reference(in_d, reference, keys).to_string(index=False))
-    print("the default scene's rule (each floor against its own longest bed):")
+    print("the default scene's rule (each scene against its own longest bed):")
     print(scene_decision(by_pour(runs), keys).to_string(index=False))
-    print("floors on another floor's pours against it, paired by bed (lengths in D):")
+    print("scenes on another scene's pours against it, paired by bed (lengths in D):")
     print(on_same_pours(in_d, keys).to_string(index=False))
     print(f"other V against {args.velocity:g} m/s on the same beds, paired (lengths in D):")
     print(against_velocity(in_d, args.velocity, keys).to_string(index=False))

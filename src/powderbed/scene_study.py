@@ -1,17 +1,17 @@
 """The scene study (`snakemake scene_study_rods`, config `scene_study`): the
-straight edge and the study's blades on beds of each length and floor, with
+straight edge and the study's blades on beds of each length and scene, with
 replicates, at each of its velocities. It says from which length on, and on
-which floor, the answer stops changing, and so which scene the default can
+which scene, the answer stops changing, and so which scene the default can
 be (issue 28). Its `grains` section does the same for the grain study's scene
 (`snakemake scene_study_grains`): the grain study's blade as configured (the
 paper's, not scaled with the bed) and the roller on grain beds of each of its
-lengths and floors, judged by the same rule.
+lengths and scenes, judged by the same rule.
 
 A scene is the rod scene (or the grain study's) with the bed `length` D long (the width stays) and
-the measurement box along y scaled with it, and a floor's overrides applied:
-named sets of dotted keys of the scene's sections (`domain.floor: rough`,
+the measurement box along y scaled with it, and a study scene's overrides
+applied: named sets of dotted keys of the scene's sections (`domain.floor: rough`,
 `spreading.dam_height: 3.0`). Each scene is compared with the reference:
-the longest bed on the `reference_floor`."""
+the longest bed in the `reference_scene`."""
 
 import copy
 
@@ -62,45 +62,45 @@ def study_mixes(config: dict) -> list[str]:
 
 def study_of(config: dict, mix: str = "rods") -> dict:
     """The study's settings for `mix`: the rods' are `scene_study`'s; the
-    grains' are its `grains` section's lengths and seeds, with the floors it
-    names (their overrides `scene_study.floors`') and the rest shared."""
+    grains' are its `grains` section's lengths and seeds, with the scenes it
+    names (their overrides `scene_study.scenes`') and the rest shared."""
     study = config["scene_study"]
     if mix == "rods":
         return study
     grains = study["grains"]
-    floors = {name: study["floors"][name] for name in grains["floors"]}
+    scenes = {name: study["scenes"][name] for name in grains["scenes"]}
     shared = {k: v for k, v in study.items() if k not in ("blades", "grains")}
-    return {**shared, **grains, "floors": floors}
+    return {**shared, **grains, "scenes": scenes}
 
 
 def study_scene(
-    config: dict, length: float, floor: str, seed: int | None = None, mix: str = "rods"
+    config: dict, length: float, name: str, seed: int | None = None, mix: str = "rods"
 ) -> dict:
     """The scene of `mix` (powderbed.config.scene) with a bed `length` D long
-    on the study's `floor`: the box along y times length / the mix's own bed
-    length, then the floor's overrides (the width, the bed's thickness, the
+    in the study's scene `name`: the box along y times length / the mix's own
+    bed length, then the scene's overrides (the width, the bed's thickness, the
     gap and the spreaders stay)."""
     out = copy.deepcopy(scene(config, mix, seed))
     scale = length / out["domain"]["bed_length"]
     out["domain"]["bed_length"] = length
     out["analysis"]["box"]["y"] = [y * scale for y in out["analysis"]["box"]["y"]]
-    # check_config has checked every floor's keys
-    for dotted, value in config["scene_study"]["floors"][floor].items():
+    # check_config has checked every scene's keys
+    for dotted, value in config["scene_study"]["scenes"][name].items():
         set_knob(out, dotted, value)
     return out
 
 
-def bed_floor(config: dict, length: float, floor: str, mix: str = "rods") -> str:
-    """The floor whose beds `floor`'s runs spread at `length`: the first of
-    the study's floors with the same bed (domain and bed sections), so that
-    floors that differ only in the spreading (a dam) spread the same pours,
+def bed_scene(config: dict, length: float, name: str, mix: str = "rods") -> str:
+    """The scene whose beds scene `name`'s runs spread at `length`: the first
+    of the study's scenes with the same bed (domain and bed sections), so that
+    scenes that differ only in the spreading (a dam) spread the same pours,
     and their difference is paired by bed."""
 
-    def bed(name: str) -> tuple:
-        s = study_scene(config, length, name, mix=mix)
+    def bed(of: str) -> tuple:
+        s = study_scene(config, length, of, mix=mix)
         return s["domain"], s["bed"]
 
-    return next(f for f in study_of(config, mix)["floors"] if bed(f) == bed(floor))
+    return next(f for f in study_of(config, mix)["scenes"] if bed(f) == bed(name))
 
 
 def study_blades(config: dict) -> pd.DataFrame:
@@ -160,25 +160,25 @@ def spreader_summary(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
 
 def scene_study_table(table: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
     """The summary of each scene (the analysed runs, with `bed_length` and
-    `floor`): `blade_summary` of the rods' blades, `spreader_summary` of
+    `scene`): `blade_summary` of the rods' blades, `spreader_summary` of
     other spreaders (`keys`: STUDY_KEYS); and what a run of each cost there
     (`core_seconds_mean`: LAMMPS's wall time times its ranks, over the
     beds): the default scene is the cheapest that gives the reference's
     answer."""
     parts = []
-    for (length, floor), runs in table.groupby(["bed_length", "floor"], sort=False):
+    for (length, name), runs in table.groupby(["bed_length", "scene"], sort=False):
         summary = (
             blade_summary(
                 runs,
                 # the scene study's rule is on the box's phi_s (issue 28)
                 objective="phi_s",
-                study=f"the scene study's {length:g} D bed on the {floor} floor",
+                study=f"the scene study's {length:g} D bed in the {name} scene",
             )
             if keys == SHAPE
             else spreader_summary(runs, keys)
         )
         summary.insert(0, "bed_length", length)
-        summary.insert(1, "floor", floor)
+        summary.insert(1, "scene", name)
         cost = (runs["wall_seconds"] * runs["ranks"]).groupby([runs[k] for k in keys]).mean()
         keys_index = pd.MultiIndex.from_frame(summary[keys])
         summary["core_seconds_mean"] = cost.reindex(keys_index).to_numpy()
@@ -201,7 +201,7 @@ def against_reference(
     table: pd.DataFrame, reference: tuple[float, str], keys: list[str] = SHAPE
 ) -> pd.DataFrame:
     """Each scene's blade runs against the same blade's on the `reference`
-    scene (bed length, floor): the difference of each COMPARED measure with
+    scene (bed length, scene): the difference of each COMPARED measure with
     its 95 % interval (Welch's: the beds of two scenes are different pours),
     and `same` where every interval lies within SAME_PHI_S (phi_s) and
     SAME_LAYER of the reference's value (the layer); and the difference of
@@ -210,13 +210,13 @@ def against_reference(
     `same` then needs more beds, and says so by being False; `{measure}_beds_to_same`
     says how many a side (beds_to_bound, were the difference and the spreads
     the measured ones), `_upper` at the 95 % upper bound of each spread."""
-    ref = table[(table["bed_length"] == reference[0]) & (table["floor"] == reference[1])]
+    ref = table[(table["bed_length"] == reference[0]) & (table["scene"] == reference[1])]
     rows = []
-    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *keys], sort=False):
-        if (length, floor) == reference:
+    for (length, name, *key), runs in table.groupby(["bed_length", "scene", *keys], sort=False):
+        if (length, name) == reference:
             continue
         mine = ref[(ref[keys] == key).all(axis=1)]
-        row = {"bed_length": length, "floor": floor, **dict(zip(keys, key))}
+        row = {"bed_length": length, "scene": name, **dict(zip(keys, key))}
         same = len(mine) > 0
         for measure in (*COMPARED, *(m for m in ALSO_COMPARED if m in table)):
             d = difference(
@@ -237,7 +237,7 @@ def against_reference(
     return pd.DataFrame(rows)
 
 
-# what runs on the same beds (a dam on another floor's pours, another V on
+# what runs on the same beds (a dam on another scene's pours, another V on
 # the same pours) are compared on, bed by bed
 PAIRED = (*COMPARED, *ALSO_COMPARED, "floor_slip")
 
@@ -261,28 +261,28 @@ def _rows(rows: list[dict], keys: list[str]) -> pd.DataFrame:
 
 
 def on_same_pours(table: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
-    """Each scene whose runs spread another floor's pours (`bed_floor` in the
-    runs, bed_floor's: a dam on the smooth floor's beds) against that floor's
+    """Each scene whose runs spread another scene's pours (`bed_scene` in the
+    runs, bed_scene's: a dam on the smooth scene's beds) against that scene's
     runs of the same blade at the same length, paired by bed (`_paired`,
     suffix `vs_pours`): what the scene's own spreading (the dam's wall)
-    changes, without the spread between pours. A run without `bed_floor`
-    (recorded before the dam) spread its own floor's pour."""
-    own = table["floor"]
-    table = table.assign(bed_floor=table["bed_floor"].fillna(own) if "bed_floor" in table else own)
+    changes, without the spread between pours. A run without `bed_scene`
+    (recorded before the dam) spread its own scene's pour."""
+    own = table["scene"]
+    table = table.assign(bed_scene=table["bed_scene"].fillna(own) if "bed_scene" in table else own)
     rows = []
-    for (length, floor, pours, *key), runs in table.groupby(
-        ["bed_length", "floor", "bed_floor", *keys], sort=False
+    for (length, name, pours, *key), runs in table.groupby(
+        ["bed_length", "scene", "bed_scene", *keys], sort=False
     ):
-        if pours == floor:
+        if pours == name:
             continue
         on = table[
             (table["bed_length"] == length)
-            & (table["floor"] == pours)
+            & (table["scene"] == pours)
             & (table[keys] == key).all(axis=1)
         ]
-        row = {"bed_length": length, "floor": floor, "on_pours_of": pours, **dict(zip(keys, key))}
+        row = {"bed_length": length, "scene": name, "on_pours_of": pours, **dict(zip(keys, key))}
         rows.append(row | _paired(runs, on, "vs_pours"))
-    return _rows(rows, ["bed_length", "floor", "on_pours_of", *keys])
+    return _rows(rows, ["bed_length", "scene", "on_pours_of", *keys])
 
 
 def against_velocity(table: pd.DataFrame, velocity: float, keys: list[str] = SHAPE) -> pd.DataFrame:
@@ -292,44 +292,44 @@ def against_velocity(table: pd.DataFrame, velocity: float, keys: list[str] = SHA
     between pours."""
     blade = [k for k in keys if k != "velocity"]
     rows = []
-    for (length, floor, *key), runs in table.groupby(["bed_length", "floor", *keys], sort=False):
+    for (length, name, *key), runs in table.groupby(["bed_length", "scene", *keys], sort=False):
         if key[-1] == velocity:
             continue
         at = table[
             (table["bed_length"] == length)
-            & (table["floor"] == floor)
+            & (table["scene"] == name)
             & (table[blade] == key[:-1]).all(axis=1)
             & (table["velocity"] == velocity)
         ]
-        row = {"bed_length": length, "floor": floor, **dict(zip(keys, key))}
+        row = {"bed_length": length, "scene": name, **dict(zip(keys, key))}
         rows.append(row | {"against_velocity": velocity} | _paired(runs, at, "vs_velocity"))
-    return _rows(rows, ["bed_length", "floor", *keys, "against_velocity"])
+    return _rows(rows, ["bed_length", "scene", *keys, "against_velocity"])
 
 
 def reference_scene(config: dict, mix: str = "rods") -> tuple[float, str]:
-    """The study's reference: its longest bed on its `reference_floor`."""
+    """The study's reference: its longest bed on its `reference_scene`."""
     study = study_of(config, mix)
-    return float(max(study["lengths"])), study["reference_floor"]
+    return float(max(study["lengths"])), study["reference_scene"]
 
 
 def scene_decision(runs: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
     """The rule for the default scene, applied to the analysed runs: a row
-    per scene (bed length, floor). A scene *holds* when no run's bottom
+    per scene (bed length, scene). A scene *holds* when no run's bottom
     layer slid more than SLIP_BOUND D along the floor (`floor_slip_max`, in
-    D), and *converged* when every blade gives the longest bed's answer on
-    the same floor (`against_reference`'s `same_as_reference`; the longest
-    bed is its own answer), provided that floor has been run on the study's
-    longest bed: a floor measured on shorter beds only cannot show that its
+    D), and *converged* when every blade gives the longest bed's answer in
+    the same scene (`against_reference`'s `same_as_reference`; the longest
+    bed is its own answer), provided that scene has been run on the study's
+    longest bed: a scene measured on shorter beds only cannot show that its
     answer has stopped changing with the length. It qualifies when both hold; `core_seconds` is
     what one bed of its blade runs costs (the sum of the blades' means), and
     `chosen` marks the cheapest that qualifies (none, when none does).
     `differs` marks a scene the beds show to differ: some blade's phi_s or
     layer differs at 5 % for the scene's family of comparisons (Holm's
     adjustment over its blades and COMPARED). A scene that has neither
-    `converged` nor `differs` has too few beds to tell. Each floor is
-    compared with its own longest bed, so that a floor that holds is not
+    `converged` nor `differs` has too few beds to tell. Each scene is
+    compared with its own longest bed, so that a scene that holds is not
     judged by one that slides; the study's tables still compare every scene
-    with the reference floor's.
+    with the reference scene's.
 
     `beds_to_converge` is how many beds a side the scene and its longest
     bed would need to show it converged, were the differences and spreads
@@ -338,7 +338,7 @@ def scene_decision(runs: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
     cheapest scene that holds and is not shown to differ: where it is not
     the chosen one, the beds cannot yet tell whether it gives the longest
     bed's answer, and `beds_to_converge` says how many would. Only the
-    blades the floor's longest bed has are compared, counted and costed
+    blades the scene's longest bed has are compared, counted and costed
     (`_blades_of_longest`).
     """
     slip = runs["floor_slip"] / runs["material.sphere_diameter"]
@@ -346,12 +346,12 @@ def scene_decision(runs: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
     runs = runs.assign(slip_d=slip, core_s=core_s)
     rows = []
     study_longest = float(runs["bed_length"].max())
-    for floor, on_floor in runs.groupby("floor", sort=False):
-        longest = float(on_floor["bed_length"].max())
-        ruled = _blades_of_longest(on_floor, longest, keys)
-        compared = against_reference(ruled, (longest, floor), keys)
-        for length, scene_runs in on_floor.groupby("bed_length"):
-            # a floor measured at one length has nothing to compare
+    for name, in_scene in runs.groupby("scene", sort=False):
+        longest = float(in_scene["bed_length"].max())
+        ruled = _blades_of_longest(in_scene, longest, keys)
+        compared = against_reference(ruled, (longest, name), keys)
+        for length, scene_runs in in_scene.groupby("bed_length"):
+            # a scene measured at one length has nothing to compare
             mine = compared[compared["bed_length"] == length] if len(compared) else compared
             ruled_runs = ruled[ruled["bed_length"] == length]
             same = mine.get("same_as_reference", pd.Series(dtype=bool))
@@ -359,8 +359,8 @@ def scene_decision(runs: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
             rows.append(
                 {
                     "bed_length": length,
-                    "floor": floor,
-                    "longest_on_floor": longest,
+                    "scene": name,
+                    "longest_in_scene": longest,
                     "beds": int(ruled_runs.groupby(keys)["seed"].nunique().min()),
                     "floor_slip_max": float(scene_runs["slip_d"].max()),
                     # a run with no slip measured (no bottom layer in its box) holds nothing
@@ -387,13 +387,13 @@ def scene_decision(runs: pd.DataFrame, keys: list[str] = SHAPE) -> pd.DataFrame:
     return out.sort_values(["core_seconds"], ignore_index=True)
 
 
-def _blades_of_longest(on_floor: pd.DataFrame, longest: float, keys: list[str]) -> pd.DataFrame:
-    """The runs of the blades that the floor's longest bed has: a blade run
+def _blades_of_longest(in_scene: pd.DataFrame, longest: float, keys: list[str]) -> pd.DataFrame:
+    """The runs of the blades that the scene's longest bed has: a blade run
     only on shorter beds (the 200 D thick optimum, say) has no answer to be
     compared with, so it is left out of the rule's comparisons, beds and cost
     (not out of `holds`: every run's layer must stay put)."""
-    blades = on_floor.loc[on_floor["bed_length"] == longest, keys].drop_duplicates()
-    return on_floor.merge(blades, on=keys)
+    blades = in_scene.loc[in_scene["bed_length"] == longest, keys].drop_duplicates()
+    return in_scene.merge(blades, on=keys)
 
 
 def _most_beds(compared: pd.DataFrame, suffix: str) -> float:

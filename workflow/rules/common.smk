@@ -21,7 +21,7 @@ from powderbed.cost import predicted_core_minutes, walltime_minutes
 from powderbed.prepare import load_config
 from powderbed.scene_study import (
     STUDY_KEYS,
-    bed_floor,
+    bed_scene,
     reference_scene,
     study_blade_runs,
     study_blade_settings,
@@ -105,7 +105,7 @@ wildcard_constraints:
     b_s=r"[0-9.eE+-]+",
     velocity=r"[0-9.eE+-]+",
     length=r"[0-9.eE+-]+",
-    floor=r"[A-Za-z0-9_]+",
+    scene=r"[A-Za-z0-9_]+",
     phi=r"[0-9.eE+-]+",
     rate=r"[0-9.eE+-]+",
     grain=r"[A-Za-z0-9]+",
@@ -222,9 +222,9 @@ def live_run_folders():
     for mix in STUDY_MIXES:
         study = study_of(config, mix)
         folders += [
-            Path(STUDY_BED.format(mix=mix, length=float(x), floor=f, seed=k))
+            Path(STUDY_BED.format(mix=mix, length=float(x), scene=s, seed=k))
             for x in study["lengths"]
-            for f in study["floors"]
+            for s in study["scenes"]
             for k in study["seeds"]
         ]
     return folders
@@ -371,7 +371,7 @@ def tradeoff_spread(w):
 
 # the scene study (workflow/rules/scene_study.smk), for configs that define
 # it: the rod sweep's scripts on beds of each of `scene_study.lengths` and
-# `scene_study.floors`, and the grain study's on its `grains` section's
+# `scene_study.scenes`, and the grain study's on its `grains` section's
 STUDY_BED = catalogue.FOLDERS["scene_study_bed"]
 STUDY_BLADE = catalogue.FOLDERS["scene_study_spread"]
 STUDY_ROLLER = catalogue.FOLDERS["scene_study_roll"]
@@ -396,7 +396,7 @@ if "paper_claims" in config:
     CLAIM_SCENE = dict(
         mix="rods",
         length=float(config["domain"]["bed_length"]),
-        floor=CLAIMS["floor"],
+        scene=CLAIMS["scene"],
     )
     CLAIM_RUNS = [
         catalogue.folder("scene_study_spread", **CLAIM_SCENE, **run)
@@ -405,7 +405,7 @@ if "paper_claims" in config:
     CLAIM_METRICS = [f"{run}/metrics.json" for run in CLAIM_RUNS]
     CLAIM_BOX_LENGTH = float(
         np.diff(
-            study_scene(config, CLAIM_SCENE["length"], CLAIMS["floor"])["analysis"][
+            study_scene(config, CLAIM_SCENE["length"], CLAIMS["scene"])["analysis"][
                 "box"
             ]["y"]
         )[0]
@@ -414,12 +414,12 @@ if "paper_claims" in config:
 
 def scene_study_metrics(mix):
     """Every run of the study of `mix`: its blades, and for the grains the
-    roller, on every length, floor and seed."""
+    roller, on every length, scene and seed."""
     study = study_of(config, mix)
     scenes = dict(
         mix=mix,
         length=[float(x) for x in study["lengths"]],
-        floor=list(study["floors"]),
+        scene=list(study["scenes"]),
         seed=study["seeds"],
     )
     runs = expand(
@@ -445,17 +445,17 @@ def study_outputs(name):
 
 def study_bed_file(name):
     """An input function: the file `name` of the bed a run of the study
-    spreads, its floor's or the first floor's with the same bed (bed_floor)."""
+    spreads, its scene's or the first scene's with the same bed (bed_scene)."""
     return lambda w: f"{STUDY_BED}/{name}".format(
         mix=w.mix,
         length=w.length,
-        floor=bed_floor(config, float(w.length), w.floor, w.mix),
+        scene=bed_scene(config, float(w.length), w.scene, w.mix),
         seed=w.seed,
     )
 
 
 def scene_study_scene(part):
-    """A param function: one section of a length's and floor's scene."""
-    return lambda w: study_scene(config, float(w.length), w.floor, int(w.seed), w.mix)[
+    """A param function: one section of the scene of a run's length and study scene."""
+    return lambda w: study_scene(config, float(w.length), w.scene, int(w.seed), w.mix)[
         part
     ]

@@ -1,10 +1,10 @@
 # The scene study (`snakemake scene_study_rods`, not in `all`): the same scripts
-# as the rod sweep's, on beds of each of `scene_study.lengths` and `.floors`;
+# as the rod sweep's, on beds of each of `scene_study.lengths` and `.scenes`;
 # and the grain study's (`snakemake scene_study_grains`), the grain study's
-# scripts on grain beds of each of `scene_study.grains.lengths` and `.floors`.
+# scripts on grain beds of each of `scene_study.grains.lengths` and `.scenes`.
 
 
-# A bed of a mix, length and floor: the main job's rule on the scene's
+# A bed of a mix, length and scene: the main job's rule on the scene's
 # domain and bed.
 use rule rainfall_bed as scene_study_bed with:
     output:
@@ -14,9 +14,9 @@ use rule rainfall_bed as scene_study_bed with:
         summary=f"{STUDY_BED}/bed.json",
     log:
         lammps=f"{STUDY_BED}/log.lammps",
-        rule="results/logs/scene_study_bed/{mix}/L{length}_{floor}_seed{seed}.log",
+        rule="results/logs/scene_study_bed/{mix}/L{length}_{scene}_seed{seed}.log",
     benchmark:
-        "results/benchmarks/scene_study_bed/{mix}/L{length}_{floor}_seed{seed}.tsv"
+        "results/benchmarks/scene_study_bed/{mix}/L{length}_{scene}_seed{seed}.tsv"
     resources:
         tasks=config["run"]["ranks_bed"],
         mpi=MPI_LAUNCHER,
@@ -26,8 +26,8 @@ use rule rainfall_bed as scene_study_bed with:
         bed=scene_study_scene("bed"),
 
 
-# One blade of the study on a mix's, length's and floor's bed (a dam's on the
-# smooth floor's: the same pour): the main job's rule on the scene, with the
+# One blade of the study on a mix's, length's and scene's bed (a dam's on the
+# smooth scene's: the same pour): the main job's rule on the scene, with the
 # study's blade and its frames.
 use rule spread_blade as scene_study_spread with:
     input:
@@ -56,7 +56,7 @@ use rule spread_blade as scene_study_spread with:
         active_window=active_window(scene_study_scene("analysis")),
 
 
-# The roller of the grain study on a length's and floor's grain bed.
+# The roller of the grain study on a length's and scene's grain bed.
 use rule spread_roller as scene_study_roll with:
     input:
         restart=study_bed_file("bed.restart"),
@@ -102,8 +102,8 @@ use rule analyse_run as scene_study_analyse with:
         labels=lambda w: {
             "mix": w.mix,
             "bed_length": float(w.length),
-            "floor": w.floor,
-            "bed_floor": bed_floor(config, float(w.length), w.floor, w.mix),
+            "scene": w.scene,
+            "bed_scene": bed_scene(config, float(w.length), w.scene, w.mix),
             "seed": int(w.seed),
         },
 
@@ -112,8 +112,8 @@ rule scene_study_table:
     """Every spreader on every scene of a mix's study over its beds: the
     measures and the contrasts (the rods' blades with the straight edge, the
     grains' blade with the roller), each scene against the reference (the
-    longest bed on the reference floor), with 95 % intervals, the rule for
-    the default scene applied to them, each floor that spreads another's
+    longest bed in the reference scene), with 95 % intervals, the rule for
+    the default scene applied to them, each scene that spreads another's
     pours (the dam) against it, and each other V against the study's first,
     both paired by bed."""
     input:
@@ -162,7 +162,7 @@ rule scene_study_table:
 
 rule scene_study_figure:
     """phi_s, the layer's solid height and the floor slip against the bed's
-    length, per floor, spreader and V."""
+    length, per scene, spreader and V."""
     input:
         "results/tables/{study}.csv",
     output:

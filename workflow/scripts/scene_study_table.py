@@ -1,4 +1,4 @@
-"""Rule scene_study_table: every spreader of a mix's study on every scene over its beds, each scene against the reference, the default scene's rule, the floors on another's pours and the other V against them."""
+"""Rule scene_study_table: every spreader of a mix's study on every scene over its beds, each scene against the reference, the default scene's rule, the scenes on another's pours and the other V against them."""
 
 import json
 import sys
@@ -23,8 +23,8 @@ keys = list(sm.params.spreader_keys)
 table = scene_study_table(runs, keys)
 table.to_csv(sm.output.csv, index=False)
 print(table.to_string(), file=sys.stderr)
-length, floor = sm.params.reference
-reference = against_reference(runs, (float(length), floor), keys)
+length, scene = sm.params.reference
+reference = against_reference(runs, (float(length), scene), keys)
 reference.to_csv(sm.output.reference, index=False)
 print(reference.to_string(), file=sys.stderr)
 decision = scene_decision(runs, keys)

@@ -301,7 +301,7 @@ def analyse_bed(
         "n_bodies": int(len(chosen)),
         "n_bodies_total": int(len(volumes)),  # resting ones
         **rest.counts,
-        # the floor the layer's heights count from (m; `floor` is a scene's name in the tables)
+        # the height of the floor the layer's heights count from (m)
         "floor_height": layer_floor,
         "mean_height": float(h.mean()),
         "n_height_samples": int(len(h)),

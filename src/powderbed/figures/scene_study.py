@@ -1,4 +1,4 @@
-"""The scene study's figure: the measures and the spreader contrasts against the bed's length, per floor."""
+"""The scene study's figure: the measures and the spreader contrasts against the bed's length, per scene."""
 
 from pathlib import Path
 
@@ -40,15 +40,15 @@ def _label(row) -> str:
 
 
 def scene_study_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
-    """One column per floor and V, against the bed's length: the box's
+    """One column per scene and V, against the bed's length: the box's
     phi_s, the layer's solid height and the bottom layer's slip along the
     floor (lengths over `diameter`; 1 for a table already in D, with the
     slip's bound), and each blade's phi_s minus the straight edge's (the
     grain study's: the blade's minus the roller's). Error bars are the 95 %
     intervals of scene_study_table; each spreader has one colour throughout,
     and the first panel's legend names every spreader."""
-    panels = list(table.groupby(["floor", "velocity"], sort=False))
-    # a blade keeps its colour in every column, whichever blades a floor ran
+    panels = list(table.groupby(["scene", "velocity"], sort=False))
+    # a blade keeps its colour in every column, whichever blades a scene ran
     kinds, baseline = _kinds(table)
     shapes = table[kinds].drop_duplicates().sort_values(kinds)
     shapes = list(shapes.itertuples(index=False))
@@ -61,7 +61,7 @@ def scene_study_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
         sharex=True,
         constrained_layout=True,
     )
-    for k, ((floor, v), panel) in enumerate(panels):
+    for k, ((scene, v), panel) in enumerate(panels):
         for shape, g in panel.groupby(kinds):
             g = g.sort_values("bed_length")
             label = _label(g.iloc[0])
@@ -90,7 +90,7 @@ def scene_study_figure(table: pd.DataFrame, diameter: float) -> plt.Figure:
                 )
         for ax, (_, ylabel, _) in zip(axes[:, k], ROWS):
             ax.set(ylabel=ylabel)
-        axes[0][k].set(title=f"{floor} floor, V = {v:g} m/s")
+        axes[0][k].set(title=f"{scene}, V = {v:g} m/s")
         axes[2][k].axhline(SLIP_BOUND, color="grey", lw=1, ls="--")
         axes[-1][k].axhline(0.0, color="grey", lw=1)
         ylabel = rf"$\Delta\phi_s$ vs {baseline.replace('_', ' ')}"

@@ -17,12 +17,12 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from powderbed import catalogue
 from powderbed.dem.base import floor_height
 from powderbed.dem.engine import thermo_values
 from powderbed.dem.scene import Scene, fmt, write_data_file
 from powderbed.dem.spreading import PARTICLES, Spreader
 from powderbed.dem.summaries import BedSummary, RunSummary
+from powderbed.spreaders.names import RUN_NAMES
 from powderbed.spreaders.runs import SWEEP_COLUMNS, spread_run
 
 # a blade sphere is this much denser than a particle, so the effective mass of
@@ -286,7 +286,7 @@ class SuperEllipseBlade(Spreader):
 
     def run_name(self) -> str:
         r = self.recorded
-        return catalogue.SPREADERS["blade"].format(
+        return RUN_NAMES["blade"].format(
             **{k: float(r[k]) for k in ("n_s", "a_s", "b_s", "velocity")}
         )
 

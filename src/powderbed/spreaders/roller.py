@@ -20,13 +20,13 @@ from pathlib import Path
 
 import numpy as np
 
-from powderbed import catalogue
 from powderbed.dem.base import floor_height
 from powderbed.dem.contact import ContactModel
 from powderbed.dem.engine import last_thermo_value, thermo_values
 from powderbed.dem.scene import Scene, fmt
 from powderbed.dem.spreading import PARTICLES, Spreader
 from powderbed.dem.summaries import BedSummary
+from powderbed.spreaders.names import RUN_NAMES
 
 # the LAMMPS variable holding the roller's displacement along y (m)
 ROLLER_DISPLACEMENT = "roller_dy"
@@ -89,7 +89,7 @@ class Roller(Spreader):
         return self.velocity + self.angular_velocity * self.radius, "the roller's surface"
 
     def run_name(self) -> str:
-        return catalogue.SPREADERS["roller"].format(velocity=float(self.velocity))
+        return RUN_NAMES["roller"].format(velocity=float(self.velocity))
 
     def fields(self) -> dict:
         return {"spreader": self.kind, **self.recorded}
