@@ -74,7 +74,15 @@ def collect(results: Path) -> pd.DataFrame:
     commit = subprocess.run(
         ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
     ).stdout.strip()
-    rows = [json.loads(p.read_text()) for p in sorted(results.glob("L*/*/seed*/**/metrics.json"))]
+    paths = sorted(results.glob("L*/*/seed*/**/metrics.json"))
+    rows = [json.loads(p.read_text()) for p in paths]
+    unnamed = [str(p) for p, row in zip(paths, rows) if "scene" not in row]
+    if unnamed:
+        raise SystemExit(
+            f"{unnamed[0]} (and {len(unnamed) - 1} more) names no `scene`: analysed before "
+            "the study's scenes were named so (`floor` then); run the study's target again, "
+            "which re-analyses them, before recording"
+        )
     runs = pd.DataFrame(rows).reindex(columns=KEPT)
     # no warnings is "" in metrics.json and empty (NaN) in the record
     runs["warnings"] = runs["warnings"].replace("", None)
