@@ -49,8 +49,8 @@ BASE_COMMIT = "4536427a957d6c98ea3333cdcf9498eec43e547a"
 TODAY = {"contact.timestep_fraction": 0.05}
 # variant: (code: "base" or "this", config values, bare). Measured and not
 # kept: dt = 0.1 t_c (a contact's restitution off by up to 0.04,
-# benchmarks/restitution_timestep.py); the others in docs/performance.md
-# (freezing the bed ahead of the blade: that bed slides, benchmarks/bed_motion.py).
+# benchmarks/restitution_timestep.py at 429d18c); the others in docs/performance.md
+# (freezing the bed ahead of the blade: that bed slides, benchmarks/bed_motion.py at 429d18c).
 # c: this code's one kept speed-up, `fix rigid` on one rank
 # (powderbed.dem.scene.Scene.rigid_style).
 VARIANTS = {

@@ -7,7 +7,7 @@ import trimesh
 from mpl_toolkits.mplot3d import Axes3D
 
 from powderbed.analysis.bodies import lens_volume
-from powderbed.grains.grain import msa_report, table2_row
+from powderbed.grains.grain import msa_report, table2_row, voxel_report
 from powderbed.grains.msa import (
     FIT_PASSES,
     dense_greedy_cover,
@@ -85,7 +85,8 @@ def test_table2_errors_of_a_box_are_its_cells_own_inertia(n):
     inertia, (h^2 / 12) per axis against the box's L^2 / 12, so every
     component of Eq. 9 is (1 - 1/n^2) of the exact one: an error of 1/n^2
     in any norm against the mesh's exact inertia."""
-    row = table2_row(_box(), n, density=1.0)
+    box = _box()
+    row = table2_row(box, voxel_report(box, n, density=1.0)[1], density=1.0)
     assert row["volume_error_x1e4"] == pytest.approx(0.0, abs=1e-9)
     assert row["inertia_error_2norm_x1e3"] == pytest.approx(1e3 / n**2, rel=1e-9)
     assert row["inertia_error_infnorm_x1e3"] == pytest.approx(1e3 / n**2, rel=1e-9)

@@ -461,7 +461,7 @@ properties:
           a body is at rest while its fastest sphere is slower than this and none moved farther
           than this times the time since the last regroup: 1 % of the slowest spreader speed of
           the paper (0.03 m/s is 3 %), and what a sphere of the settled layer still has a few ms
-          after the pass (benchmarks/bed_motion.py)
+          after the pass (benchmarks/bed_motion.py at 429d18c)
         x-unit: m/s
         $ref: "#/definitions/positive"
       rest_time:
@@ -484,7 +484,7 @@ properties:
           nothing freezes within this ahead of the spreader's front (beyond what it travels in
           one interval): how far ahead of the blade the bed is pushed. On the smooth floor that is
           the whole bed: a 96 D bed moves 14-50 D ahead of the blade and then all of it
-          (benchmarks/bed_motion.py), and a body frozen 26 D ahead was pressed by the creeping bed
+          (benchmarks/bed_motion.py at 429d18c), and a body frozen 26 D ahead was pressed by the creeping bed
           with 25 of its weights (docs/performance.md, "The active window")
         x-unit: "[D]"
         minimum: 0
@@ -513,7 +513,7 @@ properties:
       early_end_margin:
         description: >-
           how far past the box's far end the spreader's rear must be before an early end: the
-          layer it has just left is still moving a few D behind it (benchmarks/bed_motion.py:
+          layer it has just left is still moving a few D behind it (benchmarks/bed_motion.py at 429d18c:
           at rest from 4-6 D behind the blade's lowest point on a 96 D bed)
         x-unit: "[D]"
         minimum: 0

@@ -10,8 +10,8 @@ from powderbed.grains.grain import load_mesh, table2_row, voxel_report
 sm = snakemake  # noqa: F821 (snakemake is injected)
 sys.stderr = open(sm.log[0], "w")
 mesh = load_mesh(sm.input[0])
-cells, _ = voxel_report(mesh, sm.params.cells, sm.params.density)
-row = table2_row(mesh, sm.params.cells, sm.params.density)
+cells, report = voxel_report(mesh, sm.params.cells, sm.params.density)
+row = table2_row(mesh, report, sm.params.density)
 row["grain"] = sm.wildcards.grain
 xyz = cells.centres(cells.inside)
 boundary = cells.boundary[cells.inside]

@@ -2,7 +2,7 @@
 D on the bottom wall, which the bed is poured onto and spread over.
 
 On the smooth wall the heap pushes the whole bed along the floor (issue 28,
-`benchmarks/bed_motion.py`); published spreading set-ups fix the floor
+`benchmarks/bed_motion.py at 429d18c`); published spreading set-ups fix the floor
 instead. LAMMPS's chute benchmark (`bench/in.chute`) builds its base from
 spheres of the flow's size, about one close monolayer, frozen by `fix
 freeze` with the pairs between them excluded; MercuryDPM's

@@ -1,6 +1,6 @@
 """Single contacts on real LAMMPS, to measure what the contact model gives: a
 sphere against the bottom wall, or two spheres head-on, alone in a small box
-(tests/test_contact.py, benchmarks/restitution_timestep.py)."""
+(tests/test_contact.py, benchmarks/restitution_timestep.py at 429d18c)."""
 
 import numpy as np
 

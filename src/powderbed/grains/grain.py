@@ -53,12 +53,12 @@ def voxel_report(mesh: trimesh.Trimesh, n: int, density: float) -> tuple[Cells, 
     }
 
 
-def table2_row(mesh: trimesh.Trimesh, n: int, density: float) -> dict:
-    """The paper's Table 2 columns for one grain: volume error against Eq. 10
-    (x 1e4) and inertia errors in the 2- and inf-norms (x 1e3) against the
-    closed mesh's exact inertia about its centre of mass (trimesh's; the
-    paper's reference is Monte Carlo, whose own error this one has not)."""
-    _, report = voxel_report(mesh, n, density)
+def table2_row(mesh: trimesh.Trimesh, report: dict, density: float) -> dict:
+    """The paper's Table 2 columns for one grain, from its cells'
+    `voxel_report`: volume error against Eq. 10 (x 1e4) and inertia errors in
+    the 2- and inf-norms (x 1e3) against the closed mesh's exact inertia
+    about its centre of mass (trimesh's; the paper's reference is Monte
+    Carlo, whose own error this one has not)."""
     inertia = np.array(report["inertia"])
     exact = density * np.asarray(mesh.moment_inertia)
     return {
