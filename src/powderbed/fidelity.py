@@ -15,6 +15,7 @@ refused, naming the key, so that an overlay cannot silently drop a default.
 """
 
 import copy
+from functools import cache
 from pathlib import Path
 
 import yaml
@@ -27,7 +28,16 @@ LEVELS_NAME = "fidelity.yaml"
 
 
 def schema() -> dict:
-    return yaml.safe_load(SCHEMA.read_text())
+    """The config schema, a fresh copy for each caller to read or change."""
+    return copy.deepcopy(_parsed_schema())
+
+
+@cache
+def _parsed_schema() -> dict:
+    # parsed once per process, by libyaml: the Snakefile reads the schema
+    # once per config it prepares, and the pure-Python parser took most of
+    # a dry run's start-up (docs/performance.md, "The test suite")
+    return yaml.load(SCHEMA.read_text(), Loader=yaml.CSafeLoader)
 
 
 def schema_keys(node: dict, prefix: str = ""):

@@ -38,10 +38,26 @@ def _syntax(path: Path) -> bytes:
     return ast.dump(_tree(path)).encode()
 
 
+def _statements(nodes: list) -> list[ast.stmt]:
+    """Every statement in `nodes` and in the blocks nested in them (an import
+    is a statement; not walking the expressions makes a module's walk several
+    times faster)."""
+    out = []
+    for node in nodes:
+        out.append(node)
+        for block in ("body", "orelse", "finalbody", "handlers", "cases"):
+            inner = getattr(node, block, [])
+            if isinstance(inner, list):
+                out += _statements(inner)
+    return out
+
+
+@cache
 def _imported(path: Path) -> set[str]:
-    """The powderbed modules a file imports, anywhere in it, with their packages."""
+    """The powderbed modules a file imports, anywhere in it, with their
+    packages (once per process: every rule's script walks the same modules)."""
     names = set()
-    for node in ast.walk(_tree(path)):
+    for node in _statements(_tree(path).body):
         if isinstance(node, ast.Import):
             names |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
