@@ -103,3 +103,23 @@ def rod_blade_run(bed: Path, out: Path, row: dict | None = None, **sections) -> 
         "bed": str(bed),
         "out": str(out),
     }
+
+
+# the longest test files, longest first (`pytest --durations=0`, summed per
+# file: docs/performance.md, "The test suite"): `make test` hands a file to
+# each worker in collection order (--dist loadfile), so these start first and
+# the short files fill in around them instead of one long file ending last
+LONGEST_FIRST = (
+    "test_workflow.py",
+    "test_workflow_plans.py",
+    "test_checkpoint.py",
+    "test_window.py",
+)
+
+
+def pytest_collection_modifyitems(items):
+    def rank(item):
+        name = item.path.name
+        return LONGEST_FIRST.index(name) if name in LONGEST_FIRST else len(LONGEST_FIRST)
+
+    items.sort(key=rank)  # stable: each file's tests keep their order

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from powderbed.dem.checkpoint import (
     held_checkpoints,
@@ -324,7 +325,7 @@ def test_every_long_rule_killed_under_snakemake_resumes_to_the_uninterrupted_res
     the blade's kill and its resume the project moves to another folder."""
     workdir = tmp_path / "killed"
     workdir.mkdir()
-    snakemake(workdir, RESUME_CONFIG, "--dry-run", BED_RUN)  # writes the config
+    (workdir / "config.yaml").write_text(yaml.safe_dump(RESUME_CONFIG))
     for rule, (folder, summary) in LONG_RUNS.items():
         target = f"{folder}/{summary}"
         cmd = [

@@ -55,7 +55,7 @@ grains:
 grain_study:
   spreading: {gap: 4.0, settle_time: 0.001}
   analysis: {box: {y: [1.0, 7.0], depth_below_surface: 0.0}}
-  velocities: [0.2, 0.4]
+  velocities: [0.4]         # one V: the sweep over V is drawn from synthetic tables (tests/test_workflow_plans.py)
   seeds: [1, 2]
 
 tradeoff:                   # the tradeoff target on the tiny scene: a bed knob, a blade knob, the box
