@@ -736,3 +736,22 @@ def test_the_paper_claims_table_comes_from_the_runs_alone(tmp_path):
     paired = contrasts[contrasts["pairs"] > 0]
     beds = np.where(paired["claim"].astype(str).isin(["1", "2", "3"]), 5, 3)
     assert (paired["pairs"] == beds).all()
+
+
+def test_the_tradeoff_pours_a_bed_only_for_the_settings_that_change_it(tmp_path):
+    """The default's `tradeoff`: a bed for the reference and each bed knob's
+    setting; a blade knob's run spreads the reference's bed, and its
+    analysis measures the floor slip against that bed, not a pour of its own;
+    a box knob re-analyses the reference's run."""
+    from powderbed.tradeoff import BED_KNOBS, BLADE_KNOBS, settings
+
+    default = load_config(ROOT / "config/config.yaml")
+    tradeoff = default["tradeoff"]
+    chosen = settings(tradeoff)
+    seeds = len(tradeoff["seeds"])
+    jobs = planned_jobs(tmp_path, default, targets=("tradeoff",))
+    assert jobs["tradeoff_bed"] == seeds * (1 + sum(s.knob in BED_KNOBS for s in chosen[1:]))
+    assert jobs["tradeoff_spread"] == seeds * (
+        1 + sum(s.knob in BED_KNOBS + BLADE_KNOBS for s in chosen[1:])
+    )
+    assert jobs["tradeoff_analyse"] == seeds * len(chosen)

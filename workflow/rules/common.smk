@@ -360,12 +360,15 @@ def tradeoff_bed(w):
 
 
 def tradeoff_spread(w):
-    folders = dict(setting=run_of(TRADEOFF, w.setting), seed=w.seed)
-    run = TRADEOFF_SPREAD.format(**folders)
+    """The run a setting's analysis measures, and the bed that run spread
+    (for the floor slip: a blade knob's run spreads the reference's bed)."""
+    run_setting = run_of(TRADEOFF, w.setting)
+    run = TRADEOFF_SPREAD.format(setting=run_setting, seed=w.seed)
+    bed = TRADEOFF_RUN.format(setting=bed_of(TRADEOFF, run_setting), seed=w.seed)
     return {
         "dump": f"{run}/final.dump",
         "summary": f"{run}/run.json",
-        "bed": f"{TRADEOFF_RUN.format(**folders)}/bed.dump",
+        "bed": f"{bed}/bed.dump",
     }
 
 

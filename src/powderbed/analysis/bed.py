@@ -156,153 +156,77 @@ def analyse_bed(
     diameter: float | None = None,
     lifted: float | None = None,
 ) -> dict:
-    """phi_s of the bodies lying wholly (every sphere centre) inside the
-    measurement box, and epsilon (Eq. 11) from `n_samples` surface heights
-    over the box's footprint.
+    """Every measure of a bed, each from its function, on the bodies resting
+    on the floor (`resting_layer`): the measurement box and the surface
+    heights over its footprint (`measurement_box`), the run's one Laguerre
+    tessellation of the whole bed (`body_cells`), the paper's phi_s in the
+    box and in the box lifted to `lifted` (`interior_packing`), phi_s by the
+    spheres' union beside the templates' volumes (`union_packing`), the layer
+    measures and the gap box (`layer_measures`), and epsilon (Eq. 11, from
+    `n_samples` heights; V_p `mean_volume`, by default the mean body volume).
 
     `footprint` (2 x 2: x and y ranges) defaults to the full width and the
     bed's length less 15 % at each end. The box spans `z_range`; an open top
     (None) lies `depth` below the mean surface height over the footprint
     (default: two sphere diameters), since Voronoi cells next to free space
     stretch into it and would count it as void. A box that holds no whole
-    body has no phi_s: NaN, with a warning and the reason in `phi_s_missing`
-    (empty when measured), which the tables over the beds name it by.
+    body has no phi_s: NaN, with a warning and the reason in `phi_s_missing`.
 
-    Only bodies resting on the floor (at z = `floor`; by default the lowest
-    sphere's bottom) through a chain of contacts are the bed: bodies in flight
-    at the end of a run (thrown by the spreader) are left out of both measures
-    and counted as `n_airborne`; `all_bodies` measures every body. A bed
-    where no body rests is refused, and one where most bodies are airborne
-    (a packing without contacts) is measured with a warning. Bodies whose
-    centre lies beyond `bed_end` (y, m; where the spreader's pass ended) were
-    pushed off the bed, as a machine pushes the heap into its overflow, and
-    counted as `n_overflow`; the rest are over the layer, and those of them in
-    flight are `n_airborne_layer`, with a warning above IN_FLIGHT_LIMIT.
-
-    A body's volume is its template's (`type_volumes`, by atom type: the
-    stair-step volume of a grain, the exact union of a rod), else the union of
-    its spheres. Given templates, phi_s by the spheres' union is reported
-    beside it (`phi_s_sphere_union`, and each type's union volume), with a
-    warning for each type whose union and template volume differ by more
-    than UNION_TOLERANCE. Eq. 11 divides by the cube root of `mean_volume`
-    (V_p), by default the mean body volume of the bed.
-
-    Beside the box's phi_s (the layer's interior packing), the layer
-    measures over the whole footprint (powderbed.analysis.layer, every
-    resting body): the layer packing fraction powder-bed experiments report
-    (`layer_packing`), its mass per unit area by the particles' `density`
-    (kg/m3; `layer_mass`, NaN without one), the share of the footprint left
-    bare (`bare_fraction`, BARE_HEIGHT in `diameter`s, by default the
-    largest sphere's), and the paper's box read literally, its top at the
-    floor's top plus the `gap` (`phi_s_gap`, `gap_box_packing`). Given a
-    `bed_footprint` (2 x 2), the same measures over it, each key with the
-    suffix `_bed`, from the same tessellation of the gap box.
-
-    The spheres of atom type `base_type` are a rough base (the bed's floor):
-    the bed rests on the wall through them, its bottom cells end at theirs,
-    and the layer's height counts from their top; they are not measured.
-
-    Given `lifted` (m), phi_s again over the box with its bottom there
-    (`phi_s_lifted`, `n_bodies_lifted`, `phi_s_lifted_missing`), from the
-    same tessellation.
+    Bodies resting on the floor (at z = `floor`; by default the lowest
+    sphere's bottom) through a chain of contacts are the bed; those in flight
+    are counted as `n_airborne`, and `all_bodies` measures every body. Bodies
+    beyond `bed_end` (y, m; where the pass ended) are the overflow
+    (`n_overflow`). The spheres of atom type `base_type` are a rough base:
+    the bottom cells end at theirs and the layer's height counts from their
+    top; they are not measured. A body's volume is its template's
+    (`type_volumes`, by atom type), else the union of its spheres. `density`
+    (kg/m3) gives the layer's mass, `diameter` the bare share's height
+    (by default the largest sphere's), and `bed_footprint` (2 x 2) the layer
+    measures again over it (suffix `_bed`).
     """
     rest = resting_layer(bed, floor, base_type, all_bodies, bed_end)
-    s, base, layer_floor, warnings = rest.spheres, rest.base, rest.floor, rest.warnings
-    xyz = s[["x", "y", "z"]].to_numpy()
-    r = s["radius"].to_numpy()
-    if footprint is None:
-        y0, y1 = s["y"].min(), s["y"].max()
-        trim = 0.15 * (y1 - y0)
-        footprint = np.array([bed.box[0], [y0 + trim, y1 - trim]])
-    xy = sample_grid(tuple(footprint[0]), tuple(footprint[1]), n_samples)
-    h = surface_heights(xyz, r, xy, period_x(bed))
-    z_top = z_range[1]
-    if z_top is None:
-        z_top = h.mean() - (4.0 * r.max() if depth is None else depth)
-    box = np.array([*np.asarray(footprint, float), [z_range[0], z_top]])
-
-    # the base's spheres bound the bottom cells; only the bed's are kept: one
-    # tessellation for the box and the lifted box
-    cells = laguerre_volumes(
-        np.vstack([xyz, base[["x", "y", "z"]].to_numpy()]),
-        np.concatenate([r, base["radius"].to_numpy()]),
-        bed.box,
-        bed.periodic,
-        ghost_cutoff=GHOST_RADII * r.max(),
-    )[: len(xyz)]
-    cell_of_body = pd.Series(cells).groupby(s["body"].to_numpy()).sum()
+    s, warnings = rest.spheres, rest.warnings
+    box, h = measurement_box(bed, s, footprint, z_range, depth, n_samples)
+    footprint = box[:2]
+    cells = body_cells(bed, rest)
     volumes = body_volumes(s, period_x(bed), type_volumes)
-    unions = volumes if type_volumes is None else body_volumes(s, period_x(bed), None)
     if mean_volume is None:
         mean_volume = float(volumes.mean())
-
-    def no_body(inside: pd.Index, z: np.ndarray) -> str:
-        # a layer too thin to hold a body below its surface: NaN, not a crash
-        if len(inside):
-            return ""
-        return (
-            f"no body lies wholly inside the box: z {z[0]:.3g} to {z[1]:.3g} m, "
-            f"the mean surface at {h.mean():.3g} m"
-        )
-
-    def phi(body_volume: pd.Series, bodies: pd.Index) -> float:
-        return solid_fraction(cell_of_body, body_volume.loc[bodies]) if len(bodies) else np.nan
-
-    chosen = bodies_inside(s, box)
-    no_phi_s = no_body(chosen, box[2])
-    if no_phi_s:
-        warnings.append(f"phi_s is NaN: {no_phi_s}")
-    lifted_box = {}
-    if lifted is not None:
-        above = bodies_inside(s, np.array([*box[:2], [lifted, box[2, 1]]]))
-        lifted_box = {
-            "phi_s_lifted": phi(volumes, above),
-            "phi_s_lifted_missing": no_body(above, np.array([lifted, box[2, 1]])),
-            "n_bodies_lifted": int(len(above)),
-        }
+    interior = interior_packing(s, cells, volumes, box, float(h.mean()), lifted)
+    if interior["phi_s_missing"]:
+        warnings.append(f"phi_s is NaN: {interior['phi_s_missing']}")
+    phi_s = {k: interior.pop(k) for k in ("phi_s", "phi_s_missing")}
+    n_bodies = interior.pop("n_bodies")
     by_union = {}
     if type_volumes is not None:
-        body_type = s.groupby("body")["type"].first()
-        union_of_type = unions.groupby(body_type).mean()
-        by_union = {
-            "phi_s_sphere_union": phi(unions, chosen),
-            "type_union_volumes": {int(t): float(v) for t, v in union_of_type.items()},
-        }
-        warnings += volume_warnings(union_of_type, type_volumes, body_type.value_counts())
+        by_union, off = union_packing(s, cells, bed, box, type_volumes)
+        warnings += off
     if diameter is None:
-        diameter = 2.0 * float(r.max())
-
-    def layer_over(where: np.ndarray, heights: np.ndarray) -> dict:
-        layer = layer_packing(s, volumes, where, float(heights.mean()) - layer_floor, gap)
-        return layer | {
-            "layer_mass": deposited_mass(layer["layer_solid_height"], density),
-            "bare_fraction": bare_fraction(heights, layer_floor, diameter),
-        }
-
-    layer = layer_over(footprint, h)
-    footprints = {"": footprint}
-    if bed_footprint is not None:
-        footprints["_bed"] = np.asarray(bed_footprint, float)
-        grid = sample_grid(tuple(footprints["_bed"][0]), tuple(footprints["_bed"][1]), n_samples)
-        on_bed = layer_over(footprints["_bed"], surface_heights(xyz, r, grid, period_x(bed)))
-        layer |= {f"{key}_bed": value for key, value in on_bed.items()}
-    gap_top = layer_floor + gap if gap else None
-    layer |= gap_box_packing(
-        s, base, volumes, footprints, (z_range[0], gap_top), bed.box, bed.periodic
+        diameter = 2.0 * float(s["radius"].max())
+    layer = layer_measures(
+        bed,
+        rest,
+        volumes,
+        footprint,
+        h,
+        n_samples,
+        z_range[0],
+        gap,
+        density,
+        diameter,
+        bed_footprint,
     )
     return {
-        "phi_s": phi(volumes, chosen),
-        # why phi_s (and phi_s_sphere_union) is NaN; empty when measured
-        "phi_s_missing": no_phi_s,
-        **lifted_box,
+        **phi_s,
+        **interior,
         **layer,
         # the roughness of Eq. 11
         "epsilon": roughness(h, mean_volume),
-        "n_bodies": int(len(chosen)),
+        "n_bodies": n_bodies,
         "n_bodies_total": int(len(volumes)),  # resting ones
         **rest.counts,
         # the height of the floor the layer's heights count from (m)
-        "floor_height": layer_floor,
+        "floor_height": rest.floor,
         "mean_height": float(h.mean()),
         "n_height_samples": int(len(h)),
         "box": box.tolist(),
@@ -311,6 +235,153 @@ def analyse_bed(
         **by_union,
         "warnings": warnings,
     }
+
+
+def measurement_box(
+    bed: Bed,
+    spheres: pd.DataFrame,
+    footprint: np.ndarray | None,
+    z_range: tuple[float, float | None],
+    depth: float | None,
+    n_samples: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The measurement box (3 x 2, m) and the surface heights sampled over
+    its footprint (`analyse_bed`'s defaults: the full width and the bed's
+    length less 15 % at each end; an open top `depth` below the mean surface,
+    by default two sphere diameters)."""
+    xyz, r = spheres[["x", "y", "z"]].to_numpy(), spheres["radius"].to_numpy()
+    if footprint is None:
+        y0, y1 = spheres["y"].min(), spheres["y"].max()
+        trim = 0.15 * (y1 - y0)
+        footprint = np.array([bed.box[0], [y0 + trim, y1 - trim]])
+    xy = sample_grid(tuple(footprint[0]), tuple(footprint[1]), n_samples)
+    h = surface_heights(xyz, r, xy, period_x(bed))
+    z_top = z_range[1]
+    if z_top is None:
+        z_top = h.mean() - (4.0 * r.max() if depth is None else depth)
+    return np.array([*np.asarray(footprint, float), [z_range[0], z_top]]), h
+
+
+def body_cells(bed: Bed, rest: RestingLayer) -> pd.Series:
+    """Each resting body's Laguerre cell volume (m^3, the sum over its
+    spheres), by body: the run's one tessellation of the whole bed, which the
+    box's phi_s, the lifted box's and the spheres' union all divide by. The
+    rough base's spheres bound the bottom cells; only the bed's are kept."""
+    s, base = rest.spheres, rest.base
+    r = s["radius"].to_numpy()
+    cells = laguerre_volumes(
+        np.vstack([s[["x", "y", "z"]].to_numpy(), base[["x", "y", "z"]].to_numpy()]),
+        np.concatenate([r, base["radius"].to_numpy()]),
+        bed.box,
+        bed.periodic,
+        ghost_cutoff=GHOST_RADII * r.max(),
+    )[: len(s)]
+    return pd.Series(cells).groupby(s["body"].to_numpy()).sum()
+
+
+def _no_body(inside: pd.Index, z: np.ndarray, mean_height: float) -> str:
+    """Why a box has no phi_s (empty when it has): a layer too thin to hold a
+    body below its surface gives NaN, not a crash."""
+    if len(inside):
+        return ""
+    return (
+        f"no body lies wholly inside the box: z {z[0]:.3g} to {z[1]:.3g} m, "
+        f"the mean surface at {mean_height:.3g} m"
+    )
+
+
+def _phi(cells: pd.Series, body_volume: pd.Series, bodies: pd.Index) -> float:
+    return solid_fraction(cells, body_volume.loc[bodies]) if len(bodies) else np.nan
+
+
+def interior_packing(
+    spheres: pd.DataFrame,
+    cells: pd.Series,
+    volumes: pd.Series,
+    box: np.ndarray,
+    mean_height: float,
+    lifted: float | None,
+) -> dict:
+    """The paper's phi_s: the Voronoi solid fraction of the bodies lying
+    wholly (every sphere centre) inside `box` (`n_bodies` of them; NaN with
+    the reason in `phi_s_missing` when none does), and, given `lifted` (m),
+    the same with the box's bottom there (`phi_s_lifted`)."""
+    chosen = bodies_inside(spheres, box)
+    out = {
+        "phi_s": _phi(cells, volumes, chosen),
+        "phi_s_missing": _no_body(chosen, box[2], mean_height),
+        "n_bodies": int(len(chosen)),
+    }
+    if lifted is not None:
+        z = np.array([lifted, box[2, 1]])
+        above = bodies_inside(spheres, np.array([*box[:2], z]))
+        out |= {
+            "phi_s_lifted": _phi(cells, volumes, above),
+            "phi_s_lifted_missing": _no_body(above, z, mean_height),
+            "n_bodies_lifted": int(len(above)),
+        }
+    return out
+
+
+def union_packing(
+    spheres: pd.DataFrame,
+    cells: pd.Series,
+    bed: Bed,
+    box: np.ndarray,
+    type_volumes: dict[int, float],
+) -> tuple[dict, list[str]]:
+    """phi_s with each body's volume the union of its spheres instead of its
+    template's (`phi_s_sphere_union`), each atom type's mean union volume, and
+    the warnings of the types whose union is off their template volume."""
+    unions = body_volumes(spheres, period_x(bed), None)
+    body_type = spheres.groupby("body")["type"].first()
+    union_of_type = unions.groupby(body_type).mean()
+    measured = {
+        "phi_s_sphere_union": _phi(cells, unions, bodies_inside(spheres, box)),
+        "type_union_volumes": {int(t): float(v) for t, v in union_of_type.items()},
+    }
+    return measured, volume_warnings(union_of_type, type_volumes, body_type.value_counts())
+
+
+def layer_measures(
+    bed: Bed,
+    rest: RestingLayer,
+    volumes: pd.Series,
+    footprint: np.ndarray,
+    heights: np.ndarray,
+    n_samples: int,
+    bottom: float,
+    gap: float | None,
+    density: float | None,
+    diameter: float,
+    bed_footprint: np.ndarray | None,
+) -> dict:
+    """The layer measures over the box's `footprint` (powderbed.analysis.layer,
+    every resting body): the layer packing, its mass per area, the bare share
+    of the footprint and the gap box's phi_s (its top the floor's top plus
+    `gap`, its own tessellation: powderbed.analysis.layer.gap_box_packing);
+    given a `bed_footprint`, the same over it, each key with the suffix `_bed`."""
+    s = rest.spheres
+
+    def layer_over(where: np.ndarray, h: np.ndarray) -> dict:
+        layer = layer_packing(s, volumes, where, float(h.mean()) - rest.floor, gap)
+        return layer | {
+            "layer_mass": deposited_mass(layer["layer_solid_height"], density),
+            "bare_fraction": bare_fraction(h, rest.floor, diameter),
+        }
+
+    layer = layer_over(footprint, heights)
+    footprints = {"": footprint}
+    if bed_footprint is not None:
+        footprints["_bed"] = np.asarray(bed_footprint, float)
+        grid = sample_grid(tuple(footprints["_bed"][0]), tuple(footprints["_bed"][1]), n_samples)
+        xyz, r = s[["x", "y", "z"]].to_numpy(), s["radius"].to_numpy()
+        on_bed = layer_over(footprints["_bed"], surface_heights(xyz, r, grid, period_x(bed)))
+        layer |= {f"{key}_bed": value for key, value in on_bed.items()}
+    gap_top = rest.floor + gap if gap else None
+    return layer | gap_box_packing(
+        s, rest.base, volumes, footprints, (bottom, gap_top), bed.box, bed.periodic
+    )
 
 
 def floor_bodies(bed: Bed, floor: float, base_type: int | None) -> pd.Series:
