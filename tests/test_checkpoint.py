@@ -268,8 +268,8 @@ def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_pa
 
 
 # each long rule's run of the test config, in segments of RESUME_EVERY steps
-# (a 5-9 segment run each), the blade's with frames
-RESUME_EVERY = 10_000
+# (a 2-4 segment run each: each segment is a LAMMPS start), the blade's with frames
+RESUME_EVERY = 30_000
 BED_RUN = f"results/beds/rods/seed{TEST_CONFIG['bed']['seeds'][0]}"
 LONG_RUNS = {
     "rainfall_bed": (BED_RUN, "bed.json"),
