@@ -74,9 +74,9 @@ def test_the_raw_test_config_prepares_to_what_the_tests_use():
         ("roller.angular_velocity", -10.0, "roller.angular_velocity"),
         ("grain_study.analysis.box.y", [1.0, 50.0], "grain_study.analysis.box.y"),
         ("grain_study.seeds", [], "seeds"),
-        ("sweep.1.n_s", 0.0, "instance['sweep'][1]"),
-        ("sweep.1.n_s", "two", "instance['sweep'][1]"),  # a non-numeric value
-        ("sweep.1.velocity", None, "instance['sweep'][1]"),  # a missing column
+        ("sweep.1.n_s", 0.0, "sweep[1].n_s: 0.0 is less than or equal to the minimum"),
+        ("sweep.1.n_s", "two", "sweep[1].n_s: 'two' is not of type"),  # a non-numeric value
+        ("sweep.1.velocity", None, "sweep[1]: 'velocity' is a required property"),  # a missing column
         ("rods.fractions", [0.0, 0.0, 0.0], "empty"),
         ("rods.aspect_ratios", [], "aspect_ratios"),
         ("rods.aspect_ratios", [1.5, 1.7, 2.5], "1.7"),
@@ -89,6 +89,9 @@ def test_the_raw_test_config_prepares_to_what_the_tests_use():
         ("spreading.dam_height", -1.0, "dam_height"),
         ("active_window.rest_speed", 0.0, "rest_speed"),
         ("domain.floor", "rugged", "'rugged' is not one of ['smooth', 'rough']"),
+        # a rod as long as the periodic width is wide: refused before any rod is built
+        ("rods.aspect_ratios", [1.5, 2.0, 1e300], "rods.aspect_ratios: a rod of A_r 1e+300"),
+        ("rods.aspect_ratios", [1.5, 2.0, 5.0], "as long as the bed is wide (domain.width = 5 D"),
         ("scene_study.reference_scene", "glass", "scene_study.reference_scene = 'glass'"),
         ("scene_study.scenes", {"smooth": {"domain.flor": "rough"}}, "'domain.flor' is not a key"),
         ("scene_study.scenes", {"smooth": {"domain.floor": "x"}}, "domain.floor = 'x' is neither"),
@@ -97,7 +100,7 @@ def test_the_raw_test_config_prepares_to_what_the_tests_use():
         ("scene_study.grains.scenes", ["rough"], "lacks the reference scene"),
         # the test grain study's gap is 4 D: the head reaches 54 D, 55 D on the rough base
         ("scene_study.grains.blade_top", 55.0, "head in the rough scene"),
-        ("scene_study.grains.lengths", [], "['scene_study']['grains']['lengths']"),
+        ("scene_study.grains.lengths", [], "scene_study.grains.lengths: [] should be non-empty"),
         ("roller.radius", 4.5, "grain scene study's rough scene (5 D)"),
     ],
 )
@@ -204,3 +207,59 @@ def test_every_renamed_key_names_a_key_of_the_schema_and_the_old_one_none():
 
     assert all(exists(new) for new in RENAMED.values())
     assert not any(exists(old) for old in [*RENAMED, *REMOVED])
+
+
+def _numbers_of(node, path=()):
+    """The path (keys and list indices) of every number in a config."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from _numbers_of(value, (*path, key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            yield from _numbers_of(value, (*path, i))
+    elif isinstance(node, (int, float)) and not isinstance(node, bool):
+        yield path
+
+
+NUMBERS = list(_numbers_of(TEST_CONFIG))
+
+
+def _named(path) -> str:
+    return "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in path).lstrip(".")
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")], ids=str)
+def test_every_number_refuses_nan_and_inf_naming_its_key(bad):
+    """Each number of the test config in turn set to NaN or +/- inf: refused
+    before any check could divide by it, naming the key (JSON Schema's
+    bounds let NaN through: it compares false with every bound)."""
+    assert len(NUMBERS) > 100
+    for path in NUMBERS:
+        config = copy.deepcopy(TEST_CONFIG)
+        node = config
+        for part in path[:-1]:
+            node = node[part]
+        node[path[-1]] = bad
+        with pytest.raises(Exception, match=rf"^{re.escape(_named(path))} = {bad}: not a finite"):
+            prepare_config(config, LEVELS)
+
+
+@pytest.mark.parametrize(
+    "overrides, named",
+    [
+        ({"domain.bed_length": -5.0}, "domain.bed_length: -5.0 is less than or equal to"),
+        ({"bed.thickness": -3.0}, "bed.thickness: -3.0 is less than or equal to"),
+        ({"domain.width": 0.1}, "domain.width = 0.1 is outside the range"),
+        ({"spreading.dam_height": -5.0}, "spreading.dam_height: -5.0 is less than the minimum"),
+        ({"domain.width": "wide"}, "domain.width: 'wide' is not of type 'number'"),
+        ({"spreading.gap": float("nan")}, "spreading.gap = nan: not a finite number"),
+        # the test blade's top is 12 D: a 30 D gap puts its head above it
+        ({"spreading.gap": 30.0}, "blade.top = 12.0 D is not above the blade's head"),
+    ],
+)
+def test_a_scene_s_overrides_are_checked_as_the_top_level_naming_the_scene(overrides, named):
+    config = copy.deepcopy(TEST_CONFIG)
+    config["scene_study"]["scenes"]["rough"] = {"domain.floor": "rough", **overrides}
+    # (a NaN is found by the walk over the whole config, under its full key)
+    with pytest.raises(Exception, match=rf"^scene_study\.scenes\.rough(: |\.){re.escape(named)}"):
+        prepare_config(config, LEVELS)

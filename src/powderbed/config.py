@@ -1,6 +1,7 @@
 """From the validated config to physical objects, and the checks that span
 several keys (the schema checks each key on its own)."""
 
+import copy
 import math
 from pathlib import Path
 
@@ -10,7 +11,13 @@ from powderbed.claims import chosen_claims, claim_blades
 from powderbed.dem import shear
 from powderbed.dem.base import floor_height
 from powderbed.dem.contact import contact_model
-from powderbed.fidelity import check_knob_ranges, knob_value
+from powderbed.fidelity import (
+    FidelityError,
+    check_knob_ranges,
+    knob_value,
+    schema_validator,
+    set_knob,
+)
 from powderbed.grains.rods import rod_template, spheres_for_aspect_ratio
 from powderbed.spreaders.runs import SWEEP_COLUMNS
 from powderbed.tradeoff import check_tradeoff
@@ -18,6 +25,33 @@ from powderbed.tradeoff import check_tradeoff
 
 class ConfigError(ValueError):
     """A config value that cannot work; the message names the key."""
+
+
+def _numbers(node, key: str = ""):
+    """(dotted key, value) of every number in a config, list entries as `key[i]`."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _numbers(v, f"{key}.{k}" if key else str(k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _numbers(v, f"{key}[{i}]")
+    elif isinstance(node, (int, float)) and not isinstance(node, bool):
+        yield key, node
+
+
+def validate_schema(config: dict, where: str = "") -> None:
+    """Refuse a config the schema (config.schema.yaml) does not allow, or with
+    a number that is NaN or infinite (JSON Schema's bounds let both through:
+    NaN compares false with every bound), naming the key after `where`."""
+    from jsonschema.exceptions import best_match
+
+    for key, value in _numbers(config):
+        if not math.isfinite(value):
+            raise ConfigError(f"{where}{key} = {value}: not a finite number")
+    error = best_match(schema_validator().iter_errors(config))
+    if error is not None:
+        key = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in error.absolute_path)
+        raise ConfigError(f"{where}{key.lstrip('.') or 'the config'}: {error.message}")
 
 
 def rod_mix(rods: dict) -> list[tuple[float, float]]:
@@ -53,6 +87,12 @@ def check_config(config: dict) -> None:
     check_knob_ranges(config)
     if "tradeoff" in config:
         check_tradeoff(config)
+    longest, width = max(config["rods"]["aspect_ratios"]), config["domain"]["width"]
+    if longest >= width:
+        raise ConfigError(
+            f"rods.aspect_ratios: a rod of A_r {longest:g} is at least as long as the bed is "
+            f"wide (domain.width = {width:g} D, periodic): it would touch its own periodic image"
+        )
     rod_mix(config["rods"])
     sweep_table(config)
     blade = config["blade"]
@@ -190,8 +230,25 @@ def _check_scenes(config: dict) -> None:
             "spreading.gap",
             f"scene_study.scenes.{name}: ",
         )
+        _check_scene_as_top_level(config, name, overrides)
     if "grains" in study:
         _check_grain_scenes(config)
+
+
+def _check_scene_as_top_level(config: dict, name: str, overrides: dict) -> None:
+    """A scene's overrides set at the top level of the config, and that
+    config checked as the top level is (the schema, finite numbers, every
+    check across keys: the blade's top above floor + gap + the largest b_s
+    among them), the message naming the scene."""
+    where = f"scene_study.scenes.{name}: "
+    top = copy.deepcopy({k: v for k, v in config.items() if k not in ("scene_study", "paper_claims")})
+    for dotted, value in overrides.items():
+        set_knob(top, dotted, value)
+    validate_schema(top, where)
+    try:
+        check_config(top)
+    except (ConfigError, FidelityError) as err:
+        raise ConfigError(f"{where}{err}") from err
 
 
 def _check_grain_scenes(config: dict) -> None:

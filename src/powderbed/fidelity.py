@@ -33,6 +33,14 @@ def schema() -> dict:
 
 
 @cache
+def schema_validator():
+    """A JSON-schema validator of the config schema, made once per process."""
+    from jsonschema import Draft202012Validator
+
+    return Draft202012Validator(_parsed_schema())
+
+
+@cache
 def _parsed_schema() -> dict:
     # parsed once per process, by libyaml: the Snakefile reads the schema
     # once per config it prepares, and the pure-Python parser took most of

@@ -3,8 +3,8 @@ Snakefile calls before any rule is read, and the tests call in-process."""
 
 from pathlib import Path
 
-from powderbed.config import ConfigError, check_config
-from powderbed.fidelity import LEVELS_NAME, SCHEMA, drop_unset, knob_value, resolve_fidelity
+from powderbed.config import ConfigError, check_config, validate_schema
+from powderbed.fidelity import LEVELS_NAME, drop_unset, knob_value, resolve_fidelity
 
 # keys renamed so that one thing has one name (the grain study's scene keys
 # are the rod scene's; the scene study's section is named as its target and
@@ -52,12 +52,10 @@ def prepare_config(config: dict, levels_file: Path | str) -> dict:
     knobs of its fidelity level from `levels_file`, validate it against the
     schema, then check what spans several keys
     (powderbed.config.check_config). Each failure names the key."""
-    from snakemake.utils import validate
-
     drop_unset(config)
     refuse_renamed(config)
     resolve_fidelity(config, levels_file)
-    validate(config, str(SCHEMA))
+    validate_schema(config)
     check_config(config)
     return config
 
