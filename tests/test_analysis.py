@@ -255,3 +255,30 @@ def test_a_lattice_on_a_rough_base_has_pi_over_6_down_to_its_bottom_layer(tmp_pa
     on_wall = analyse_bed(without_base, footprint, (D, 7 * D), n_samples=500, floor=D)
     assert on_wall["n_bodies"] == on_base["n_bodies"]
     assert on_wall["phi_s"] == pytest.approx(6 / 7 * math.pi / 6, rel=5e-3)
+
+
+@pytest.mark.parametrize(
+    "atoms, options, says",
+    [
+        (1, [], "has no area (one body"),
+        (0, [], "holds no atoms"),
+        (8, ["--samples", "0"], "--samples 0: at least 1"),
+        (8, ["--samples", "-5"], "--samples -5: at least 1"),
+        (8, ["--gap", "-1"], "--gap -1: must be a positive number"),
+        (8, ["--floor", "1e9"], "--floor 1e+09 lies above the lowest sphere's centre"),
+        (8, ["--depth", "-1"], "--depth -1: must be a number >= 0"),
+        (-8, [], "have a radius <= 0"),
+    ],
+)
+def test_analyse_bed_refuses_what_it_cannot_measure_in_one_line(tmp_path, capsys, atoms, options, says):
+    """A dump of one atom or none, a sphere of negative radius, and options no
+    bed is measured with: exit 2 and one line naming the fault, no traceback
+    and no packing fraction."""
+    xyz, box = cubic_lattice(2, 2, 2, D)
+    radius = np.full(8, D / 2)
+    if atoms < 0:
+        radius[3] = -D / 2
+    write_dump(tmp_path / "bed.dump", xyz[: abs(atoms)], radius[: abs(atoms)], box=box)
+    assert main(["analyse-bed", str(tmp_path / "bed.dump"), *options]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and says in err and len(err.strip().splitlines()) == 1

@@ -3,6 +3,7 @@
 
 import argparse
 import json
+import math
 import sys
 
 import numpy as np
@@ -108,7 +109,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "checkpoints":
         return _checkpoints_command(args)
     try:
+        _check_bed_options(args)
         bed = read_dump(args.dump, step=args.step)
+        if bed.spheres.empty:
+            raise ValueError(f"{args.dump}: the snapshot of step {bed.step} holds no atoms")
+        lowest = float(bed.spheres["z"].min())
+        if args.floor is not None and args.floor > lowest:
+            raise ValueError(
+                f"--floor {args.floor:g} lies above the lowest sphere's centre (z = "
+                f"{lowest:g}): the floor is what the bed rests on"
+            )
         options = {
             "floor": args.floor,
             "all_bodies": args.all_bodies,
@@ -131,6 +141,21 @@ def main(argv: list[str] | None = None) -> int:
         print(f"powderbed analyse-bed: warning: {warning}", file=sys.stderr)
     print(json.dumps({**result, "step": bed.step}, indent=2))
     return 0
+
+
+def _check_bed_options(args) -> None:
+    """analyse-bed's numbers that no bed can be measured with, refused before
+    the dump is read."""
+    if args.samples < 1:
+        raise ValueError(f"--samples {args.samples}: at least 1 surface height sample is needed")
+    for name in ("gap", "density"):
+        value = getattr(args, name)
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise ValueError(f"--{name} {value:g}: must be a positive number")
+    if args.depth is not None and not (math.isfinite(args.depth) and args.depth >= 0):
+        raise ValueError(f"--depth {args.depth:g}: must be a number >= 0")
+    if args.floor is not None and not math.isfinite(args.floor):
+        raise ValueError(f"--floor {args.floor:g}: must be a finite number")
 
 
 def _checkpoints_command(args) -> int:

@@ -8,6 +8,13 @@ def sample_grid(xlim: tuple[float, float], ylim: tuple[float, float], n: int) ->
     """About `n` points on a regular grid over the rectangle, as square as the
     rectangle allows (cell-centred, so no point lies on its edges)."""
     lx, ly = xlim[1] - xlim[0], ylim[1] - ylim[0]
+    if n < 1:
+        raise ValueError(f"{n} surface height samples: at least 1 is needed")
+    if not (lx > 0 and ly > 0):
+        raise ValueError(
+            f"the footprint x [{xlim[0]:g}, {xlim[1]:g}] m, y [{ylim[0]:g}, {ylim[1]:g}] m "
+            "has no area (one body, or a --box of no extent)"
+        )
     nx = max(1, int(round(np.sqrt(n * lx / ly))))
     ny = max(1, int(np.ceil(n / nx)))
     x = xlim[0] + (np.arange(nx) + 0.5) * lx / nx

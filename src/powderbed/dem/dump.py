@@ -108,6 +108,9 @@ def read_dump(path: Path | str, step: int | None = None) -> Bed:
     radius = table[size].to_numpy() / (2.0 if size == "diameter" else 1.0)
     if not (np.isfinite(xyz).all() and np.isfinite(radius).all()):
         raise ValueError(f"{path}: non-numeric or infinite coordinates or radii")
+    if (radius <= 0).any():
+        bad = table["id"][radius <= 0].astype(np.int64).tolist()
+        raise ValueError(f"{path}: atoms {bad[:5]} ({len(bad)} in all) have a radius <= 0")
     ids = table["id"].astype(np.int64)
     if "mol" in table and (table["mol"] > 0).any():
         mol = table["mol"].astype(np.int64)
