@@ -18,7 +18,9 @@ import numpy as np
 import pytest
 import yaml
 
+from powderbed.dem import checkpoint
 from powderbed.dem.checkpoint import (
+    RESTART_MAGIC,
     held_checkpoints,
     outside,
     remove_checkpoints,
@@ -46,6 +48,14 @@ def test_segments_end_every_so_many_steps_and_at_the_end():
     assert segment_ends(10, 35, 100) == [35]
 
 
+def _checkpointed(folder: Path, step: int, key: str, size: int = 1000) -> None:
+    """A finished checkpoint of `step` as a run leaves it: a restart file
+    with LAMMPS's header, committed (`_commit`: checked, marker written)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / f"step{step}.restart").write_bytes(RESTART_MAGIC + b"x" * (size - len(RESTART_MAGIC)))
+    checkpoint._commit(folder, step, key, previous=None)
+
+
 def test_checkpoints_are_removed_only_when_stale_or_named(tmp_path):
     results = tmp_path / "results"
     folders = {
@@ -55,10 +65,11 @@ def test_checkpoints_are_removed_only_when_stale_or_named(tmp_path):
         "killed in its first segment": results / "tradeoff/dt/seed9/run",
     }
     for name, folder in folders.items():
-        (folder / "checkpoint").mkdir(parents=True)
-        (folder / "checkpoint/step5.restart").write_bytes(b"x" * 1000)
         if name != "killed in its first segment":
-            (folder / "checkpoint/step5.json").write_text(json.dumps({"key": "k", "step": 5}))
+            _checkpointed(folder / "checkpoint", 5, "k")
+        else:
+            (folder / "checkpoint").mkdir(parents=True)
+            (folder / "checkpoint/step5.restart").write_bytes(b"x" * 1000)
     held = held_checkpoints(results)
     assert [h.folder.parent for h in held] == sorted(folders.values())
     live = [folders["run"], results / "tradeoff/dt/seed1"]
@@ -69,7 +80,8 @@ def test_checkpoints_are_removed_only_when_stale_or_named(tmp_path):
     assert sorted(h.folder.parent for h in removed) == sorted(
         [folders["in a study"], folders["killed in its first segment"]]
     )
-    assert all(h.size == 1000 + len('{"key": "k", "step": 5}') for h in kept)
+    marker = (folders["run"] / "checkpoint/step5.json").stat().st_size
+    assert all(h.size == 1000 + marker for h in kept)
     assert {h.resumable_from for h in kept} == {5}
     assert [h.folder.parent for h in held_checkpoints(results)] == sorted(
         [folders["run"], folders["another config's"]]
@@ -81,13 +93,57 @@ def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
     folder.mkdir()
     data = tmp_path / "input.data"
     data.write_text("atoms")
-    key = run_key("deck", [data], [10, 20], tmp_path)
-    (folder / "step10.json").write_text(json.dumps({"key": key, "step": 10}))
-    (folder / "step10.restart").write_text("")
+    key = run_key("deck", [data], [10, 20], tmp_path, {"ranks": 1})
+    _checkpointed(folder, 10, key)
     assert resume_point(folder, key) == 10
+    # nor one of other ranks (another domain split), or after another LAMMPS
+    for context in ({"ranks": 2}, {"ranks": 1, "lammps": 20240207}):
+        assert run_key("deck", [data], [10, 20], tmp_path, context) != key
     data.write_text("other atoms")
-    assert resume_point(folder, run_key("deck", [data], [10, 20], tmp_path)) is None
-    assert not folder.exists()
+    assert resume_point(folder, run_key("deck", [data], [10, 20], tmp_path, {"ranks": 1})) is None
+    # the other run's files go, the folder stays
+    assert folder.is_dir() and not list(folder.glob("step*"))
+
+
+def test_a_restart_truncated_after_its_marker_is_passed_over_and_said(tmp_path, capsys):
+    """A node that dies before the restart reaches the disk: the marker
+    names the restart's size and digest, so the short file is not resumed
+    from; the run starts afresh and the log says why. The folder stays."""
+    folder = tmp_path / "checkpoint"
+    _checkpointed(folder, 10, "k")
+    restart = folder / "step10.restart"
+    restart.write_bytes(restart.read_bytes()[:400])
+    assert resume_point(folder, "k") is None
+    assert "step 10 is damaged (step10.restart holds 400 of its 1000 bytes)" in capsys.readouterr().err
+    assert folder.is_dir() and not list(folder.glob("step*"))
+
+
+def test_a_malformed_or_empty_marker_is_passed_over_not_fatal(tmp_path, capsys):
+    """A stray `step_old.json`, a marker holding [1, 2] and an empty one (a
+    node crash): the whole checkpoint before them is still resumed from, and
+    listing the checkpoints does not fail."""
+    folder = tmp_path / "results/run/checkpoint"
+    _checkpointed(folder, 5, "k")
+    (folder / "step_old.json").write_text("{}")
+    (folder / "step7.json").write_text("[1, 2]")
+    (folder / "step8.json").write_text("")
+    assert resume_point(folder, "k") == 5
+    err = capsys.readouterr().err
+    assert "step7.json: not a whole marker" in err and "step8.json: not a whole marker" in err
+    assert [h.resumable_from for h in held_checkpoints(tmp_path / "results")] == [5]
+
+
+def test_a_commit_refuses_a_restart_lammps_did_not_write_and_keeps_the_one_before(tmp_path):
+    folder = tmp_path / "checkpoint"
+    _checkpointed(folder, 5, "k")
+    (folder / "step10.restart").write_bytes(b"")
+    with pytest.raises(RuntimeError, match="step10.restart: the restart file is missing or empty"):
+        checkpoint._commit(folder, 10, "k", previous=5)
+    (folder / "step10.restart").write_bytes(b"half a restart")
+    with pytest.raises(RuntimeError, match="not a LAMMPS restart file"):
+        checkpoint._commit(folder, 10, "k", previous=5)
+    assert not (folder / "step10.json").exists()
+    assert resume_point(folder, "k") == 5
 
 
 def test_a_run_keeps_its_key_when_its_project_moves(tmp_path, monkeypatch):
@@ -99,7 +155,7 @@ def test_a_run_keeps_its_key_when_its_project_moves(tmp_path, monkeypatch):
         (run / "blade.data").write_text("atoms")
         monkeypatch.chdir(project)
         deck = f"read_restart {project}/results/beds/{bed}.restart\nread_data {run}/blade.data\n"
-        return run_key(deck, [run / "blade.data"], [10, 20], run)
+        return run_key(deck, [run / "blade.data"], [10, 20], run, {"ranks": 1})
 
     assert key_in(tmp_path / "here") == key_in(tmp_path / "moved")
     # the bed, by its path in the project, is still part of the run

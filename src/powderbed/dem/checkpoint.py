@@ -26,14 +26,20 @@ own.
 import hashlib
 import json
 import os
+import re
 import shutil
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from powderbed.dem.engine import LOCAL_LAUNCHER, run_lammps
+from powderbed.dem.engine import LOCAL_LAUNCHER, lammps_version, run_lammps
 
 CHECKPOINT_DIR = "checkpoint"
+# a finished segment's marker, `step{N}.json`; any other file is not one
+MARKER = re.compile(r"step(\d+)\.json")
+# how LAMMPS begins every restart file it writes (write_restart)
+RESTART_MAGIC = b"LammpS RestartT"
 
 
 @dataclass(frozen=True)
@@ -58,26 +64,90 @@ def segment_ends(first: int, last: int, every: int) -> list[int]:
     return [*range(first + every, last, every), last]
 
 
-def run_key(first_deck: str, inputs: list[Path], ends: list[int], workdir: Path) -> str:
+def run_key(
+    first_deck: str, inputs: list[Path], ends: list[int], workdir: Path, context: dict
+) -> str:
     """The run's identity: its deck, with the paths of its folder and of the
     working directory made relative (a moved project is the same run), its
-    segments and its input files' contents."""
+    segments, its input files' contents and its `context` (what else changes
+    its later segments: the ranks, the LAMMPS version, the active window)."""
     deck = first_deck.replace(str(Path(workdir).resolve()), "<RUN>")
     if os.getcwd() != os.sep:
         deck = deck.replace(os.getcwd(), "<CWD>")
     digest = hashlib.sha256(deck.encode())
     digest.update(repr(ends).encode())
+    digest.update(json.dumps(context, sort_keys=True, default=str).encode())
     for path in inputs:
         digest.update(Path(path).read_bytes())
     return digest.hexdigest()
+
+
+def _say(message: str) -> None:
+    # stderr is the rule's log under Snakemake
+    print(f"checkpoint: {message}", file=sys.stderr)
 
 
 def _marker(folder: Path, step: int) -> Path:
     return folder / f"step{step}.json"
 
 
-def _marker_step(marker: Path) -> int:
-    return int(marker.stem.removeprefix("step"))
+def _markers(folder: Path) -> list[Path]:
+    """The files of `folder` named as markers (`step{N}.json`)."""
+    return sorted(p for p in Path(folder).glob("step*.json") if MARKER.fullmatch(p.name))
+
+
+def read_marker(path: Path) -> dict | None:
+    """A marker's content, None when the file is not a whole marker (empty,
+    cut short, or not what `_commit` writes)."""
+    try:
+        marker = json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+    whole = (
+        isinstance(marker, dict)
+        and isinstance(marker.get("key"), str)
+        and isinstance(marker.get("step"), int)
+        and isinstance(marker.get("files"), dict)
+        and f"step{marker['step']}.json" == Path(path).name
+    )
+    return marker if whole else None
+
+
+def _file_record(path: Path) -> dict:
+    return {"size": path.stat().st_size, "sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+
+
+def _damage(folder: Path, marker: dict) -> str:
+    """What is wrong with the files a marker names (empty when nothing is)."""
+    for name, recorded in marker["files"].items():
+        path = folder / name
+        if not path.is_file():
+            return f"{name} is missing"
+        size = path.stat().st_size
+        if size != recorded.get("size"):
+            return f"{name} holds {size} of its {recorded.get('size')} bytes"
+        if _file_record(path)["sha256"] != recorded.get("sha256"):
+            return f"{name} differs from what was written"
+    return ""
+
+
+def verify_restart(path: Path) -> None:
+    """Refuse a restart file LAMMPS did not write: missing, empty, or not
+    beginning with LAMMPS's restart header (the 2025.7.22 library reports no
+    failed write_restart, so a full disk leaves such a file behind an exit 0)."""
+    if not path.is_file() or path.stat().st_size == 0:
+        raise RuntimeError(f"{path}: the restart file is missing or empty: not a checkpoint")
+    with open(path, "rb") as f:
+        if f.read(len(RESTART_MAGIC)) != RESTART_MAGIC:
+            raise RuntimeError(f"{path}: not a LAMMPS restart file: not a checkpoint")
+
+
+def _fsync(path: Path) -> None:
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
 
 
 def segment_log(folder: Path, start: int) -> Path:
@@ -103,19 +173,33 @@ def checkpoint_restart(folder: Path, step: int) -> Path:
 
 
 def resume_point(folder: Path, key: str) -> int | None:
-    """The last step of this run (this key) with a finished checkpoint; with
-    none, the folder (another run's checkpoints, or none finished) is deleted."""
-    steps = []
-    for marker in folder.glob("step*.json"):
-        try:
-            if json.loads(marker.read_text())["key"] == key:
-                steps.append(_marker_step(marker))
-        except (ValueError, KeyError):
-            continue  # not a marker (they are written whole, by a rename)
-    if not steps:
-        shutil.rmtree(folder, ignore_errors=True)
-        return None
-    return max(steps)
+    """The last step of this run (this key) whose checkpoint is whole (every
+    file its marker names, of the size and content it had); None when none
+    is, and then the files of every checkpoint in the folder go (another
+    run's, or this run's damaged one: the run starts afresh). Says on stderr
+    (the rule's log) each marker it passes over and why. It never deletes
+    the folder."""
+    folder = Path(folder)
+    whole = []
+    for path in _markers(folder):
+        marker = read_marker(path)
+        if marker is None:
+            _say(f"{path}: not a whole marker (empty or corrupt): passed over")
+        elif marker["key"] != key:
+            _say(f"{path}: another run's checkpoint (its deck, inputs or context differ)")
+        elif damage := _damage(folder, marker):
+            _say(f"the checkpoint of step {marker['step']} is damaged ({damage}): passed over")
+        else:
+            whole.append(marker["step"])
+    if whole:
+        return max(whole)
+    if folder.is_dir():
+        for path in folder.glob("step*"):
+            path.unlink()
+        shutil.rmtree(folder / "frames", ignore_errors=True)
+        if any(folder.iterdir()):
+            _say(f"{folder}: no whole checkpoint of this run: it starts afresh")
+    return None
 
 
 def run_in_segments(
@@ -130,6 +214,7 @@ def run_in_segments(
     launcher: str = LOCAL_LAUNCHER,
     finished: Callable[[], bool] | None = None,
     after: Callable[[Segment], None] | None = None,
+    context: dict | None = None,
 ) -> int | None:
     """Run from step `first` in segments ending at `ends` (the last is the
     run's end; `segment_ends`, module docstring); `deck_of(segment)` gives a
@@ -137,14 +222,18 @@ def run_in_segments(
     A run that can end early (a bed settles) says so by `finished()` after a
     segment: the segments after it are not run. `after(segment)` runs after
     each segment, before its checkpoint is marked finished: what it writes
-    in the folder as `step{end}.*` belongs to that checkpoint. Returns the step it resumed
+    in the folder as `step{end}.*` belongs to that checkpoint. `context` is
+    what else, besides the first deck and the inputs, the run's later
+    segments depend on (the active window's settings); the ranks and the
+    LAMMPS version are added to it (`run_key`). Returns the step it resumed
     from, None for a run from its start. The checkpoint folder stays for the
     caller to collect per-segment files from (`discard_checkpoints`)."""
     workdir, log = Path(workdir), Path(log).resolve()
     folder = workdir / CHECKPOINT_DIR
     planned = segments(first, ends, folder)
     first_deck = deck_of(planned[0])
-    key = run_key(first_deck, inputs, [s.end for s in planned], workdir)
+    context = {**(context or {}), "ranks": ranks, "lammps": lammps_version()}
+    key = run_key(first_deck, inputs, [s.end for s in planned], workdir, context)
     resumed = resume_point(folder, key)
     start = first if resumed is None else resumed
     folder.mkdir(parents=True, exist_ok=True)
@@ -204,11 +293,21 @@ def segment_text(segment: Segment, deck: str, folder: Path) -> str:
 
 
 def _commit(folder: Path, step: int, key: str, previous: int | None) -> None:
-    """Mark the checkpoint of `step` finished, then drop the one before it
-    (its marker first, then every `step{previous}.*` file)."""
+    """Mark the checkpoint of `step` finished: its restart file checked
+    (`verify_restart`), its files on disk (fsync), then its marker, naming
+    each file's size and digest, written whole and on disk; only then the one
+    before it dropped (its marker first, then every `step{previous}.*` file)."""
+    verify_restart(checkpoint_restart(folder, step))
+    files = sorted(p for p in folder.glob(f"step{step}.*") if not MARKER.fullmatch(p.name))
+    for path in files:
+        _fsync(path)
     tmp = folder / "marker.tmp"
-    tmp.write_text(json.dumps({"key": key, "step": step}))
+    tmp.write_text(
+        json.dumps({"key": key, "step": step, "files": {p.name: _file_record(p) for p in files}})
+    )
+    _fsync(tmp)
     tmp.replace(_marker(folder, step))
+    _fsync(folder)
     if previous is not None:
         _marker(folder, previous).unlink(missing_ok=True)
         for f in folder.glob(f"step{previous}.*"):
@@ -238,7 +337,7 @@ def held_checkpoints(results: Path) -> list[Held]:
     """Every checkpoint folder under `results`, by its run's folder."""
     held = []
     for folder in sorted(p for p in Path(results).rglob(CHECKPOINT_DIR) if p.is_dir()):
-        steps = [_marker_step(m) for m in folder.glob("step*.json")]
+        steps = [m["step"] for m in map(read_marker, _markers(folder)) if m is not None]
         size = sum(f.stat().st_size for f in folder.rglob("*") if f.is_file())
         held.append(Held(folder, size, max(steps) if steps else None))
     return held

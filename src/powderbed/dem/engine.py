@@ -156,6 +156,16 @@ def last_thermo_value(log: Path, column: str) -> float:
     return thermo_values(log, column)[-1]
 
 
+def lammps_version() -> int:
+    """The LAMMPS library's version (20250722 for 22 Jul 2025): part of a
+    checkpointed run's identity, since a restart is read by the version that
+    continues it."""
+    preload_mpi()
+    import lammps
+
+    return int(lammps.__version__)
+
+
 def lammps_instance():
     """An in-process LAMMPS that writes neither log nor screen output."""
     preload_mpi()

@@ -7,7 +7,7 @@ subclass there, its config section and its rule (docs/extending.md).
 """
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -505,6 +505,8 @@ def spread(
             launcher=scene.launcher,
             after=None if plan.window is None else regroup_after,
             finished=None if plan.window is None else lambda: plan.ends_early(states[-1]),
+            # the window's settings change the segments after the first
+            context={"window": None if plan.window is None else asdict(plan.window)},
         )
     end = states[-1].step if states else plan.last
     if end < plan.last:
