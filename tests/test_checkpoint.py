@@ -296,6 +296,33 @@ def test_a_killed_spreading_run_resumes_and_repeats_the_uninterrupted_run(
 
 
 @pytest.mark.slow
+def test_a_run_that_fails_while_summarising_resumes_at_its_last_segment_with_its_frames(
+    tmp_path, rod_bed, monkeypatch
+):
+    """An error after the last segment, while the summary is made: the
+    checkpoints and the frames are still there, so the run again resumes
+    from its last checkpoint instead of from its start, and has every frame."""
+    import powderbed.dem.spreading as spreading
+
+    run = {**TEST_CONFIG["run"], "checkpoint_steps": SPREAD_EVERY, "snapshots": 3}
+    args = rod_blade_run(rod_bed, tmp_path, row=ROW, run=run)
+
+    def fails(log):
+        raise OSError("disk full while summarising")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(spreading, "loop_stats", fails)
+        with pytest.raises(OSError, match="disk full"):
+            blade_run(**args)
+    assert not (tmp_path / "run.json").exists()
+    resumed = blade_run(**args)
+    first_step = json.loads((rod_bed / "bed.json").read_text())["restart_step"]
+    assert resumed.resumed_from_step is not None and resumed.resumed_from_step > first_step
+    assert len(list((tmp_path / "frames").glob("frame.*.dump"))) >= 3
+    assert not (tmp_path / "checkpoint").exists()
+
+
+@pytest.mark.slow
 def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_path, recorded):
     from powderbed.dem.scene import Scene
     from powderbed.dem.shear import ShearSettings, shear_flow

@@ -147,7 +147,6 @@ def rainfall_bed(
             launcher=scene.launcher,
             finished=(workdir / BED_RESTART).exists,
         )
-    discard_checkpoints(workdir)
     # what LAMMPS wrote with the bed, not a count of the runs in a log
     settled_step = read_dump(workdir / BED_DUMP).step
     summary = BedSummary(
@@ -168,6 +167,8 @@ def rainfall_bed(
         **loop_stats(log),
     )
     summary.write(workdir / BED_SUMMARY)
+    # only now: a failure before the summary is written resumes from them
+    discard_checkpoints(workdir)
     return summary
 
 

@@ -400,22 +400,26 @@ def frames_command(group: str, every: int) -> str:
     )
 
 
-def collect_frames(plan: SpreadPlan, workdir: Path, until: int) -> None:
-    """Move the run's frames out of its checkpoint folder into FRAMES; every
-    one of `plan.frame_steps()` up to step `until` (where the run ended) must
-    be there (a strip never shows a partial set)."""
+def check_frames(plan: SpreadPlan, workdir: Path, until: int) -> list[str]:
+    """The names of the run's frames in its checkpoint folder: every one of
+    `plan.frame_steps()` up to step `until` (where the run ended) must be
+    there (a strip never shows a partial set)."""
     written = workdir / CHECKPOINT_DIR / FRAMES
+    names = [f"frame.{step}.dump" for step in plan.frame_steps() if step <= until]
+    missing = [name for name in names if not (written / name).exists()]
+    if missing:
+        raise RuntimeError(f"{workdir}: the run wrote no frame {missing}")
+    return names
+
+
+def collect_frames(workdir: Path, names: list[str]) -> None:
+    """Move the frames `names` out of the checkpoint folder into FRAMES (a
+    `directory()` output, which Snakemake deletes before it runs a job again:
+    so only once the run's summary is written)."""
     frames = workdir / FRAMES
     frames.mkdir(exist_ok=True)
-    missing = []
-    for step in (s for s in plan.frame_steps() if s <= until):
-        name = f"frame.{step}.dump"
-        if (written / name).exists():
-            (written / name).replace(frames / name)
-        elif not (frames / name).exists():
-            missing.append(step)
-    if missing:
-        raise RuntimeError(f"{workdir}: the run wrote no frame of steps {missing}")
+    for name in names:
+        (workdir / CHECKPOINT_DIR / FRAMES / name).replace(frames / name)
 
 
 def plan_spread(
@@ -511,13 +515,11 @@ def spread(
     end = states[-1].step if states else plan.last
     if end < plan.last:
         (workdir / early_dump(end)).replace(workdir / FINAL_DUMP)
-    if scene.snapshots > 0 and not bare:
-        collect_frames(plan, workdir, until=end)
+    frames = check_frames(plan, workdir, until=end) if scene.snapshots > 0 and not bare else []
     window = WindowState(step=plan.last, frozen=[])
     if plan.window is not None:
         window = WindowState.read(window_file(folder, end))
         window.write(workdir / WINDOW_SUMMARY)
-    discard_checkpoints(workdir)
     result = RunSummary(
         # a bare run names the spreader whose travel it took
         spreader={**spreader.fields(), "spreader_start_y": plan.start_y},
@@ -538,6 +540,9 @@ def spread(
         **loop_stats(log),
     )
     result.write(workdir / RUN_SUMMARY)
+    # only now: a failure before the summary is written resumes from the checkpoints
+    collect_frames(workdir, frames)
+    discard_checkpoints(workdir)
     return result
 
 

@@ -141,7 +141,6 @@ def shear_flow(
             launcher=scene.launcher,
         )
     _join_stress_parts(workdir, workdir / STRESS)
-    discard_checkpoints(workdir)
     summary = ShearSummary(
         phi=phi,
         shear_rate=shear_rate,
@@ -158,6 +157,8 @@ def shear_flow(
         **loop_stats(log),
     )
     summary.write(workdir / SHEAR_SUMMARY)
+    # only now: a failure before the summary is written resumes from them
+    discard_checkpoints(workdir)
     return summary
 
 
