@@ -48,10 +48,31 @@ def test_segments_end_every_so_many_steps_and_at_the_end():
     assert segment_ends(10, 35, 100) == [35]
 
 
-def _checkpointed(folder: Path, step: int, key: str, size: int = 1000) -> None:
-    """A finished checkpoint of `step` as a run leaves it: a restart file
-    with LAMMPS's header, committed (`_commit`: checked, marker written)."""
+def _signed(folder: Path, pid: int | None = None, host: str | None = None) -> None:
+    """The project's OWNER file in `folder`, as a run leaves it: by default a
+    run that has ended (a child process that has exited), on this host."""
+    import socket
+
+    if pid is None:
+        done = subprocess.run(
+            [sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True
+        )
+        pid = int(done.stdout)
     folder.mkdir(parents=True, exist_ok=True)
+    owner = {
+        "tag": checkpoint.OWNER_TAG,
+        "host": host or socket.gethostname(),
+        "pid": pid,
+        "pid_start": checkpoint._process_start(pid),
+        "started": time.time(),
+    }
+    (folder / checkpoint.OWNER).write_text(json.dumps(owner))
+
+
+def _checkpointed(folder: Path, step: int, key: str, size: int = 1000) -> None:
+    """A finished checkpoint of `step` as an ended run leaves it: a restart
+    file with LAMMPS's header, committed (`_commit`: checked, marker written)."""
+    _signed(folder)
     (folder / f"step{step}.restart").write_bytes(RESTART_MAGIC + b"x" * (size - len(RESTART_MAGIC)))
     checkpoint._commit(folder, step, key, previous=None)
 
@@ -68,8 +89,11 @@ def test_checkpoints_are_removed_only_when_stale_or_named(tmp_path):
         if name != "killed in its first segment":
             _checkpointed(folder / "checkpoint", 5, "k")
         else:
-            (folder / "checkpoint").mkdir(parents=True)
+            _signed(folder / "checkpoint")
             (folder / "checkpoint/step5.restart").write_bytes(b"x" * 1000)
+    # a user's folder that happens to be called so: not the project's
+    (results / "notes/checkpoint").mkdir(parents=True)
+    (results / "notes/checkpoint/model.txt").write_text("mine")
     held = held_checkpoints(results)
     assert [h.folder.parent for h in held] == sorted(folders.values())
     live = [folders["run"], results / "tradeoff/dt/seed1"]
@@ -80,12 +104,36 @@ def test_checkpoints_are_removed_only_when_stale_or_named(tmp_path):
     assert sorted(h.folder.parent for h in removed) == sorted(
         [folders["in a study"], folders["killed in its first segment"]]
     )
-    marker = (folders["run"] / "checkpoint/step5.json").stat().st_size
-    assert all(h.size == 1000 + marker for h in kept)
-    assert {h.resumable_from for h in kept} == {5}
+    size = sum(f.stat().st_size for f in (folders["run"] / "checkpoint").iterdir())
+    assert all(h.size == size for h, _ in kept)
+    assert {h.resumable_from for h, _ in kept} == {5}
+    assert all("name its folder to remove it" in why for _, why in kept)
     assert [h.folder.parent for h in held_checkpoints(results)] == sorted(
         [folders["run"], folders["another config's"]]
     )
+    assert (results / "notes/checkpoint/model.txt").read_text() == "mine"
+
+
+def test_a_checkpoint_in_use_is_kept_and_says_why(tmp_path):
+    """Stale and named, still kept: a run whose process is alive on this host
+    (its first segment: no marker yet), a run on another host that wrote in
+    the grace period, and every one while a Snakemake holds the lock."""
+    results = tmp_path / "results"
+    running, elsewhere, ended = (results / f"run{k}/checkpoint" for k in range(3))
+    _signed(running, pid=os.getpid())
+    _signed(elsewhere, host="another-node")
+    _signed(ended)
+    named = [f.parent for f in (running, elsewhere, ended)]
+    removed, kept = remove_checkpoints(held_checkpoints(results), named, locked=True)
+    whys = [why for _, why in kept]
+    assert not removed and whys[0] == f"its run is running (pid {os.getpid()})"
+    assert re.fullmatch(r"its run on another-node wrote it \d+ s ago \(less than 3600 s\)", whys[1])
+    assert whys[2] == "a Snakemake holds this project's lock (.snakemake/locks)"
+    removed, kept = remove_checkpoints(held_checkpoints(results, grace=0.0), named)
+    assert [h.folder for h in removed] == [elsewhere, ended] and [h.folder for h, _ in kept] == [
+        running
+    ]
+    assert running.is_dir() and not elsewhere.exists()
 
 
 def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
@@ -114,7 +162,9 @@ def test_a_restart_truncated_after_its_marker_is_passed_over_and_said(tmp_path, 
     restart = folder / "step10.restart"
     restart.write_bytes(restart.read_bytes()[:400])
     assert resume_point(folder, "k") is None
-    assert "step 10 is damaged (step10.restart holds 400 of its 1000 bytes)" in capsys.readouterr().err
+    assert (
+        "step 10 is damaged (step10.restart holds 400 of its 1000 bytes)" in capsys.readouterr().err
+    )
     assert folder.is_dir() and not list(folder.glob("step*"))
 
 
@@ -489,3 +539,34 @@ def test_a_killed_pour_resumes_and_repeats_the_uninterrupted_pour(tmp_path, rods
     assert "# from the checkpoint of step" in (killed / "log.lammps").read_text()
     assert (killed / "bed.dump").read_bytes() == (uninterrupted / "bed.dump").read_bytes()
     assert resumed.steps == whole.steps and resumed.restart_step == whole.restart_step
+
+
+@pytest.mark.slow
+def test_checkpoints_remove_during_a_running_workflow_job_leaves_it_to_finish(tmp_path):
+    """`powderbed checkpoints --remove` while Snakemake pours a bed (its first
+    segment: no segment finished, the folder looks stale): the folder is
+    kept, saying why, and the job finishes."""
+    workdir = tmp_path / "project"
+    workdir.mkdir()
+    (workdir / "config.yaml").write_text(yaml.safe_dump(RESUME_CONFIG))
+    target = f"{BED_RUN}/bed.json"
+    cmd = [*SNAKEMAKE, "--directory", str(workdir), "--configfile", str(workdir / "config.yaml")]
+    job = subprocess.Popen(
+        [*cmd, "--cores", "1", target], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+    )
+    owner = workdir / BED_RUN / "checkpoint" / checkpoint.OWNER
+    deadline = time.monotonic() + 300
+    while not owner.exists():
+        assert job.poll() is None, "the job ended before its run started"
+        assert time.monotonic() < deadline, "no checkpoint folder within 300 s"
+        time.sleep(0.05)
+    remove = subprocess.run(
+        [sys.executable, "-m", "powderbed", "checkpoints", "--remove"],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert "kept" in remove.stdout and "removed" not in remove.stdout
+    assert job.wait(timeout=600) == 0, job.stderr.read()[-3000:]
+    assert (workdir / target).exists()

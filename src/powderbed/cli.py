@@ -97,11 +97,20 @@ def main(argv: list[str] | None = None) -> int:
     )
     ck.add_argument("results", nargs="?", default="results", help="default: results")
     ck.add_argument(
+        "--grace",
+        type=float,
+        default=60.0,
+        help="minutes: a checkpoint its run wrote on another host more recently than this "
+        "is in use (default 60)",
+    )
+    ck.add_argument(
         "--remove",
         nargs="*",
         metavar="RUN",
         help="remove the checkpoints no run can resume (no segment finished), and those of "
-        "the RUN folders named (a run's folder or its checkpoint/ folder); any other is kept",
+        "the RUN folders named (a run's folder or its checkpoint/ folder); any other is kept, "
+        "and so is one whose run is running, and every one while a Snakemake holds the "
+        "project's lock; only folders powderbed made are touched",
     )
     args = parser.parse_args(argv)
     if args.command in ("voxelize", "msa"):
@@ -161,26 +170,25 @@ def _check_bed_options(args) -> None:
 def _checkpoints_command(args) -> int:
     from pathlib import Path
 
-    from powderbed.dem.checkpoint import held_checkpoints, remove_checkpoints
+    from powderbed.dem.checkpoint import held_checkpoints, remove_checkpoints, snakemake_running
 
-    held = held_checkpoints(Path(args.results))
+    held = held_checkpoints(Path(args.results), grace=60.0 * args.grace)
     if args.remove is None:
         for h in held:
             state = (
                 "stale: no segment finished" if h.stale else f"resumes from step {h.resumable_from}"
             )
-            print(f"{h.folder}  {h.size / 1e6:.1f} MB  {state}")
+            busy = f"; in use: {h.busy}" if h.busy else ""
+            print(f"{h.folder}  {h.size / 1e6:.1f} MB  {state}{busy}")
         if not held:
-            print(f"no checkpoint under {args.results}")
+            print(f"no checkpoint of powderbed's under {args.results}")
         return 0
-    removed, kept = remove_checkpoints(held, [Path(r) for r in args.remove])
+    locked = snakemake_running(Path(args.results).resolve().parent)
+    removed, kept = remove_checkpoints(held, [Path(r) for r in args.remove], locked)
     for h in removed:
         print(f"removed {h.folder} ({h.size / 1e6:.1f} MB)")
-    for h in kept:
-        print(
-            f"kept {h.folder} ({h.size / 1e6:.1f} MB): its run resumes from step "
-            f"{h.resumable_from}; name its folder after --remove to remove it"
-        )
+    for h, why in kept:
+        print(f"kept {h.folder} ({h.size / 1e6:.1f} MB): {why}")
     return 0
 
 

@@ -28,7 +28,9 @@ import json
 import os
 import re
 import shutil
+import socket
 import sys
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,6 +42,13 @@ CHECKPOINT_DIR = "checkpoint"
 MARKER = re.compile(r"step(\d+)\.json")
 # how LAMMPS begins every restart file it writes (write_restart)
 RESTART_MAGIC = b"LammpS RestartT"
+# the file that makes a checkpoint folder the project's, naming the process
+# that last ran in it
+OWNER = "owner.json"
+OWNER_TAG = "powderbed checkpoint"
+# `checkpoints --remove` leaves a folder touched more recently than this (s):
+# a run on another host, whose process this one cannot see, writes every segment
+GRACE_SECONDS = 3600.0
 
 
 @dataclass(frozen=True)
@@ -142,6 +151,40 @@ def verify_restart(path: Path) -> None:
             raise RuntimeError(f"{path}: not a LAMMPS restart file: not a checkpoint")
 
 
+def _process_start(pid: int) -> str | None:
+    """When process `pid` started (clock ticks since boot, /proc/PID/stat's
+    22nd field), None if no such process: with the pid, it tells the
+    process from a later one given the same pid."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    return stat.rsplit(")", 1)[1].split()[19]
+
+
+def _sign(folder: Path) -> None:
+    """Mark `folder` as this project's, run by this process on this host."""
+    owner = {
+        "tag": OWNER_TAG,
+        "host": socket.gethostname(),
+        "pid": os.getpid(),
+        "pid_start": _process_start(os.getpid()),
+        "started": time.time(),
+    }
+    tmp = folder / f"{OWNER}.tmp"
+    tmp.write_text(json.dumps(owner))
+    tmp.replace(folder / OWNER)
+
+
+def owner_of(folder: Path) -> dict | None:
+    """Who ran in a checkpoint folder; None when the project did not make it."""
+    try:
+        owner = json.loads((Path(folder) / OWNER).read_text())
+    except (OSError, ValueError):
+        return None
+    return owner if isinstance(owner, dict) and owner.get("tag") == OWNER_TAG else None
+
+
 def _fsync(path: Path) -> None:
     fd = os.open(path, os.O_RDONLY)
     try:
@@ -197,7 +240,7 @@ def resume_point(folder: Path, key: str) -> int | None:
         for path in folder.glob("step*"):
             path.unlink()
         shutil.rmtree(folder / "frames", ignore_errors=True)
-        if any(folder.iterdir()):
+        if any(p.name != OWNER for p in folder.iterdir()):
             _say(f"{folder}: no whole checkpoint of this run: it starts afresh")
     return None
 
@@ -237,6 +280,7 @@ def run_in_segments(
     resumed = resume_point(folder, key)
     start = first if resumed is None else resumed
     folder.mkdir(parents=True, exist_ok=True)
+    _sign(folder)
     for part in folder.glob("log.from*.lammps"):
         if _segment_start(part) >= start:  # a killed segment's, run again below
             part.unlink()
@@ -320,12 +364,14 @@ def discard_checkpoints(workdir: Path) -> None:
 
 @dataclass(frozen=True)
 class Held:
-    """A checkpoint folder under a results folder: its run, its size and the
-    step its run would resume from (None: no segment finished)."""
+    """A checkpoint folder of the project's under a results folder: its run,
+    its size, the step its run would resume from (None: no segment
+    finished), and why it must not go now ("" when it may)."""
 
     folder: Path
     size: int  # bytes
     resumable_from: int | None
+    busy: str = ""
 
     @property
     def stale(self) -> bool:
@@ -333,13 +379,37 @@ class Held:
         return self.resumable_from is None
 
 
-def held_checkpoints(results: Path) -> list[Held]:
-    """Every checkpoint folder under `results`, by its run's folder."""
-    held = []
+def _busy(folder: Path, owner: dict, now: float, grace: float) -> str:
+    """Why a checkpoint folder may be in use: its run's process alive on
+    this host, or, on another host (whose processes this one cannot see),
+    touched within `grace` seconds; "" when neither."""
+    if owner.get("host") == socket.gethostname():
+        start = _process_start(int(owner.get("pid", -1)))
+        if start is not None and start == owner.get("pid_start"):
+            return f"its run is running (pid {owner['pid']})"
+        return ""
+    newest = max((p.stat().st_mtime for p in folder.rglob("*")), default=0.0)
+    if now - newest < grace:
+        return (
+            f"its run on {owner.get('host')} wrote it {now - newest:.0f} s ago "
+            f"(less than {grace:.0f} s)"
+        )
+    return ""
+
+
+def held_checkpoints(results: Path, grace: float = GRACE_SECONDS) -> list[Held]:
+    """Every checkpoint folder the project made under `results` (one with
+    its OWNER file: a folder named `checkpoint` that is not is someone
+    else's), by its run's folder."""
+    held, now = [], time.time()
     for folder in sorted(p for p in Path(results).rglob(CHECKPOINT_DIR) if p.is_dir()):
+        owner = owner_of(folder)
+        if owner is None:
+            continue
         steps = [m["step"] for m in map(read_marker, _markers(folder)) if m is not None]
         size = sum(f.stat().st_size for f in folder.rglob("*") if f.is_file())
-        held.append(Held(folder, size, max(steps) if steps else None))
+        busy = _busy(folder, owner, now, grace)
+        held.append(Held(folder, size, max(steps) if steps else None, busy))
     return held
 
 
@@ -354,16 +424,31 @@ def outside(held: list[Held], live: list[Path]) -> list[Held]:
     ]
 
 
-def remove_checkpoints(held: list[Held], named: list[Path]) -> tuple[list[Held], list[Held]]:
+def snakemake_running(project: Path) -> bool:
+    """A Snakemake holds the project's lock (.snakemake/locks): its jobs may
+    be writing checkpoints this host's processes cannot show (on a cluster)."""
+    locks = Path(project) / ".snakemake" / "locks"
+    return locks.is_dir() and any(locks.iterdir())
+
+
+def remove_checkpoints(
+    held: list[Held], named: list[Path], locked: bool = False
+) -> tuple[list[Held], list[tuple[Held, str]]]:
     """Remove the stale checkpoints and those whose run's folder (or the
-    checkpoint folder itself) is `named`; keep any other that a run could
-    resume. Returns (removed, kept)."""
+    checkpoint folder itself) is `named`, unless busy (its run running, or
+    `locked`: a Snakemake holds the project's lock); keep any other. Returns
+    (removed, kept with why)."""
     named = {Path(n).resolve() for n in named}
     removed, kept = [], []
     for h in held:
-        if h.stale or {h.folder.resolve(), h.folder.parent.resolve()} & named:
+        asked = h.stale or {h.folder.resolve(), h.folder.parent.resolve()} & named
+        if not asked:
+            kept.append((h, f"its run resumes from step {h.resumable_from}; name its folder to remove it"))
+        elif h.busy:
+            kept.append((h, h.busy))
+        elif locked:
+            kept.append((h, "a Snakemake holds this project's lock (.snakemake/locks)"))
+        else:
             shutil.rmtree(h.folder, ignore_errors=True)
             removed.append(h)
-        else:
-            kept.append(h)
     return removed, kept
