@@ -105,6 +105,45 @@ def rod_blade_run(bed: Path, out: Path, row: dict | None = None, **sections) -> 
     }
 
 
+def signed_checkpoint(folder: Path, pid: int | None = None, host: str | None = None) -> None:
+    """The project's OWNER file in `folder`, as a run leaves it: by default a
+    run that has ended (a child process that has exited), on this host."""
+    import json
+    import socket
+    import subprocess
+    import sys
+    import time
+
+    from powderbed.dem import checkpoint
+
+    if pid is None:
+        done = subprocess.run(
+            [sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True
+        )
+        pid = int(done.stdout)
+    folder.mkdir(parents=True, exist_ok=True)
+    owner = {
+        "tag": checkpoint.OWNER_TAG,
+        "host": host or socket.gethostname(),
+        "pid": pid,
+        "pid_start": checkpoint._process_start(pid),
+        "started": time.time(),
+    }
+    (folder / checkpoint.OWNER).write_text(json.dumps(owner))
+
+
+def committed_checkpoint(folder: Path, step: int, key: str, size: int = 1000) -> None:
+    """A finished checkpoint of `step` as an ended run leaves it: a restart
+    file with LAMMPS's header, committed (`_commit`: checked, marker written)."""
+    from powderbed.dem import checkpoint
+
+    signed_checkpoint(folder)
+    (folder / f"step{step}.restart").write_bytes(
+        checkpoint.RESTART_MAGIC + b"x" * (size - len(checkpoint.RESTART_MAGIC))
+    )
+    checkpoint._commit(folder, step, key, previous=None)
+
+
 # the longest test files, longest first (`pytest --durations=0`, summed per
 # file: docs/performance.md, "The test suite"): `make test` hands a file to
 # each worker in collection order (--dist loadfile), so these start first and

@@ -20,7 +20,6 @@ import yaml
 
 from powderbed.dem import checkpoint
 from powderbed.dem.checkpoint import (
-    RESTART_MAGIC,
     held_checkpoints,
     outside,
     remove_checkpoints,
@@ -29,7 +28,14 @@ from powderbed.dem.checkpoint import (
     segment_ends,
 )
 from powderbed.spreaders.blade import blade_run
-from tests.conftest import ROD_SCENE, ROOT, TEST_CONFIG, rod_blade_run
+from tests.conftest import (
+    ROD_SCENE,
+    ROOT,
+    TEST_CONFIG,
+    committed_checkpoint,
+    rod_blade_run,
+    signed_checkpoint,
+)
 from tests.workflow_run import SNAKEMAKE, snakemake
 
 # twice the test config's blade speed: a ~48,000-step run on the small rod bed
@@ -48,35 +54,6 @@ def test_segments_end_every_so_many_steps_and_at_the_end():
     assert segment_ends(10, 35, 100) == [35]
 
 
-def _signed(folder: Path, pid: int | None = None, host: str | None = None) -> None:
-    """The project's OWNER file in `folder`, as a run leaves it: by default a
-    run that has ended (a child process that has exited), on this host."""
-    import socket
-
-    if pid is None:
-        done = subprocess.run(
-            [sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True
-        )
-        pid = int(done.stdout)
-    folder.mkdir(parents=True, exist_ok=True)
-    owner = {
-        "tag": checkpoint.OWNER_TAG,
-        "host": host or socket.gethostname(),
-        "pid": pid,
-        "pid_start": checkpoint._process_start(pid),
-        "started": time.time(),
-    }
-    (folder / checkpoint.OWNER).write_text(json.dumps(owner))
-
-
-def _checkpointed(folder: Path, step: int, key: str, size: int = 1000) -> None:
-    """A finished checkpoint of `step` as an ended run leaves it: a restart
-    file with LAMMPS's header, committed (`_commit`: checked, marker written)."""
-    _signed(folder)
-    (folder / f"step{step}.restart").write_bytes(RESTART_MAGIC + b"x" * (size - len(RESTART_MAGIC)))
-    checkpoint._commit(folder, step, key, previous=None)
-
-
 def test_checkpoints_are_removed_only_when_stale_or_named(tmp_path):
     results = tmp_path / "results"
     folders = {
@@ -87,9 +64,9 @@ def test_checkpoints_are_removed_only_when_stale_or_named(tmp_path):
     }
     for name, folder in folders.items():
         if name != "killed in its first segment":
-            _checkpointed(folder / "checkpoint", 5, "k")
+            committed_checkpoint(folder / "checkpoint", 5, "k")
         else:
-            _signed(folder / "checkpoint")
+            signed_checkpoint(folder / "checkpoint")
             (folder / "checkpoint/step5.restart").write_bytes(b"x" * 1000)
     # a user's folder that happens to be called so: not the project's
     (results / "notes/checkpoint").mkdir(parents=True)
@@ -120,9 +97,9 @@ def test_a_checkpoint_in_use_is_kept_and_says_why(tmp_path):
     the grace period, and every one while a Snakemake holds the lock."""
     results = tmp_path / "results"
     running, elsewhere, ended = (results / f"run{k}/checkpoint" for k in range(3))
-    _signed(running, pid=os.getpid())
-    _signed(elsewhere, host="another-node")
-    _signed(ended)
+    signed_checkpoint(running, pid=os.getpid())
+    signed_checkpoint(elsewhere, host="another-node")
+    signed_checkpoint(ended)
     named = [f.parent for f in (running, elsewhere, ended)]
     removed, kept = remove_checkpoints(held_checkpoints(results), named, locked=True)
     whys = [why for _, why in kept]
@@ -142,7 +119,7 @@ def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
     data = tmp_path / "input.data"
     data.write_text("atoms")
     key = run_key("deck", [data], [10, 20], tmp_path, {"ranks": 1})
-    _checkpointed(folder, 10, key)
+    committed_checkpoint(folder, 10, key)
     assert resume_point(folder, key) == 10
     # nor one of other ranks (another domain split), or after another LAMMPS
     for context in ({"ranks": 2}, {"ranks": 1, "lammps": 20240207}):
@@ -158,7 +135,7 @@ def test_a_restart_truncated_after_its_marker_is_passed_over_and_said(tmp_path, 
     names the restart's size and digest, so the short file is not resumed
     from; the run starts afresh and the log says why. The folder stays."""
     folder = tmp_path / "checkpoint"
-    _checkpointed(folder, 10, "k")
+    committed_checkpoint(folder, 10, "k")
     restart = folder / "step10.restart"
     restart.write_bytes(restart.read_bytes()[:400])
     assert resume_point(folder, "k") is None
@@ -173,7 +150,7 @@ def test_a_malformed_or_empty_marker_is_passed_over_not_fatal(tmp_path, capsys):
     node crash): the whole checkpoint before them is still resumed from, and
     listing the checkpoints does not fail."""
     folder = tmp_path / "results/run/checkpoint"
-    _checkpointed(folder, 5, "k")
+    committed_checkpoint(folder, 5, "k")
     (folder / "step_old.json").write_text("{}")
     (folder / "step7.json").write_text("[1, 2]")
     (folder / "step8.json").write_text("")
@@ -185,7 +162,7 @@ def test_a_malformed_or_empty_marker_is_passed_over_not_fatal(tmp_path, capsys):
 
 def test_a_commit_refuses_a_restart_lammps_did_not_write_and_keeps_the_one_before(tmp_path):
     folder = tmp_path / "checkpoint"
-    _checkpointed(folder, 5, "k")
+    committed_checkpoint(folder, 5, "k")
     (folder / "step10.restart").write_bytes(b"")
     with pytest.raises(RuntimeError, match="step10.restart: the restart file is missing or empty"):
         checkpoint._commit(folder, 10, "k", previous=5)

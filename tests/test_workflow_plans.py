@@ -21,7 +21,7 @@ from powderbed.claims import claim_runs, claim_seeds
 from powderbed.config import straight_edge
 from powderbed.prepare import load_config
 from powderbed.scene_study import bed_scene
-from tests.conftest import ROOT, TEST_CONFIG
+from tests.conftest import ROOT, TEST_CONFIG, committed_checkpoint
 from tests.test_config_checks import edit
 from tests.workflow_run import (
     GRID_CONFIG,
@@ -534,9 +534,7 @@ def test_another_config_s_checkpoint_survives_a_run_and_goes_only_when_asked(tmp
     config's, killed) keeps its checkpoint through a workflow run of this
     config; `powderbed checkpoints` lists it and removes it only when named."""
     other = tmp_path / "results/spreading/rods/seed4242/blade/n_s~9.0/a_s~4.0/b_s~4.0/velocity~0.25"
-    (other / "checkpoint").mkdir(parents=True)
-    (other / "checkpoint/step100.restart").write_bytes(b"x" * 2_000_000)
-    (other / "checkpoint/step100.json").write_text(json.dumps({"key": "k", "step": 100}))
+    committed_checkpoint(other / "checkpoint", 100, "k", size=2_000_000)
     done = snakemake(tmp_path, TEST_CONFIG, "--cores", "1", "results/figures/fig03_profiles.png")
     assert done.returncode == 0, done.stderr[-3000:]
     assert (other / "checkpoint/step100.restart").exists()
