@@ -81,8 +81,9 @@ def test_checkpoints_are_removed_only_when_stale_or_named(tmp_path):
     assert sorted(h.folder.parent for h in removed) == sorted(
         [folders["in a study"], folders["killed in its first segment"]]
     )
-    size = sum(f.stat().st_size for f in (folders["run"] / "checkpoint").iterdir())
-    assert all(h.size == size for h, _ in kept)
+    # the restart, its marker and the owner file (whose pid's digits vary)
+    assert all(h.size == sum(f.stat().st_size for f in h.folder.iterdir()) for h, _ in kept)
+    assert all(h.size > 1000 for h, _ in kept)
     assert {h.resumable_from for h, _ in kept} == {5}
     assert all("name its folder to remove it" in why for _, why in kept)
     assert [h.folder.parent for h in held_checkpoints(results)] == sorted(
