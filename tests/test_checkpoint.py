@@ -122,8 +122,8 @@ def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
     key = run_key("deck", [data], [10, 20], tmp_path, {"ranks": 1})
     committed_checkpoint(folder, 10, key)
     assert resume_point(folder, key) == 10
-    # nor one of other ranks (another domain split), or after another LAMMPS
-    for context in ({"ranks": 2}, {"ranks": 1, "lammps": 20240207}):
+    # nor one of other ranks (another domain split), after another LAMMPS, or of other code
+    for context in ({"ranks": 2}, {"ranks": 1, "lammps": 20240207}, {"ranks": 1, "code": "edited"}):
         assert run_key("deck", [data], [10, 20], tmp_path, context) != key
     data.write_text("other atoms")
     assert resume_point(folder, run_key("deck", [data], [10, 20], tmp_path, {"ranks": 1})) is None

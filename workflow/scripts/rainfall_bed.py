@@ -17,5 +17,6 @@ summary = pour_bed(
     ranks=sm.resources.tasks,
     launcher=sm.resources.mpi,
     checkpoint_steps=sm.params.checkpoint_steps,
+    code=sm.params.code,
 )
 print(json.dumps(summary.to_dict(), indent=2), file=sys.stderr)

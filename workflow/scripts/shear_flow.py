@@ -17,6 +17,7 @@ scene = Scene.from_config(
     ranks=sm.resources.tasks,
     launcher=sm.resources.mpi,
     checkpoint_steps=p.checkpoint_steps,
+    code=p.code,
 )
 summary = shear_flow(
     scene,

@@ -17,5 +17,6 @@ summary = spread_run(
     out=Path(sm.output.summary).parent,
     ranks=sm.resources.tasks,
     launcher=sm.resources.mpi,
+    code=sm.params.code,
 )
 print(json.dumps(summary.to_dict(), indent=2), file=sys.stderr)

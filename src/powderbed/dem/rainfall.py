@@ -146,6 +146,7 @@ def rainfall_bed(
             ranks=scene.ranks,
             launcher=scene.launcher,
             finished=(workdir / BED_RESTART).exists,
+            context={"code": scene.code},
         )
     # what LAMMPS wrote with the bed, not a count of the runs in a log
     settled_step = read_dump(workdir / BED_DUMP).step
@@ -256,9 +257,11 @@ def pour_bed(
     ranks: int = 1,
     launcher: str = LOCAL_LAUNCHER,
     checkpoint_steps: int = 0,
+    code: str = "",
 ) -> BedSummary:
     """The rainfall bed of the config's `sections` (material, contact,
-    domain, bed) in folder `out`, in segments of `checkpoint_steps` (0: one)."""
+    domain, bed) in folder `out`, in segments of `checkpoint_steps` (0: one;
+    `code`: Scene.code)."""
     scene = Scene.from_config(
         sections["material"],
         sections["contact"],
@@ -266,6 +269,7 @@ def pour_bed(
         ranks=ranks,
         launcher=launcher,
         checkpoint_steps=checkpoint_steps,
+        code=code,
     )
     Path(out).mkdir(parents=True, exist_ok=True)
     return rainfall_bed(

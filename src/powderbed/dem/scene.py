@@ -51,6 +51,9 @@ class Scene:
     snapshots: int = 0  # dumps a spreading run writes along the way (`run.snapshots`)
     window: ActiveWindow | None = None  # a spreading run's active window (None: off)
     rough_base: bool = False  # the bed lies on fixed spheres (`domain.floor: rough`)
+    # the fingerprint of the package code the run's rule runs (its `code`
+    # param): part of a checkpoint's key, so that no run resumes under other code
+    code: str = ""
 
     @classmethod
     def from_config(
@@ -65,6 +68,7 @@ class Scene:
         checkpoint_steps: int = 0,
         snapshots: int = 0,
         window: dict | None = None,
+        code: str = "",
     ) -> "Scene":
         """From the config's sections (`domain` in sphere diameters; the shear
         flow has none: its box comes from phi)."""
@@ -84,6 +88,7 @@ class Scene:
             snapshots=snapshots,
             window=ActiveWindow.from_config(window, d),
             rough_base=bool(domain) and domain["floor"] == "rough",
+            code=code,
         )
 
     @property

@@ -510,7 +510,10 @@ def spread(
             after=None if plan.window is None else regroup_after,
             finished=None if plan.window is None else lambda: plan.ends_early(states[-1]),
             # the window's settings change the segments after the first
-            context={"window": None if plan.window is None else asdict(plan.window)},
+            context={
+                "window": None if plan.window is None else asdict(plan.window),
+                "code": scene.code,
+            },
         )
     end = states[-1].step if states else plan.last
     if end < plan.last:

@@ -18,7 +18,9 @@ SWEEP_COLUMNS = ["n_s", "a_s", "b_s", "velocity"]
 SPREADING_SECTIONS = ("material", "contact", "domain", "spreading", "run", "active_window")
 
 
-def spreading_scene(sections: dict, ranks: int = 1, launcher: str = LOCAL_LAUNCHER) -> Scene:
+def spreading_scene(
+    sections: dict, ranks: int = 1, launcher: str = LOCAL_LAUNCHER, code: str = ""
+) -> Scene:
     run = sections["run"]
     return Scene.from_config(
         sections["material"],
@@ -26,6 +28,7 @@ def spreading_scene(sections: dict, ranks: int = 1, launcher: str = LOCAL_LAUNCH
         sections["domain"],
         ranks=ranks,
         launcher=launcher,
+        code=code,
         thermo_interval=run["thermo_interval"],
         checkpoint_steps=run["checkpoint_steps"],
         # the tradeoff's and finite-size study's runs are given none
@@ -42,10 +45,11 @@ def spread_run(
     ranks: int = 1,
     launcher: str = LOCAL_LAUNCHER,
     bare: bool = False,
+    code: str = "",
 ) -> RunSummary:
     """One spreading run of the config's `sections` (SPREADING_SECTIONS) on
-    the bed in folder `bed`, its files in folder `out`."""
-    scene = spreading_scene(sections, ranks, launcher)
+    the bed in folder `bed`, its files in folder `out` (`code`: Scene.code)."""
+    scene = spreading_scene(sections, ranks, launcher, code)
     d = scene.diameter
     Path(out).mkdir(parents=True, exist_ok=True)
     return spread(

@@ -139,6 +139,7 @@ def shear_flow(
             inputs=[workdir / ASSEMBLY_DATA],
             ranks=scene.ranks,
             launcher=scene.launcher,
+            context={"code": scene.code},
         )
     _join_stress_parts(workdir, workdir / STRESS)
     summary = ShearSummary(
