@@ -187,10 +187,10 @@ def _check_dam(config: dict) -> None:
         _check_dam_room(config["spreading"]["dam_height"], knob_value(config, key), key)
 
 
-def _check_dam_room(height: float, gap: float, gap_key: str, where: str = "") -> None:
+def _check_dam_room(height: float, gap: float, gap_key: str) -> None:
     if height > gap - 1.0:
         raise ConfigError(
-            f"{where}spreading.dam_height = {height} D leaves less than one D under the "
+            f"spreading.dam_height = {height} D leaves less than one D under the "
             f"spreader ({gap_key} = {gap} D): a sphere on the dam would be crushed against it"
         )
 
@@ -201,7 +201,7 @@ SCENE_SECTIONS = ("domain", "bed", "spreading")
 
 def _check_scenes(config: dict) -> None:
     """Each scene of the scene study overrides keys the rod scene has, and
-    a dam it sets leaves a sphere's room under the spreader."""
+    the config with its overrides set passes every check of the top level."""
     study = config.get("scene_study")
     if not study:
         return
@@ -224,12 +224,7 @@ def _check_scenes(config: dict) -> None:
                 f"scene_study.scenes.{name}: domain.floor = {overrides['domain.floor']!r} "
                 "is neither smooth nor rough"
             )
-        _check_dam_room(
-            overrides.get("spreading.dam_height", config["spreading"]["dam_height"]),
-            overrides.get("spreading.gap", config["spreading"]["gap"]),
-            "spreading.gap",
-            f"scene_study.scenes.{name}: ",
-        )
+        # the dam's room, the blade's top and the rest, as at the top level
         _check_scene_as_top_level(config, name, overrides)
     if "grains" in study:
         _check_grain_scenes(config)
