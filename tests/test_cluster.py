@@ -72,7 +72,8 @@ def cluster_profile(directory: Path, **set_resources: dict) -> Path:
 
 def slurm_jobs(workdir: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Every Slurm job the run in `workdir` submitted, by the ids its
-    Snakemake log names: id, rule (from the executor's comment) and state;
+    Snakemake log names: id, rule (from the executor's comment), state and
+    elapsed time (s);
     and the steps run in them: id, name, tasks, state and peak memory (MB)."""
     logs = sorted((workdir / ".snakemake/log").glob("*.snakemake.log"))
     ids = re.findall(r"submitted with SLURM jobid (\d+)", "".join(p.read_text() for p in logs))
@@ -80,7 +81,7 @@ def slurm_jobs(workdir: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     out = subprocess.run(
         [
             *("sacct", "-n", "-P", "-j", ",".join(ids)),
-            *("-o", "JobID,JobName,NTasks,State,MaxRSS,Comment%300"),
+            *("-o", "JobID,JobName,NTasks,State,MaxRSS,Comment%300,ElapsedRaw"),
         ],
         capture_output=True,
         text=True,
@@ -89,7 +90,12 @@ def slurm_jobs(workdir: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     rows = [line.split("|") for line in out.splitlines() if line]
     jobs = pd.DataFrame(
         [
-            {"id": r[0], "rule": re.match(r"rule_(\w+?)(_wildcards|$)", r[5])[1], "state": r[3]}
+            {
+                "id": r[0],
+                "rule": re.match(r"rule_(\w+?)(_wildcards|$)", r[5])[1],
+                "state": r[3],
+                "elapsed": int(r[6]),
+            }
             for r in rows
             if "." not in r[0]
         ]
@@ -201,8 +207,10 @@ def test_a_job_slurm_ends_at_its_walltime_resumes_and_ends_as_an_unbroken_run(tm
     """A roller run of about 2 min gets a walltime of 1 min: Slurm ends it
     (TIMEOUT), the profile's retries resubmit it, and it resumes from its last
     checkpoint to the outputs of the same run made locally without a break.
-    (An attempt whose walltime runs out between two segments ends FAILED
-    instead: its next segment's srun is refused. It resumes the same way.)"""
+    An attempt whose walltime runs out between two segments, before
+    slurmctld's time-limit check (every 30 s) ends it, ends FAILED instead:
+    its next segment's srun is refused ("Job/step already completing or
+    completed"). Either way it ran to its limit, and resumes the same way."""
     target = f"{KILLED_RUN}/final.dump"
     unbroken = tmp_path / "local"
     proc = workflow(unbroken, "--cores", "2", target, overlays=[WALLTIME_OVERLAY])
@@ -215,7 +223,9 @@ def test_a_job_slurm_ends_at_its_walltime_resumes_and_ends_as_an_unbroken_run(tm
     jobs, _ = slurm_jobs(workdir)
     roller = jobs[jobs["rule"] == "spread_roller"]
     print(roller.to_string())
-    assert "TIMEOUT" in set(roller["state"]) and list(roller["state"])[-1] == "COMPLETED"
+    *cut, last = roller.itertuples()
+    assert cut and last.state == "COMPLETED"
+    assert all(a.state in ("TIMEOUT", "FAILED") and a.elapsed >= 60 for a in cut)
     run, reference = workdir / KILLED_RUN, unbroken / KILLED_RUN
     assert (run / "final.dump").read_bytes() == (reference / "final.dump").read_bytes()
     resumed = yaml.safe_load((run / "run.json").read_text())
