@@ -19,10 +19,15 @@ configfile: f"{workflow.basedir}/config/config.yaml"
 report: "workflow/report/workflow.rst"
 
 
-# drop an overlay's nulls, fill the knobs of the fidelity level the config does
+# drop an overlay's nulls, name the results root by the overlays (results/paper
+# for config/paper.yaml), fill the knobs of the fidelity level the config does
 # not set itself, validate against the schema (powderbed/config.schema.yaml),
 # check what spans several keys
-prepare_config(config, f"{workflow.basedir}/config/fidelity.yaml")
+prepare_config(
+    config,
+    f"{workflow.basedir}/config/fidelity.yaml",
+    workflow.overwrite_configfiles,
+)
 
 
 include: "workflow/rules/common.smk"
@@ -74,9 +79,10 @@ onstart:
         if problems:
             raise WorkflowError("\n".join(problems))
     # deletes nothing: a checkpoint outside this config's runs may be another
-    # config's killed run (paper.yaml's, an overlay's), which that config
-    # resumes; a run deletes its own folder's checkpoint when its key changed
-    elsewhere = outside(held_checkpoints(Path("results")), live_run_folders())
+    # config's killed run (an overlay's root lies below the default's), which
+    # that config resumes; a run deletes its own folder's checkpoint when its
+    # key changed
+    elsewhere = outside(held_checkpoints(Path(RESULTS)), live_run_folders())
     if elsewhere:
         print(
             f"kept {len(elsewhere)} checkpoint folders of runs this config does not make "
@@ -87,21 +93,21 @@ onstart:
 
 rule all:
     input:
-        "results/tables/spreading.parquet",
-        "results/figures/fig03_profiles.png",
-        "results/figures/fig06_blade_sweep.png",
-        "results/figures/sweep_gallery.png",
-        "results/tables/optimum.json",
-        "results/tables/blade_summary.csv",
-        "results/tables/readme_tables.md",
-        "results/tables/cost_model.csv",
-        "results/figures/fig11_roller_vs_blade.png",
-        "results/figures/fig05_flow_curves.png",
-        "results/tables/phi_c.json",
-        "results/tables/table2_discretisation.parquet",
-        "results/tables/msa_sphere_counts.parquet",
-        "results/figures/fig08_discretisation.png",
-        "results/figures/fig09_smoothing.png",
-        "results/figures/fig10_grains.png",
-        expand("results/templates/grain_{grain}.mol", grain=GRAINS),
+        results("tables/spreading.parquet"),
+        results("figures/fig03_profiles.png"),
+        results("figures/fig06_blade_sweep.png"),
+        results("figures/sweep_gallery.png"),
+        results("tables/optimum.json"),
+        results("tables/blade_summary.csv"),
+        results("tables/readme_tables.md"),
+        results("tables/cost_model.csv"),
+        results("figures/fig11_roller_vs_blade.png"),
+        results("figures/fig05_flow_curves.png"),
+        results("tables/phi_c.json"),
+        results("tables/table2_discretisation.parquet"),
+        results("tables/msa_sphere_counts.parquet"),
+        results("figures/fig08_discretisation.png"),
+        results("figures/fig09_smoothing.png"),
+        results("figures/fig10_grains.png"),
+        expand(results("templates/grain_{grain}.mol"), grain=GRAINS),
         snapshots(),

@@ -28,7 +28,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("throughputs", type=Path)
     parser.add_argument("--record", type=Path, default=ROOT / "docs/scene_study/runs.csv")
-    parser.add_argument("--results", type=Path, default=ROOT / "results")
+    parser.add_argument(
+        "--results", type=Path, default=ROOT / "results", help="the results root the study ran in"
+    )
     args = parser.parse_args()
     measured = json.loads(args.throughputs.read_text())
     record = pd.read_csv(args.record)
@@ -72,7 +74,7 @@ def main() -> None:
     print(summary.round(2).to_string())
     beds = []
     for row in predicted[predicted["kind"] == "bed"].itertuples():
-        path = args.results / Path(row.folder).relative_to("results") / "bed.json"
+        path = args.results / row.folder / "bed.json"
         if path.exists():
             bed = json.loads(path.read_text())
             cost = bed["wall_seconds"] * bed["ranks"]

@@ -13,8 +13,9 @@
 blade:
   # above the b_s = 50 D heads (the gap, 5 D, and the base, 1 D, below them);
   # every blade run of this config, the default's own rows too, is therefore
-  # a run of its own: only the beds, the grain study at V = 0.1 m/s and the jamming study
-  # are the main job's
+  # a run of its own, and the config writes in a results root of its own,
+  # results/grid (powderbed.prepare.results_root): its beds, grain study at
+  # V = 0.1 m/s and jamming study repeat the main job's there
   top: 60.0                 # [D]
 grain_study:
   velocities: [0.1, 0.15, 0.2]  # m/s, the default's 0.1 and two faster

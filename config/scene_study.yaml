@@ -14,6 +14,10 @@
 # model predicts the 24 and 48 D runs to within 20 % and the 96 D runs 1.5-2.6
 # times too cheap (benchmarks/study_cost.py, docs/performance.md): a job that
 # runs out of walltime resumes from its checkpoint (the profile's retries).
+# its runs on the default's lengths are the default's own runs (only the lists
+# of lengths differ), so it writes into the default's results root and runs
+# only what the default has not (powderbed.prepare.results_root)
+results: results
 scene_study:
   lengths: [24.0, 48.0, 96.0, 192.0]   # [D]
   grains:

@@ -114,6 +114,24 @@ def test_a_checkpoint_in_use_is_kept_and_says_why(tmp_path):
     assert running.is_dir() and not elsewhere.exists()
 
 
+def test_the_lock_of_the_project_is_found_from_a_config_s_root_below_results(tmp_path):
+    """`checkpoints --remove results/paper` honours the lock of the project
+    that results/ lies in, not only one in results/paper's parent."""
+    root = tmp_path / "results/paper"
+    signed_checkpoint(root / "run/checkpoint")
+    (tmp_path / ".snakemake/locks").mkdir(parents=True)
+    (tmp_path / ".snakemake/locks/0.input.lock").write_text("")
+    proc = subprocess.run(
+        [sys.executable, "-m", "powderbed", "checkpoints", "results/paper", "--remove"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "a Snakemake holds this project's lock" in proc.stdout
+    assert (root / "run/checkpoint").is_dir()
+
+
 def test_a_checkpoint_of_other_inputs_is_never_resumed(tmp_path):
     folder = tmp_path / "checkpoint"
     folder.mkdir()

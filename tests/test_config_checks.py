@@ -9,6 +9,7 @@ import re
 import pytest
 import yaml
 
+from powderbed.config import ConfigError
 from powderbed.fidelity import FidelityError, set_knob
 from powderbed.prepare import REMOVED, RENAMED, load_config, prepare_config
 from tests.conftest import ROOT, TEST_CONFIG
@@ -263,3 +264,45 @@ def test_a_scene_s_overrides_are_checked_as_the_top_level_naming_the_scene(overr
     # (a NaN is found by the walk over the whole config, under its full key)
     with pytest.raises(Exception, match=rf"^scene_study\.scenes\.rough(: |\.){re.escape(named)}"):
         prepare_config(config, LEVELS)
+
+
+@pytest.mark.parametrize(
+    "overlays, root",
+    [
+        ((), "results"),
+        (("config/paper.yaml",), "results/paper"),
+        (("config/grid.yaml",), "results/grid"),
+        # its runs are the default's: it says so
+        (("config/scene_study.yaml",), "results"),
+        (("config/paper.yaml", ".test/config/cluster.yaml"), "results/paper+cluster"),
+    ],
+)
+def test_each_config_writes_in_a_results_root_of_its_own(overlays, root):
+    config = load_config(ROOT / "config/config.yaml", *(ROOT / o for o in overlays))
+    assert config["results"] == root
+
+
+def test_a_results_root_named_as_one_of_the_default_s_folders_is_refused(tmp_path):
+    overlay = tmp_path / "beds.yaml"
+    overlay.write_text("bed: {seeds: [7]}\n")
+    with pytest.raises(ConfigError, match=r"results = results/beds: the default config's results/beds"):
+        load_config(ROOT / "config/config.yaml", overlay)
+    overlay.write_text("results: results/mine\nbed: {seeds: [7]}\n")
+    assert load_config(ROOT / "config/config.yaml", overlay)["results"] == "results/mine"
+
+
+@pytest.mark.parametrize("root", ["../elsewhere", "results/../x", "results/", "my results", ""])
+def test_a_results_root_leaving_the_tree_or_not_a_path_is_refused_naming_the_key(root):
+    with pytest.raises(ConfigError, match=r"^results"):
+        prepare_config(edit(TEST_CONFIG, "results", root), LEVELS)
+
+
+def test_the_refused_root_names_are_every_folder_the_rules_write_at_a_root_s_top():
+    """The check of `results_root` knows each folder the rules write below a
+    root (read from the rules' `results(...)` patterns)."""
+    from powderbed.catalogue import FOLDERS, TOP_FOLDERS
+
+    rules = [ROOT / "Snakefile", *(ROOT / "workflow/rules").glob("*.smk")]
+    written = {m for f in rules for m in re.findall(r'results\(f?"([a-z_]+)/', f.read_text())}
+    catalogued = {pattern.split("/")[0] for pattern in FOLDERS.values()}
+    assert written | catalogued == TOP_FOLDERS

@@ -72,15 +72,15 @@ def test_the_walltimes_cover_the_scene_study_only_where_the_config_has_one():
     config = copy.deepcopy(TEST_CONFIG)
     del config["scene_study"]  # an optional section
     without = predicted_core_minutes(config, measured)
-    study = {k for k in with_study if k.startswith("results/scene_study/")}
+    study = {k for k in with_study if k.startswith("scene_study/")}
     assert len(study) == len(study_runs(TEST_CONFIG)) + len(study_runs(TEST_CONFIG, "grains"))
     assert set(with_study) - study == set(without)
     # without the grains' part, only the rods' study
     config = copy.deepcopy(TEST_CONFIG)
     del config["scene_study"]["grains"]
     rods_only = predicted_core_minutes(config, measured)
-    assert {k for k in rods_only if k.startswith("results/scene_study/")} == {
-        k for k in study if k.startswith("results/scene_study/rods/")
+    assert {k for k in rods_only if k.startswith("scene_study/")} == {
+        k for k in study if k.startswith("scene_study/rods/")
     }
 
 
@@ -174,7 +174,7 @@ def test_the_paper_claims_runs_are_priced_under_the_scene_study_s_folders():
     assert optimum["steps"] > 4 * edge["steps"]
     measured = {"beds": {"rods": [BED], "grains": [BED]}, "rates": {**RATES, "shear": 1e6}}
     minutes = predicted_core_minutes(config, measured)
-    assert all(f"results/scene_study/{run}" in minutes for run in runs["run"])
+    assert all(f"scene_study/{run}" in minutes for run in runs["run"])
 
 
 def test_every_predicted_run_is_named_by_the_catalogue_folder_of_its_rule():

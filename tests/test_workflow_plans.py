@@ -29,6 +29,7 @@ from tests.workflow_run import (
     ROD_RUNS,
     SCENE_STUDY_CONFIG,
     SNAKEMAKE,
+    plan,
     planned_jobs,
     snakemake,
 )
@@ -56,7 +57,11 @@ def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, dotted, value,
 
 
 def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
-    jobs = planned_jobs(tmp_path, PAPER_CONFIG)
+    jobs, outputs = plan(tmp_path, PAPER_CONFIG)
+    # its own results root: the default's beds (seed 4242 too) and runs are
+    # never its, so neither config resumes or discards the other's checkpoints
+    assert PAPER_CONFIG["results"] == "results/paper"
+    assert outputs and all(o.startswith("results/paper/") for o in outputs)
     seeds, speeds = 3, 3
     assert jobs["rainfall_bed"] == 1 + seeds
     # the 48 of Fig. 6 and the straight edge at their one V, on one rod bed
@@ -65,8 +70,10 @@ def test_paper_config_validates_and_plans_the_fig6_sweep(tmp_path):
     assert jobs["shear_flow"] == 60
 
 
-def test_grid_config_plans_the_fig6_grid_on_the_default_beds(tmp_path):
-    jobs = planned_jobs(tmp_path, GRID_CONFIG)
+def test_grid_config_plans_the_fig6_grid_in_a_results_root_of_its_own(tmp_path):
+    jobs, outputs = plan(tmp_path, GRID_CONFIG)
+    # the default's rows run at its blade top: its own root, not the default's folders
+    assert outputs and all(o.startswith("results/grid/") for o in outputs)
     rod_seeds, grain_seeds, speeds = 3, 3, 3
     assert jobs["rainfall_bed"] == rod_seeds + grain_seeds
     # the 48 of Fig. 6 and the straight edge on each of the default's rod beds
@@ -593,13 +600,15 @@ def test_each_dem_job_requests_the_walltime_the_cost_model_predicts_for_it(tmp_p
             output = re.search(r"output: (\S+?)(,|\n)", job)
             runtime = re.search(r"runtime=(\d+)", job)
             if output and runtime and rule in DEM_RULES:
-                found[str(Path(output.group(1)).parent)] = (rule, int(runtime.group(1)))
+                # the cost model names a run below the config's results root
+                run = Path(output.group(1)).parent.relative_to(config["results"])
+                found[str(run)] = (rule, int(runtime.group(1)))
         return found
 
     predicted = runtimes(config)
     assert len(predicted) == len(expected)  # every bed, spreading and shear run
-    assert any(folder.startswith("results/scene_study/rods/") for folder in predicted)
-    assert any(folder.startswith("results/scene_study/grains/") for folder in predicted)
+    assert any(folder.startswith("scene_study/rods/") for folder in predicted)
+    assert any(folder.startswith("scene_study/grains/") for folder in predicted)
     ranks = {
         "rainfall_bed": "ranks_bed",
         "scene_study_bed": "ranks_bed",

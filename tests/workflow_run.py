@@ -42,13 +42,22 @@ def snakemake(
     )
 
 
+def plan(
+    workdir: Path, config: dict, env: dict | None = None, targets: tuple[str, ...] = ()
+) -> tuple[dict[str, int], list[str]]:
+    """Job counts by rule, and every output, of a dry run (`env`: of another
+    environment) of `targets` (all)."""
+    proc = snakemake(workdir, config, "--dry-run", "--cores", "2", *targets, env=env)
+    assert proc.returncode == 0, proc.stderr + proc.stdout
+    outputs = re.findall(r"^\s+output: (.*)$", proc.stdout, re.M)
+    return job_counts(proc.stdout + proc.stderr), [o for line in outputs for o in line.split(", ")]
+
+
 def planned_jobs(
     workdir: Path, config: dict, env: dict | None = None, targets: tuple[str, ...] = ()
 ) -> dict[str, int]:
     """Job counts by rule of a dry run (`env`: of another environment) of `targets` (all)."""
-    proc = snakemake(workdir, config, "--dry-run", "--cores", "2", *targets, env=env)
-    assert proc.returncode == 0, proc.stderr + proc.stdout
-    return job_counts(proc.stdout + proc.stderr)
+    return plan(workdir, config, env, targets)[0]
 
 
 def job_counts(dry_run: str) -> dict[str, int]:

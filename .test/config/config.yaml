@@ -3,6 +3,9 @@
 # list replaces the list; a null removes a key the schema marks x-removable), so only what
 # differs is here. The tests load it with powderbed.fidelity.load_config.
 fidelity: quick             # every knob is also set below, for this tiny scene
+# the tests run it each in a work directory of its own (`--directory`), under
+# the default's root name: the plans and tables they check name results/...
+results: results
 contact:
   timestep_fraction: 0.05
 domain:

@@ -1,5 +1,6 @@
 """The run catalogue: the results folder of every rule that runs LAMMPS, as a
-pattern of the rule's wildcards, in one place.
+pattern of the rule's wildcards below the config's results root (its
+`results` key: `results` for the default config), in one place.
 
 The rules name their outputs by it (workflow/rules/*.smk) and the cost model
 names each run it predicts by it (`powderbed.cost`), so a DEM job's walltime
@@ -15,22 +16,33 @@ formatted from powderbed.spreaders.names (tested).
 from powderbed.spreaders.names import RUN_NAMES
 
 # where the spreading runs on a bed live: the main job keeps its beds apart
-# (results/beds), a study's runs are below their bed
-MAIN_SPREADING = "results/spreading/{mix}/seed{seed}"
-STUDY_BED = "results/scene_study/{mix}/L{length}/{scene}/seed{seed}"
-TRADEOFF_BED = "results/tradeoff/{setting}/seed{seed}"
+# (beds/), a study's runs are below their bed
+MAIN_SPREADING = "spreading/{mix}/seed{seed}"
+STUDY_BED = "scene_study/{mix}/L{length}/{scene}/seed{seed}"
+TRADEOFF_BED = "tradeoff/{setting}/seed{seed}"
 
 # every DEM rule's run folder
 FOLDERS = {
-    "rainfall_bed": "results/beds/{mix}/seed{seed}",
+    "rainfall_bed": "beds/{mix}/seed{seed}",
     "spread_blade": f"{MAIN_SPREADING}/{RUN_NAMES['blade']}",
     "spread_roller": f"{MAIN_SPREADING}/{RUN_NAMES['roller']}",
-    "shear_flow": "results/shear/phi~{phi}/rate~{rate}",
+    "shear_flow": "shear/phi~{phi}/rate~{rate}",
     "scene_study_bed": STUDY_BED,
     "scene_study_spread": f"{STUDY_BED}/{RUN_NAMES['blade']}",
     "scene_study_roll": f"{STUDY_BED}/{RUN_NAMES['roller']}",
     "tradeoff_bed": TRADEOFF_BED,
     "tradeoff_spread": f"{TRADEOFF_BED}/run",
+}
+
+# the folders at the top of a results root: a config's root below the
+# default's (results/NAME, powderbed.prepare.results_root) is named otherwise
+TOP_FOLDERS = {pattern.split("/", 1)[0] for pattern in FOLDERS.values()} | {
+    "benchmarks",
+    "figures",
+    "grains",
+    "logs",
+    "tables",
+    "templates",
 }
 
 # the spreading rule of each spreader kind, in the main job and in a study
@@ -41,13 +53,20 @@ SPREADING_RULES = {
 
 
 def folder(rule: str, **wildcards) -> str:
-    """The results folder of `rule`'s run with these wildcards (the numbers
-    given as the rules write them: floats, seeds as integers)."""
+    """The folder of `rule`'s run with these wildcards, below the results
+    root (the numbers given as the rules write them: floats, seeds as
+    integers)."""
     return FOLDERS[rule].format(**wildcards)
 
 
+def below_kind(rule: str) -> str:
+    """`rule`'s folder pattern below its kind's parent: how its logs and
+    benchmarks are named in the kind's folder of them."""
+    return relative(rule, FOLDERS[rule])
+
+
 def relative(rule: str, run_folder: str) -> str:
-    """`run_folder` below its kind's parent (results/beds/, results/spreading/,
-    results/scene_study/, ...): how the cost model's table names a run."""
+    """`run_folder` below its kind's parent (beds/, spreading/,
+    scene_study/, ...): how the cost model's table names a run."""
     parent = FOLDERS[rule].split("/{", 1)[0]
     return run_folder.removeprefix(f"{parent}/")

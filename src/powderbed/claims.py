@@ -23,7 +23,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy import stats
+
+# scipy loads scipy.stats at its first use (its submodules are lazy): the
+# Snakefile, and every job that reads this module's names, start ~1 s sooner
+import scipy
 
 from powderbed.analysis.sweep import (
     OBJECTIVES,
@@ -303,7 +306,7 @@ def _value_row(claim, table, objective, straight_edge, velocity, bound) -> dict:
 
 def _one_sample_p(values: pd.Series, value: float) -> float:
     x = values.dropna().to_numpy(float)
-    return float(stats.ttest_1samp(x, value).pvalue) if len(x) >= 2 else np.nan
+    return float(scipy.stats.ttest_1samp(x, value).pvalue) if len(x) >= 2 else np.nan
 
 
 def _beds(row: dict) -> int:

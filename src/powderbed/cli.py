@@ -183,7 +183,8 @@ def _checkpoints_command(args) -> int:
         if not held:
             print(f"no checkpoint of powderbed's under {args.results}")
         return 0
-    locked = snakemake_running(Path(args.results).resolve().parent)
+    # the lock of the project the results folder lies in (a config's root may be results/NAME)
+    locked = any(snakemake_running(p) for p in Path(args.results).resolve().parents)
     removed, kept = remove_checkpoints(held, [Path(r) for r in args.remove], locked)
     for h in removed:
         print(f"removed {h.folder} ({h.size / 1e6:.1f} MB)")

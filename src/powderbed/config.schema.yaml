@@ -13,7 +13,7 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 description: powderbed configuration
 type: object
 additionalProperties: false
-required: [fidelity, material, contact, rods, domain, bed, spreading, blade,
+required: [results, fidelity, material, contact, rods, domain, bed, spreading, blade,
            roller, sweep, analysis, run, active_window, shear, grains, grain_study]
 
 definitions:
@@ -33,6 +33,18 @@ definitions:
     items: {type: number}
 
 properties:
+  results:
+    description: >-
+      the folder every output of the config goes under, relative to the working
+      directory or absolute: `results` for config/config.yaml alone; with overlays
+      (`--configfile`), unless one sets it, `results/NAME`, NAME the overlays' file
+      names joined by `+` (results/paper for config/paper.yaml), so that two configs
+      never write, resume or discard one run's folder. An overlay whose runs are the
+      default's own sets `results: results` (config/scene_study.yaml). A root
+      results/NAME must not be one of the default's own folders (beds, spreading, ...)
+    x-unit: "-"
+    type: string
+    pattern: '^(?!.*(^|/)\.\.(/|$))[^\s]*[^/\s]$'
   fidelity:
     description: >-
       the level of `config/fidelity.yaml` that sets every knob the config does not set

@@ -3,6 +3,7 @@ Snakefile calls before any rule is read, and the tests call in-process."""
 
 from pathlib import Path
 
+from powderbed.catalogue import TOP_FOLDERS
 from powderbed.config import ConfigError, check_config, validate_schema
 from powderbed.fidelity import LEVELS_NAME, drop_unset, knob_value, resolve_fidelity
 
@@ -45,15 +46,43 @@ def refuse_renamed(config: dict) -> None:
         )
 
 
-def prepare_config(config: dict, levels_file: Path | str) -> dict:
+# the default config's results root; an overlay's own is below it
+RESULTS = "results"
+
+
+def results_root(config: dict, overlays: list[Path | str]) -> None:
+    """Give the config its results root (`results`), in place, unless it sets
+    one: `results` for the default config alone, `results/NAME` for one with
+    overlays, NAME their files' names (`--configfile config/paper.yaml`:
+    results/paper), so that two configs never write one run's folder, nor
+    resume or discard each other's checkpoints. An overlay whose runs are
+    the default's own (config/scene_study.yaml) says `results: results`.
+    A root below the default's must not be named as one of its folders."""
+    if "results" not in config:
+        names = "+".join(Path(p).stem for p in overlays)
+        config["results"] = f"{RESULTS}/{names}" if names else RESULTS
+    root = Path(str(config["results"]))
+    if root.parent == Path(RESULTS) and root.name in TOP_FOLDERS:
+        raise ConfigError(
+            f"results = {root}: the default config's results/{root.name} holds its own "
+            f"runs; name the config's results root otherwise (a `results` key), "
+            f"not one of {sorted(TOP_FOLDERS)}"
+        )
+
+
+def prepare_config(
+    config: dict, levels_file: Path | str, overlays: list[Path | str] = ()
+) -> dict:
     """Turn the merged raw config into the checked one, in place (and return
     it): drop the keys an overlay set to null (refusing a null on a key the
-    schema does not mark removable), refuse a renamed key (RENAMED), fill the
-    knobs of its fidelity level from `levels_file`, validate it against the
-    schema, then check what spans several keys
+    schema does not mark removable), refuse a renamed key (RENAMED), give it
+    its results root (`results_root`, from the `overlays` merged over the
+    default), fill the knobs of its fidelity level from `levels_file`,
+    validate it against the schema, then check what spans several keys
     (powderbed.config.check_config). Each failure names the key."""
     drop_unset(config)
     refuse_renamed(config)
+    results_root(config, overlays)
     resolve_fidelity(config, levels_file)
     validate_schema(config)
     check_config(config)
@@ -64,12 +93,13 @@ def load_config(*paths: Path | str, levels: Path | str | None = None) -> dict:
     """The config a run uses, from these files merged in order as Snakemake
     merges its config files (`snakemake.utils.update_config`: dicts key by
     key, anything else replaced), then prepared (`prepare_config`: an
-    overlay's nulls, the fidelity level of `levels`, by default the
-    fidelity.yaml beside the first file, the schema and the checks)."""
+    overlay's nulls, the results root of the files after the first, the
+    fidelity level of `levels`, by default the fidelity.yaml beside the first
+    file, the schema and the checks)."""
     import yaml
     from snakemake.utils import update_config
 
     config: dict = {}
     for path in paths:
         update_config(config, yaml.safe_load(Path(path).read_text()) or {})
-    return prepare_config(config, levels or Path(paths[0]).parent / LEVELS_NAME)
+    return prepare_config(config, levels or Path(paths[0]).parent / LEVELS_NAME, paths[1:])

@@ -106,7 +106,9 @@ def merged(record: Path, new: pd.DataFrame) -> pd.DataFrame:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--mix", choices=list(STUDY_KEYS), default="rods")
-    parser.add_argument("--results", type=Path, help="default results/scene_study/MIX")
+    parser.add_argument(
+        "--results", type=Path, help="default results/scene_study/MIX (the default config's root)"
+    )
     parser.add_argument(
         "--record", type=Path, help="default docs/scene_study/runs.csv (grains: grain_runs.csv)"
     )
@@ -126,7 +128,7 @@ def main() -> None:
     grains = args.mix == "grains"
     # the mix's folder of the study's beds (powderbed.catalogue)
     mix_folder = catalogue.STUDY_BED.split("/L{length}")[0].format(mix=args.mix)
-    args.results = args.results or Path(mix_folder)
+    args.results = args.results or Path("results") / mix_folder
     args.record = args.record or Path("docs/scene_study") / (
         "grain_runs.csv" if grains else "runs.csv"
     )

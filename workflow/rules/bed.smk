@@ -11,9 +11,9 @@ rule rainfall_bed:
         summary=f"{BED}/bed.json",
     log:
         lammps=f"{BED}/log.lammps",
-        rule="results/logs/rainfall_bed/{mix}_seed{seed}.log",
+        rule=results("logs/rainfall_bed/{mix}_seed{seed}.log"),
     benchmark:
-        "results/benchmarks/rainfall_bed/{mix}_seed{seed}.tsv"
+        results("benchmarks/rainfall_bed/{mix}_seed{seed}.tsv")
     # before other jobs: every spreading run waits on a bed, and Snakemake
     # otherwise picks the jobs with the larger inputs first (the runs)
     priority: 1
@@ -50,7 +50,7 @@ rule bed_snapshot:
             labels={"mix": "{mix}", "seed": "{seed}"},
         ),
     log:
-        "results/logs/bed_snapshot/{mix}_seed{seed}.log",
+        results("logs/bed_snapshot/{mix}_seed{seed}.log"),
     conda:
         "../envs/powderbed.yaml"
     params:

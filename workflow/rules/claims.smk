@@ -12,17 +12,17 @@ rule paper_claims_table:
         CLAIM_METRICS,
     output:
         claims=report(
-            "results/tables/paper_claims.csv",
+            results("tables/paper_claims.csv"),
             caption="../report/paper_claims.rst",
             category="Paper's claims",
         ),
         contrasts=report(
-            "results/tables/paper_claims_contrasts.csv",
+            results("tables/paper_claims_contrasts.csv"),
             caption="../report/paper_claims.rst",
             category="Paper's claims",
         ),
     log:
-        "results/logs/paper_claims.log",
+        results("logs/paper_claims.log"),
     conda:
         "../envs/powderbed.yaml"
     params:

@@ -34,6 +34,16 @@ from powderbed.grains.depth import DEPTH_SUFFIXES
 from powderbed.tradeoff import bed_of, run_of, setting_config
 from powderbed.tradeoff import settings as tradeoff_settings
 
+# every output of this config lies below its results root (`results`:
+# powderbed.prepare.results_root), so that two configs never share a run's
+# folder, nor resume or discard each other's checkpoints
+RESULTS = config["results"]
+
+
+def results(path):
+    """`path` (a pattern: wildcards stay) below the config's results root."""
+    return f"{RESULTS}/{path}"
+
 
 def as_float(value):
     """Canonical float, so 1 and 1.0 name the same run directory."""
@@ -112,12 +122,12 @@ wildcard_constraints:
 
 
 def rod_template_files(wildcards=None):
-    return expand("results/templates/rod_Ar{ar}.mol", ar=ROD_RATIOS)
+    return expand(results("templates/rod_Ar{ar}.mol"), ar=ROD_RATIOS)
 
 
 # the main job's beds, every run's folder from the run catalogue
-BED = catalogue.FOLDERS["rainfall_bed"]
-MAIN_SPREADING = catalogue.MAIN_SPREADING
+BED = results(catalogue.FOLDERS["rainfall_bed"])
+MAIN_SPREADING = results(catalogue.MAIN_SPREADING)
 
 GRAINS = list(config["grains"]["sizes"])
 ROD_SEEDS = config["bed"]["seeds"]
@@ -132,7 +142,7 @@ def bed_inputs(wildcards):
     if wildcards.mix == "rods":
         return {"templates": rod_template_files(), "stls": []}
     return {
-        "templates": expand("results/templates/grain_{grain}.mol", grain=GRAINS),
+        "templates": expand(results("templates/grain_{grain}.mol"), grain=GRAINS),
         "stls": [grain_stl_path(g) for g in GRAINS],
     }
 
@@ -164,7 +174,7 @@ def scene_of(key):
 def spreading_metrics():
     """Every run of the rod sweep and of the grain study."""
     rods = [
-        catalogue.folder("spread_blade", mix="rods", seed=seed, **row)
+        results(catalogue.folder("spread_blade", mix="rods", seed=seed, **row))
         for seed in ROD_SEEDS
         for row in BLADE_RUNS.dataframe.to_dict("records")
     ]
@@ -173,15 +183,19 @@ def spreading_metrics():
         for seed in GRAIN_SEEDS
         for velocity in GRAIN_VELOCITIES
         for run in (
-            catalogue.folder(
-                "spread_blade",
-                mix="grains",
-                seed=seed,
-                **GRAIN_BLADE,
-                velocity=velocity,
+            results(
+                catalogue.folder(
+                    "spread_blade",
+                    mix="grains",
+                    seed=seed,
+                    **GRAIN_BLADE,
+                    velocity=velocity,
+                )
             ),
-            catalogue.folder(
-                "spread_roller", mix="grains", seed=seed, velocity=velocity
+            results(
+                catalogue.folder(
+                    "spread_roller", mix="grains", seed=seed, velocity=velocity
+                )
             ),
         )
     ]
@@ -191,7 +205,9 @@ def spreading_metrics():
 def first_bed_blades(name):
     """The file `name` of each of the sweep's blade runs on the first rod bed."""
     return [
-        f"{catalogue.folder('spread_blade', mix='rods', seed=ROD_SEEDS[0], **row)}/{name}"
+        results(
+            f"{catalogue.folder('spread_blade', mix='rods', seed=ROD_SEEDS[0], **row)}/{name}"
+        )
         for row in BLADE_RUNS.dataframe.to_dict("records")
     ]
 
@@ -204,7 +220,7 @@ def live_run_folders():
     folders += [Path(BED.format(mix="rods", seed=s)) for s in ROD_SEEDS]
     folders += [Path(BED.format(mix="grains", seed=s)) for s in GRAIN_SEEDS]
     folders += [
-        Path(catalogue.folder("shear_flow", **row))
+        Path(results(catalogue.folder("shear_flow", **row)))
         for row in SHEAR_RUNS.dataframe.to_dict("records")
     ]
     if TRADEOFF:
@@ -330,7 +346,7 @@ def depth_settings(wildcards):
 def grain_stl_path(grain):
     """A user's STL takes the place of the reconstruction."""
     user = RESOURCES / "stl" / f"{grain}.stl"
-    return str(user) if user.exists() else f"results/grains/{grain}/grain.stl"
+    return str(user) if user.exists() else results(f"grains/{grain}/grain.stl")
 
 
 def grain_stl(wildcards):
@@ -339,8 +355,8 @@ def grain_stl(wildcards):
 
 # the speed-accuracy trade (workflow/rules/tradeoff.smk), for configs that define it
 TRADEOFF = config.get("tradeoff")
-TRADEOFF_RUN = catalogue.FOLDERS["tradeoff_bed"]
-TRADEOFF_SPREAD = catalogue.FOLDERS["tradeoff_spread"]
+TRADEOFF_RUN = results(catalogue.FOLDERS["tradeoff_bed"])
+TRADEOFF_SPREAD = results(catalogue.FOLDERS["tradeoff_spread"])
 TRADEOFF_SETTINGS = [s.name for s in tradeoff_settings(TRADEOFF)] if TRADEOFF else []
 
 
@@ -375,9 +391,9 @@ def tradeoff_spread(w):
 # the scene study (workflow/rules/scene_study.smk), for configs that define
 # it: the rod sweep's scripts on beds of each of `scene_study.lengths` and
 # `scene_study.scenes`, and the grain study's on its `grains` section's
-STUDY_BED = catalogue.FOLDERS["scene_study_bed"]
-STUDY_BLADE = catalogue.FOLDERS["scene_study_spread"]
-STUDY_ROLLER = catalogue.FOLDERS["scene_study_roll"]
+STUDY_BED = results(catalogue.FOLDERS["scene_study_bed"])
+STUDY_BLADE = results(catalogue.FOLDERS["scene_study_spread"])
+STUDY_ROLLER = results(catalogue.FOLDERS["scene_study_roll"])
 STUDY_MIXES = study_mixes(config)
 # each mix's blade runs on a bed of the study
 STUDY_BLADES = {mix: Paramspace(study_blade_runs(config, mix)) for mix in STUDY_MIXES}
@@ -402,7 +418,7 @@ if "paper_claims" in config:
         scene=CLAIMS["scene"],
     )
     CLAIM_RUNS = [
-        catalogue.folder("scene_study_spread", **CLAIM_SCENE, **run)
+        results(catalogue.folder("scene_study_spread", **CLAIM_SCENE, **run))
         for run in claim_runs(CLAIMS, straight_edge(config)).to_dict("records")
     ]
     CLAIM_METRICS = [f"{run}/metrics.json" for run in CLAIM_RUNS]
@@ -439,10 +455,10 @@ def scene_study_metrics(mix):
 def study_outputs(name):
     """The tables and figure of the study `name` (STUDY_TABLES)."""
     return [
-        f"results/tables/{name}.csv",
-        f"results/tables/{name}_vs_reference.csv",
-        f"results/tables/{name}_decision.csv",
-        f"results/figures/{name}.png",
+        results(f"tables/{name}.csv"),
+        results(f"tables/{name}_vs_reference.csv"),
+        results(f"tables/{name}_decision.csv"),
+        results(f"figures/{name}.png"),
     ]
 
 

@@ -2,12 +2,12 @@ rule fig03_profiles:
     """The head profiles of the sweep's blades (Eq. 6), one panel per (a_s, b_s)."""
     output:
         report(
-            "results/figures/fig03_profiles.png",
+            results("figures/fig03_profiles.png"),
             caption="../report/fig03.rst",
             category="Blade sweep",
         ),
     log:
-        "results/logs/fig03_profiles.log",
+        results("logs/fig03_profiles.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -25,15 +25,15 @@ rule blade_summary:
     intervals, and its objective's (analysis.objective) difference to the
     straight edge and to the best blade."""
     input:
-        "results/tables/spreading.parquet",
+        results("tables/spreading.parquet"),
     output:
         report(
-            "results/tables/blade_summary.csv",
+            results("tables/blade_summary.csv"),
             caption="../report/blade_summary.rst",
             category="Blade sweep",
         ),
     log:
-        "results/logs/blade_summary.log",
+        results("logs/blade_summary.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -47,12 +47,12 @@ rule readme_tables:
     """The README's result tables, as Markdown: the rod sweep's blades and the
     roller against the blade, so that the README copies a job's numbers."""
     input:
-        summary="results/tables/blade_summary.csv",
-        spreading="results/tables/spreading.parquet",
+        summary=results("tables/blade_summary.csv"),
+        spreading=results("tables/spreading.parquet"),
     output:
-        "results/tables/readme_tables.md",
+        results("tables/readme_tables.md"),
     log:
-        "results/logs/readme_tables.log",
+        results("logs/readme_tables.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -67,15 +67,15 @@ rule optimum:
     (analysis.objective), whether it is distinguishable from the runner-up,
     and the straight edge at its V."""
     input:
-        "results/tables/spreading.parquet",
+        results("tables/spreading.parquet"),
     output:
         report(
-            "results/tables/optimum.json",
+            results("tables/optimum.json"),
             caption="../report/optimum.rst",
             category="Blade sweep",
         ),
     log:
-        "results/logs/optimum.log",
+        results("logs/optimum.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -89,15 +89,15 @@ rule fig06_blade_sweep:
     """The objective over the sweep as the paper's Fig. 6: against b_s per
     n_s, and against n_s at the optimum; the straight-edge blade for reference."""
     input:
-        "results/tables/spreading.parquet",
+        results("tables/spreading.parquet"),
     output:
         report(
-            "results/figures/fig06_blade_sweep.png",
+            results("figures/fig06_blade_sweep.png"),
             caption="../report/fig06.rst",
             category="Blade sweep",
         ),
     log:
-        "results/logs/fig06_blade_sweep.log",
+        results("logs/fig06_blade_sweep.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -115,12 +115,12 @@ rule sweep_gallery:
         metrics=first_bed_blades("metrics.json"),
     output:
         report(
-            "results/figures/sweep_gallery.png",
+            results("figures/sweep_gallery.png"),
             caption="../report/gallery.rst",
             category="Blade sweep",
         ),
     log:
-        "results/logs/sweep_gallery.log",
+        results("logs/sweep_gallery.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -134,15 +134,15 @@ rule fig11_roller_vs_blade:
     """The objective, phi_s and epsilon against V, roller and optimised
     blade, realistic grains; error bars are the spread over the replicate seeds."""
     input:
-        "results/tables/spreading.parquet",
+        results("tables/spreading.parquet"),
     output:
         report(
-            "results/figures/fig11_roller_vs_blade.png",
+            results("figures/fig11_roller_vs_blade.png"),
             caption="../report/fig11.rst",
             category="Roller vs blade",
         ),
     log:
-        "results/logs/fig11_roller_vs_blade.log",
+        results("logs/fig11_roller_vs_blade.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -157,19 +157,19 @@ rule cost_model:
     main job and of config/scene_study.yaml's scene study, predicted from the
     throughput this run measured."""
     input:
-        spreading="results/tables/spreading.parquet",
-        flow_curves="results/tables/flow_curves.parquet",
+        spreading=results("tables/spreading.parquet"),
+        flow_curves=results("tables/flow_curves.parquet"),
         rod_bed=f"{BED.format(mix='rods', seed=ROD_SEEDS[0])}/bed.json",
         grain_beds=expand(f"{BED}/bed.json", mix="grains", seed=GRAIN_SEEDS),
     output:
         table=report(
-            "results/tables/cost_model.csv",
+            results("tables/cost_model.csv"),
             caption="../report/cost_model.rst",
             category="Tables",
         ),
-        throughputs="results/tables/throughputs.json",
+        throughputs=results("tables/throughputs.json"),
     log:
-        "results/logs/cost_model.log",
+        results("logs/cost_model.log"),
     conda:
         "../envs/powderbed.yaml"
     params:

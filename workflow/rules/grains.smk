@@ -5,9 +5,9 @@ rule grain_stl:
     input:
         grain_image,
     output:
-        "results/grains/{grain}/grain.stl",
+        results("grains/{grain}/grain.stl"),
     log:
-        "results/logs/grain_stl/{grain}.log",
+        results("logs/grain_stl/{grain}.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -25,12 +25,12 @@ rule grain_discretisation:
     input:
         grain_stl,
     output:
-        row="results/grains/{grain}/discretisation.json",
-        cells="results/grains/{grain}/cells.parquet",
+        row=results("grains/{grain}/discretisation.json"),
+        cells=results("grains/{grain}/cells.parquet"),
     log:
-        "results/logs/grain_discretisation/{grain}.log",
+        results("logs/grain_discretisation/{grain}.log"),
     benchmark:
-        "results/benchmarks/grain_discretisation/{grain}.tsv"
+        results("benchmarks/grain_discretisation/{grain}.tsv")
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -47,13 +47,13 @@ rule grain_msa:
     input:
         grain_stl,
     output:
-        molecule="results/templates/grain_{grain}.mol",
-        spheres="results/grains/{grain}/msa_spheres.parquet",
-        summary="results/grains/{grain}/msa.json",
+        molecule=results("templates/grain_{grain}.mol"),
+        spheres=results("grains/{grain}/msa_spheres.parquet"),
+        summary=results("grains/{grain}/msa.json"),
     log:
-        "results/logs/grain_msa/{grain}.log",
+        results("logs/grain_msa/{grain}.log"),
     benchmark:
-        "results/benchmarks/grain_msa/{grain}.tsv"
+        results("benchmarks/grain_msa/{grain}.tsv")
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -70,19 +70,19 @@ rule grain_msa:
 rule grain_tables:
     """Table 2 (discretisation errors) and the MSA sphere counts of every grain."""
     input:
-        rows=expand("results/grains/{grain}/discretisation.json", grain=GRAINS),
-        msa=expand("results/grains/{grain}/msa.json", grain=GRAINS),
+        rows=expand(results("grains/{grain}/discretisation.json"), grain=GRAINS),
+        msa=expand(results("grains/{grain}/msa.json"), grain=GRAINS),
     output:
-        table2="results/tables/table2_discretisation.parquet",
+        table2=results("tables/table2_discretisation.parquet"),
         table2_csv=report(
-            "results/tables/table2_discretisation.csv",
+            results("tables/table2_discretisation.csv"),
             caption="../report/grains.rst",
             category="Grains",
         ),
-        counts="results/tables/msa_sphere_counts.parquet",
-        counts_csv="results/tables/msa_sphere_counts.csv",
+        counts=results("tables/msa_sphere_counts.parquet"),
+        counts_csv=results("tables/msa_sphere_counts.csv"),
     log:
-        "results/logs/grain_tables.log",
+        results("logs/grain_tables.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -95,26 +95,26 @@ rule grain_figures:
     """Fig. 8 (cells of the first grain), Fig. 9 (its MSA at each reported
     S_F), Fig. 10 (every grain at the configured S_F)."""
     input:
-        cells=f"results/grains/{GRAINS[0]}/cells.parquet",
-        spheres=expand("results/grains/{grain}/msa_spheres.parquet", grain=GRAINS),
+        cells=results(f"grains/{GRAINS[0]}/cells.parquet"),
+        spheres=expand(results("grains/{grain}/msa_spheres.parquet"), grain=GRAINS),
     output:
         fig08=report(
-            "results/figures/fig08_discretisation.png",
+            results("figures/fig08_discretisation.png"),
             caption="../report/grains.rst",
             category="Grains",
         ),
         fig09=report(
-            "results/figures/fig09_smoothing.png",
+            results("figures/fig09_smoothing.png"),
             caption="../report/grains.rst",
             category="Grains",
         ),
         fig10=report(
-            "results/figures/fig10_grains.png",
+            results("figures/fig10_grains.png"),
             caption="../report/grains.rst",
             category="Grains",
         ),
     log:
-        "results/logs/grain_figures.log",
+        results("logs/grain_figures.log"),
     conda:
         "../envs/powderbed.yaml"
     params:

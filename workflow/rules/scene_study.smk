@@ -14,9 +14,9 @@ use rule rainfall_bed as scene_study_bed with:
         summary=f"{STUDY_BED}/bed.json",
     log:
         lammps=f"{STUDY_BED}/log.lammps",
-        rule="results/logs/scene_study_bed/{mix}/L{length}_{scene}_seed{seed}.log",
+        rule=results("logs/scene_study_bed/{mix}/L{length}_{scene}_seed{seed}.log"),
     benchmark:
-        "results/benchmarks/scene_study_bed/{mix}/L{length}_{scene}_seed{seed}.tsv"
+        results("benchmarks/scene_study_bed/{mix}/L{length}_{scene}_seed{seed}.tsv")
     resources:
         tasks=config["run"]["ranks_bed"],
         mpi=MPI_LAUNCHER,
@@ -41,9 +41,13 @@ use rule spread_blade as scene_study_spread with:
         summary=f"{STUDY_BLADE}/run.json",
     log:
         lammps=f"{STUDY_BLADE}/log.lammps",
-        rule=f"results/logs/scene_study_spread/{STUDY_BLADE.removeprefix('results/scene_study/')}.log",
+        rule=results(
+            f"logs/scene_study_spread/{catalogue.below_kind('scene_study_spread')}.log"
+        ),
     benchmark:
-        f"results/benchmarks/scene_study_spread/{STUDY_BLADE.removeprefix('results/scene_study/')}.tsv"
+        results(
+            f"benchmarks/scene_study_spread/{catalogue.below_kind('scene_study_spread')}.tsv"
+        )
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
@@ -69,9 +73,13 @@ use rule spread_roller as scene_study_roll with:
         summary=f"{STUDY_ROLLER}/run.json",
     log:
         lammps=f"{STUDY_ROLLER}/log.lammps",
-        rule=f"results/logs/scene_study_roll/{STUDY_ROLLER.removeprefix('results/scene_study/')}.log",
+        rule=results(
+            f"logs/scene_study_roll/{catalogue.below_kind('scene_study_roll')}.log"
+        ),
     benchmark:
-        f"results/benchmarks/scene_study_roll/{STUDY_ROLLER.removeprefix('results/scene_study/')}.tsv"
+        results(
+            f"benchmarks/scene_study_roll/{catalogue.below_kind('scene_study_roll')}.tsv"
+        )
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
@@ -94,7 +102,9 @@ use rule analyse_run as scene_study_analyse with:
     output:
         f"{STUDY_BED}/{{run}}/metrics.json",
     log:
-        f"results/logs/scene_study_analyse/{STUDY_BED.removeprefix('results/scene_study/')}/{{run}}.log",
+        results(
+            f"logs/scene_study_analyse/{catalogue.below_kind('scene_study_bed')}/{{run}}.log"
+        ),
     wildcard_constraints:
         run=r"(blade|roller)/.+",
     params:
@@ -120,33 +130,33 @@ rule scene_study_table:
         lambda w: scene_study_metrics(STUDY_TABLES[w.study]),
     output:
         csv=report(
-            "results/tables/{study}.csv",
+            results("tables/{study}.csv"),
             caption="../report/scene_study.rst",
             category="Scene study",
         ),
         reference=report(
-            "results/tables/{study}_vs_reference.csv",
+            results("tables/{study}_vs_reference.csv"),
             caption="../report/scene_study.rst",
             category="Scene study",
         ),
         decision=report(
-            "results/tables/{study}_decision.csv",
+            results("tables/{study}_decision.csv"),
             caption="../report/scene_study.rst",
             category="Scene study",
         ),
         same_pours=report(
-            "results/tables/{study}_same_pours.csv",
+            results("tables/{study}_same_pours.csv"),
             caption="../report/scene_study.rst",
             category="Scene study",
         ),
         speed=report(
-            "results/tables/{study}_speed.csv",
+            results("tables/{study}_speed.csv"),
             caption="../report/scene_study.rst",
             category="Scene study",
         ),
-        runs="results/tables/{study}_runs.parquet",
+        runs=results("tables/{study}_runs.parquet"),
     log:
-        "results/logs/{study}_table.log",
+        results("logs/{study}_table.log"),
     wildcard_constraints:
         study="|".join(STUDY_TABLES),
     conda:
@@ -164,15 +174,15 @@ rule scene_study_figure:
     """phi_s, the layer's solid height and the floor slip against the bed's
     length, per scene, spreader and V."""
     input:
-        "results/tables/{study}.csv",
+        results("tables/{study}.csv"),
     output:
         report(
-            "results/figures/{study}.png",
+            results("figures/{study}.png"),
             caption="../report/scene_study.rst",
             category="Scene study",
         ),
     log:
-        "results/logs/{study}_figure.log",
+        results("logs/{study}_figure.log"),
     wildcard_constraints:
         study="|".join(STUDY_TABLES),
     conda:

@@ -1,4 +1,4 @@
-SHEAR_RUN = catalogue.FOLDERS["shear_flow"]
+SHEAR_RUN = results(catalogue.FOLDERS["shear_flow"])
 
 
 rule shear_flow:
@@ -11,9 +11,9 @@ rule shear_flow:
         summary=f"{SHEAR_RUN}/run.json",
     log:
         lammps=f"{SHEAR_RUN}/log.lammps",
-        rule=f"results/logs/shear_flow/{SHEAR_RUN.removeprefix('results/shear/')}.log",
+        rule=results(f"logs/shear_flow/{catalogue.below_kind('shear_flow')}.log"),
     benchmark:
-        f"results/benchmarks/shear_flow/{SHEAR_RUN.removeprefix('results/shear/')}.tsv"
+        results(f"benchmarks/shear_flow/{catalogue.below_kind('shear_flow')}.tsv")
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_shear"]
@@ -47,7 +47,7 @@ rule shear_stress:
     output:
         f"{SHEAR_RUN}/stress.json",
     log:
-        f"results/logs/shear_stress/{SHEAR_RUN.removeprefix('results/shear/')}.log",
+        results(f"logs/shear_stress/{catalogue.below_kind('shear_flow')}.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -62,18 +62,18 @@ rule flow_curves:
     """Every shear-flow run in one table (Fig. 5's points)."""
     input:
         [
-            f"{catalogue.folder('shear_flow', **row)}/stress.json"
+            results(f"{catalogue.folder('shear_flow', **row)}/stress.json")
             for row in SHEAR_RUNS.dataframe.to_dict("records")
         ],
     output:
-        parquet="results/tables/flow_curves.parquet",
+        parquet=results("tables/flow_curves.parquet"),
         csv=report(
-            "results/tables/flow_curves.csv",
+            results("tables/flow_curves.csv"),
             caption="../report/tables.rst",
             category="Jamming study",
         ),
     log:
-        "results/logs/flow_curves.log",
+        results("logs/flow_curves.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -85,15 +85,15 @@ rule flow_curves:
 rule phi_c:
     """The critical volume fraction from the flow curves, with its bracket."""
     input:
-        "results/tables/flow_curves.parquet",
+        results("tables/flow_curves.parquet"),
     output:
         report(
-            "results/tables/phi_c.json",
+            results("tables/phi_c.json"),
             caption="../report/phi_c.rst",
             category="Jamming study",
         ),
     log:
-        "results/logs/phi_c.log",
+        results("logs/phi_c.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -105,16 +105,16 @@ rule phi_c:
 rule fig05_flow_curves:
     """P* against gamma-dot*, log-log, one curve per phi, phi_c marked."""
     input:
-        curves="results/tables/flow_curves.parquet",
-        phi_c="results/tables/phi_c.json",
+        curves=results("tables/flow_curves.parquet"),
+        phi_c=results("tables/phi_c.json"),
     output:
         report(
-            "results/figures/fig05_flow_curves.png",
+            results("figures/fig05_flow_curves.png"),
             caption="../report/fig05.rst",
             category="Jamming study",
         ),
     log:
-        "results/logs/fig05_flow_curves.log",
+        results("logs/fig05_flow_curves.log"),
     conda:
         "../envs/powderbed.yaml"
     params:

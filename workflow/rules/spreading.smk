@@ -1,5 +1,5 @@
-BLADE_RUN = catalogue.FOLDERS["spread_blade"]
-ROLLER_RUN = catalogue.FOLDERS["spread_roller"]
+BLADE_RUN = results(catalogue.FOLDERS["spread_blade"])
+ROLLER_RUN = results(catalogue.FOLDERS["spread_roller"])
 
 
 rule spread_blade:
@@ -15,9 +15,9 @@ rule spread_blade:
         summary=f"{BLADE_RUN}/run.json",
     log:
         lammps=f"{BLADE_RUN}/log.lammps",
-        rule=f"results/logs/spread_blade/{BLADE_RUN.removeprefix('results/spreading/')}.log",
+        rule=results(f"logs/spread_blade/{catalogue.below_kind('spread_blade')}.log"),
     benchmark:
-        f"results/benchmarks/spread_blade/{BLADE_RUN.removeprefix('results/spreading/')}.tsv"
+        results(f"benchmarks/spread_blade/{catalogue.below_kind('spread_blade')}.tsv")
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
@@ -54,9 +54,9 @@ rule spread_roller:
         summary=f"{ROLLER_RUN}/run.json",
     log:
         lammps=f"{ROLLER_RUN}/log.lammps",
-        rule=f"results/logs/spread_roller/{ROLLER_RUN.removeprefix('results/spreading/')}.log",
+        rule=results(f"logs/spread_roller/{catalogue.below_kind('spread_roller')}.log"),
     benchmark:
-        f"results/benchmarks/spread_roller/{ROLLER_RUN.removeprefix('results/spreading/')}.tsv"
+        results(f"benchmarks/spread_roller/{catalogue.below_kind('spread_roller')}.tsv")
     conda:
         "../envs/powderbed.yaml"
     threads: config["run"]["ranks_spreading"]
@@ -88,7 +88,7 @@ rule analyse_run:
     output:
         f"{MAIN_SPREADING}/{{run}}/metrics.json",
     log:
-        "results/logs/analyse_run/{mix}/seed{seed}/{run}.log",
+        results("logs/analyse_run/{mix}/seed{seed}/{run}.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -116,7 +116,7 @@ rule snapshot:
             labels={"seed": "{seed}", "run": "{run}"},
         ),
     log:
-        "results/logs/snapshot/{mix}/seed{seed}/{run}.log",
+        results("logs/snapshot/{mix}/seed{seed}/{run}.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -141,7 +141,7 @@ rule heap_strip:
             labels={"seed": "{seed}", "run": "{run}"},
         ),
     log:
-        "results/logs/heap_strip/{mix}/seed{seed}/{run}.log",
+        results("logs/heap_strip/{mix}/seed{seed}/{run}.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -156,14 +156,14 @@ rule spreading_table:
     input:
         spreading_metrics(),
     output:
-        parquet="results/tables/spreading.parquet",
+        parquet=results("tables/spreading.parquet"),
         csv=report(
-            "results/tables/spreading.csv",
+            results("tables/spreading.csv"),
             caption="../report/tables.rst",
             category="Tables",
         ),
     log:
-        "results/logs/spreading_table.log",
+        results("logs/spreading_table.log"),
     conda:
         "../envs/powderbed.yaml"
     params:

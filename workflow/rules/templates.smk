@@ -2,9 +2,9 @@ rule rod_template:
     """Molecule file of one rod: overlapping spheres with the union's true mass
     properties in the header."""
     output:
-        "results/templates/rod_Ar{ar}.mol",
+        results("templates/rod_Ar{ar}.mol"),
     log:
-        "results/logs/rod_template/Ar{ar}.log",
+        results("logs/rod_template/Ar{ar}.log"),
     conda:
         "../envs/powderbed.yaml"
     params:

@@ -12,9 +12,9 @@ use rule rainfall_bed as tradeoff_bed with:
         summary=f"{TRADEOFF_RUN}/bed.json",
     log:
         lammps=f"{TRADEOFF_RUN}/log.lammps",
-        rule="results/logs/tradeoff_bed/{setting}_seed{seed}.log",
+        rule=results("logs/tradeoff_bed/{setting}_seed{seed}.log"),
     benchmark:
-        "results/benchmarks/tradeoff_bed/{setting}_seed{seed}.tsv"
+        results("benchmarks/tradeoff_bed/{setting}_seed{seed}.tsv")
     threads: config["run"]["ranks_spreading"]
     resources:
         tasks=config["run"]["ranks_spreading"],
@@ -36,9 +36,9 @@ use rule spread_blade as tradeoff_spread with:
         summary=f"{TRADEOFF_SPREAD}/run.json",
     log:
         lammps=f"{TRADEOFF_SPREAD}/log.lammps",
-        rule="results/logs/tradeoff_spread/{setting}_seed{seed}.log",
+        rule=results("logs/tradeoff_spread/{setting}_seed{seed}.log"),
     benchmark:
-        "results/benchmarks/tradeoff_spread/{setting}_seed{seed}.tsv"
+        results("benchmarks/tradeoff_spread/{setting}_seed{seed}.tsv")
     resources:
         tasks=config["run"]["ranks_spreading"],
         mpi=MPI_LAUNCHER,
@@ -61,7 +61,7 @@ use rule analyse_run as tradeoff_analyse with:
     output:
         f"{TRADEOFF_RUN}/metrics.json",
     log:
-        "results/logs/tradeoff_analyse/{setting}_seed{seed}.log",
+        results("logs/tradeoff_analyse/{setting}_seed{seed}.log"),
     params:
         analysis=tradeoff_scene("analysis"),
         labels=lambda w: {"setting": w.setting, "seed": int(w.seed)},
@@ -73,9 +73,9 @@ rule tradeoff_msa:
     input:
         grain_stl_path(GRAINS[0]),
     output:
-        "results/tradeoff/msa.json",
+        results("tradeoff/msa.json"),
     log:
-        "results/logs/tradeoff_msa.log",
+        results("logs/tradeoff_msa.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -101,16 +101,16 @@ rule tradeoff_table:
             setting=sorted({bed_of(TRADEOFF, s) for s in TRADEOFF_SETTINGS}),
             seed=TRADEOFF["seeds"],
         ),
-        msa="results/tradeoff/msa.json",
+        msa=results("tradeoff/msa.json"),
     output:
-        parquet="results/tables/tradeoff.parquet",
+        parquet=results("tables/tradeoff.parquet"),
         csv=report(
-            "results/tables/tradeoff.csv",
+            results("tables/tradeoff.csv"),
             caption="../report/tradeoff.rst",
             category="Speed and accuracy",
         ),
     log:
-        "results/logs/tradeoff_table.log",
+        results("logs/tradeoff_table.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -123,15 +123,15 @@ rule tradeoff_table:
 rule tradeoff_figure:
     """Accuracy against cost, one curve per knob."""
     input:
-        "results/tables/tradeoff.parquet",
+        results("tables/tradeoff.parquet"),
     output:
         report(
-            "results/figures/tradeoff.png",
+            results("figures/tradeoff.png"),
             caption="../report/tradeoff.rst",
             category="Speed and accuracy",
         ),
     log:
-        "results/logs/tradeoff_figure.log",
+        results("logs/tradeoff_figure.log"),
     conda:
         "../envs/powderbed.yaml"
     params:
@@ -143,5 +143,5 @@ rule tradeoff_figure:
 rule tradeoff:
     """The speed-accuracy trade of every fidelity knob (not part of `all`)."""
     input:
-        "results/tables/tradeoff.parquet",
-        "results/figures/tradeoff.png",
+        results("tables/tradeoff.parquet"),
+        results("figures/tradeoff.png"),

@@ -32,7 +32,10 @@ from contextlib import contextmanager
 
 import numpy as np
 import pandas as pd
-from scipy import stats
+
+# scipy loads scipy.stats at its first use (its submodules are lazy): the
+# Snakefile, and every job that reads this module's names, start ~1 s sooner
+import scipy
 
 # phi_s of a straight-edge blade for this rod mix in the paper: the
 # number-weighted mean of the mono-sized beds of its ref. [1] (Section 3.2)
@@ -95,11 +98,11 @@ def mean_interval(values) -> dict:
     mean = float(x.mean()) if n else math.nan
     if n < 2:
         return {"mean": mean, "se": math.nan, "n": n, "ci95": math.nan}
-    se = float(stats.sem(x))
+    se = float(scipy.stats.sem(x))
     if se == 0:  # identical values: scipy's t is undefined, the interval is the value
         return {"mean": mean, "se": 0.0, "n": n, "ci95": 0.0}
     with _near_ties():
-        low, high = stats.ttest_1samp(x, mean).confidence_interval(CONFIDENCE)
+        low, high = scipy.stats.ttest_1samp(x, mean).confidence_interval(CONFIDENCE)
     return {"mean": mean, "se": se, "n": n, "ci95": float(high - low) / 2}
 
 
@@ -150,7 +153,7 @@ def beds_needed(sd: float, half_width: float = TARGET_HALF_WIDTH, most: int = 10
     if not np.isfinite(sd):
         return math.nan
     for n in range(2, most + 1):
-        if stats.t.ppf(QUANTILE, n - 1) * sd / math.sqrt(n) <= half_width:
+        if scipy.stats.t.ppf(QUANTILE, n - 1) * sd / math.sqrt(n) <= half_width:
             return float(n)
     return math.nan
 
@@ -170,7 +173,7 @@ def beds_to_bound(
     for n in range(2, most + 1):
         # Welch's degrees of freedom with n beds a side
         dof = (va + vb) ** 2 * (n - 1) / (va**2 + vb**2) if va + vb > 0 else 2.0 * (n - 1)
-        if abs(difference) + stats.t.ppf(QUANTILE, dof) * math.sqrt((va + vb) / n) <= bound:
+        if abs(difference) + scipy.stats.t.ppf(QUANTILE, dof) * math.sqrt((va + vb) / n) <= bound:
             return float(n)
     return math.nan
 
@@ -193,7 +196,7 @@ def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
         tied = sd == 0
         if not tied:
             with _near_ties():
-                result = stats.ttest_rel(a[shared], b[shared])
+                result = scipy.stats.ttest_rel(a[shared], b[shared])
     else:
         mean = float(a.mean() - b.mean()) if len(a) and len(b) else math.nan
         n, pairing, pairs = min(len(a), len(b)), "unpaired (Welch)", 0
@@ -201,12 +204,12 @@ def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
             tied = a.std(ddof=1) == 0 and b.std(ddof=1) == 0
             if not tied:
                 with _near_ties():
-                    result = stats.ttest_ind(a, b, equal_var=False)
+                    result = scipy.stats.ttest_ind(a, b, equal_var=False)
     lo = hi = se = dof = p = math.nan
     if result is not None:
         lo, hi = (float(v) for v in result.confidence_interval(CONFIDENCE))
         dof, p = float(result.df), float(result.pvalue)
-        se = (hi - lo) / 2 / float(stats.t.ppf(QUANTILE, dof))
+        se = (hi - lo) / 2 / float(scipy.stats.t.ppf(QUANTILE, dof))
     elif tied:
         # every bed gives the same: scipy's t is undefined (it warns of
         # catastrophic cancellation), the interval is the difference itself
@@ -254,7 +257,7 @@ def simultaneous_interval(d: dict, family: int) -> tuple[float, float]:
     `family` - 1 of its family (Bonferroni: each at 1 - 0.05 / family)."""
     if not np.isfinite(d["se"]):
         return math.nan, math.nan
-    half = float(stats.t.ppf(1 - (1 - CONFIDENCE) / (2 * family), d["dof"]) * d["se"])
+    half = float(scipy.stats.t.ppf(1 - (1 - CONFIDENCE) / (2 * family), d["dof"]) * d["se"])
     return d["difference"] - half, d["difference"] + half
 
 
@@ -264,7 +267,7 @@ def upper_sd(sd: float, n: int) -> float:
     truth, so the beds a result needs are counted from this bound."""
     if not np.isfinite(sd) or n < 2:
         return math.nan
-    return float(sd * math.sqrt((n - 1) / stats.chi2.ppf(1 - CONFIDENCE, n - 1)))
+    return float(sd * math.sqrt((n - 1) / scipy.stats.chi2.ppf(1 - CONFIDENCE, n - 1)))
 
 
 def distinguishable(d: dict) -> bool:
