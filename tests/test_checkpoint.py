@@ -38,7 +38,8 @@ from tests.conftest import (
 )
 from tests.workflow_run import SNAKEMAKE, snakemake
 
-# twice the test config's blade speed: a ~48,000-step run on the small rod bed
+# a ~48,000-step run on the small rod bed (the test config's blade and
+# speed, held here: SPREAD_EVERY splits this run)
 ROW = {**TEST_CONFIG["sweep"][-1], "velocity": 0.5}
 # three segments of it, then one of the test config's settle after the pass
 SPREAD_EVERY = 17_500
@@ -400,13 +401,12 @@ def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_pa
 # (a 2-4 segment run each: each segment is a LAMMPS start), the blade's with frames
 RESUME_EVERY = 30_000
 BED_RUN = f"results/beds/rods/seed{TEST_CONFIG['bed']['seeds'][0]}"
+SPREAD_RUN = BED_RUN.replace("beds", "spreading")
+V = float(TEST_CONFIG["sweep"][-1]["velocity"])
 LONG_RUNS = {
     "rainfall_bed": (BED_RUN, "bed.json"),
-    "spread_blade": (
-        BED_RUN.replace("beds", "spreading") + "/blade/n_s~5.0/a_s~4.0/b_s~4.0/velocity~0.25",
-        "run.json",
-    ),
-    "spread_roller": (BED_RUN.replace("beds", "spreading") + "/roller/velocity~0.25", "run.json"),
+    "spread_blade": (f"{SPREAD_RUN}/blade/n_s~5.0/a_s~4.0/b_s~4.0/velocity~{V}", "run.json"),
+    "spread_roller": (f"{SPREAD_RUN}/roller/velocity~{V}", "run.json"),
     "shear_flow": ("results/shear/phi~0.62/rate~2000.0", "run.json"),
 }
 RESUME_CONFIG = {

@@ -149,10 +149,10 @@ def test_a_removed_key_is_refused_saying_why():
 def test_an_active_window_margin_short_of_a_spreader_s_travel_between_regroups_is_refused():
     window = edit(TEST_CONFIG, "active_window.enabled", True)
     assert prepare_config(window, LEVELS)["active_window"]["enabled"]
-    # the test grain study's fastest spreader, 0.4 m/s, crosses 2 D in 5e-4 s
-    with pytest.raises(Exception, match=r"active_window.margin = 1.9 D is less than .* \(2 D\)"):
-        prepare_config(edit(window, "active_window.margin", 1.9), LEVELS)
-    assert prepare_config(edit(window, "active_window.margin", 2.0), LEVELS)
+    # the test sweep's fastest spreader, 0.5 m/s, crosses 2.5 D in 5e-4 s
+    with pytest.raises(Exception, match=r"active_window.margin = 2.4 D is less than .* \(2.5 D\)"):
+        prepare_config(edit(window, "active_window.margin", 2.4), LEVELS)
+    assert prepare_config(edit(window, "active_window.margin", 2.5), LEVELS)
 
 
 def test_a_repeated_sweep_row_is_refused_naming_both_rows():

@@ -5,7 +5,8 @@ Summing forces in another order changes the last digits, and the flow
 amplifies them: on the test scene the largest difference of a body's
 position between 1 and 2 ranks grows from 5e-14 D at 100 steps and 7e-11 D
 at 1000 to 4e-5 D at 3000 and 0.04 D at 10,000 (an e-fold every ~150 steps;
-measured on the rod bed of seed 11, blade at 0.25 m/s, dt 1e-7 s). So the
+measured on the rod bed of seed 11, blade at 0.25 m/s, dt 1e-7 s; the test
+runs the test config's 0.5 m/s). So the
 two runs are compared body by body over a horizon that round-off cannot yet
 have spread, and over the whole run only by what no realisation changes.
 That 2 ranks give the same phi_s distribution as 1 is an ensemble statement:

@@ -278,7 +278,7 @@ def test_a_bed_missing_without_a_reason_is_named_all_the_same():
 def test_the_straight_edge_runs_at_every_sweep_velocity():
     config = {
         **TEST_CONFIG,
-        "sweep": [*TEST_CONFIG["sweep"], {**TEST_CONFIG["sweep"][0], "velocity": 0.5}],
+        "sweep": [*TEST_CONFIG["sweep"], {**TEST_CONFIG["sweep"][0], "velocity": 0.25}],
     }
     runs = blade_runs(config)
     edges = runs[np.isinf(runs["n_s"])]

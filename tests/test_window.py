@@ -232,7 +232,7 @@ def test_a_window_where_nothing_rests_repeats_the_run_without_it_digit_for_digit
     from powderbed.dem.summaries import BedSummary
     from powderbed.spreaders.blade import blade_run
 
-    row = {**TEST_CONFIG["sweep"][-1], "velocity": 0.25}
+    row = TEST_CONFIG["sweep"][-1]
     window = window_section(rest_speed=1e-12)
     bed = BedSummary.read(rod_bed / "bed.json")
     dt = TEST_CONFIG["contact"]["timestep_fraction"] * bed.collision_time

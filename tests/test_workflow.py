@@ -246,7 +246,7 @@ def test_nothing_to_do_after_a_finished_run(finished):
 
 def test_new_n_s_adds_one_run_and_keeps_the_bed(finished):
     config = copy.deepcopy(TEST_CONFIG)
-    config["sweep"].append({"n_s": 3.0, "a_s": 4.0, "b_s": 4.0, "velocity": 0.25})
+    config["sweep"].append({**config["sweep"][-1], "n_s": 3.0})
     assert planned_jobs(finished, config) == {
         "all": 1,
         "spread_blade": len(ROD_SEEDS),

@@ -29,6 +29,7 @@ from tests.workflow_run import (
     ROD_RUNS,
     SCENE_STUDY_CONFIG,
     SNAKEMAKE,
+    job_counts,
     plan,
     planned_jobs,
     snakemake,
@@ -38,6 +39,13 @@ pytestmark = pytest.mark.slow  # every test runs Snakemake
 
 # the measure the workflow's summaries rank by
 OBJECTIVE = TEST_CONFIG["analysis"]["objective"]
+
+
+@pytest.fixture(scope="module")
+def test_config_jobs(tmp_path_factory) -> dict[str, int]:
+    """The job counts of the test config's plan of `all`, shared by the tests
+    that read it (a dry run is a Snakemake start of seconds)."""
+    return planned_jobs(tmp_path_factory.mktemp("plan"), TEST_CONFIG)
 
 
 @pytest.mark.parametrize(
@@ -107,15 +115,6 @@ def test_the_paper_claims_plan_their_ten_spreaders_on_the_study_s_beds_on_slurm_
     default = load_config(ROOT / "config/config.yaml")
     claims = default["paper_claims"]
     assert claims["claims"] == ["1", "2", "3", "5a", "5b", "5c"]
-    jobs = planned_jobs(tmp_path, default, targets=("paper_claims",))
-    # claims 1-3's nine blades on their two further beds
-    runs = 10 * len(claims["seeds"]) + 9 * 2
-    assert len(claim_runs(claims, straight_edge(default))) == runs
-    assert jobs["scene_study_bed"] == len(claim_seeds(claims))
-    assert jobs["scene_study_spread"] == jobs["scene_study_analyse"] == runs
-    assert jobs["paper_claims_table"] == 1
-    assert not {"rainfall_bed", "spread_blade", "shear_flow"} & set(jobs)
-    assert "paper_claims" not in planned_jobs(tmp_path, default)
     proc = snakemake(
         tmp_path,
         default,
@@ -125,6 +124,15 @@ def test_the_paper_claims_plan_their_ten_spreaders_on_the_study_s_beds_on_slurm_
         "paper_claims",
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
+    jobs = job_counts(proc.stdout + proc.stderr)
+    # claims 1-3's nine blades on their two further beds
+    runs = 10 * len(claims["seeds"]) + 9 * 2
+    assert len(claim_runs(claims, straight_edge(default))) == runs
+    assert jobs["scene_study_bed"] == len(claim_seeds(claims))
+    assert jobs["scene_study_spread"] == jobs["scene_study_analyse"] == runs
+    assert jobs["paper_claims_table"] == 1
+    assert not {"rainfall_bed", "spread_blade", "shear_flow"} & set(jobs)
+    assert "paper_claims" not in planned_jobs(tmp_path, default)
     spreads = [j for j in proc.stdout.split("\nrule ")[1:] if j.startswith("scene_study_spread:")]
     assert len(spreads) == runs
     assert all("L24.0/rough/seed10" in j and "mpi=srun" in j and "tasks=" in j for j in spreads)
@@ -260,7 +268,7 @@ def test_fig06_and_the_optimum_come_from_the_table_alone(tmp_path):
     assert (tmp_path / targets[0]).stat().st_size > 20_000
 
 
-def test_the_scene_study_plans_every_blade_on_every_length_and_scene(tmp_path):
+def test_the_scene_study_plans_every_blade_on_every_length_and_scene(tmp_path, test_config_jobs):
     study = TEST_CONFIG["scene_study"]
     # the dam spreads the smooth floor's beds: two pours a length and seed
     assert list(study["scenes"]) == ["smooth", "rough", "dam"]
@@ -271,7 +279,7 @@ def test_the_scene_study_plans_every_blade_on_every_length_and_scene(tmp_path):
     assert jobs["scene_study_bed"] == beds and jobs["scene_study_spread"] == runs
     assert jobs["scene_study_analyse"] == runs and jobs["scene_study_table"] == 1
     assert not {"rainfall_bed", "spread_blade", "shear_flow"} & set(jobs)
-    assert not any(rule.startswith("scene_study") for rule in planned_jobs(tmp_path, TEST_CONFIG))
+    assert not any(rule.startswith("scene_study") for rule in test_config_jobs)
 
 
 def test_the_grain_scene_study_plans_the_paper_s_blade_and_the_roller_on_every_grain_bed(tmp_path):
@@ -632,13 +640,13 @@ DEM_RULES = (
 )
 
 
-def test_frames_are_asked_for_by_the_config_and_off_by_default(tmp_path):
+def test_frames_are_asked_for_by_the_config_and_off_by_default(tmp_path, test_config_jobs):
     """`run.snapshots` > 0 adds a strip per spreading run of the sweep and the
     grain study; 0 (the default) plans none, so the main job does not change."""
     runs = ROD_RUNS + 2 * len(TEST_CONFIG["grain_study"]["seeds"]) * len(
         TEST_CONFIG["grain_study"]["velocities"]
     )
-    assert "heap_strip" not in planned_jobs(tmp_path, TEST_CONFIG)
+    assert "heap_strip" not in test_config_jobs
     assert planned_jobs(tmp_path, edit(TEST_CONFIG, "run.snapshots", 3))["heap_strip"] == runs
 
 

@@ -28,9 +28,9 @@ blade:
 roller:
   radius: 5.0
   angular_velocity: 100.0
-sweep:
-  - {n_s: 2.0, a_s: 4.0, b_s: 4.0, velocity: 0.25}
-  - {n_s: 5.0, a_s: 4.0, b_s: 4.0, velocity: 0.25}
+sweep:                      # at 0.5 m/s: half the steps of 0.25 for every rod run of the suite
+  - {n_s: 2.0, a_s: 4.0, b_s: 4.0, velocity: 0.5}
+  - {n_s: 5.0, a_s: 4.0, b_s: 4.0, velocity: 0.5}
 analysis:
   box:
     y: [2.0, 8.0]

@@ -111,7 +111,7 @@ def set_knob(config: dict, dotted: str, value) -> None:
 
 def fidelity_levels(path: Path | str) -> dict:
     """The levels of a levels file, each checked to name knobs only."""
-    levels = yaml.safe_load(Path(path).read_text())
+    levels = yaml.load(Path(path).read_text(), Loader=yaml.CSafeLoader)
     for name, knobs in levels.items():
         unknown = sorted(set(knobs) - set(KNOB_RANGES))
         if unknown:

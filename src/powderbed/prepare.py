@@ -101,5 +101,5 @@ def load_config(*paths: Path | str, levels: Path | str | None = None) -> dict:
 
     config: dict = {}
     for path in paths:
-        update_config(config, yaml.safe_load(Path(path).read_text()) or {})
+        update_config(config, yaml.load(Path(path).read_text(), Loader=yaml.CSafeLoader) or {})
     return prepare_config(config, levels or Path(paths[0]).parent / LEVELS_NAME, paths[1:])

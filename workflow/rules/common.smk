@@ -294,17 +294,22 @@ RESOURCES = Path(workflow.main_snakefile).parent / "resources"
 # default, and the target it predicts of each: the paper's scale and the
 # paper's Fig. 6 grid on the default scene (the main job), and the scene
 # study at its full extent (their values are params: an edit of any re-runs
-# the prediction)
+# the prediction; loaded only when the cost model is planned: a plan of
+# another target skips their checks)
 PREDICTED_TARGETS = {"paper": "all", "grid": "all", "scene_study": "scene_study"}
-PREDICTED_CONFIGS = {
-    name: load_config(
-        *(
-            Path(workflow.main_snakefile).parent / f"config/{f}.yaml"
-            for f in ("config", name)
+
+
+@functools.cache
+def predicted_configs():
+    return {
+        name: load_config(
+            *(
+                Path(workflow.main_snakefile).parent / f"config/{f}.yaml"
+                for f in ("config", name)
+            )
         )
-    )
-    for name in PREDICTED_TARGETS
-}
+        for name in PREDICTED_TARGETS
+    }
 
 
 def depth_map(grain):

@@ -174,7 +174,7 @@ rule cost_model:
         "../envs/powderbed.yaml"
     params:
         code=code("cost_model"),
-        configs=PREDICTED_CONFIGS,
+        configs=lambda wildcards: predicted_configs(),
         targets=PREDICTED_TARGETS,
     script:
         "../scripts/cost_model.py"
