@@ -152,10 +152,15 @@ def beds_needed(sd: float, half_width: float = TARGET_HALF_WIDTH, most: int = 10
     NaN when `sd` is unknown or more than `most` would be needed."""
     if not np.isfinite(sd):
         return math.nan
-    for n in range(2, most + 1):
-        if scipy.stats.t.ppf(QUANTILE, n - 1) * sd / math.sqrt(n) <= half_width:
-            return float(n)
-    return math.nan
+    n = np.arange(2, most + 1)
+    return _fewest(n, scipy.stats.t.ppf(QUANTILE, n - 1) * sd / np.sqrt(n) <= half_width)
+
+
+def _fewest(n: np.ndarray, enough: np.ndarray) -> float:
+    """The first of the counts `n` that is `enough`, NaN if none is (the
+    counts are tried at once: one t quantile call for all of them, not one
+    each, which made the optimum's rule seconds long)."""
+    return float(n[enough][0]) if enough.any() else math.nan
 
 
 def beds_to_bound(
@@ -170,12 +175,11 @@ def beds_to_bound(
     if not (np.isfinite(sd_a) and np.isfinite(sd_b) and abs(difference) < bound):
         return math.nan
     va, vb = sd_a**2, sd_b**2
-    for n in range(2, most + 1):
-        # Welch's degrees of freedom with n beds a side
-        dof = (va + vb) ** 2 * (n - 1) / (va**2 + vb**2) if va + vb > 0 else 2.0 * (n - 1)
-        if abs(difference) + scipy.stats.t.ppf(QUANTILE, dof) * math.sqrt((va + vb) / n) <= bound:
-            return float(n)
-    return math.nan
+    n = np.arange(2, most + 1)
+    # Welch's degrees of freedom with n beds a side
+    dof = (va + vb) ** 2 * (n - 1) / (va**2 + vb**2) if va + vb > 0 else 2.0 * (n - 1)
+    reach = abs(difference) + scipy.stats.t.ppf(QUANTILE, dof) * np.sqrt((va + vb) / n)
+    return _fewest(n, reach <= bound)
 
 
 def difference(a: pd.Series, b: pd.Series, paired: bool = True) -> dict:
