@@ -20,6 +20,7 @@ run (`layer_shares`); what the window freezes in practice is below that
 (benchmarks/bench_active_window.py, docs/performance.md).
 """
 
+import functools
 import math
 
 import numpy as np
@@ -46,7 +47,7 @@ from powderbed.scene_study import (
     study_of,
     study_scene,
 )
-from powderbed.spreaders.blade import SuperEllipseBlade
+from powderbed.spreaders.blade import BladeProfile, SuperEllipseBlade, blade_spheres
 from powderbed.spreaders.roller import Roller
 
 
@@ -168,7 +169,7 @@ class _Runs:
             mix,
             catalogue.SPREADING_RULES[where][spreader.kind],
             f"{base}/{spreader.run_name()}",
-            bed["atoms"] + spreader.atom_count(),
+            bed["atoms"] + _atoms(spreader),
             pass_steps + settle_steps,
             f"spread_{mix}_{spreader.kind}",
             settle_steps,
@@ -176,6 +177,22 @@ class _Runs:
 
     def table(self) -> pd.DataFrame:
         return pd.DataFrame(self.rows)
+
+
+@functools.cache
+def _blade_atoms(profile: BladeProfile, width: float, diameter: float, spacing: float) -> int:
+    return len(blade_spheres(profile, width, diameter, spacing).positions)
+
+
+def _atoms(spreader: Spreader) -> int:
+    """A spreader's atoms, a blade's counted once per shape: the cost model
+    asks for the same blade on every bed and at every V, and each count
+    builds its lattice (4 of the cost model's 5 s on the test config)."""
+    if isinstance(spreader, SuperEllipseBlade):
+        return _blade_atoms(
+            spreader.profile, spreader.width, spreader.sphere_diameter, spreader.sphere_spacing
+        )
+    return spreader.atom_count()
 
 
 def predicted_runs(config: dict, measured_beds: dict, rates: dict) -> pd.DataFrame:
