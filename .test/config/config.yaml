@@ -63,7 +63,7 @@ grain_study:
 
 tradeoff:                   # the tradeoff target on the tiny scene: a bed knob, a blade knob, the box
   seeds: [1]                # one replicate: the plumbing is tested here, the statistics in test_tradeoff.py
-  case: {n_s: 5.0, a_s: 4.0, b_s: 4.0}
+  case: {n_s: 5.0, a_s: 4.0, b_s: 4.0, velocity: 0.5}
   reference:                # the timestep, the box, the blade's spacing; the default's other knobs removed
     analysis.box.y: [2.0, 8.0]
     domain.width: null

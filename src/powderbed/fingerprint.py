@@ -9,11 +9,26 @@ or layout re-runs nothing.
 """
 
 import ast
+import atexit
 import hashlib
+import json
+import os
+import sys
 from functools import cache
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parent
+# What the parses give (a module's imports, a script's fingerprint), kept on
+# disk by the content they were parsed from and this Python's version (its
+# syntax trees are another's): a Snakemake start fingerprints ~30 scripts
+# over ~60 modules, and parsing them was ~0.5 s of every start. Keyed by
+# content, an entry is never stale; without a writable cache each start parses.
+CACHE = (
+    Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    / "powderbed"
+    / f"fingerprints-py{sys.version_info[0]}.{sys.version_info[1]}.json"
+)
+CACHE_SIZE = 4000  # entries kept, the newest
 
 
 def _module_file(name: str) -> Path | None:
@@ -53,9 +68,61 @@ def _statements(nodes: list) -> list[ast.stmt]:
 
 
 @cache
+def _content(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@cache
+def _stored() -> dict:
+    """The cache as this process found it, with what it has added since."""
+    try:
+        stored = json.loads(CACHE.read_text())
+    except (OSError, ValueError):
+        return {}
+    return stored if isinstance(stored, dict) else {}
+
+
+_added: dict = {}
+
+
+def _remember(key: str, value) -> None:
+    if not _added:
+        atexit.register(save_cache)
+    _stored()[key] = _added[key] = value
+
+
+def save_cache() -> None:
+    """Write what this process added over what the cache holds now (another
+    process may have written since), keeping the newest CACHE_SIZE entries."""
+    if not _added:
+        return
+    try:
+        on_disk = json.loads(CACHE.read_text())
+    except (OSError, ValueError):
+        on_disk = {}
+    merged = {**(on_disk if isinstance(on_disk, dict) else {}), **_added}
+    kept = dict(list(merged.items())[-CACHE_SIZE:])
+    try:
+        CACHE.parent.mkdir(parents=True, exist_ok=True)
+        partial = CACHE.with_name(f"{CACHE.name}.{os.getpid()}.tmp")
+        partial.write_text(json.dumps(kept))
+        partial.replace(CACHE)  # whole or not at all, for the processes beside this one
+    except OSError:
+        pass
+    _added.clear()
+
+
+@cache
 def _imported(path: Path) -> set[str]:
     """The powderbed modules a file imports, anywhere in it, with their
     packages (once per process: every rule's script walks the same modules)."""
+    key = f"imports {_content(path)}"
+    if key not in _stored():
+        _remember(key, sorted(_parsed_imports(path)))
+    return set(_stored()[key])
+
+
+def _parsed_imports(path: Path) -> set[str]:
     names = set()
     for node in _statements(_tree(path).body):
         if isinstance(node, ast.Import):
@@ -83,8 +150,13 @@ def modules_of(script: Path) -> list[Path]:
 
 def fingerprint(script: Path | str) -> str:
     """A digest of the package code `script` runs."""
-    digest = hashlib.sha256()
-    for module in modules_of(Path(script)):
-        digest.update(module.relative_to(PACKAGE).as_posix().encode())
-        digest.update(_syntax(module))
-    return digest.hexdigest()[:16]
+    modules = [(m, m.relative_to(PACKAGE).as_posix()) for m in modules_of(Path(script))]
+    contents = "".join(f"{name} {_content(m)}\n" for m, name in modules)
+    key = f"fingerprint {hashlib.sha256(contents.encode()).hexdigest()}"
+    if key not in _stored():
+        digest = hashlib.sha256()
+        for module, name in modules:
+            digest.update(name.encode())
+            digest.update(_syntax(module))
+        _remember(key, digest.hexdigest()[:16])
+    return _stored()[key]
