@@ -45,7 +45,18 @@ ROOT = Path(__file__).resolve().parents[2]
 RECORD = ROOT / "docs/scene_study/runs.csv"
 # the main job's tables, copied from a finished `make run`'s results/tables
 MAIN_JOB = ROOT / "docs/main_job"
-DOCS = ("README.md", "docs/model.md", "docs/results.md")
+# `make test`'s runs, timed alone: pytest's `--durations=0` lines and its
+# result line, a file a run, named PAIR + a/b (the order within the pair) +
+# "-" + the commit
+SUITE_LOGS = ROOT / "docs/benchmarks/suite_logs"
+SUITE_BASELINE = "702af9f"  # the commit issue 44 asked to halve the suite's time of
+DOCS = (
+    "README.md",
+    "docs/model.md",
+    "docs/results.md",
+    "docs/performance.md",
+    "docs/benchmarks/test_suite.md",
+)
 BLOCK = re.compile(r"(<!-- generated: (\w+) -->\n)(.*?)(<!-- end generated -->)", re.S)
 # the measure study's scenes: the default's, and the longest rough bed
 STUDY_SCENES = ((24.0, "rough"), (96.0, "rough"))
@@ -277,7 +288,94 @@ def floor_lift() -> str:
     return markdown_table(header, rows)
 
 
+_DURATION = re.compile(r"^([\d.]+)s (?:setup|call|teardown)\s+(tests/\S+?\.py)::", re.M)
+_RESULT = re.compile(r"^(\d+ passed(?:, \d+ \w+)*) in ([\d.]+)s", re.M)
+
+
+def _suite_runs() -> list[dict]:
+    """Each logged suite run: its pair, commit, result, wall time and each
+    file's sum of its tests' setup, call and teardown times (s)."""
+    runs = []
+    for log in sorted(SUITE_LOGS.glob("*.txt")):
+        text = log.read_text()
+        result = _RESULT.search(text)
+        if result is None:
+            raise ValueError(f"{log}: no pytest result line ('N passed ... in S s')")
+        files: dict[str, float] = {}
+        for seconds, name in _DURATION.findall(text):
+            files[name] = files.get(name, 0.0) + float(seconds)
+        pair, commit = log.stem.split("-", 1)
+        runs.append(
+            {"pair": pair[:-1], "order": pair[-1], "commit": commit, "tests": result[1]}
+            | {"wall": float(result[2]), "summed": sum(files.values()), "files": files}
+        )
+    return runs
+
+
+def _pairs() -> list[tuple[dict, dict]]:
+    """(the baseline's run, the other commit's run) of each pair."""
+    runs = _suite_runs()
+    pairs = []
+    for pair in dict.fromkeys(r["pair"] for r in runs):
+        of = [r for r in runs if r["pair"] == pair]
+        base = [r for r in of if r["commit"] == SUITE_BASELINE]
+        other = [r for r in of if r["commit"] != SUITE_BASELINE]
+        if len(of) != 2 or len(base) != 1:
+            raise ValueError(f"{SUITE_LOGS}: pair {pair} is not {SUITE_BASELINE} and one other run")
+        pairs.append((base[0], other[0]))
+    return pairs
+
+
+def suite_times() -> str:
+    """Each pair's wall time and summed time, the other commit's over the baseline's."""
+    rows = []
+    for base, other in _pairs():
+        order = "after" if base["order"] < other["order"] else "before"
+        rows.append(
+            [
+                f"{other['commit']} ({other['tests']}), {order} {SUITE_BASELINE}",
+                f"{other['wall']:.0f} s; {base['wall']:.0f} s",
+                f"{other['wall'] / base['wall']:.2f}",
+                f"{other['summed']:.0f} s; {base['summed']:.0f} s",
+                f"{other['summed'] / base['summed']:.2f}",
+            ]
+        )
+    header = [
+        "run; the baseline's beside it",
+        "wall time",
+        "ratio",
+        "summed over the tests",
+        "ratio",
+    ]
+    return markdown_table(header, rows)
+
+
+def _file_cell(name: str, base: dict, other: dict) -> str:
+    """A file's summed time in the other run, its ratio to the baseline's, and the baseline's."""
+    mine, theirs = other["files"].get(name, 0.0), base["files"].get(name, 0.0)
+    if not theirs:
+        return f"{mine:.0f} s; -"
+    return f"{mine:.0f} s ({mine / theirs:.2f}); {theirs:.0f} s"
+
+
+def suite_files() -> str:
+    """Each file's summed time in each pair (the files of 5 s or more in any
+    run), the longest of the first pair's baseline run first."""
+    pairs = _pairs()
+    runs = [r for pair in pairs for r in pair]
+    names = {name for r in runs for name, seconds in r["files"].items() if seconds >= 5}
+    first = pairs[0][0]["files"]
+    rows = [
+        [f"`{name}`"] + [_file_cell(name, base, other) for base, other in pairs]
+        for name in sorted(names, key=lambda n: -first.get(n, 0.0))
+    ]
+    header = ["file"] + [f"pair {b['pair']}: {o['commit']}; {SUITE_BASELINE}" for b, o in pairs]
+    return markdown_table(header, rows)
+
+
 TABLES = {
+    "suite_times": suite_times,
+    "suite_files": suite_files,
     "measure_study": measure_study,
     "measure_choice": measure_choice,
     "footprint": footprint,
