@@ -2,6 +2,7 @@
 Snakemake start the parse gives the digests the parse gives, is keyed by
 content (an edited file is parsed again), and is never needed."""
 
+import json
 from pathlib import Path
 
 import pytest
@@ -69,13 +70,20 @@ def test_an_edited_file_is_parsed_again(monkeypatch, tmp_path):
     assert fp._imported(script) == {"powderbed", "powderbed.analysis", "powderbed.analysis.sweep"}
 
 
-@pytest.mark.parametrize("kind", ["corrupt", "unwritable"])
+@pytest.mark.parametrize("kind", ["corrupt", "wrong values", "unwritable"])
 def test_a_corrupt_or_unwritable_cache_costs_a_parse_not_a_wrong_digest(
     parsed, monkeypatch, tmp_path, kind
 ):
+    cache = tmp_path / "fingerprints.json"
     if kind == "corrupt":
-        cache = tmp_path / "fingerprints.json"
         cache.write_text('{"imports": [')
+    elif kind == "wrong values":
+        # every entry a warm cache holds, its value not one the module writes
+        _new_process(monkeypatch, cache)
+        for script in SCRIPTS:
+            fp.fingerprint(script)
+        fp.save_cache()
+        cache.write_text(json.dumps({key: 7 for key in json.loads(cache.read_text())}))
     else:
         (tmp_path / "a_file").write_text("")
         cache = tmp_path / "a_file" / "fingerprints.json"  # below a file: no folder can be made

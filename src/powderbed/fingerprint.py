@@ -117,9 +117,11 @@ def _imported(path: Path) -> set[str]:
     """The powderbed modules a file imports, anywhere in it, with their
     packages (once per process: every rule's script walks the same modules)."""
     key = f"imports {_content(path)}"
-    if key not in _stored():
-        _remember(key, sorted(_parsed_imports(path)))
-    return set(_stored()[key])
+    names = _stored().get(key)
+    if not (isinstance(names, list) and all(isinstance(n, str) for n in names)):
+        names = sorted(_parsed_imports(path))
+        _remember(key, names)
+    return set(names)
 
 
 def _parsed_imports(path: Path) -> set[str]:
@@ -153,10 +155,12 @@ def fingerprint(script: Path | str) -> str:
     modules = [(m, m.relative_to(PACKAGE).as_posix()) for m in modules_of(Path(script))]
     contents = "".join(f"{name} {_content(m)}\n" for m, name in modules)
     key = f"fingerprint {hashlib.sha256(contents.encode()).hexdigest()}"
-    if key not in _stored():
+    value = _stored().get(key)
+    if not (isinstance(value, str) and len(value) == 16):
         digest = hashlib.sha256()
         for module, name in modules:
             digest.update(name.encode())
             digest.update(_syntax(module))
-        _remember(key, digest.hexdigest()[:16])
-    return _stored()[key]
+        value = digest.hexdigest()[:16]
+        _remember(key, value)
+    return value
