@@ -42,10 +42,16 @@ def schema_validator():
 
 @cache
 def _parsed_schema() -> dict:
-    # parsed once per process, by libyaml: the Snakefile reads the schema
-    # once per config it prepares, and the pure-Python parser took most of
-    # a dry run's start-up (docs/performance.md, "The test suite")
-    return yaml.load(SCHEMA.read_text(), Loader=yaml.CSafeLoader)
+    # parsed once per process: the Snakefile reads the schema once per
+    # config it prepares
+    return read_yaml(SCHEMA)
+
+
+def read_yaml(path: Path | str):
+    """A YAML file's content, parsed by libyaml: the Snakefile reads the
+    schema, the levels and the configs at every start, and the pure-Python
+    parser is several times slower."""
+    return yaml.load(Path(path).read_text(), Loader=yaml.CSafeLoader)
 
 
 def schema_keys(node: dict, prefix: str = ""):
@@ -111,7 +117,7 @@ def set_knob(config: dict, dotted: str, value) -> None:
 
 def fidelity_levels(path: Path | str) -> dict:
     """The levels of a levels file, each checked to name knobs only."""
-    levels = yaml.load(Path(path).read_text(), Loader=yaml.CSafeLoader)
+    levels = read_yaml(path)
     for name, knobs in levels.items():
         unknown = sorted(set(knobs) - set(KNOB_RANGES))
         if unknown:

@@ -5,7 +5,7 @@ from pathlib import Path
 
 from powderbed.catalogue import TOP_FOLDERS
 from powderbed.config import ConfigError, check_config, validate_schema
-from powderbed.fidelity import LEVELS_NAME, drop_unset, knob_value, resolve_fidelity
+from powderbed.fidelity import LEVELS_NAME, drop_unset, knob_value, read_yaml, resolve_fidelity
 
 # keys renamed so that one thing has one name (the grain study's scene keys
 # are the rod scene's; the scene study's section is named as its target and
@@ -96,10 +96,9 @@ def load_config(*paths: Path | str, levels: Path | str | None = None) -> dict:
     overlay's nulls, the results root of the files after the first, the
     fidelity level of `levels`, by default the fidelity.yaml beside the first
     file, the schema and the checks)."""
-    import yaml
     from snakemake.utils import update_config
 
     config: dict = {}
     for path in paths:
-        update_config(config, yaml.load(Path(path).read_text(), Loader=yaml.CSafeLoader) or {})
+        update_config(config, read_yaml(path) or {})
     return prepare_config(config, levels or Path(paths[0]).parent / LEVELS_NAME, paths[1:])

@@ -159,7 +159,7 @@ def beds_needed(sd: float, half_width: float = TARGET_HALF_WIDTH, most: int = 10
 def _fewest(n: np.ndarray, enough: np.ndarray) -> float:
     """The first of the counts `n` that is `enough`, NaN if none is (the
     counts are tried at once: one t quantile call for all of them, not one
-    each, which made the optimum's rule seconds long)."""
+    each, which the summaries and the optimum paid hundreds of times)."""
     return float(n[enough][0]) if enough.any() else math.nan
 
 
