@@ -38,11 +38,11 @@ from tests.conftest import (
 )
 from tests.workflow_run import SNAKEMAKE, snakemake
 
-# a ~48,000-step run on the small rod bed (the test config's blade and
+# a ~25,000-step run on the small rod bed (the test config's blade and
 # speed, held here: SPREAD_EVERY splits this run)
 ROW = {**TEST_CONFIG["sweep"][-1], "velocity": 0.5}
 # three segments of it, then one of the test config's settle after the pass
-SPREAD_EVERY = 17_500
+SPREAD_EVERY = 8_750
 # a few hundred steps are too few for the chaos of the flow to matter, and
 # enough for a lost motion or a re-applied velocity to show
 PROBE_STEPS = 200
@@ -399,7 +399,7 @@ def test_every_checkpoint_of_a_shear_run_carries_on_compression_and_shear(tmp_pa
 
 # each long rule's run of the test config, in segments of RESUME_EVERY steps
 # (a 2-4 segment run each: each segment is a LAMMPS start), the blade's with frames
-RESUME_EVERY = 30_000
+RESUME_EVERY = 15_000
 BED_RUN = f"results/beds/rods/seed{TEST_CONFIG['bed']['seeds'][0]}"
 SPREAD_RUN = BED_RUN.replace("beds", "spreading")
 V = float(TEST_CONFIG["sweep"][-1]["velocity"])
@@ -508,7 +508,7 @@ def _pour_args(out: Path, rods: list[Path], every: int) -> dict:
     }
 
 
-POUR_EVERY = 20_000
+POUR_EVERY = 10_000
 
 
 @pytest.mark.slow

@@ -27,12 +27,14 @@ DATA = ROOT / "tests/data/decks"
 BED = DATA / "bed"
 DOMAIN = {"width": 6.0, "bed_length": 14.0, "floor": "smooth"}
 SPREADING = {**TEST_CONFIG["spreading"], "gap": 4.0}
+# the timestep the golden decks were written with (the test config's is 0.1)
+CONTACT = {**TEST_CONFIG["contact"], "timestep_fraction": 0.05}
 
 
 def _scene(checkpoint_steps: int) -> Scene:
     return Scene.from_config(
         TEST_CONFIG["material"],
-        TEST_CONFIG["contact"],
+        CONTACT,
         DOMAIN,
         thermo_interval=TEST_CONFIG["run"]["thermo_interval"],
         checkpoint_steps=checkpoint_steps,

@@ -207,7 +207,11 @@ def test_a_run_that_ends_early_measures_the_box_of_the_run_to_its_end(
     freezing_run, rod_bed, tmp_path
 ):
     """The same run, ending once the box's bodies are frozen and the blade's
-    rear is 2 D past the box: the same digits until then, so the same box."""
+    rear is 2 D past the box: the same digits until then, so the box's
+    bodies where the whole run leaves them, and their measures. Not the box's
+    phi_s: its Voronoi cells reach the bodies beyond the box's far end, which
+    still move (up to 0.15 D within 2 D of it on this bed), so it differs in
+    the 7th-8th digit (docs/performance.md, "Early end")."""
     from powderbed.analysis.bed import measure_spread
     from powderbed.dem.summaries import BedSummary
     from powderbed.spreaders.blade import blade_run
@@ -219,9 +223,16 @@ def test_a_run_that_ends_early_measures_the_box_of_the_run_to_its_end(
     end = WindowState.read(tmp_path / "early" / spreading.WINDOW_SUMMARY)
     bed = BedSummary.read(rod_bed / "bed.json")
     assert end.early_end_steps == [end.step] and end.step == bed.restart_step + early.steps
+    finals = [
+        read_snapshot(f / spreading.FINAL_DUMP)[0] for f in (folder / "run", tmp_path / "early")
+    ]
+    y = finals[0]["y"] / D
+    reaching = finals[0].loc[(y + 0.5 > BOX_Y[0]) & (y - 0.5 < BOX_Y[1]), "mol"].unique()
+    at_end = [f[f["mol"].isin(reaching)].set_index("id")[["x", "y", "z"]] for f in finals]
+    assert len(reaching) > 10 and at_end[0].equals(at_end[1].loc[at_end[0].index])
     analysis = {**TEST_CONFIG["analysis"], "box": {"y": BOX_Y, "depth_below_surface": 0.0}}
     measured = [measure_spread(f, analysis, D) for f in (folder / "run", tmp_path / "early")]
-    for key in ("phi_s", "epsilon", "n_bodies"):
+    for key in ("phi_layer_gap", "epsilon", "n_bodies"):
         assert measured[0][key] == pytest.approx(measured[1][key], rel=1e-8), key
 
 

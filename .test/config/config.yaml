@@ -7,7 +7,7 @@ fidelity: quick             # every knob is also set below, for this tiny scene
 # the default's root name: the plans and tables they check name results/...
 results: results
 contact:
-  timestep_fraction: 0.05
+  timestep_fraction: 0.1
 domain:
   width: 5.0
   bed_length: 10.0
