@@ -1,3 +1,4 @@
+import compileall
 import os
 from pathlib import Path
 
@@ -154,6 +155,14 @@ LONGEST_FIRST = (
     "test_checkpoint.py",
     "test_window.py",
 )
+
+
+def pytest_configure(config):
+    # an environment that sets PYTHONDONTWRITEBYTECODE (this machine's does)
+    # has every Python the suite starts, each Snakemake start and each job,
+    # compile the package from source; compiled here once, they read it
+    if not hasattr(config, "workerinput"):  # the controller, not each worker
+        compileall.compile_dir(ROOT / "src", quiet=1)
 
 
 def pytest_collection_modifyitems(items):

@@ -56,6 +56,7 @@ grains:
   smoothing: 5.0            # S_F of the molecule files
 
 grain_study:
+  bed: {thickness: 6.0}     # as the rods': a quarter fewer grains than the default's 8 D
   spreading: {gap: 4.0, settle_time: 0.001}
   analysis: {box: {y: [1.0, 7.0], depth_below_surface: 0.0}}
   velocities: [0.4]         # one V: the sweep over V is drawn from synthetic tables (tests/test_workflow_plans.py)

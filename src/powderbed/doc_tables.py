@@ -367,7 +367,7 @@ def suite_files() -> str:
     first = pairs[0][0]["files"]
     rows = [
         [f"`{name}`"] + [_file_cell(name, base, other) for base, other in pairs]
-        for name in sorted(names, key=lambda n: -first.get(n, 0.0))
+        for name in sorted(names, key=lambda n: (-first.get(n, 0.0), n))  # a set: ties by name
     ]
     header = ["file"] + [f"pair {b['pair']}: {o['commit']}; {SUITE_BASELINE}" for b, o in pairs]
     return markdown_table(header, rows)
