@@ -83,6 +83,25 @@ def rod_bed(tmp_path_factory, rods):
     return pour_rod_bed(tmp_path_factory.mktemp("rod_bed"), rods, 11)
 
 
+# ROD_SCENE's domain on the rough base (the default's floor)
+ROUGH = {**ROD_SCENE["domain"], "floor": "rough"}
+
+
+@pytest.fixture(scope="session")
+def rough_bed(tmp_path_factory, rods):
+    """The same pour (seed 11) on the rough base, shared by the tests that spread it."""
+    return pour_rod_bed(tmp_path_factory.mktemp("rough_bed"), rods, 11, floor="rough")
+
+
+def base_centres(dump: Path, base_type: int):
+    """The rough base's sphere centres in a dump, in the order of (y, x)."""
+    from powderbed.dem.dump import read_dump
+
+    spheres = read_dump(dump).spheres
+    base = spheres[spheres["type"] == base_type].sort_values(["y", "x"])
+    return base[["x", "y", "z"]].to_numpy()
+
+
 def rod_blade_run(bed: Path, out: Path, row: dict | None = None, **sections) -> dict:
     """`powderbed.spreaders.blade.blade_run`'s arguments for a blade run of ROD_SCENE
     on `bed`, written to `out` (JSON-ready: a child process takes them too):

@@ -3,7 +3,7 @@
 
 import numpy as np
 import pytest
-from conftest import ROD_SCENE, TEST_CONFIG, D, pour_rod_bed, rod_blade_run
+from conftest import ROD_SCENE, ROUGH, TEST_CONFIG, D, base_centres, rod_blade_run
 
 from powderbed.analysis.bed import measure_spread
 from powderbed.analysis.heap import measure_heap
@@ -12,21 +12,8 @@ from powderbed.dem.dump import read_dump
 from powderbed.dem.summaries import BedSummary
 
 DAM = 3.0  # [D], the most the test scene's 4 D gap allows
-ROUGH = {**ROD_SCENE["domain"], "floor": "rough"}
 # the slip is measured over the test bed's middle
 ANALYSIS = {"box": {"y": [3.0, 11.0], "depth_below_surface": 1.0}, "height_samples": 2000}
-
-
-@pytest.fixture(scope="module")
-def rough_bed(tmp_path_factory, rods):
-    """The shared test bed's pour (seed 11) on the rough base."""
-    return pour_rod_bed(tmp_path_factory.mktemp("rough_bed"), rods, 11, floor="rough")
-
-
-def _base_centres(dump, base_type: int) -> np.ndarray:
-    spheres = read_dump(dump).spheres
-    base = spheres[spheres["type"] == base_type].sort_values(["y", "x"])
-    return base[["x", "y", "z"]].to_numpy()
 
 
 def _sorted(centres: np.ndarray) -> np.ndarray:
@@ -40,7 +27,7 @@ def test_the_bed_lies_on_the_base_which_never_moves(rough_bed):
     summary = BedSummary.read(rough_bed / "bed.json")
     placed = rough_base(ROUGH["width"] * D, ROUGH["bed_length"] * D, D, seed=11)
     assert summary.base_spheres == len(placed)
-    poured = _base_centres(rough_bed / "bed.dump", summary.base_type)
+    poured = base_centres(rough_bed / "bed.dump", summary.base_type)
     np.testing.assert_allclose(poured, _sorted(placed), rtol=1e-9, atol=1e-9 * D)
     spheres = read_dump(rough_bed / "bed.dump").spheres
     bed = spheres[spheres["type"] <= summary.n_types]
@@ -86,8 +73,8 @@ def test_a_rough_base_holds_the_bottom_layer_the_smooth_wall_lets_slide(
     assert ahead["smooth"] > ahead["rough"] and abs(ahead["rough"]) < 0.5
     summary = BedSummary.read(rough_bed / "bed.json")
     np.testing.assert_array_equal(
-        _base_centres(tmp_path / "rough" / "final.dump", summary.base_type),
-        _base_centres(rough_bed / "bed.dump", summary.base_type),
+        base_centres(tmp_path / "rough" / "final.dump", summary.base_type),
+        base_centres(rough_bed / "bed.dump", summary.base_type),
     )
     deck = (tmp_path / "rough" / "in.spread").read_text()
     assert "fix base base freeze" in deck
@@ -115,35 +102,3 @@ def test_a_dam_keeps_every_sphere_out_of_the_bed_s_far_end(rod_bed, tmp_path):
     assert _in_the_dam(tmp_path / f"dam{DAM}", DAM) == 0
     deck = (tmp_path / f"dam{DAM}" / "in.spread").read_text()
     assert "region dam block" in deck and "wall/gran/region" in deck
-
-
-@pytest.mark.slow
-def test_the_active_window_freezes_bodies_on_the_base_and_never_the_base(rough_bed, tmp_path):
-    """The window on the rough base (test_window.py's freezing settings):
-    no hit, bodies freeze, the base's spheres (molecule 0, their own atom
-    type) are never among the frozen bodies nor in the way of a freeze, and
-    they end the run where they were placed."""
-    from test_window import FREEZING, SLOW, window_section
-
-    from powderbed.dem.spreading import WINDOW_SUMMARY
-    from powderbed.dem.window import WindowState
-    from powderbed.spreaders.blade import blade_run
-
-    run = blade_run(
-        **rod_blade_run(
-            rough_bed,
-            tmp_path / "run",
-            row=SLOW,
-            domain=ROUGH,
-            active_window=window_section(**FREEZING),
-        )
-    )
-    assert run.extra["frozen_hits"] == 0
-    assert run.extra["frozen_fraction"] > 0.05
-    summary = BedSummary.read(rough_bed / "bed.json")
-    frozen = set(WindowState.read(tmp_path / "run" / WINDOW_SUMMARY).frozen)
-    assert frozen <= set(range(1, summary.n_bodies + 1))
-    np.testing.assert_array_equal(
-        _base_centres(tmp_path / "run" / "final.dump", summary.base_type),
-        _base_centres(rough_bed / "bed.dump", summary.base_type),
-    )

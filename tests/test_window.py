@@ -8,7 +8,7 @@ import shutil
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import TEST_CONFIG, rod_blade_run
+from conftest import ROUGH, TEST_CONFIG, base_centres, rod_blade_run
 
 from powderbed.dem import spreading
 from powderbed.dem.dump import read_snapshot
@@ -152,9 +152,10 @@ BOX_Y = [2.0, 8.0]  # [D], of the 14 D test bed
 
 
 @pytest.fixture(scope="module")
-def freezing_run(rod_bed, tmp_path_factory):
-    """A run with the window freezing, every regroup's state kept (the
-    checkpoint folder holds only the last): its summary and the kept folder."""
+def freezing_run(rough_bed, tmp_path_factory):
+    """A run with the window freezing on the rough base (the default floor),
+    every regroup's state kept (the checkpoint folder holds only the last):
+    its summary and the kept folder."""
     from powderbed.spreaders.blade import blade_run
 
     folder = tmp_path_factory.mktemp("freezing")
@@ -172,7 +173,11 @@ def freezing_run(rod_bed, tmp_path_factory):
         patch.setattr(spreading, "regroup", keeping)
         run = blade_run(
             **rod_blade_run(
-                rod_bed, folder / "run", row=SLOW, active_window=window_section(**FREEZING)
+                rough_bed,
+                folder / "run",
+                row=SLOW,
+                domain=ROUGH,
+                active_window=window_section(**FREEZING),
             )
         )
     return run, folder
@@ -203,8 +208,27 @@ def test_a_frozen_body_is_exactly_still_and_thaws_before_anything_reaches_it(fre
 
 
 @pytest.mark.slow
+def test_the_window_freezes_bodies_on_the_base_and_never_the_base(freezing_run, rough_bed):
+    """On the rough base no hit, bodies freeze, the base's spheres (molecule
+    0, their own atom type) are never among the frozen bodies nor in the way
+    of a freeze, and they end the run where they were placed."""
+    from powderbed.dem.summaries import BedSummary
+
+    run, folder = freezing_run
+    assert run.extra["frozen_hits"] == 0
+    assert run.extra["frozen_fraction"] > 0.05
+    summary = BedSummary.read(rough_bed / "bed.json")
+    frozen = set(WindowState.read(folder / "run" / spreading.WINDOW_SUMMARY).frozen)
+    assert frozen <= set(range(1, summary.n_bodies + 1))
+    np.testing.assert_array_equal(
+        base_centres(folder / "run" / "final.dump", summary.base_type),
+        base_centres(rough_bed / "bed.dump", summary.base_type),
+    )
+
+
+@pytest.mark.slow
 def test_a_run_that_ends_early_measures_the_box_of_the_run_to_its_end(
-    freezing_run, rod_bed, tmp_path
+    freezing_run, rough_bed, tmp_path
 ):
     """The same run, ending once the box's bodies are frozen and the blade's
     rear is 2 D past the box: the same digits until then, so the box's
@@ -218,10 +242,12 @@ def test_a_run_that_ends_early_measures_the_box_of_the_run_to_its_end(
 
     full, folder = freezing_run
     window = window_section(**FREEZING, early_end=True, early_end_margin=2.0, box_y=BOX_Y)
-    early = blade_run(**rod_blade_run(rod_bed, tmp_path / "early", row=SLOW, active_window=window))
+    early = blade_run(
+        **rod_blade_run(rough_bed, tmp_path / "early", row=SLOW, domain=ROUGH, active_window=window)
+    )
     assert early.steps < 0.95 * full.steps
     end = WindowState.read(tmp_path / "early" / spreading.WINDOW_SUMMARY)
-    bed = BedSummary.read(rod_bed / "bed.json")
+    bed = BedSummary.read(rough_bed / "bed.json")
     assert end.early_end_steps == [end.step] and end.step == bed.restart_step + early.steps
     finals = [
         read_snapshot(f / spreading.FINAL_DUMP)[0] for f in (folder / "run", tmp_path / "early")
@@ -267,7 +293,7 @@ def test_a_window_where_nothing_rests_repeats_the_run_without_it_digit_for_digit
 
 @pytest.mark.slow
 def test_a_window_run_killed_after_a_regroup_resumes_to_the_uninterrupted_result(
-    freezing_run, rod_bed, tmp_path, monkeypatch
+    freezing_run, rough_bed, tmp_path, monkeypatch
 ):
     """Killed just after its 20th regroup wrote the next segment's groups, and
     before the checkpoint is marked finished, the run resumes from the
@@ -285,7 +311,11 @@ def test_a_window_run_killed_after_a_regroup_resumes_to_the_uninterrupted_result
         return state
 
     args = rod_blade_run(
-        rod_bed, tmp_path / "run", row=SLOW, active_window=window_section(**FREEZING)
+        rough_bed,
+        tmp_path / "run",
+        row=SLOW,
+        domain=ROUGH,
+        active_window=window_section(**FREEZING),
     )
     with monkeypatch.context() as patch:
         patch.setattr(spreading, "regroup", killed)

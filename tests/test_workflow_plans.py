@@ -29,6 +29,7 @@ from tests.workflow_run import (
     ROD_RUNS,
     SCENE_STUDY_CONFIG,
     SNAKEMAKE,
+    forked,
     job_counts,
     plan,
     planned_jobs,
@@ -514,10 +515,8 @@ def test_a_users_stl_and_height_map_go_through_the_grain_chain(tmp_path):
     def run(*args):
         path = work / "config.yaml"
         path.write_text(yaml.safe_dump(config))
-        return subprocess.run(
+        return forked(
             [*SNAKEMAKE, *snakefile, "--directory", str(work), "--configfile", str(path), *args],
-            capture_output=True,
-            text=True,
             cwd=root,
         )
 

@@ -44,7 +44,7 @@ def snakemake(
     cmd = [*SNAKEMAKE, "--directory", str(workdir), "--configfile", str(path), *args]
     if env is not None:
         return subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT, env=env)
-    return _forked(cmd)
+    return forked(cmd)
 
 
 # A Snakemake start spends most of its 2.5 s importing Snakemake and the
@@ -83,8 +83,8 @@ for line in sys.stdin:
 _server: list[subprocess.Popen] = []
 
 
-def _forked(cmd: list[str]) -> subprocess.CompletedProcess:
-    """`cmd` (SNAKEMAKE and its arguments) run by FORK_SERVER, in ROOT."""
+def forked(cmd: list[str], cwd: Path = ROOT) -> subprocess.CompletedProcess:
+    """`cmd` (SNAKEMAKE and its arguments) run by FORK_SERVER in `cwd`."""
     if not _server:
         server = subprocess.Popen(
             [sys.executable, "-c", FORK_SERVER],
@@ -100,7 +100,7 @@ def _forked(cmd: list[str]) -> subprocess.CompletedProcess:
         out, err = Path(tmp, "stdout"), Path(tmp, "stderr")
         request = {
             "argv": ["snakemake", *cmd[len(PYTHON_M_SNAKEMAKE) :]],
-            "cwd": str(ROOT),
+            "cwd": str(cwd),
             "env": dict(os.environ),
             "stdout": str(out),
             "stderr": str(err),

@@ -53,7 +53,7 @@ grains:
     grain5: null
     grain6: null
   cells: 20                 # stair-step cells per direction of each bounding box
-  smoothing: 5.0            # S_F of the molecule files
+  smoothing: 8.0            # S_F of the molecule files, the quick level's: 3 spheres a grain at 20 cells (7 at 5.0)
 
 grain_study:
   bed: {thickness: 6.0}     # as the rods': a quarter fewer grains than the default's 8 D
