@@ -232,10 +232,11 @@ def test_a_run_that_ends_early_measures_the_box_of_the_run_to_its_end(
 ):
     """The same run, ending once the box's bodies are frozen and the blade's
     rear is 2 D past the box: the same digits until then, so the box's
-    bodies where the whole run leaves them, and their measures. Not the box's
-    phi_s: its Voronoi cells reach the bodies beyond the box's far end, which
-    still move (up to 0.15 D within 2 D of it on this bed), so it differs in
-    the 7th-8th digit (docs/performance.md, "Early end")."""
+    bodies where the whole run leaves them, and their measures. Not always the
+    box's phi_s: its Voronoi cells reach the bodies beyond the box's far end,
+    which still move (within 2 D of it up to 0.19 D here, 0.15 D on the smooth
+    test bed), and on the smooth bed it differed in the 8th digit
+    (docs/performance.md, "Early end"; CHANGELOG)."""
     from powderbed.analysis.bed import measure_spread
     from powderbed.dem.summaries import BedSummary
     from powderbed.spreaders.blade import blade_run
