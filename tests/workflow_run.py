@@ -105,9 +105,15 @@ def forked(cmd: list[str], cwd: Path = ROOT) -> subprocess.CompletedProcess:
             "stdout": str(out),
             "stderr": str(err),
         }
-        server.stdin.write(json.dumps(request) + "\n")
-        server.stdin.flush()
-        code = int(server.stdout.readline())
+        try:
+            server.stdin.write(json.dumps(request) + "\n")
+            server.stdin.flush()
+            line = server.stdout.readline()
+        except BrokenPipeError:
+            line = ""
+        if not line:  # the server itself ended: say so, not a broken pipe or int("")
+            raise RuntimeError(f"the fork server ended (exit {server.wait()}) running {cmd}")
+        code = int(line)
         return subprocess.CompletedProcess(cmd, code, out.read_text(), err.read_text())
 
 
