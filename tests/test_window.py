@@ -151,6 +151,18 @@ SLOW = {**TEST_CONFIG["sweep"][-1], "velocity": 0.1}
 BOX_Y = [2.0, 8.0]  # [D], of the 14 D test bed
 
 
+def freezing(rough_bed, out, **window) -> dict:
+    """A freezing run's arguments: SLOW on the rough base, the window
+    FREEZING with `window`'s settings over it."""
+    return rod_blade_run(
+        rough_bed,
+        out,
+        row=SLOW,
+        domain=ROUGH,
+        active_window=window_section(**FREEZING, **window),
+    )
+
+
 @pytest.fixture(scope="module")
 def freezing_run(rough_bed, tmp_path_factory):
     """A run with the window freezing on the rough base (the default floor),
@@ -171,15 +183,7 @@ def freezing_run(rough_bed, tmp_path_factory):
 
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(spreading, "regroup", keeping)
-        run = blade_run(
-            **rod_blade_run(
-                rough_bed,
-                folder / "run",
-                row=SLOW,
-                domain=ROUGH,
-                active_window=window_section(**FREEZING),
-            )
-        )
+        run = blade_run(**freezing(rough_bed, folder / "run"))
     return run, folder
 
 
@@ -221,7 +225,7 @@ def test_the_window_freezes_bodies_on_the_base_and_never_the_base(freezing_run, 
     frozen = set(WindowState.read(folder / "run" / spreading.WINDOW_SUMMARY).frozen)
     assert frozen <= set(range(1, summary.n_bodies + 1))
     np.testing.assert_array_equal(
-        base_centres(folder / "run" / "final.dump", summary.base_type),
+        base_centres(folder / "run" / spreading.FINAL_DUMP, summary.base_type),
         base_centres(rough_bed / "bed.dump", summary.base_type),
     )
 
@@ -242,10 +246,8 @@ def test_a_run_that_ends_early_measures_the_box_of_the_run_to_its_end(
     from powderbed.spreaders.blade import blade_run
 
     full, folder = freezing_run
-    window = window_section(**FREEZING, early_end=True, early_end_margin=2.0, box_y=BOX_Y)
-    early = blade_run(
-        **rod_blade_run(rough_bed, tmp_path / "early", row=SLOW, domain=ROUGH, active_window=window)
-    )
+    window = {"early_end": True, "early_end_margin": 2.0, "box_y": BOX_Y}
+    early = blade_run(**freezing(rough_bed, tmp_path / "early", **window))
     assert early.steps < 0.95 * full.steps
     end = WindowState.read(tmp_path / "early" / spreading.WINDOW_SUMMARY)
     bed = BedSummary.read(rough_bed / "bed.json")
@@ -311,13 +313,7 @@ def test_a_window_run_killed_after_a_regroup_resumes_to_the_uninterrupted_result
             raise KeyboardInterrupt
         return state
 
-    args = rod_blade_run(
-        rough_bed,
-        tmp_path / "run",
-        row=SLOW,
-        domain=ROUGH,
-        active_window=window_section(**FREEZING),
-    )
+    args = freezing(rough_bed, tmp_path / "run")
     with monkeypatch.context() as patch:
         patch.setattr(spreading, "regroup", killed)
         with pytest.raises(KeyboardInterrupt):
